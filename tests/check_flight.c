@@ -148,7 +148,7 @@ START_TEST(test_end_conditions)
 	o.t_max = INFINITY;
 	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);
 	ck_assert_int_eq(r.end, AP_END_NO_LIFTOFF);
-	ck_assert(r.apogee == 0);
+	ck_assert(isnan(r.apogee) && r.h_max == 0); /* no apogee: it never left the pad */
 
 	/* bad options */
 	o.dt = 0;
@@ -212,6 +212,161 @@ START_TEST(test_trace)
 }
 END_TEST
 
+/* Issue 7: a maximum inside a step. Without drag in uniform gravity the descent speed at
+ * altitude h is sqrt(2 g0 (H - h)) from the apogee H (closed form from the motor data);
+ * Mach = v / sqrt(gamma R T(h)) with T interpolated in the atmosphere table. Its maximum
+ * over h (here at the 100 km knot, the coldest point) must be found by every method,
+ * also by DOPRI5, whose steps in a drag-free fall are hundreds of seconds long. */
+START_TEST(test_interior_mach_max)
+{
+	static const enum ap_method methods[] = { AP_METHOD_EULER, AP_METHOD_RK4, AP_METHOD_DOPRI5 };
+	static const double tol[] = { 2e-4, 1e-7, 1e-7 }; /* Euler's apogee is 200 m low at dt 0.01 s */
+	const double mr[3] = { 12, 11, 8 };
+	struct tu_model m;
+	struct ap_flight_result r;
+	struct ap_flight_opts o;
+	struct ap_diag d;
+	double H, best = 0, h_best = 0, h;
+	size_t k;
+
+	tu_model_load(&m, "data/vehicles/pegasus-xl.ini");
+	ck_assert_int_eq(ap_vehicle_set_payload(&m.v, 2000, &d), AP_OK);
+	ck_assert_int_eq(ap_vehicle_set_mr(&m.v, mr, 3, &d), AP_OK);
+	H = tu_apogee_no_drag_uniform(&m.v);
+	/* the maximum of Mach(h): on a 10 m grid and at every knot of the table */
+	for (h = 0; h < H; h += 10) {
+		double mach = sqrt(2 * AP_G0 * (H - h)) / sqrt(AP_GAMMA * AP_R_AIR * tu_table_lerp(&m.atm.t, AP_ATMOS_TEMP, h));
+
+		if (mach > best)
+			best = mach, h_best = h;
+	}
+	for (k = 0; k < m.atm.t.n && m.atm.t.x[k] < H; k++) {
+		h = m.atm.t.x[k];
+		if (sqrt(2 * AP_G0 * (H - h)) / sqrt(AP_GAMMA * AP_R_AIR * m.atm.t.y[AP_ATMOS_TEMP][k]) > best)
+			best = sqrt(2 * AP_G0 * (H - h)) / sqrt(AP_GAMMA * AP_R_AIR * m.atm.t.y[AP_ATMOS_TEMP][k]), h_best = h;
+	}
+	tu_assert_abs(h_best, 100e3, 0);
+	tu_assert_rel(best, 17.68, 1e-3); /* the issue's figure */
+	for (k = 0; k < 3; k++) {
+		ap_flight_opts_default(&o);
+		o.method = methods[k];
+		o.drag = 0;
+		o.gravity = AP_GRAVITY_UNIFORM;
+		ck_assert_msg(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d) == AP_OK, "%s", d.msg);
+		ck_assert_msg(fabs(r.mach_max_down - best) <= tol[k] * best, "%s: descent Mach %.8g, closed form %.8g",
+		              ap_method_name(methods[k]), r.mach_max_down, best);
+		/* ... at the 100 km knot: when the flight re-enters */
+		tu_assert_abs(r.t_mach_max_down, r.t_karman_down, 1e-6);
+		tu_assert_rel(r.apogee, H, tol[k]);
+	}
+	tu_model_free(&m);
+}
+END_TEST
+
+/* Issue 7: design loads, ascent and descent apart, for the default flight. */
+START_TEST(test_design_loads)
+{
+	struct tu_model m;
+	struct ap_flight_result r;
+	struct ap_flight_opts o;
+	struct ap_trace tr;
+	const struct ap_stage *s1;
+	double m_bo, g_bo, hand, rho, v = NAN;
+	size_t i;
+
+	tu_model_load(&m, "data/vehicles/pegasus-xl.ini");
+	ap_flight_opts_default(&o);
+	o.trace_interval = 0.01;
+	ap_trace_init(&tr);
+	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, &tr, NULL), AP_OK);
+
+	/* the ascent's highest acceleration is at stage 1 burnout, 69.1 s (the catalog): by
+	 * hand, thrust over burnout mass less gravity there, less drag (D/m under 0.01 g0 at
+	 * 55 km, where q is under 2 kPa) */
+	s1 = &m.v.stage[0];
+	m_bo = ap_vehicle_mass0(&m.v) - s1->mdot * 69.1;
+	g_bo = AP_G0 * pow(AP_RE / (AP_RE + r.burnout[0].h), 2);
+	hand = (s1->motor.thrust / m_bo - g_bo) / AP_G0;
+	tu_assert_abs(r.t_accel_max_ascent, 69.1, 1e-9);
+	ck_assert_msg(r.accel_max_ascent_g0 <= hand && r.accel_max_ascent_g0 > hand - 0.01, "%.6g g0 against %.6g by hand",
+	              r.accel_max_ascent_g0, hand);
+	tu_assert_abs(r.accel_max_ascent_g0, 5.9, 0.05); /* the issue's "about 5.9 g0" */
+	tu_assert_rel(r.h_accel_max_ascent, r.burnout[0].h, 1e-12);
+
+	/* max q on the ascent: 1/2 rho v^2 with rho from the table at the reported altitude
+	 * and v from the trace at the reported time; about 100 kPa at about 39 s */
+	for (i = 1; i < tr.n; i++)
+		if (tr.p[i].t >= r.t_q_max_ascent) {
+			double w = (r.t_q_max_ascent - tr.p[i - 1].t) / (tr.p[i].t - tr.p[i - 1].t);
+
+			v = tr.p[i - 1].v + w * (tr.p[i].v - tr.p[i - 1].v);
+			break;
+		}
+	rho = tu_table_lerp(&m.atm.t, AP_ATMOS_RHO, r.h_q_max_ascent);
+	tu_assert_rel(r.q_max_ascent, 0.5 * rho * v * v, 1e-5);
+	tu_assert_rel(r.q_max_ascent, 100e3, 0.03);
+	tu_assert_abs(r.t_q_max_ascent, 39, 1);
+	/* no trace point of the ascent has a higher q */
+	for (i = 0; i < tr.n && tr.p[i].t < r.t_apogee; i++) {
+		double q = 0.5 * tu_table_lerp(&m.atm.t, AP_ATMOS_RHO, tr.p[i].h) * tr.p[i].v * tr.p[i].v;
+
+		ck_assert_msg(q <= r.q_max_ascent * (1 + 1e-9), "q %.8g at %g s above the maximum %.8g", q, tr.p[i].t,
+		              r.q_max_ascent);
+	}
+
+	/* the descent's are after the apogee, at the ground (no drag table slows it enough):
+	 * q = 1/2 rho(0) v_impact^2 with the table's sea-level density */
+	ck_assert(r.t_q_max_ascent < r.t_apogee && r.t_accel_max_ascent < r.t_apogee);
+	ck_assert(r.t_q_max_descent > r.t_apogee && r.t_accel_max_descent > r.t_apogee);
+	tu_assert_rel(r.q_max_descent, 0.5 * m.atm.t.y[AP_ATMOS_RHO][0] * r.v_impact * r.v_impact, 1e-9);
+	tu_assert_abs(r.h_q_max_descent, 0, 0);
+	ck_assert(r.q_max_descent > r.q_max_ascent && r.accel_max_descent_g0 > r.accel_max_ascent_g0);
+	/* the deprecated whole-flight maxima are the larger side's */
+	ck_assert(r.q_max == r.q_max_descent && r.accel_max_g0 == r.accel_max_descent_g0);
+	ap_trace_free(&tr);
+	tu_model_free(&m);
+}
+END_TEST
+
+/* Issue 7: an event that did not happen is NAN, not the last state or 0. */
+START_TEST(test_not_reached)
+{
+	struct tu_model m;
+	struct ap_flight_result r;
+	struct ap_flight_opts o;
+	struct ap_diag d;
+
+	tu_model_load(&m, "data/vehicles/pegasus-xl.ini");
+	ap_flight_opts_default(&o);
+	o.t_max = 300; /* climbing still: the apogee is at 642 s (the paper) */
+	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);
+	ck_assert_int_eq(r.end, AP_END_T_MAX);
+	ck_assert(isnan(r.apogee) && isnan(r.t_apogee));
+	ck_assert(r.h_max > 500e3 && r.t_h_max == r.t_end); /* highest so far: the last state */
+	ck_assert(isnan(r.mach_max_down) && isnan(r.t_mach_max_down));
+	ck_assert(isnan(r.q_max_descent) && isnan(r.t_q_max_descent) && isnan(r.h_q_max_descent));
+	ck_assert(isnan(r.accel_max_descent_g0) && isnan(r.t_accel_max_descent) && isnan(r.h_accel_max_descent));
+	ck_assert(isnan(r.t_karman_down) && isnan(r.t_impact) && isnan(r.v_impact));
+	ck_assert(!isnan(r.t_karman_up) && !isnan(r.burnout[2].t));
+	ck_assert(r.mach_max_up > 8 && r.q_max_ascent > 90e3 && r.accel_max_ascent_g0 > 5);
+
+	o.t_max = 50; /* before the first burnout and the Karman line */
+	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);
+	ck_assert(isnan(r.apogee) && isnan(r.t_karman_up) && isnan(r.burnout[0].t) && isnan(r.burnout[0].h));
+	ck_assert(isnan(r.mach_max_down) && isnan(r.q_max_descent));
+
+	/* never off the pad: no ascent, no apogee; the highest altitude is the pad's */
+	o.t_max = INFINITY;
+	ck_assert_int_eq(ap_vehicle_set_payload(&m.v, 1e6, &d), AP_OK);
+	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);
+	ck_assert_int_eq(r.end, AP_END_NO_LIFTOFF);
+	ck_assert(isnan(r.apogee) && r.h_max == 0);
+	ck_assert(isnan(r.mach_max_up) && isnan(r.q_max_ascent) && isnan(r.accel_max_ascent_g0));
+	ck_assert(isnan(r.mach_max_down) && isnan(r.accel_max_descent_g0));
+	tu_model_free(&m);
+}
+END_TEST
+
 static Suite *flight_suite(void)
 {
 	Suite *s = suite_create("flight");
@@ -222,6 +377,9 @@ static Suite *flight_suite(void)
 	tcase_add_test(core, test_inverse_square_coast_energy);
 	tcase_add_test(core, test_drag_lowers_apogee);
 	tcase_add_test(core, test_trace);
+	tcase_add_test(core, test_interior_mach_max);
+	tcase_add_test(core, test_design_loads);
+	tcase_add_test(limits, test_not_reached);
 	tcase_add_test(limits, test_end_conditions);
 	suite_add_tcase(s, core);
 	suite_add_tcase(s, limits);

@@ -159,7 +159,16 @@ START_TEST(test_default_vehicle_converged)
 	for (i = 0; i < 3; i++)
 		tu_assert_abs(rk.budget[i].ideal - rk.budget[i].gravity_loss - rk.budget[i].drag_loss, rk.budget[i].achieved,
 		              1e-6);
-	ck_assert(rk.q_max > 0 && rk.h_q_max >= 0 && rk.accel_max_g0 > 5 && rk.rhs_evals > 4 * rk.steps);
+	ck_assert(rk.q_max_ascent > 0 && rk.h_q_max_ascent >= 0 && rk.accel_max_ascent_g0 > 5 && rk.rhs_evals > 4 * rk.steps);
+	/* the extrema and loads agree between the two integrators (located inside steps, so
+	 * DOPRI5's long steps find what RK4's short ones do) */
+	tu_assert_rel(dp.mach_max_up, rk.mach_max_up, 1e-6);
+	tu_assert_rel(dp.mach_max_down, rk.mach_max_down, 1e-6);
+	tu_assert_rel(dp.q_max_ascent, rk.q_max_ascent, 1e-6);
+	tu_assert_abs(dp.t_q_max_ascent, rk.t_q_max_ascent, 1e-3);
+	tu_assert_rel(dp.q_max_descent, rk.q_max_descent, 1e-6);
+	tu_assert_rel(dp.accel_max_ascent_g0, rk.accel_max_ascent_g0, 1e-6);
+	tu_assert_rel(dp.accel_max_descent_g0, rk.accel_max_descent_g0, 1e-6);
 	tu_model_free(&m);
 }
 END_TEST

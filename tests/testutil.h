@@ -80,6 +80,42 @@ static inline double tu_h_burnout(void)
 	return TU_VE * TU_TB * (1 - log(TU_RATIO) / (TU_RATIO - 1)) - AP_G0 * TU_TB * TU_TB / 2;
 }
 
+/* Linear interpolation in column 'col' of table 't' at 'x' (clamped), written out here
+ * so a test does not lean on the program's own look-up. */
+static inline double tu_table_lerp(const struct ap_table *t, size_t col, double x)
+{
+	size_t i;
+
+	if (x <= t->x[0])
+		return t->y[col][0];
+	for (i = 0; i + 1 < t->n; i++)
+		if (x < t->x[i + 1])
+			return t->y[col][i] + (t->y[col][i + 1] - t->y[col][i]) * (x - t->x[i]) / (t->x[i + 1] - t->x[i]);
+	return t->y[col][t->n - 1];
+}
+
+/* The burns of vehicle 'v' without drag in uniform gravity g0, stage by stage in closed
+ * form (Tsiolkovsky, and the integral of ln(m0/m) over a burn: v_e t_b [1 - ln R/(R-1)]),
+ * then the coast: the apogee h_b + v_b^2 / (2 g0). From the motor data only. */
+static inline double tu_apogee_no_drag_uniform(const struct ap_vehicle *v)
+{
+	double above = v->payload, h = 0, vel = 0;
+	size_t i;
+
+	for (i = 0; i < v->nstages; i++)
+		above += v->stage[i].m0;
+	for (i = 0; i < v->nstages; i++) {
+		const struct ap_stage *s = &v->stage[i];
+		double tb = s->t_burnout - s->t_ignite, ve = s->motor.thrust / s->mdot;
+		double r = above / (above - s->mdot * tb);
+
+		h += vel * tb + ve * tb * (1 - log(r) / (r - 1)) - AP_G0 * tb * tb / 2;
+		vel += ve * log(r) - AP_G0 * tb;
+		above -= s->m0;
+	}
+	return h + vel * vel / (2 * AP_G0);
+}
+
 /* Run one suite and return the exit status automake expects. */
 static inline int tu_run(Suite *s)
 {

@@ -198,6 +198,8 @@ struct seg {
 	double t0, t1;
 	double y0[2], y1[2], f0[2], f1[2];
 	double rc[5][2];     /* DOPRI5 continuous-extension coefficients */
+	double q0[3], q1[3]; /* Mach, q and |a|/g0 at t0 and t1, when 'has_q' */
+	int has_q;
 	int kind;            /* an enum ap_method */
 	const struct phase *p;
 };
@@ -345,13 +347,20 @@ static double seg_root(const struct seg *s, int c, double level)
 	return fabs(fa) < fabs(fb) ? a : b;
 }
 
-enum { X_MACH_UP, X_MACH_DOWN, X_Q, X_ACCEL, NX };
+enum { X_MACH, X_Q, X_ACCEL, NX };
+enum { SIDE_UP, SIDE_DOWN };
 
-/* The running maximum of one quantity, sampled at step ends and refined between. */
+/* The running maximum of one quantity on the current side of the flight (ascent or
+ * descent), sampled at step ends and refined between. */
 struct tracker {
 	double best, t_best, h_best;
 	double last;              /* the previous sample */
 	int n;                    /* samples in this phase (0, 1, 2+) */
+};
+
+/* A side's maximum of one quantity: its value, time and altitude. */
+struct extreme {
+	double best, t, h;
 };
 
 struct drive {
@@ -365,12 +374,19 @@ struct drive {
 	unsigned long long trace_k;
 	struct seg sg[2];         /* the previous and the current step */
 	int cur;                  /* index of the current step in sg */
-	struct tracker tr[NX];
-	double apogee, t_apogee;
+	struct tracker tr[NX];    /* the current side's running maxima */
+	struct extreme res[2][NX]; /* each side's maxima, merged in when the side changes */
+	int side;                 /* SIDE_UP until the vertical velocity turns down */
+	int descended;            /* the side has been SIDE_DOWN */
+	size_t ia_end, ic_end;    /* the table hints at the end of the last step */
+	double t_stop;            /* s, the flight's stop time */
+	double h_max, t_h_max;    /* the highest altitude so far */
+	double apogee, t_apogee;  /* the highest altitude at the last apogee; NAN before one */
 	int karman;               /* 0 below 100 km so far, 1 above, 2 came back below */
 	int airborne;
 };
 
+/* Quantity 'which' at (t, hv) in phase 'p'; its altitude in '*h'. */
 static double quantity(struct drive *d, int which, const struct phase *p, double t, const double *hv, double *h)
 {
 	double mach, q, f[NY], y[NY] = { hv[0], hv[1], 0, 0 };
@@ -382,48 +398,73 @@ static double quantity(struct drive *d, int which, const struct phase *p, double
 		return fabs(x.a) / AP_G0;
 	}
 	mach_q(&d->md, hv[0], hv[1], &mach, &q);
-	if (which == X_Q)
-		return q;
-	return (which == X_MACH_UP ? hv[1] > 0 : hv[1] < 0) ? mach : 0;
+	return which == X_Q ? q : mach;
 }
 
-/* The quantity at 't', on whichever of the last two steps holds it. */
-static double quantity_at(struct drive *d, int which, double t, double *h)
+/* The quantity at 't' on step 's', or (NULL) on whichever of the last two steps holds it. */
+static double quantity_on(struct drive *d, int which, const struct seg *s, double t, double *h)
 {
-	const struct seg *s = t <= d->sg[d->cur ^ 1].t1 ? &d->sg[d->cur ^ 1] : &d->sg[d->cur];
 	double hv[2];
 
+	if (!s)
+		s = t <= d->sg[d->cur ^ 1].t1 ? &d->sg[d->cur ^ 1] : &d->sg[d->cur];
 	seg_eval(s, t, hv);
 	return quantity(d, which, s->p, t, hv, h);
 }
 
-/* Golden-section search for the maximum of a quantity over [a, b] (two steps). Rare: kept
- * out of line so the step loop stays small. */
-static __attribute__((noinline)) void refine_max(struct drive *d, int which, double a, double b)
+/* All three quantities at 't' on step 's' (one right-hand-side evaluation) into 'q'; the
+ * altitude into '*h'. */
+static void seg_values(struct drive *d, const struct seg *s, double t, double *q, double *h)
+{
+	double hv[2], f[NY], y[NY];
+	struct aux x;
+
+	seg_eval(s, t, hv);
+	y[Y_H] = hv[0], y[Y_V] = hv[1], y[Y_LG] = y[Y_LD] = 0;
+	rhs(&d->md, s->p, t, y, f, &x);
+	q[X_MACH] = x.mach;
+	q[X_Q] = x.q;
+	q[X_ACCEL] = fabs(x.a) / AP_G0;
+	*h = hv[0];
+}
+
+/* Golden-section search for the maximum of a quantity over [a, b] on step 's' (NULL: the
+ * last two steps). Rare: kept out of line so the step loop stays small. */
+static __attribute__((noinline)) void refine_max(struct drive *d, int which, const struct seg *s, double a,
+                                                 double b)
 {
 	const double g = 0.6180339887498949;
 	double x1 = b - g * (b - a), x2 = a + g * (b - a), h1, h2, f1, f2;
 	struct tracker *tr = &d->tr[which];
 	int i;
 
-	f1 = quantity_at(d, which, x1, &h1);
-	f2 = quantity_at(d, which, x2, &h2);
+	f1 = quantity_on(d, which, s, x1, &h1);
+	f2 = quantity_on(d, which, s, x2, &h2);
 	for (i = 0; i < 60 && b - a > 1e-10 * fmax(1.0, fabs(b)); i++) {
 		if (f1 < f2) {
 			a = x1, x1 = x2, f1 = f2, h1 = h2;
 			x2 = a + g * (b - a);
-			f2 = quantity_at(d, which, x2, &h2);
+			f2 = quantity_on(d, which, s, x2, &h2);
 		} else {
 			b = x2, x2 = x1, f2 = f1, h2 = h1;
 			x1 = b - g * (b - a);
-			f1 = quantity_at(d, which, x1, &h1);
+			f1 = quantity_on(d, which, s, x1, &h1);
 		}
 	}
 	if (fmax(f1, f2) > tr->best) {
 		tr->best = fmax(f1, f2);
 		tr->t_best = f1 > f2 ? x1 : x2;
-		tr->h_best = f1 > f2 ? h1 : h2;
+		tr->h_best = fmax(f1 > f2 ? h1 : h2, 0.0); /* the impact step's dense output dips below 0 */
 	}
+}
+
+/* A candidate value 'v' of quantity 'which' at (t, h), inside a step. */
+static inline void candidate(struct drive *d, int which, double t, double v, double h)
+{
+	struct tracker *tr = &d->tr[which];
+
+	if (v > tr->best)
+		tr->best = v, tr->t_best = t, tr->h_best = fmax(h, 0.0);
 }
 
 /* A new sample 'v' at the end 't' of the step just taken (altitude 'h'). A previous sample
@@ -434,7 +475,7 @@ static inline void sample(struct drive *d, int which, double t, double v, double
 	struct tracker *tr = &d->tr[which];
 
 	if (tr->n >= 2 && tr->last > v && tr->last > 0.999 * tr->best)
-		refine_max(d, which, d->sg[d->cur ^ 1].t0, t);
+		refine_max(d, which, NULL, d->sg[d->cur ^ 1].t0, t);
 	if (v > tr->best) {
 		tr->best = v;
 		tr->t_best = t;
@@ -452,10 +493,185 @@ static inline void sample_all(struct drive *d, double t, const double *y, const 
 	if (fresh)
 		for (k = 0; k < NX; k++)
 			d->tr[k].n = 0;
-	sample(d, X_MACH_UP, t, y[Y_V] > 0 ? x->mach : 0, y[Y_H]);
-	sample(d, X_MACH_DOWN, t, y[Y_V] < 0 ? x->mach : 0, y[Y_H]);
+	sample(d, X_MACH, t, x->mach, y[Y_H]);
 	sample(d, X_Q, t, x->q, y[Y_H]);
 	sample(d, X_ACCEL, t, fabs(x->a) * (1.0 / AP_G0), y[Y_H]);
+}
+
+/* Merge the current side's running maxima into its results. */
+static void side_flush(struct drive *d)
+{
+	int k;
+
+	for (k = 0; k < NX; k++)
+		if (d->tr[k].best > d->res[d->side][k].best)
+			d->res[d->side][k] = (struct extreme){ d->tr[k].best, d->tr[k].t_best, d->tr[k].h_best };
+}
+
+/* The vertical velocity changed sign: keep the old side's maxima, start the new side's. */
+static void side_switch(struct drive *d, int side)
+{
+	int k;
+
+	side_flush(d);
+	d->side = side;
+	if (side == SIDE_DOWN)
+		d->descended = 1;
+	for (k = 0; k < NX; k++)
+		d->tr[k] = (struct tracker){ -INFINITY, NAN, NAN, 0, 0 };
+}
+
+/* A function of time on one step's dense output, for root_in. */
+typedef double (*seg_fn)(struct drive *d, const struct seg *s, double t);
+
+static double fn_h(struct drive *d, const struct seg *s, double t)
+{
+	double hv[2];
+
+	(void)d;
+	seg_eval(s, t, hv);
+	return hv[0];
+}
+
+static double fn_mach(struct drive *d, const struct seg *s, double t)
+{
+	double hv[2], mach, q;
+
+	seg_eval(s, t, hv);
+	mach_q(&d->md, hv[0], hv[1], &mach, &q);
+	return mach;
+}
+
+/* Root of fn - 'level' in [a, b] from its values 'fa', 'fb' there (of opposite signs);
+ * regula falsi with the Illinois modification. */
+static double root_in(struct drive *d, const struct seg *s, seg_fn fn, double level, double a, double fa, double b,
+                      double fb)
+{
+	int i, side = 0;
+
+	fa -= level, fb -= level;
+	if (fa == 0 || fb == 0)
+		return fa == 0 ? a : b;
+	for (i = 0; i < 100 && b - a > 1e-13 * fmax(1.0, fabs(b)); i++) {
+		double t = (a * fb - b * fa) / (fb - fa), ft;
+
+		if (!(t > a && t < b))
+			t = 0.5 * (a + b);
+		ft = fn(d, s, t) - level;
+		if (ft == 0)
+			return t;
+		if ((ft < 0) == (fa < 0)) {
+			a = t, fa = ft;
+			if (side == -1)
+				fb /= 2;
+			side = -1;
+		} else {
+			b = t, fb = ft;
+			if (side == 1)
+				fa /= 2;
+			side = 1;
+		}
+	}
+	return fabs(fa) < fabs(fb) ? a : b;
+}
+
+/* A point of a step's scan: its time, altitude and the three quantities. */
+struct scan_pt {
+	double t, h, q[NX];
+};
+
+#define SCAN_MAX 96
+
+/* Add the point at 't' on 's' to p[0..*n), kept in time order. */
+static void scan_add(struct drive *d, const struct seg *s, struct scan_pt *p, size_t *n, double t)
+{
+	size_t i = *n;
+
+	if (*n >= SCAN_MAX)
+		return;
+	while (i > 0 && p[i - 1].t > t) {
+		p[i] = p[i - 1];
+		i--;
+	}
+	p[i].t = t;
+	if (s->has_q && (t == s->t0 || t == s->t1)) { /* the integrator's own values */
+		memcpy(p[i].q, t == s->t0 ? s->q0 : s->q1, sizeof p[i].q);
+		p[i].h = t == s->t0 ? s->y0[0] : s->y1[0];
+	} else {
+		seg_values(d, s, t, p[i].q, &p[i].h);
+	}
+	(*n)++;
+}
+
+/* Does the quantity rise at 'a' and fall at 'b' (values 'qa', 'qb'; 'qm' at the middle),
+ * so a maximum lies inside? From probes 'ql', 'qr' just inside each end when given (the
+ * slopes' signs, exact for one hump), else from the parabola through the three values. */
+static int hump(double qa, double qm, double qb, const double *ql, const double *qr)
+{
+	double c = qa - 2 * qm + qb, th;
+
+	if (ql)
+		return *ql > qa && *qr > qb;
+	if (qm > qa && qm > qb)
+		return 1;
+	if (!(c < 0))
+		return 0;
+	th = (3 * qa - 4 * qm + qb) / (4 * c); /* the vertex, as a fraction of [a, b] */
+	return th > 0 && th < 1;
+}
+
+/* Every maximum of the three quantities strictly inside [a, b] on step 's', where the
+ * vertical velocity keeps one sign (so the altitude is monotone). Step ends alone miss
+ * two kinds: a kink where the altitude crosses an atmosphere knot (Mach, q and drag
+ * follow the table's slopes) or the Mach number crosses a drag-table knot (Cd's slope
+ * changes the acceleration), and a hump inside a long step. So the knot crossings are
+ * located and taken as candidates themselves; they split [a, b] into smooth pieces, and a
+ * piece whose quantity rises at its start and falls at its end holds a maximum, refined
+ * by golden section. Mach and q (cheap, from the state) are probed just inside each end;
+ * the acceleration (a right-hand side each) from the piece's middle and the parabola
+ * through its three values. A piece with two humps is not searched: the step control
+ * keeps a piece far shorter than the flight's features. Costs one right-hand-side
+ * evaluation per piece and one per knot crossed. */
+static __attribute__((noinline)) void scan_interval(struct drive *d, const struct seg *s, double a, double b)
+{
+	const struct ap_table *at = d->md.atm->kind == AP_ATMOS_US1976 ? &d->md.atm->upper : &d->md.atm->t;
+	const struct ap_table *cd = &d->md.cd;
+	struct scan_pt p[SCAN_MAX];
+	size_t n = 0, na, i, k;
+
+	if (!(b - a > 1e-12 * fmax(1.0, fabs(b))))
+		return;
+	scan_add(d, s, p, &n, a);
+	scan_add(d, s, p, &n, b);
+	for (k = 0; k < at->n; k++) /* atmosphere knots: the altitude is monotone on [a, b] */
+		if ((at->x[k] - p[0].h) * (at->x[k] - p[n - 1].h) < 0)
+			scan_add(d, s, p, &n, root_in(d, s, fn_h, at->x[k], a, p[0].h, b, p[n - 1].h));
+	if (d->md.half_area > 0) { /* drag-table knots, between points in Mach order */
+		for (na = n, i = 0; i + 1 < na; i++) {
+			struct scan_pt l = p[i], r = p[i + 1]; /* copies: scan_add moves p */
+
+			for (k = 0; k < cd->n; k++)
+				if ((cd->x[k] - l.q[X_MACH]) * (cd->x[k] - r.q[X_MACH]) < 0)
+					scan_add(d, s, p, &n, root_in(d, s, fn_mach, cd->x[k], l.t, l.q[X_MACH], r.t, r.q[X_MACH]));
+		}
+	}
+	for (i = 1; i + 1 < n; i++)
+		for (k = 0; k < NX; k++)
+			candidate(d, (int)k, p[i].t, p[i].q[k], p[i].h);
+	for (i = 0; i + 1 < n; i++) {
+		double w = p[i + 1].t - p[i].t, qm[NX], ql[2], qr[2], hv[2], h;
+
+		if (!(w > 1e-12 * fmax(1.0, fabs(p[i].t))))
+			continue;
+		seg_values(d, s, p[i].t + 0.5 * w, qm, &h);
+		seg_eval(s, p[i].t + 1e-3 * w, hv);
+		mach_q(&d->md, hv[0], hv[1], &ql[X_MACH], &ql[X_Q]);
+		seg_eval(s, p[i + 1].t - 1e-3 * w, hv);
+		mach_q(&d->md, hv[0], hv[1], &qr[X_MACH], &qr[X_Q]);
+		for (k = 0; k < NX; k++)
+			if (hump(p[i].q[k], qm[k], p[i + 1].q[k], k == X_ACCEL ? NULL : &ql[k], k == X_ACCEL ? NULL : &qr[k]))
+				refine_max(d, (int)k, s, p[i].t, p[i + 1].t);
+	}
 }
 
 static int trace_at(struct drive *d, const struct seg *s, double t, size_t stage)
@@ -473,11 +689,39 @@ static int trace_at(struct drive *d, const struct seg *s, double t, size_t stage
 	return trace_push(d->trace, &pt);
 }
 
-/* The events of the step just taken, d->sg[d->cur]. Returns 1 when the flight ends. */
+/* The vertical velocity changes sign at 't' in step 's' (found by the caller): at an
+ * apogee, the highest altitude so far is the apogee; the point itself is a candidate of
+ * both sides. */
+static void turn(struct drive *d, const struct seg *s, double t)
+{
+	double q[NX], h;
+	int k;
+
+	seg_values(d, s, t, q, &h);
+	if (d->side == SIDE_UP) {
+		if (h > d->h_max)
+			d->h_max = h, d->t_h_max = t;
+		d->apogee = d->h_max, d->t_apogee = d->t_h_max;
+	}
+	for (k = 0; k < NX; k++)
+		candidate(d, k, t, q[k], h);
+	side_switch(d, d->side == SIDE_UP ? SIDE_DOWN : SIDE_UP);
+	for (k = 0; k < NX; k++)
+		candidate(d, k, t, q[k], h);
+}
+
+/* The events of the step just taken, d->sg[d->cur]. Every method's steps are scanned for
+ * maxima inside them where they may hide: every DOPRI5 step (long), and a fixed step that
+ * crosses a table knot, turns, lands or ends the phase or the flight (short steps between
+ * are covered by the samples' brackets). Returns 1 when the flight ends. */
 static int step_events(struct drive *d, const double *y1, const struct aux *x1)
 {
 	const struct seg *s = &d->sg[d->cur];
-	double hv[2];
+	const size_t ia = d->md.ia, ic = d->md.ic; /* the hints at the step's end */
+	int scan = s->kind == AP_METHOD_DOPRI5 || ia != d->ia_end || ic != d->ic_end ||
+	           s->t1 >= fmin(s->p->t_end, d->t_stop);
+	double a = s->t0, hv[2];
+	int ended = 0;
 
 	if (d->karman == 0 && s->y1[0] >= AP_KARMAN) {
 		d->karman = 1;
@@ -486,21 +730,27 @@ static int step_events(struct drive *d, const double *y1, const struct aux *x1)
 		d->karman = 2;
 		d->r->t_karman_down = seg_root(s, 0, AP_KARMAN);
 	}
-	if (s->y0[1] > 0 && s->y1[1] <= 0) { /* apogee: v = 0 */
+	if (d->side == SIDE_UP ? s->y0[1] > 0 && s->y1[1] <= 0 : s->y1[1] > 0) { /* apogee, or climbing again */
 		double t = seg_root(s, 1, 0);
 
-		seg_eval(s, t, hv);
-		if (hv[0] > d->apogee)
-			d->apogee = hv[0], d->t_apogee = t;
+		if (d->side == SIDE_UP) { /* as before: the root's altitude, then the step end's */
+			seg_eval(s, t, hv);
+			if (hv[0] > d->h_max)
+				d->h_max = hv[0], d->t_h_max = t;
+		}
+		scan_interval(d, s, a, t);
+		turn(d, s, t);
+		a = t;
 	}
-	if (s->y1[0] > d->apogee) /* still climbing when the flight ends */
-		d->apogee = s->y1[0], d->t_apogee = s->t1;
+	if (s->y1[0] > d->h_max) /* still climbing when the flight ends */
+		d->h_max = s->y1[0], d->t_h_max = s->t1;
 	if (!d->airborne && s->y1[0] > 0)
 		d->airborne = 1, d->md.on_pad = 0;
 	if (d->airborne && s->y1[0] <= 0) { /* impact: the last samples are at the ground */
 		double t = seg_root(s, 0, 0), h;
 		int k;
 
+		scan_interval(d, s, a, t);
 		seg_eval(s, t, hv);
 		hv[0] = 0; /* the root is the ground, to the locator's tolerance */
 		for (k = 0; k < NX; k++)
@@ -509,10 +759,15 @@ static int step_events(struct drive *d, const double *y1, const struct aux *x1)
 		d->r->t_impact = t;
 		d->r->v_impact = fabs(hv[1]);
 		d->r->t_end = t;
-		return 1;
+		ended = 1;
+	} else {
+		if (scan)
+			scan_interval(d, s, a, s->t1);
+		sample_all(d, s->t1, y1, x1, 0);
 	}
-	sample_all(d, s->t1, y1, x1, 0);
-	return 0;
+	d->md.ia = d->ia_end = ia; /* the searches moved the hints: back to the step's end */
+	d->md.ic = d->ic_end = ic;
+	return ended;
 }
 
 /* --- the driver ------------------------------------------------------------------------ */
@@ -530,6 +785,8 @@ static int take_step(struct drive *d, const struct phase *p, double *t, double *
 	s->t0 = *t;
 	s->kind = d->o->method;
 	s->p = p;
+	s->has_q = 1;
+	s->q0[X_MACH] = x->mach, s->q0[X_Q] = x->q, s->q0[X_ACCEL] = fabs(x->a) * (1.0 / AP_G0);
 	for (c = 0; c < 2; c++)
 		s->y0[c] = y[c], s->f0[c] = f[c];
 	if (d->o->method == AP_METHOD_DOPRI5) {
@@ -585,6 +842,7 @@ static int take_step(struct drive *d, const struct phase *p, double *t, double *
 	if (!isfinite(y1[Y_H]) || !isfinite(y1[Y_V]))
 		return -1;
 	s->t1 = t1;
+	s->q1[X_MACH] = x->mach, s->q1[X_Q] = x->q, s->q1[X_ACCEL] = fabs(x->a) * (1.0 / AP_G0);
 	for (c = 0; c < 2; c++)
 		s->y1[c] = y1[c], s->f1[c] = f1[c];
 	memcpy(y, y1, sizeof y1);
@@ -645,11 +903,12 @@ static void euler_seg(struct drive *d, int slot, const struct phase *p, double t
 	s->y0[0] = h0, s->y0[1] = v0, s->y1[0] = h1, s->y1[1] = v1;
 	s->kind = AP_METHOD_EULER;
 	s->p = p;
+	s->has_q = 0;
 }
 
 /* run_phase_euler's trackers, written out per quantity with constant indices so the
  * compiler keeps them in registers: load from and store to d->tr, and keep a maximum. */
-#define EACH_X(M) do { M(0); M(1); M(2); M(3); } while (0)
+#define EACH_X(M) do { M(0); M(1); M(2); } while (0)
 #define LOAD_X(j) (last[j] = d->tr[j].last, best[j] = d->tr[j].best, tbest[j] = d->tr[j].t_best, \
                    hbest[j] = d->tr[j].h_best)
 #define STORE_X(j) (d->tr[j] = (struct tracker){ best[j], tbest[j], hbest[j], last[j], n })
@@ -673,9 +932,10 @@ static int run_phase_euler(struct drive *d, size_t i, double *t, double *y, doub
 	double yy[NY], ff[NY];
 	double tp = *t, hp = y[Y_H], vp = y[Y_V];          /* the previous step's start */
 	double t0 = *t, h0 = y[Y_H];                         /* the current step's start */
-	double last[NX], best[NX], tbest[NX], hbest[NX], v0, apogee, t_apogee;
+	double last[NX], best[NX], tbest[NX], hbest[NX], v0, h_max, t_h_max;
 	unsigned long long k = 0;
-	int n, rc = 0, karman = d->karman, airborne = d->airborne;
+	int n, rc = 0, karman = d->karman, airborne = d->airborne, down = d->side == SIDE_DOWN;
+	size_t ia_end = d->ia_end, ic_end = d->ic_end;
 	struct aux xx = *x;
 
 	memcpy(yy, y, sizeof yy);
@@ -683,7 +943,7 @@ static int run_phase_euler(struct drive *d, size_t i, double *t, double *y, doub
 	sample_all(d, *t, y, x, 1);
 	EACH_X(LOAD_X);
 	n = d->tr[0].n;
-	apogee = d->apogee, t_apogee = d->t_apogee;
+	h_max = d->h_max, t_h_max = d->t_h_max;
 	while (t0 < t_lim) {
 		double t1 = t_base + (double)(k + 1) * dt, hh, s[NX];
 
@@ -701,32 +961,35 @@ static int run_phase_euler(struct drive *d, size_t i, double *t, double *y, doub
 			rc = -1;
 			break;
 		}
-		s[X_MACH_UP] = yy[Y_V] > 0 ? xx.mach : 0;
-		s[X_MACH_DOWN] = yy[Y_V] < 0 ? xx.mach : 0;
+		s[X_MACH] = xx.mach;
 		s[X_Q] = xx.q;
 		s[X_ACCEL] = fabs(xx.a) * (1.0 / AP_G0);
-		/* anything to do beyond keeping the maxima? */
+		/* anything to do beyond keeping the maxima? (the vertical velocity turning, a
+		 * table knot crossed, the phase's last step, a bracketed maximum) */
 		if ((karman == 0 && yy[Y_H] >= AP_KARMAN) || (karman == 1 && yy[Y_H] < AP_KARMAN) ||
-		    (v0 > 0 && yy[Y_V] <= 0) || yy[Y_H] <= 0 || !airborne ||
+		    (yy[Y_V] > 0) == down || yy[Y_H] <= 0 || !airborne || md.ia != ia_end || md.ic != ic_end ||
+		    t1 >= t_lim ||
 		    (n >= 2 && ((last[0] > s[0] && last[0] > 0.999 * best[0]) || (last[1] > s[1] && last[1] > 0.999 * best[1]) ||
-		                (last[2] > s[2] && last[2] > 0.999 * best[2]) || (last[3] > s[3] && last[3] > 0.999 * best[3])))) {
+		                (last[2] > s[2] && last[2] > 0.999 * best[2])))) {
 			/* the rare work, through the shared code: write the locals back first */
 			d->md = md;
 			d->cur = 0;
-			d->karman = karman, d->airborne = airborne, d->apogee = apogee, d->t_apogee = t_apogee;
+			d->karman = karman, d->airborne = airborne, d->h_max = h_max, d->t_h_max = t_h_max;
+			d->ia_end = ia_end, d->ic_end = ic_end;
 			euler_seg(d, 1, p, tp, hp, vp, t0, h0, v0);
 			euler_seg(d, 0, p, t0, h0, v0, t1, yy[Y_H], yy[Y_V]);
 			EACH_X(STORE_X);
 			rc = step_events(d, yy, &xx);
 			md = d->md;
 			EACH_X(LOAD_X);
-			karman = d->karman, airborne = d->airborne, apogee = d->apogee, t_apogee = d->t_apogee;
-			n++;
+			karman = d->karman, airborne = d->airborne, h_max = d->h_max, t_h_max = d->t_h_max;
+			down = d->side == SIDE_DOWN, ia_end = d->ia_end, ic_end = d->ic_end;
+			n = d->tr[0].n;
 			if (rc)
 				break;
 		} else {
-			if (yy[Y_H] > apogee)
-				apogee = yy[Y_H], t_apogee = t1;
+			if (yy[Y_H] > h_max)
+				h_max = yy[Y_H], t_h_max = t1;
 			EACH_X(KEEP_X);
 			n++;
 		}
@@ -739,7 +1002,8 @@ static int run_phase_euler(struct drive *d, size_t i, double *t, double *y, doub
 	}
 	d->md = md;
 	d->r->steps += k;
-	d->karman = karman, d->airborne = airborne, d->apogee = apogee, d->t_apogee = t_apogee;
+	d->karman = karman, d->airborne = airborne, d->h_max = h_max, d->t_h_max = t_h_max;
+	d->ia_end = ia_end, d->ic_end = ic_end;
 	EACH_X(STORE_X);
 	memcpy(y, yy, sizeof yy);
 	memcpy(f, ff, sizeof ff);
@@ -797,23 +1061,46 @@ static void result_init(struct ap_flight_result *r, size_t nstages)
 	}
 }
 
+/* One side's maximum into the result's fields; NAN for a side never flown ('valid' 0). */
+static void put_extreme(const struct extreme *e, int valid, double *v, double *t, double *h)
+{
+	int ok = valid && isfinite(e->best);
+
+	*v = ok ? e->best : NAN;
+	*t = ok ? e->t : NAN;
+	if (h)
+		*h = ok ? e->h : NAN;
+}
+
+/* The larger of a quantity's two sides (the deprecated whole-flight maxima). */
+static const struct extreme *larger(const struct extreme *up, const struct extreme *down)
+{
+	return down->best > up->best ? down : up;
+}
+
 static void result_finish(struct drive *d)
 {
 	struct ap_flight_result *r = d->r;
+	const struct extreme *up = d->res[SIDE_UP], *dn = d->res[SIDE_DOWN], *e;
 	double prev = 0;
 	size_t i;
 
+	side_flush(d);
+	r->h_max = d->h_max;
+	r->t_h_max = d->t_h_max;
 	r->apogee = d->apogee;
 	r->t_apogee = d->t_apogee;
-	r->mach_max_up = d->tr[X_MACH_UP].best;
-	r->t_mach_max_up = d->tr[X_MACH_UP].t_best;
-	r->mach_max_down = d->tr[X_MACH_DOWN].best;
-	r->t_mach_max_down = d->tr[X_MACH_DOWN].t_best;
-	r->q_max = d->tr[X_Q].best;
-	r->t_q_max = d->tr[X_Q].t_best;
-	r->h_q_max = d->tr[X_Q].h_best;
-	r->accel_max_g0 = d->tr[X_ACCEL].best;
-	r->t_accel_max = d->tr[X_ACCEL].t_best;
+	put_extreme(&up[X_MACH], d->airborne, &r->mach_max_up, &r->t_mach_max_up, NULL);
+	put_extreme(&dn[X_MACH], d->descended, &r->mach_max_down, &r->t_mach_max_down, NULL);
+	put_extreme(&up[X_Q], d->airborne, &r->q_max_ascent, &r->t_q_max_ascent, &r->h_q_max_ascent);
+	put_extreme(&dn[X_Q], d->descended, &r->q_max_descent, &r->t_q_max_descent, &r->h_q_max_descent);
+	put_extreme(&up[X_ACCEL], d->airborne, &r->accel_max_ascent_g0, &r->t_accel_max_ascent, &r->h_accel_max_ascent);
+	put_extreme(&dn[X_ACCEL], d->descended, &r->accel_max_descent_g0, &r->t_accel_max_descent,
+	            &r->h_accel_max_descent);
+	e = larger(&up[X_Q], &dn[X_Q]);
+	put_extreme(e, 1, &r->q_max, &r->t_q_max, &r->h_q_max);
+	e = larger(&up[X_ACCEL], &dn[X_ACCEL]);
+	put_extreme(e, 1, &r->accel_max_g0, &r->t_accel_max, NULL);
 	r->rhs_evals = d->md.evals;
 	for (i = 0; i < r->nstages && !isnan(r->burnout[i].v); i++) {
 		r->stage_dv[i] = r->burnout[i].v - prev;
@@ -860,17 +1147,22 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 	d.md = (struct model){ atm, aero->cd, opts->drag ? 0.5 * v->ref_area : 0.0,
 	                       opts->gravity == AP_GRAVITY_UNIFORM, 1, 0, 0, 0 };
 	d.ph = ph, d.n = v->nstages, d.o = opts, d.r = r, d.trace = trace;
-	for (i = 0; i < NX; i++)
-		d.tr[i].best = 0;
+	d.t_stop = t_stop;
+	d.apogee = d.t_apogee = NAN;
+	for (i = 0; i < NX; i++) {
+		d.tr[i] = (struct tracker){ -INFINITY, NAN, NAN, 0, 0 };
+		d.res[SIDE_UP][i] = d.res[SIDE_DOWN][i] = (struct extreme){ -INFINITY, NAN, NAN };
+	}
 	if (trace) {
 		trace->n = 0;
 		d.trace_dt = opts->trace_interval > 0 ? opts->trace_interval
 		                                      : opts->method == AP_METHOD_DOPRI5 ? 0.1 : opts->dt;
 	}
 	rhs(&d.md, &ph[0], t, y, f, &x);
+	d.ia_end = d.md.ia, d.ic_end = d.md.ic;
 	if (trace) { /* the first sample, at t = 0 */
-		d.sg[1] = (struct seg){ 0, 0, { 0, 0 }, { 0, 0 }, { f[0], f[1] }, { f[0], f[1] }, { { 0 } },
-		                        AP_METHOD_EULER, &ph[0] };
+		d.sg[1] = (struct seg){ 0, 0, { 0, 0 }, { 0, 0 }, { f[0], f[1] }, { f[0], f[1] }, { { 0 } }, { 0 }, { 0 },
+		                        0, AP_METHOD_EULER, &ph[0] };
 		if (trace_at(&d, &d.sg[1], 0, 0) != 0)
 			return ap_diag_set(diag, AP_ENOMEM, "out of memory growing the flight trace");
 		d.trace_next = d.trace_dt, d.trace_k = 1;

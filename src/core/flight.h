@@ -60,22 +60,44 @@ struct ap_burnout {
 	double v; /* m/s */
 };
 
+/* Every event below that did not happen in the flight (the flight ended first, or the
+ * vehicle never left the pad or never came down) is NAN, never 0 or the last state. */
 struct ap_flight_result {
 	size_t nstages;
-	double apogee;          /* m, highest altitude reached (NAN on escape) */
-	double t_apogee;        /* s */
+	double apogee;          /* m, the highest altitude at the (highest) apogee, where the vertical
+	                           velocity turns from up to down; NAN if it never did (t_max before
+	                           the apogee, escape, no lift-off) */
+	double t_apogee;        /* s; NAN with 'apogee' */
+	double h_max;           /* m, the highest altitude reached (always set; 0 on the pad) */
+	double t_h_max;         /* s */
 	double t_karman_up;     /* s, first time at or above 100 km; NAN if never */
 	double t_karman_down;   /* s, first time back below 100 km; NAN if never */
 	double t_impact;        /* s, return to h <= 0; NAN if none */
 	double v_impact;        /* m/s, speed at impact; NAN if none */
+	/* Maxima of Mach number, dynamic pressure 1/2 rho v^2 and |acceleration| on the ascent
+	 * (lift-off until the vertical velocity turns down) and on the descent (after that),
+	 * located inside steps too; NAN (time and altitude too) for a part never flown. */
 	double mach_max_up;     /* highest Mach number while climbing */
 	double t_mach_max_up;   /* s */
-	double mach_max_down;   /* highest Mach number while falling (0 if it never fell) */
+	double mach_max_down;   /* highest Mach number while falling */
 	double t_mach_max_down; /* s */
-	double q_max;           /* Pa, highest dynamic pressure 1/2 rho v^2 */
+	double q_max_ascent;    /* Pa */
+	double t_q_max_ascent;  /* s */
+	double h_q_max_ascent;  /* m */
+	double q_max_descent;   /* Pa */
+	double t_q_max_descent; /* s */
+	double h_q_max_descent; /* m */
+	double accel_max_ascent_g0;  /* highest |acceleration| on the ascent, in g0 */
+	double t_accel_max_ascent;   /* s */
+	double h_accel_max_ascent;   /* m */
+	double accel_max_descent_g0; /* in g0 */
+	double t_accel_max_descent;  /* s */
+	double h_accel_max_descent;  /* m */
+	/* deprecated: whole-flight maxima; the report moves to the ascent/descent fields */
+	double q_max;           /* Pa, the larger of q_max_ascent and q_max_descent */
 	double t_q_max;         /* s */
 	double h_q_max;         /* m */
-	double accel_max_g0;    /* highest |acceleration|, in g0 */
+	double accel_max_g0;    /* the larger of the ascent's and the descent's */
 	double t_accel_max;     /* s */
 	struct ap_burnout burnout[AP_MAX_STAGES];
 	double stage_dv[AP_MAX_STAGES]; /* m/s, burnout speed minus the previous burnout's */
