@@ -46,6 +46,28 @@ json_check "all(set(b) >= {'t_s', 'h_m', 'v_mps'} for b in j['burnout'])"
 # a flight cut short: times that never happen are null
 expect 0 "" "$APOGEE" fly --t-max 50 --json
 json_check "j['t_impact_s'] is None and j['t_karman_down_s'] is None and j['burnout'][0]['t_s'] is None"
+# ... and so is an apogee not reached: the highest altitude so far is reported apart (issue 7)
+expect 0 "" "$APOGEE" fly --t-max 300 --json
+json_check "j['apogee_m'] is None and j['t_apogee_s'] is None and j['h_max_m'] > 500e3 and j['t_h_max_s'] == 300"
+json_check "j['mach_max_descent'] is None and j['q_max_descent_pa'] is None and j['accel_max_descent_g0'] is None"
+json_check "j['mach_max_ascent'] > 8 and j['t_karman_down_s'] is None and j['t_impact_s'] is None"
+expect 0 "" "$APOGEE" fly --t-max 300
+out_has "Maximum altitude:     not reached"
+out_has "Highest altitude:     "
+out_has "Mach:                 8.155 (not reached)"
+out_has "Maximum dynamic pressure, descent:  not reached"
+# the design loads, in the unit that fits: about 100 kPa at 39 s on the ascent, MPa at impact
+expect 0 "" "$APOGEE" fly
+out_has "Maximum dynamic pressure, ascent:   100."
+out_has " kPa at 39."
+out_has " MPa at 1198."
+out_has "Maximum acceleration, ascent:       5.90 g0 at 69.10 s"
+# a maximum inside a long DOPRI5 step (drag-free fall): RK4 at dt = 0.05 s, independent, agrees
+"$APOGEE" fly --method rk4 --dt 0.05 --no-drag --gravity uniform --payload 2000 --mr 12,11,8 --json \
+	>"$SCRATCH/rk4-fall.json" || fail "rk4 fall"
+expect 0 "" "$APOGEE" fly --method dopri5 --no-drag --gravity uniform --payload 2000 --mr 12,11,8 --json
+json_check "abs(j['mach_max_descent'] - json.load(open('$SCRATCH/rk4-fall.json'))['mach_max_descent']) < 1e-5"
+json_check "abs(j['mach_max_descent'] - 17.68) < 0.01 and abs(j['t_mach_max_descent_s'] - j['t_karman_down_s']) < 1e-6"
 
 # model switches change the flight
 expect 0 "" "$APOGEE" fly --no-drag --json
@@ -59,7 +81,11 @@ json_check "j['payload_kg'] == 2000 and j['stage_mr'] == [14, 11, 8] and j['grav
 expect 0 "" "$APOGEE" fly --method dopri5 --json
 json_check "j['method'] == 'dopri5' and j['dt_s'] is None and j['rtol'] == 1e-9 and j['atol'] == 1e-6"
 json_check "j['rhs_evals'] <= 3000 and abs(j['apogee_m'] - json.load(open('$SCRATCH/rk4.json'))['apogee_m']) < 1"
-for k in q_max_pa t_q_max_s h_q_max_m accel_max_g0 rhs_evals dv_budget; do json_check "'$k' in j"; done
+for k in q_max_ascent_pa t_q_max_ascent_s h_q_max_ascent_m q_max_descent_pa t_q_max_descent_s h_q_max_descent_m \
+	accel_max_ascent_g0 t_accel_max_ascent_s h_accel_max_ascent_m accel_max_descent_g0 t_accel_max_descent_s \
+	h_accel_max_descent_m h_max_m rhs_evals dv_budget; do json_check "'$k' in j"; done
+# the old keys did not say which part of the flight they came from (issue 7)
+for k in q_max_pa t_q_max_s h_q_max_m accel_max_g0 t_accel_max_s; do json_check "'$k' not in j"; done
 json_check "all(abs(b['ideal_mps'] - b['gravity_loss_mps'] - b['drag_loss_mps'] - b['achieved_mps']) < 1e-3 for b in j['dv_budget'])"
 expect 0 "" "$APOGEE" fly --method rk4 --dt 0.05 --json
 json_check "j['method'] == 'rk4' and abs(j['burnout'][0]['t_s'] - 69.1) < 1e-9"

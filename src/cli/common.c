@@ -333,6 +333,43 @@ static void print_time(FILE *f, double t)
 		fprintf(f, "%.2f s", t);
 }
 
+/* A pressure in the unit that fits: Pa below 1 kPa, kPa below 1 MPa, MPa above. */
+static void print_pressure(FILE *f, double pa)
+{
+	if (fabs(pa) < 1e3)
+		fprintf(f, "%.1f Pa", pa);
+	else if (fabs(pa) < 1e6)
+		fprintf(f, "%.1f kPa", pa / 1e3);
+	else
+		fprintf(f, "%.3f MPa", pa / 1e6);
+}
+
+/* One design-load line: "<what>, <side>: <value> at <t> s, <h> km", or "not reached". */
+static void print_load(FILE *f, const char *what, const char *side, double x, double t, double h, int pressure)
+{
+	char label[64];
+
+	snprintf(label, sizeof label, "%s, %s:", what, side);
+	fprintf(f, " %-35s ", label);
+	if (isnan(x)) {
+		fputs("not reached\n", f);
+		return;
+	}
+	if (pressure)
+		print_pressure(f, x);
+	else
+		fprintf(f, "%.2f g0", x);
+	fprintf(f, " at %.2f s, %.3f km\n", t, h / 1000);
+}
+
+static void print_mach(FILE *f, double m)
+{
+	if (isnan(m))
+		fputs("not reached", f);
+	else
+		fprintf(f, "%.3f", m);
+}
+
 void cli_print_flight(FILE *f, const char *title, const struct ap_vehicle *v,
                       const struct ap_flight_opts *o, const struct ap_flight_result *r)
 {
@@ -345,24 +382,34 @@ void cli_print_flight(FILE *f, const char *title, const struct ap_vehicle *v,
 	fprintf(f, " (overall %.4f)\n", ap_vehicle_mr_overall(v));
 	if (r->end == AP_END_ESCAPE)
 		fputs(" Maximum altitude:     none: the vehicle escapes Earth's gravity\n", f);
+	else if (isnan(r->apogee))
+		fprintf(f, " Maximum altitude:     not reached (the flight ended at %.2f s: %s)\n", r->t_end,
+		        ap_flight_end_name(r->end));
 	else
 		fprintf(f, " Maximum altitude:     %.3f km\n Apogee time:          %.2f s\n",
 		        r->apogee / 1000, r->t_apogee);
-	fprintf(f, " Mach:                 %.3f (%.3f)\n", r->mach_max_up, r->mach_max_down);
+	if (isnan(r->apogee))
+		fprintf(f, " Highest altitude:     %.3f km at %.2f s\n", r->h_max / 1000, r->t_h_max);
+	fputs(" Mach:                 ", f);
+	print_mach(f, r->mach_max_up);
+	fputs(" (", f);
+	print_mach(f, r->mach_max_down);
+	fputs(")\n", f);
 	fputs(" Space flight:         ", f);
 	if (isnan(r->t_karman_up)) {
 		fputs("never above 100 km\n", f);
 	} else {
 		print_time(f, r->t_karman_up);
 		fputs(" - ", f);
-		print_time(f, r->t_karman_down);
-		if (!isnan(r->t_karman_down))
-			fprintf(f, " (%.2f s above 100 km)", r->t_karman_down - r->t_karman_up);
+		if (isnan(r->t_karman_down))
+			fputs("not reached", f);
+		else
+			fprintf(f, "%.2f s (%.2f s above 100 km)", r->t_karman_down, r->t_karman_down - r->t_karman_up);
 		fputc('\n', f);
 	}
 	fputs(" Crash time:           ", f);
 	if (isnan(r->t_impact))
-		fprintf(f, "none (the flight ended at %.2f s: %s)\n", r->t_end, ap_flight_end_name(r->end));
+		fprintf(f, "not reached (the flight ended at %.2f s: %s)\n", r->t_end, ap_flight_end_name(r->end));
 	else
 		fprintf(f, "%.2f s at %.1f m/s\n", r->t_impact, r->v_impact);
 	fputs("\nVehicle Dynamics:\n", f);
@@ -378,8 +425,13 @@ void cli_print_flight(FILE *f, const char *title, const struct ap_vehicle *v,
 	for (i = 0; i < v->nstages && !isnan(r->budget[i].ideal); i++)
 		fprintf(f, " Stage %zu %20.3f %14.3f %10.3f %9.3f\n", i + 1, r->budget[i].ideal / 1000,
 		        r->budget[i].gravity_loss / 1000, r->budget[i].drag_loss / 1000, r->budget[i].achieved / 1000);
-	fprintf(f, "\nMaximum dynamic pressure %.1f kPa at %.2f s, %.3f km; maximum acceleration %.2f g0 at %.2f s\n",
-	        r->q_max / 1000, r->t_q_max, r->h_q_max / 1000, r->accel_max_g0, r->t_accel_max);
+	fputs("\nDesign loads:\n", f);
+	print_load(f, "Maximum dynamic pressure", "ascent", r->q_max_ascent, r->t_q_max_ascent, r->h_q_max_ascent, 1);
+	print_load(f, "Maximum dynamic pressure", "descent", r->q_max_descent, r->t_q_max_descent, r->h_q_max_descent, 1);
+	print_load(f, "Maximum acceleration", "ascent", r->accel_max_ascent_g0, r->t_accel_max_ascent,
+	           r->h_accel_max_ascent, 0);
+	print_load(f, "Maximum acceleration", "descent", r->accel_max_descent_g0, r->t_accel_max_descent,
+	           r->h_accel_max_descent, 0);
 	if (o->method == AP_METHOD_DOPRI5)
 		fprintf(f, " Payload %.1f kg, lift-off mass %.1f kg; dopri5, rtol %g, atol %g: %llu steps (%llu rejected), "
 		        "%llu right-hand-side evaluations%s%s\n", v->payload, ap_vehicle_mass0(v), o->rtol, o->atol, r->steps,

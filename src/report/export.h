@@ -31,7 +31,8 @@ void ap_json_bool(struct ap_json *j, const char *key, int b);
 /* Write 'x' to 'buf' in the shortest %g form that reads back exactly. */
 void ap_format_double(char *buf, size_t size, double x);
 
-/* The members of a flight (fly --json), without the enclosing braces. */
+/* The members of a flight (fly --json), without the enclosing braces. Events that did not
+ * happen (NAN in 'r': an apogee never reached, a descent never flown...) are null. */
 void ap_export_flight_members(struct ap_json *j, const struct ap_vehicle *v,
                               const struct ap_flight_opts *o, const struct ap_flight_result *r);
 
