@@ -15,7 +15,8 @@ static int usage(void)
 	       "paper's Euler method and print the flight summary.\n\n"
 	       "  --mr A,B,C        stage mass fractions, one per stage ('max' values are the\n"
 	       "                    motors' maxima shown by 'apogee motors')\n"
-	       "  --json            print one JSON object (SI units) instead of the summary\n"
+	       "  --json            print one JSON object (SI units) instead of the summary;\n"
+	       "                    events the flight did not reach are null\n"
 	       "  --csv FILE        also write the trace (t, h, v, a, Mach, mass, stage) to FILE\n"
 	       "  --sample S        trace sampling interval in seconds (default 0.1)\n\n%s",
 	       cli_common_help);
