@@ -710,6 +710,24 @@ static void turn(struct drive *d, const struct seg *s, double t)
 		candidate(d, k, t, q[k], h);
 }
 
+/* Step 's' reaches the ground: the impact, after the maxima inside [a, impact]; the last
+ * samples are at the ground. */
+static void land(struct drive *d, const struct seg *s, double a)
+{
+	double t = seg_root(s, 0, 0), h, hv[2];
+	int k;
+
+	scan_interval(d, s, a, t);
+	seg_eval(s, t, hv);
+	hv[0] = 0; /* the root is the ground, to the locator's tolerance */
+	for (k = 0; k < NX; k++)
+		sample(d, k, t, quantity(d, k, s->p, t, hv, &h), h);
+	d->r->end = AP_END_IMPACT;
+	d->r->t_impact = t;
+	d->r->v_impact = fabs(hv[1]);
+	d->r->t_end = t;
+}
+
 /* The events of the step just taken, d->sg[d->cur]. Every method's steps are scanned for
  * maxima inside them where they may hide: every DOPRI5 step (long), and a fixed step that
  * crosses a table knot, turns, lands or ends the phase or the flight (short steps between
@@ -746,19 +764,8 @@ static int step_events(struct drive *d, const double *y1, const struct aux *x1)
 		d->h_max = s->y1[0], d->t_h_max = s->t1;
 	if (!d->airborne && s->y1[0] > 0)
 		d->airborne = 1, d->md.on_pad = 0;
-	if (d->airborne && s->y1[0] <= 0) { /* impact: the last samples are at the ground */
-		double t = seg_root(s, 0, 0), h;
-		int k;
-
-		scan_interval(d, s, a, t);
-		seg_eval(s, t, hv);
-		hv[0] = 0; /* the root is the ground, to the locator's tolerance */
-		for (k = 0; k < NX; k++)
-			sample(d, k, t, quantity(d, k, s->p, t, hv, &h), h);
-		d->r->end = AP_END_IMPACT;
-		d->r->t_impact = t;
-		d->r->v_impact = fabs(hv[1]);
-		d->r->t_end = t;
+	if (d->airborne && s->y1[0] <= 0) {
+		land(d, s, a);
 		ended = 1;
 	} else {
 		if (scan)
