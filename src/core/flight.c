@@ -8,7 +8,10 @@
  * restarts there. Events are found on each step's dense output: linear for Euler (the
  * paper's method is first order), cubic Hermite for RK4, Shampine's quartic for DOPRI5.
  * Crossings (Karman line, apogee, impact) are located by regula falsi (Illinois) and
- * extrema (Mach, dynamic pressure, acceleration) by golden-section search on it. */
+ * extrema (Mach, dynamic pressure, acceleration) by golden-section search on it: between
+ * samples at step ends that bracket them, and inside a step (scan_interval) at the table
+ * knots it crosses and in the smooth pieces between. The extrema are kept for the ascent
+ * and for the descent apart, switching where the vertical velocity changes sign. */
 #include <config.h>
 
 #include "flight.h"

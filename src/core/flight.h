@@ -1,6 +1,7 @@
 /* flight.h: one vertical flight of a vehicle through an atmosphere: the paper's explicit
- * Euler integration, the flight's events (burnouts, Karman line, apogee, impact, Mach
- * extremes) and, only when asked for, a sampled trace of the state. */
+ * Euler integration (or RK4, DOPRI5), the flight's events (burnouts, Karman line, apogee,
+ * impact; the ascent's and the descent's maxima of Mach, dynamic pressure and
+ * acceleration) and, only when asked for, a sampled trace of the state. */
 #ifndef AP_FLIGHT_H
 #define AP_FLIGHT_H
 
