@@ -1,4 +1,9 @@
-/* figures.c: the paper's figures from a campaign's results (see figures.h). */
+/* figures.c: the paper's figures from a campaign's results (see figures.h).
+ *
+ * Every figure is drawn at one design width (FIG_W points), so the page can show them
+ * all at one type size. Numbers in titles, captions, labels and alt text are printed as
+ * the page's tables print them (report.c): apogees and altitudes in km with 3 decimals,
+ * times in s with 2, Mach numbers with 3, mass fractions with 4, slopes with 1. */
 #include <config.h>
 
 #include "figures.h"
@@ -9,6 +14,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#define FIG_W 960.0   /* points: every figure's width */
+#define FIG_H1 440.0  /* points: the height of a one-panel figure */
+#define FIG_HN 420.0  /* points: the height of a row of two or three panels */
+#define MINUS "\u2212"
+
 void ap_figures_mr_text(const struct ap_vehicle *v, char *buf, size_t size)
 {
 	size_t i, used = 0;
@@ -18,6 +28,14 @@ void ap_figures_mr_text(const struct ap_vehicle *v, char *buf, size_t size)
 		snprintf(buf + used, size - used, "%s%.4f", i ? ", " : "", v->stage[i].mr);
 		used = strlen(buf);
 	}
+}
+
+void ap_figures_method_text(const struct ap_flight_opts *o, char *buf, size_t size)
+{
+	if (o->method == AP_METHOD_DOPRI5)
+		snprintf(buf, size, "DOPRI5, rtol %g, atol %g", o->rtol, o->atol);
+	else
+		snprintf(buf, size, "%s, dt = %g s", o->method == AP_METHOD_RK4 ? "RK4" : "Euler", o->dt);
 }
 
 void ap_figures_sweep_xy(const struct ap_sweep *s, double *x, double *y)
@@ -44,15 +62,16 @@ double ap_figures_sweep_slope(const struct ap_sweep *s)
 	return b;
 }
 
-/* "the Pegasus XL (wingless), MR = ..., payload 3000 kg, Euler dt = 0.01 s" */
+/* "Pegasus XL (wingless), stage mass fractions ... (overall ...), payload 3000.0 kg": the
+ * vehicle, stated once (in the first figure); the method has its own text. */
 static void inputs_text(const struct ap_campaign *c, char *buf, size_t size)
 {
 	char mr[256];
 
 	ap_figures_mr_text(&c->vehicle, mr, sizeof mr);
-	snprintf(buf, size, "%s, stage mass fractions %s (overall %.4f), payload %.0f kg, Euler with dt = %g s%s%s",
-	         c->vehicle.name, mr, ap_vehicle_mr_overall(&c->vehicle), c->vehicle.payload, c->opts.dt,
-	         c->opts.drag ? "" : ", no drag", c->opts.gravity == AP_GRAVITY_UNIFORM ? ", uniform gravity" : "");
+	snprintf(buf, size, "%s, stage mass fractions %s (overall %.4f), payload %.1f kg%s%s", c->vehicle.name, mr,
+	         ap_vehicle_mr_overall(&c->vehicle), c->vehicle.payload, c->opts.drag ? "" : ", no drag",
+	         c->opts.gravity == AP_GRAVITY_UNIFORM ? ", uniform gravity" : "");
 }
 
 /* The trace's columns, as the charts plot them. */
@@ -76,82 +95,37 @@ static int trace_columns(struct ap_figure *f, const struct ap_trace *t, double *
 	return 0;
 }
 
-/* Vertical lines at each burnout and, with 'events', the Karman crossings and the apogee. */
-static void time_markers(struct ap_figure *f, struct ap_chart *ch, const struct ap_flight_result *r, int events)
+/* The last burnout that happened, or NULL if none did. */
+static const struct ap_burnout *last_burnout(const struct ap_flight_result *r)
 {
+	const struct ap_burnout *b = NULL;
 	size_t i;
 
 	for (i = 0; i < r->nstages; i++)
 		if (!isnan(r->burnout[i].t))
-			ap_chart_add_marker(ch, AP_MARK_VLINE, r->burnout[i].t, 0,
-			                    ap_figure_label(f, "stage %zu burnout %.1f s", i + 1, r->burnout[i].t), AP_GREY);
-	if (events && !isnan(r->t_karman_up))
-		ap_chart_add_marker(ch, AP_MARK_VLINE, r->t_karman_up, 0,
-		                    ap_figure_label(f, "100 km up %.0f s", r->t_karman_up), AP_SKY);
-	if (events && !isnan(r->t_karman_down))
-		ap_chart_add_marker(ch, AP_MARK_VLINE, r->t_karman_down, 0,
-		                    ap_figure_label(f, "100 km down %.0f s", r->t_karman_down), AP_SKY);
-	if (events && !isnan(r->apogee))
-		ap_chart_add_marker(ch, AP_MARK_VLINE, r->t_apogee, 0,
-		                    ap_figure_label(f, "apogee %.0f s", r->t_apogee), AP_VERMILLION);
+			b = &r->burnout[i];
+	return b;
 }
 
-static void burnout_list(const struct ap_flight_result *r, char *buf, size_t size)
+/* The burns' window: from lift-off to the first tick at or after the last burnout plus
+ * 8 % (so the axis ends on a tick and the start of the coast shows). '*n' receives the
+ * number of trace samples inside it. Returns NAN (and the whole trace) when there is no
+ * burnout or the window would not be shorter than the flight. */
+static double burn_window(const struct ap_campaign *c, size_t *n)
 {
-	size_t i, used = 0;
+	const struct ap_trace *tr = &c->trace;
+	const struct ap_burnout *b = last_burnout(&c->flight);
+	double tb = b ? b->t : NAN;
+	struct ap_ticks t;
+	size_t i;
 
-	buf[0] = '\0';
-	for (i = 0; i < r->nstages && !isnan(r->burnout[i].t); i++) {
-		snprintf(buf + used, size - used, "%s%.1f", i ? ", " : "", r->burnout[i].t);
-		used = strlen(buf);
-	}
-	snprintf(buf + used, size - used, " s");
-}
-
-static int fig_trajectory(struct ap_figure *f, const struct ap_campaign *c, int which, const char *inputs)
-{
-	static const struct {
-		const char *id, *title, *ylabel, *what;
-		enum trace_col col;
-	} kinds[] = {
-		{ "trajectory", "Trajectory", "Altitude (km)", "Altitude", COL_H_KM },
-		{ "speed", "Flight speed", "Vertical velocity (m/s)", "Vertical velocity (positive up)", COL_V },
-		{ "acceleration", "Vehicle dynamics", "Acceleration (g0)", "Acceleration in units of g0 = 9.820 m/s\u00b2",
-		  COL_A },
-		{ "mass", "Rocket mass", "Vehicle mass (kg)", "Vehicle mass", COL_M },
-	};
-	const struct ap_flight_result *r = &c->flight;
-	double *col[NCOLS];
-	char bl[128];
-	struct ap_chart *ch;
-
-	ap_figure_init(f, kinds[which].id, 1, 1, 720, 430);
-	if (trace_columns(f, &c->trace, col) != 0)
-		return -1;
-	ch = &f->panel[0];
-	ap_chart_init(ch, kinds[which].title, "Time (s)", kinds[which].ylabel);
-	ch->x.min = 0;
-	if (which == 0 || which == 3)
-		ch->y.min = 0;
-	ap_chart_add_series(ch, AP_SERIES_LINE, NULL, col[COL_T], col[kinds[which].col], c->trace.n, AP_BLUE);
-	time_markers(f, ch, r, which != 0);
-	if (which == 0) {
-		ap_chart_add_marker(ch, AP_MARK_HLINE, 0, AP_KARMAN / 1000, "Karman line 100 km", AP_SKY);
-		if (!isnan(r->apogee))
-			ap_chart_add_marker(ch, AP_MARK_POINT, r->t_apogee, r->apogee / 1000,
-			                    ap_figure_label(f, "apogee %.1f km at %.1f s", r->apogee / 1000, r->t_apogee),
-			                    AP_VERMILLION);
-	}
-	burnout_list(r, bl, sizeof bl);
-	snprintf(f->title, sizeof f->title, "%s against time", kinds[which].what);
-	snprintf(f->caption, sizeof f->caption,
-	         "%s against time for one flight: %s. Dashed lines mark the stage burnouts (%s)%s; the apogee is "
-	         "%.3f km at %.2f s.", kinds[which].what, inputs, bl,
-	         which == 0 ? " and the Karman line" : ", the Karman-line crossings and the apogee",
-	         r->apogee / 1000, r->t_apogee);
-	snprintf(f->alt, sizeof f->alt, "Line chart of %s against time from 0 to %.0f s, with the burnouts at %s marked.",
-	         kinds[which].what, r->t_end, bl);
-	return 0;
+	*n = tr->n;
+	if (tr->n < 2 || !(tb > 0) || ap_ticks_linear(0, 1.08 * tb, 6, &t) != 0 || !(t.hi < tr->p[tr->n - 1].t))
+		return NAN;
+	for (i = 0; i < tr->n && tr->p[i].t <= t.hi * (1 + 1e-12); i++)
+		;
+	*n = i;
+	return t.hi;
 }
 
 /* The trace sample nearest to time 't'. */
@@ -165,37 +139,291 @@ static size_t nearest_sample(const struct ap_trace *tr, double t)
 	return best;
 }
 
-static int fig_mach_altitude(struct ap_figure *f, const struct ap_campaign *c, const char *inputs)
+/* The sample of the first 'n' of column 'col' with the largest (sign +1) or smallest
+ * (sign -1) value. */
+static size_t extreme_sample(const double *col, size_t n, int sign)
+{
+	size_t i, best = 0;
+
+	for (i = 1; i < n; i++)
+		if (sign * col[i] > sign * col[best])
+			best = i;
+	return best;
+}
+
+enum { TM_BURNOUTS = 1, TM_EVENTS = 2 };
+
+/* Vertical lines at each burnout (TM_BURNOUTS in 'which') and the Kármán-line crossings
+ * and the apogee (TM_EVENTS); only those at or before 't_end' (INFINITY: all). */
+static void time_markers(struct ap_figure *f, struct ap_chart *ch, const struct ap_flight_result *r, int which,
+                         double t_end)
+{
+	size_t i;
+
+	for (i = 0; (which & TM_BURNOUTS) && i < r->nstages; i++)
+		if (!isnan(r->burnout[i].t) && r->burnout[i].t <= t_end)
+			ap_chart_add_marker(ch, AP_MARK_VLINE, r->burnout[i].t, 0,
+			                    ap_figure_label(f, "stage %zu burnout %.2f s", i + 1, r->burnout[i].t), AP_GREY);
+	if (!(which & TM_EVENTS))
+		return;
+	if (!isnan(r->t_karman_up) && r->t_karman_up <= t_end)
+		ap_chart_add_marker(ch, AP_MARK_VLINE, r->t_karman_up, 0,
+		                    ap_figure_label(f, "100 km up %.2f s", r->t_karman_up), AP_SKY);
+	if (!isnan(r->t_karman_down) && r->t_karman_down <= t_end)
+		ap_chart_add_marker(ch, AP_MARK_VLINE, r->t_karman_down, 0,
+		                    ap_figure_label(f, "100 km down %.2f s", r->t_karman_down), AP_SKY);
+	if (!isnan(r->apogee) && r->t_apogee <= t_end)
+		ap_chart_add_marker(ch, AP_MARK_VLINE, r->t_apogee, 0, ap_figure_label(f, "apogee %.2f s", r->t_apogee),
+		                    AP_VERMILLION);
+}
+
+/* "69.10, 138.80, 206.50 s", or "none" */
+static void burnout_list(const struct ap_flight_result *r, char *buf, size_t size)
+{
+	size_t i, used = 0;
+
+	snprintf(buf, size, "none");
+	for (i = 0; i < r->nstages && !isnan(r->burnout[i].t); i++) {
+		snprintf(buf + used, size - used, "%s%.2f", i ? ", " : "", r->burnout[i].t);
+		used = strlen(buf);
+	}
+	if (used)
+		snprintf(buf + used, size - used, " s");
+}
+
+/* "at 1198.27 s", or "not reached" for an event that did not happen. */
+static const char *at_time(char *buf, size_t size, double t)
+{
+	if (isnan(t))
+		snprintf(buf, size, "not reached");
+	else
+		snprintf(buf, size, "at %.2f s", t);
+	return buf;
+}
+
+/* How the flight ends, for a caption: "returns to the ground at 1198.27 s". */
+static const char *end_text(char *buf, size_t size, const struct ap_flight_result *r)
+{
+	if (r->end == AP_END_IMPACT && !isnan(r->t_impact))
+		snprintf(buf, size, "returns to the ground at %.2f s", r->t_impact);
+	else
+		snprintf(buf, size, "is still flying when the run stops at %.2f s (%s)", r->t_end,
+		         ap_flight_end_name(r->end));
+	return buf;
+}
+
+/* Paper Fig. 4 (a): altitude against time. 'inputs' is the vehicle's text when this is
+ * the first figure, else NULL. */
+static int fig_trajectory(struct ap_figure *f, const struct ap_campaign *c, const char *method, const char *inputs)
 {
 	const struct ap_flight_result *r = &c->flight;
 	double *col[NCOLS];
+	char bl[128], up[48], end[128];
 	struct ap_chart *ch;
-	size_t i;
 
-	ap_figure_init(f, "mach-altitude", 1, 1, 720, 430);
+	ap_figure_init(f, "trajectory", 1, 1, FIG_W, FIG_H1);
 	if (trace_columns(f, &c->trace, col) != 0)
 		return -1;
 	ch = &f->panel[0];
-	ap_chart_init(ch, "Flight profile", "Mach number", "Altitude (km)");
+	ap_chart_init(ch, "Trajectory", "Time (s)", "Altitude (km)");
 	ch->x.min = 0;
 	ch->y.min = 0;
-	ap_chart_add_series(ch, AP_SERIES_LINE, NULL, col[COL_MACH], col[COL_H_KM], c->trace.n, AP_BLUE);
-	ap_chart_add_marker(ch, AP_MARK_HLINE, 0, AP_KARMAN / 1000, "Karman line 100 km", AP_SKY);
+	ap_chart_add_series(ch, AP_SERIES_LINE, NULL, col[COL_T], col[COL_H_KM], c->trace.n, AP_BLUE);
+	time_markers(f, ch, r, TM_BURNOUTS, INFINITY);
+	ap_chart_add_marker(ch, AP_MARK_HLINE, 0, AP_KARMAN / 1000, "K\u00e1rm\u00e1n line 100 km", AP_SKY);
+	if (!isnan(r->apogee))
+		ap_chart_add_marker(ch, AP_MARK_POINT, r->t_apogee, r->apogee / 1000,
+		                    ap_figure_label(f, "apogee %.3f km at %.2f s", r->apogee / 1000, r->t_apogee),
+		                    AP_VERMILLION);
+	burnout_list(r, bl, sizeof bl);
+	end_text(end, sizeof end, r);
+	snprintf(f->title, sizeof f->title, "Trajectory: altitude against time (paper Fig. 4 (a))");
+	snprintf(f->caption, sizeof f->caption,
+	         "The reference flight%s%s (%s). The vehicle burns its stages one after another (burnouts %s, dashed), "
+	         "passes the K\u00e1rm\u00e1n line (100 km) going up %s, reaches its apogee of %.3f km at %.2f s and %s.",
+	         inputs ? " of the " : "", inputs ? inputs : "", method, bl, at_time(up, sizeof up, r->t_karman_up),
+	         r->apogee / 1000, r->t_apogee, end);
+	snprintf(f->alt, sizeof f->alt,
+	         "Trajectory: altitude rises through the burns (burnouts %s) to the apogee, %.3f km at %.2f s, and "
+	         "falls back; the vehicle %s.", bl, r->apogee / 1000, r->t_apogee, end);
+	return 0;
+}
+
+/* Paper Fig. 4 (b): vertical velocity against time. */
+static int fig_speed(struct ap_figure *f, const struct ap_campaign *c, const char *method)
+{
+	const struct ap_flight_result *r = &c->flight;
+	const struct ap_burnout *b = last_burnout(r);
+	double *col[NCOLS], coast;
+	size_t hi, lo, n = c->trace.n;
+	char end[128], imp[48];
+	struct ap_chart *ch;
+
+	ap_figure_init(f, "speed", 1, 1, FIG_W, FIG_H1);
+	if (trace_columns(f, &c->trace, col) != 0)
+		return -1;
+	ch = &f->panel[0];
+	ap_chart_init(ch, "Speed", "Time (s)", "Vertical velocity (m/s)");
+	ch->x.min = 0;
+	ap_chart_add_series(ch, AP_SERIES_LINE, NULL, col[COL_T], col[COL_V], n, AP_BLUE);
+	time_markers(f, ch, r, TM_BURNOUTS | TM_EVENTS, INFINITY);
+	hi = extreme_sample(col[COL_V], n, 1);
+	lo = extreme_sample(col[COL_V], n, -1);
+	/* the mean deceleration of the coast from the last burnout to the apogee, in g0 */
+	coast = b && !isnan(r->apogee) && r->t_apogee > b->t ? b->v / (r->t_apogee - b->t) / AP_G0 : NAN;
+	end_text(end, sizeof end, r);
+	imp[0] = '\0';
+	if (!isnan(r->v_impact))
+		snprintf(imp, sizeof imp, " at %.1f m/s", r->v_impact);
+	snprintf(f->title, sizeof f->title, "Speed: vertical velocity against time (paper Fig. 4 (b))");
+	snprintf(f->caption, sizeof f->caption,
+	         "Vertical velocity, positive up (%s). The burns take it to %.1f m/s at %.2f s; the coast then slows "
+	         "by %.3f g\u2080 on average to zero at the apogee (%.2f s). Falling, it reaches %.1f m/s downward at "
+	         "%.2f s before the lower atmosphere brakes it; the vehicle %s%s. Dashed lines mark the burnouts, the "
+	         "K\u00e1rm\u00e1n-line crossings and the apogee.", method, n ? col[COL_V][hi] : NAN,
+	         n ? col[COL_T][hi] : NAN, coast, r->t_apogee, n ? -col[COL_V][lo] : NAN, n ? col[COL_T][lo] : NAN,
+	         end, imp);
+	snprintf(f->alt, sizeof f->alt,
+	         "Speed: vertical velocity peaks at %.1f m/s at %.2f s, crosses zero at the apogee (%.2f s) and reaches "
+	         "%.1f m/s downward at %.2f s before the atmosphere slows the fall.", n ? col[COL_V][hi] : NAN,
+	         n ? col[COL_T][hi] : NAN, r->t_apogee, n ? -col[COL_V][lo] : NAN, n ? col[COL_T][lo] : NAN);
+	return 0;
+}
+
+/* Paper Fig. 4 (c): acceleration against time, the burns in their own panel (a), so the
+ * re-entry braking of the whole flight (b) does not squash them. */
+static int fig_acceleration(struct ap_figure *f, const struct ap_campaign *c, const char *method)
+{
+	const struct ap_flight_result *r = &c->flight;
+	const struct ap_burnout *b = last_burnout(r);
+	double *col[NCOLS], tw;
+	size_t nw, n = c->trace.n, up, top, coast;
+	char win[64];
+	struct ap_chart *a = &f->panel[0], *w = &f->panel[1];
+
+	ap_figure_init(f, "acceleration", 2, 2, FIG_W, FIG_HN);
+	if (trace_columns(f, &c->trace, col) != 0)
+		return -1;
+	tw = burn_window(c, &nw);
+	if (isnan(tw))
+		snprintf(win, sizeof win, "the whole flight");
+	else
+		snprintf(win, sizeof win, "0 to %.0f s", tw);
+	ap_chart_init(a, ap_figure_label(f, "(a) Acceleration during the burns"), "Time (s)", "Acceleration (g\u2080)");
+	ap_chart_init(w, "(b) Acceleration over the whole flight", "Time (s)", "Acceleration (g\u2080)");
+	a->x.min = w->x.min = 0;
+	if (!isnan(tw))
+		a->x.max = tw;
+	ap_chart_add_series(a, AP_SERIES_LINE, NULL, col[COL_T], col[COL_A], nw, AP_BLUE);
+	ap_chart_add_series(w, AP_SERIES_LINE, NULL, col[COL_T], col[COL_A], n, AP_BLUE);
+	time_markers(f, a, r, TM_BURNOUTS, isnan(tw) ? INFINITY : tw);
+	time_markers(f, w, r, TM_EVENTS, INFINITY);
+	up = extreme_sample(col[COL_A], nw, 1);  /* the ascent's peak, inside the window */
+	top = extreme_sample(col[COL_A], n, 1);  /* the whole flight's */
+	for (coast = 0; b && coast + 1 < n && col[COL_T][coast] <= b->t; coast++)
+		;
+	if (n) /* to the end of the data: no empty tick interval after it */
+		w->x.max = col[COL_T][n - 1];
+	snprintf(f->title, sizeof f->title, "Acceleration: acceleration in g\u2080 against time (paper Fig. 4 (c))");
+	snprintf(f->caption, sizeof f->caption,
+	         "Acceleration in units of g\u2080 = %.3f m/s\u00b2 (%s). (a) The burns, %s: as propellant burns at a "
+	         "constant thrust the acceleration grows, to %.3f g\u2080 at %.2f s, and drops at each burnout; the coast "
+	         "after the last burnout decelerates at %.3f g\u2080. (b) The whole flight: braking in the lower "
+	         "atmosphere on the way down reaches %.3f g\u2080 at %.2f s, %.1f times the ascent's peak, which is why "
+	         "the burns have their own axis.", AP_G0, method, win, n ? col[COL_A][up] : NAN,
+	         n ? col[COL_T][up] : NAN, b && n ? -col[COL_A][coast] : NAN, n ? col[COL_A][top] : NAN,
+	         n ? col[COL_T][top] : NAN, n ? col[COL_A][top] / col[COL_A][up] : NAN);
+	snprintf(f->alt, sizeof f->alt,
+	         "Acceleration: during the burns it peaks at %.3f g\u2080 at %.2f s; the coast decelerates at about "
+	         "%.3f g\u2080; braking on the way down peaks at %.3f g\u2080 at %.2f s.", n ? col[COL_A][up] : NAN,
+	         n ? col[COL_T][up] : NAN, b && n ? -col[COL_A][coast] : NAN, n ? col[COL_A][top] : NAN,
+	         n ? col[COL_T][top] : NAN);
+	return 0;
+}
+
+/* Paper Fig. 4 (d): altitude against Mach number, the ascent and the descent as two
+ * series in two colours. */
+static int fig_mach_altitude(struct ap_figure *f, const struct ap_campaign *c, const char *method)
+{
+	const struct ap_flight_result *r = &c->flight;
+	const struct ap_trace *tr = &c->trace;
+	double *col[NCOLS];
+	struct ap_chart *ch;
+	size_t i, k = 0, n = tr->n, ku, kd;
+
+	ap_figure_init(f, "mach-altitude", 1, 1, FIG_W, FIG_H1);
+	if (trace_columns(f, tr, col) != 0)
+		return -1;
+	ch = &f->panel[0];
+	ap_chart_init(ch, "Mach-altitude profile", "Mach number", "Altitude (km)");
+	ch->x.min = 0;
+	ch->y.min = 0;
+	ch->legend = AP_LEGEND_TOP_RIGHT;
+	if (n)
+		k = isnan(r->apogee) ? n - 1 : extreme_sample(col[COL_H_KM], n, 1); /* the apogee's sample */
+	/* both series hold the apogee's sample, so the curve is unbroken */
+	ap_chart_add_series(ch, AP_SERIES_LINE, "ascent", col[COL_MACH], col[COL_H_KM], n ? k + 1 : 0, AP_BLUE);
+	if (n && k + 1 < n)
+		ap_chart_add_series(ch, AP_SERIES_LINE, "descent", col[COL_MACH] + k, col[COL_H_KM] + k, n - k,
+		                    AP_VERMILLION);
+	ap_chart_add_marker(ch, AP_MARK_HLINE, 0, AP_KARMAN / 1000, "K\u00e1rm\u00e1n line 100 km", AP_SKY);
 	for (i = 0; i < r->nstages; i++)
 		if (!isnan(r->burnout[i].t))
-			ap_chart_add_marker(ch, AP_MARK_POINT, c->trace.p[nearest_sample(&c->trace, r->burnout[i].t)].mach,
+			ap_chart_add_marker(ch, AP_MARK_POINT, tr->p[nearest_sample(tr, r->burnout[i].t)].mach,
 			                    r->burnout[i].h / 1000, ap_figure_label(f, "stage %zu burnout", i + 1), AP_GREY);
 	if (!isnan(r->apogee))
-		ap_chart_add_marker(ch, AP_MARK_POINT, c->trace.p[nearest_sample(&c->trace, r->t_apogee)].mach,
-		                    r->apogee / 1000, ap_figure_label(f, "apogee %.1f km", r->apogee / 1000), AP_VERMILLION);
-	snprintf(f->title, sizeof f->title, "Flight profile: altitude against Mach number");
+		ap_chart_add_marker(ch, AP_MARK_POINT, tr->p[k].mach, r->apogee / 1000,
+		                    ap_figure_label(f, "apogee %.3f km", r->apogee / 1000), AP_VERMILLION);
+	ku = nearest_sample(tr, r->t_mach_max_up);
+	kd = nearest_sample(tr, r->t_mach_max_down);
+	snprintf(f->title, sizeof f->title, "Mach-altitude profile: altitude against Mach number (paper Fig. 4 (d))");
 	snprintf(f->caption, sizeof f->caption,
-	         "Altitude against Mach number over the whole flight: %s. The vehicle climbs to Mach %.3f, coasts to "
-	         "its apogee of %.3f km and falls back to Mach %.3f before the ground.",
-	         inputs, r->mach_max_up, r->apogee / 1000, r->mach_max_down);
+	         "The ascent (blue) and the descent (vermillion) of the reference flight (%s). Climbing, the vehicle "
+	         "reaches Mach %.3f at %.3f km; it coasts to its apogee of %.3f km and, falling, reaches Mach %.3f at "
+	         "%.3f km before the lower atmosphere slows it. The kinks are the atmosphere table's rows: the speed "
+	         "of sound follows its temperature.", method, r->mach_max_up, n ? tr->p[ku].h / 1000 : NAN,
+	         r->apogee / 1000, r->mach_max_down, n ? tr->p[kd].h / 1000 : NAN);
 	snprintf(f->alt, sizeof f->alt,
-	         "Line chart of altitude against Mach number, peaking at Mach %.2f on the way up and %.2f on the way down.",
-	         r->mach_max_up, r->mach_max_down);
+	         "Mach-altitude profile: on the ascent the Mach number peaks at %.3f near %.3f km; on the descent it "
+	         "peaks at %.3f near %.3f km; the apogee is %.3f km.", r->mach_max_up, n ? tr->p[ku].h / 1000 : NAN,
+	         r->mach_max_down, n ? tr->p[kd].h / 1000 : NAN, r->apogee / 1000);
+	return 0;
+}
+
+/* Paper Fig. 4 (e): the vehicle's mass, windowed to the burns (it is constant after). */
+static int fig_mass(struct ap_figure *f, const struct ap_campaign *c, const char *method)
+{
+	const struct ap_flight_result *r = &c->flight;
+	double *col[NCOLS], tw;
+	size_t nw, n = c->trace.n;
+	char bl[128], after[160];
+	struct ap_chart *ch;
+
+	ap_figure_init(f, "mass", 1, 1, FIG_W, FIG_H1);
+	if (trace_columns(f, &c->trace, col) != 0)
+		return -1;
+	tw = burn_window(c, &nw);
+	ch = &f->panel[0];
+	ap_chart_init(ch, "Mass", "Time (s)", "Vehicle mass (kg)");
+	ch->x.min = 0;
+	ch->y.min = 0;
+	if (!isnan(tw))
+		ch->x.max = tw;
+	ap_chart_add_series(ch, AP_SERIES_LINE, NULL, col[COL_T], col[COL_M], nw, AP_BLUE);
+	time_markers(f, ch, r, TM_BURNOUTS, isnan(tw) ? INFINITY : tw);
+	burnout_list(r, bl, sizeof bl);
+	after[0] = '\0';
+	if (!isnan(tw) && n)
+		snprintf(after, sizeof after, " The axis ends at %.0f s: from the last burnout to the end of the flight "
+		         "(%.2f s) the mass stays %.1f kg.", tw, col[COL_T][n - 1], col[COL_M][n - 1]);
+	snprintf(f->title, sizeof f->title, "Mass: vehicle mass during the burns (paper Fig. 4 (e))");
+	snprintf(f->caption, sizeof f->caption,
+	         "The vehicle's mass (%s): %.1f kg at lift-off, falling at each stage's constant propellant flow and "
+	         "dropping each spent stage at its burnout (%s, dashed), to the payload and the spent last stage, "
+	         "%.1f kg.%s", method, ap_vehicle_mass0(&c->vehicle), bl, n ? col[COL_M][n - 1] : NAN, after);
+	snprintf(f->alt, sizeof f->alt,
+	         "Mass: from %.1f kg at lift-off the mass falls in straight lines, with a drop at each burnout (%s), to "
+	         "%.1f kg, and stays there.", ap_vehicle_mass0(&c->vehicle), bl, n ? col[COL_M][n - 1] : NAN);
 	return 0;
 }
 
@@ -239,149 +467,224 @@ static int fig_convergence(struct ap_figure *f, const struct ap_campaign *c, con
 	return 0;
 }
 
-static int fig_sweep(struct ap_figure *f, const struct ap_campaign *c)
+/* Paper Fig. 5: the mass-fraction grid. */
+static int fig_sweep(struct ap_figure *f, const struct ap_campaign *c, const char *method)
 {
 	const struct ap_sweep *s = &c->grid;
-	double *x, *y;
+	double *x, *y, b = ap_figures_sweep_slope(s);
+	char slope[96] = "";
 
-	ap_figure_init(f, "sweep", 1, 1, 720, 430);
+	ap_figure_init(f, "sweep", 1, 1, FIG_W, FIG_H1);
 	if (!(x = ap_figure_alloc(f, s->n)) || !(y = ap_figure_alloc(f, s->n)))
 		return -1;
 	ap_figures_sweep_xy(s, x, y);
-	ap_chart_init(&f->panel[0], "Overall rocket performance", "Overall mass fraction m0 / m_payload",
-	              "Maximum altitude (km)");
+	ap_chart_init(&f->panel[0], "Sweep", "Overall mass fraction m\u2080 / payload mass", "Maximum altitude (km)");
 	ap_chart_add_series(&f->panel[0], AP_SERIES_SCATTER, NULL, x, y, s->n, AP_BLUE);
 	ap_chart_add_marker(&f->panel[0], AP_MARK_POINT, x[s->best], y[s->best],
-	                    ap_figure_label(f, "best %.1f km at MR %.3f", y[s->best], x[s->best]), AP_VERMILLION);
-	snprintf(f->title, sizeof f->title, "Maximum altitude against overall mass fraction");
+	                    ap_figure_label(f, "best %.3f km at MR %.4f", y[s->best], x[s->best]), AP_VERMILLION);
+	if (!isnan(b))
+		snprintf(slope, sizeof slope, ", about %.1f km per unit of overall mass fraction on a least-squares line",
+		         -b);
+	snprintf(f->title, sizeof f->title, "Sweep: apogee against overall mass fraction (paper Fig. 5)");
 	snprintf(f->caption, sizeof f->caption,
-	         "Apogee of each of the %zu flights of the mass-fraction grid (the paper's Fig. 5) against the vehicle's "
-	         "overall mass fraction: %s, payload %.0f kg, Euler with dt = %g s. Apogees range from %.3f km (MR %.4f) "
-	         "to %.3f km (MR %.4f, marked).", s->n, c->vehicle.name, c->vehicle.payload, c->opts.dt,
-	         y[s->worst], x[s->worst], y[s->best], x[s->best]);
-	snprintf(f->alt, sizeof f->alt, "Scatter chart of %zu apogees from %.0f to %.0f km against overall mass fraction.",
-	         s->n, y[s->worst], y[s->best]);
+	         "The apogee of each of the %zu flights of the mass-fraction grid (%s) against the vehicle's overall "
+	         "mass fraction. The heavier the vehicle for its payload, the lower it flies%s: from %.3f km at "
+	         "MR %.4f (marked) down to %.3f km at MR %.4f. At one overall mass fraction the spread is where the "
+	         "extra mass sits (see the stage sweeps).", s->n, method, slope, y[s->best], x[s->best], y[s->worst],
+	         x[s->worst]);
+	snprintf(f->alt, sizeof f->alt,
+	         "Sweep: %zu apogees fall from %.3f km at overall mass fraction %.4f to %.3f km at %.4f.", s->n,
+	         y[s->best], x[s->best], y[s->worst], x[s->worst]);
 	return 0;
 }
 
-static int fig_stage_sweeps(struct ap_figure *f, const struct ap_campaign *c)
+/* Paper Fig. 8 (a)-(c): each stage's sweep on one pair of axes, in its own colour, with
+ * its least-squares line drawn over its points: the steeper line is the costlier stage. */
+static int fig_stage_sweeps(struct ap_figure *f, const struct ap_campaign *c, const char *method)
 {
-	size_t k, n = c->vehicle.nstages > AP_FIGURE_MAX_PANELS ? AP_FIGURE_MAX_PANELS : c->vehicle.nstages;
-	size_t used = 0;
+	static const enum ap_colour colour[] = { AP_BLUE, AP_GREEN, AP_VERMILLION, AP_PURPLE };
+	size_t k, n = c->vehicle.nstages, used, steep;
+	double slope[AP_MAX_STAGES], *fx[AP_MAX_STAGES], *fy[AP_MAX_STAGES];
+	struct ap_chart *ch = &f->panel[0];
+	char list[512] = "";
 
-	ap_figure_init(f, "stage-sweeps", n, (int)n, 340.0 * (double)n, 400);
-	snprintf(f->caption, sizeof f->caption,
-	         "Apogee against overall mass fraction when one stage's mass fraction varies alone over %s steps "
-	         "and the others stay at the reference vehicle's (the paper's Fig. 8), with least-squares lines:",
-	         c->stage[0].n ? "its range's" : "no");
-	for (k = 0; k < n; k++) {
+	if (n > sizeof colour / sizeof colour[0]) /* the chart's series: a scatter and a line per stage */
+		n = sizeof colour / sizeof colour[0];
+	ap_figure_init(f, "stage-sweeps", 1, 1, FIG_W, FIG_H1);
+	ap_chart_init(ch, "Stage sweeps", "Overall mass fraction m\u2080 / payload mass", "Maximum altitude (km)");
+	ch->legend = AP_LEGEND_TOP_RIGHT;
+	for (k = 0; k < n && c->stage[k].n; k++) {
 		const struct ap_sweep *s = &c->stage[k];
-		double *x, *y, *fx, *fy, a, b;
-		struct ap_chart *ch = &f->panel[k];
+		double *x, *y, a;
 
-		if (!(x = ap_figure_alloc(f, s->n)) || !(y = ap_figure_alloc(f, s->n)) || !(fx = ap_figure_alloc(f, 2)) ||
-		    !(fy = ap_figure_alloc(f, 2)))
+		if (!(x = ap_figure_alloc(f, s->n)) || !(y = ap_figure_alloc(f, s->n)) || !(fx[k] = ap_figure_alloc(f, 2)) ||
+		    !(fy[k] = ap_figure_alloc(f, 2)))
 			return -1;
 		ap_figures_sweep_xy(s, x, y);
-		ap_chart_init(ch, ap_figure_label(f, "(%c) stage %zu", (int)('a' + k), k + 1), "Overall mass fraction",
-		              "Maximum altitude (km)");
-		ap_chart_add_series(ch, AP_SERIES_SCATTER, NULL, x, y, s->n, AP_BLUE);
-		if (s->n > 1 && ap_fit_line(x, y, s->n, &a, &b, NULL) == 0) {
-			fx[0] = x[s->best];
-			fx[1] = x[s->worst];
-			fy[0] = a + b * fx[0];
-			fy[1] = a + b * fx[1];
-			ap_chart_add_series(ch, AP_SERIES_LINE, NULL, fx, fy, 2, AP_VERMILLION)->dashed = 1;
-			ch->note = ap_figure_label(f, "slope %.0f km per unit MR", b);
-			used = strlen(f->caption);
-			snprintf(f->caption + used, sizeof f->caption - used, "%s stage %zu %.3f to %.3f km, slope %.1f km per "
-			         "unit of overall mass fraction", k ? ";" : "", k + 1, y[s->worst], y[s->best], b);
+		slope[k] = NAN;
+		if (ap_fit_line(x, y, s->n, &a, &slope[k], NULL) == 0) {
+			fx[k][0] = x[s->best];
+			fx[k][1] = x[s->worst];
+			fy[k][0] = a + slope[k] * fx[k][0];
+			fy[k][1] = a + slope[k] * fx[k][1];
 		}
+		ap_chart_add_series(ch, AP_SERIES_SCATTER,
+		                    ap_figure_label(f, "(%c) stage %zu, %s: %s%.1f km per unit MR", (int)('a' + k), k + 1,
+		                                    c->vehicle.stage[k].motor.name, slope[k] < 0 ? MINUS : "",
+		                                    fabs(slope[k])),
+		                    x, y, s->n, colour[k]);
+		used = strlen(list);
+		snprintf(list + used, sizeof list - used, "%s %.1f km on stage %zu (%s)",
+		         k ? (k + 1 == c->vehicle.nstages || k + 1 == sizeof colour / sizeof colour[0] ? " and" : ",") : "",
+		         -slope[k], k + 1, c->vehicle.stage[k].motor.name);
 	}
-	used = strlen(f->caption);
-	snprintf(f->caption + used, sizeof f->caption - used, ". %s, payload %.0f kg, Euler with dt = %g s.",
-	         c->vehicle.name, c->vehicle.payload, c->opts.dt);
-	snprintf(f->title, sizeof f->title, "Stage mass contributions to the apogee");
-	snprintf(f->alt, sizeof f->alt, "%zu scatter charts of apogee against overall mass fraction, one per stage, "
-	         "each with a fitted straight line.", n);
+	n = k;
+	/* the lines after every point, so no stage's points cover another's line */
+	for (k = 0; k < n; k++)
+		if (!isnan(slope[k]))
+			ap_chart_add_series(ch, AP_SERIES_LINE, k ? NULL : "least-squares lines", fx[k], fy[k], 2,
+			                    AP_BLACK)->dashed = 1;
+	if (n > 1 && !isnan(slope[0]) && !isnan(slope[n - 1]) && slope[0] != 0)
+		ch->note = ap_figure_label(f, "per unit MR, stage %zu costs %.2f\u00d7 what stage 1 does", n, slope[n - 1] / slope[0]);
+	snprintf(f->title, sizeof f->title, "Stage sweeps: apogee against overall mass fraction, one stage at a time "
+	         "(paper Fig. 8 (a)%s)", n > 1 ? "\u2013(c)" : "");
+	snprintf(f->caption, sizeof f->caption,
+	         "Each stage's mass fraction varied alone, the others held at the reference vehicle's (%s), on one pair "
+	         "of axes. One unit of overall mass fraction is %.1f kg (the payload's mass) added at lift-off; it "
+	         "costs%s of apogee, on the fitted lines.", method, c->vehicle.payload, list);
+	if (n > 1 && !isnan(slope[0]) && slope[0] != 0) {
+		used = strlen(f->caption);
+		snprintf(f->caption + used, sizeof f->caption - used,
+		         " Mass on stage %zu costs %.2f times what it costs on stage 1: it is carried, and accelerated, "
+		         "through every burn.", n, slope[n - 1] / slope[0]);
+	}
+	for (k = 1, steep = 0; k < n; k++)
+		if (slope[k] < slope[steep])
+			steep = k;
+	snprintf(f->alt, sizeof f->alt, "Stage sweeps: apogee falls in a straight line as each stage gets heavier; per unit "
+	         "of overall mass fraction it loses%s; stage %zu's line is the steepest.", list, steep + 1);
 	return 0;
 }
 
+/* Sample 'atm' at 'n' altitudes from 0 to 'top' (m) into dh (km), dr, dt. */
+static void sample_atmos(const struct ap_atmos *atm, double top, size_t n, double *dh, double *dr, double *dt)
+{
+	size_t i, hint = 0;
+
+	for (i = 0; i < n; i++) {
+		double h = top * (double)i / (double)(n - 1);
+
+		dh[i] = h / 1000;
+		ap_atmos_eval(atm, h, &hint, &dr[i], &dt[i]);
+	}
+}
+
+/* Paper Fig. 7 (a), (b): density and temperature against altitude, from the ground to
+ * the flight's apogee (above the table's last row the simulator keeps its values), and
+ * (c) the temperature below the Kármán line, where the table's rows are close together. */
 static int fig_atmosphere(struct ap_figure *f, const struct ap_campaign *c)
 {
 	const struct ap_atmos *atm = c->atm;
 	/* the knots: the table's rows, or the standard's published densities above 86 km */
 	const struct ap_table *kt_tab = atm->kind == AP_ATMOS_US1976 ? &atm->upper : &atm->t;
-	const size_t dense = 600, nk = kt_tab->n;
-	double *kh, *kr, *ktemp, *dh, *dr, *dtm, top = kt_tab->x[nk - 1];
-	size_t i, hint = 0;
-	const char *knots = atm->kind == AP_ATMOS_US1976 ? "published densities" : "table knots";
+	const size_t dense = 600, low = 401, nk = kt_tab->n;
+	double *kh, *kr, *ktemp, *dh, *dr, *dtm, *lh, *lr, *ltm, last = kt_tab->x[nk - 1], top = last;
+	size_t i, hint = 0, nlow = 0, tmin = 0;
+	const char *knots = atm->kind == AP_ATMOS_US1976 ? "published densities" : "table rows";
 	const char *name = atm->kind == AP_ATMOS_US1976 ? "the U.S. Standard Atmosphere 1976"
 	                   : strrchr(atm->path, '/') ? strrchr(atm->path, '/') + 1 : atm->path;
+	char above[192] = "";
 
-	ap_figure_init(f, "atmosphere", 2, 2, 960, 440);
+	if (isfinite(c->flight.apogee) && c->flight.apogee > top)
+		top = c->flight.apogee;
+	ap_figure_init(f, "atmosphere", 3, 3, FIG_W, FIG_HN);
 	if (!(kh = ap_figure_alloc(f, nk)) || !(kr = ap_figure_alloc(f, nk)) || !(ktemp = ap_figure_alloc(f, nk)) ||
-	    !(dh = ap_figure_alloc(f, dense)) || !(dr = ap_figure_alloc(f, dense)) || !(dtm = ap_figure_alloc(f, dense)))
+	    !(dh = ap_figure_alloc(f, dense)) || !(dr = ap_figure_alloc(f, dense)) || !(dtm = ap_figure_alloc(f, dense)) ||
+	    !(lh = ap_figure_alloc(f, low)) || !(lr = ap_figure_alloc(f, low)) || !(ltm = ap_figure_alloc(f, low)))
 		return -1;
 	for (i = 0; i < nk; i++) {
 		kh[i] = kt_tab->x[i] / 1000;
 		ap_atmos_eval(atm, kt_tab->x[i], &hint, &kr[i], &ktemp[i]);
+		if (kt_tab->x[i] <= AP_KARMAN)
+			nlow = i + 1;
 	}
 	/* the atmosphere as the simulator reads it (for a table interpolated linearly, not a
 	 * straight line on the logarithmic density axis) */
-	for (i = 0; i < dense; i++) {
-		double h = top * (double)i / (double)(dense - 1);
-
-		dh[i] = h / 1000;
-		ap_atmos_eval(atm, h, &hint, &dr[i], &dtm[i]);
-	}
+	sample_atmos(atm, top, dense, dh, dr, dtm);
+	sample_atmos(atm, AP_KARMAN, low, lh, lr, ltm);
+	for (i = 1; i < low; i++)
+		if (ltm[i] < ltm[tmin])
+			tmin = i;
 	ap_chart_init(&f->panel[0], "(a) Air density", "Density (kg/m\u00b3)", "Altitude (km)");
 	ap_chart_init(&f->panel[1], "(b) Temperature", "Temperature (K)", "Altitude (km)");
+	ap_chart_init(&f->panel[2], "(c) Temperature below 100 km", "Temperature (K)", "Altitude (km)");
 	f->panel[0].x.log = 1;
-	f->panel[0].y.min = f->panel[1].y.min = 0;
+	f->panel[0].y.min = f->panel[1].y.min = f->panel[2].y.min = 0;
+	f->panel[2].y.max = AP_KARMAN / 1000;
 	ap_chart_add_series(&f->panel[0], AP_SERIES_LINE, "as interpolated", dr, dh, dense, AP_BLUE);
 	ap_chart_add_series(&f->panel[0], AP_SERIES_SCATTER, knots, kr, kh, nk, AP_VERMILLION);
 	ap_chart_add_series(&f->panel[1], AP_SERIES_LINE, "as interpolated", dtm, dh, dense, AP_BLUE);
 	ap_chart_add_series(&f->panel[1], AP_SERIES_SCATTER, knots, ktemp, kh, nk, AP_VERMILLION);
-	/* where the profiles leave room: high altitude at low density, low altitude at low temperature */
-	f->panel[0].legend = AP_LEGEND_TOP_RIGHT;
-	f->panel[1].legend = AP_LEGEND_TOP_LEFT;
-	snprintf(f->title, sizeof f->title, "Atmospheric conditions by altitude");
+	ap_chart_add_series(&f->panel[2], AP_SERIES_LINE, NULL, ltm, lh, low, AP_BLUE);
+	ap_chart_add_series(&f->panel[2], AP_SERIES_SCATTER, NULL, ktemp, kh, nlow, AP_VERMILLION);
+	if (top > last) {
+		ap_chart_add_marker(&f->panel[0], AP_MARK_HLINE, 0, last / 1000,
+		                    ap_figure_label(f, "last row %.0f km", last / 1000), AP_GREY);
+		ap_chart_add_marker(&f->panel[1], AP_MARK_HLINE, 0, last / 1000,
+		                    ap_figure_label(f, "last row %.0f km", last / 1000), AP_GREY);
+		snprintf(above, sizeof above, " Above the last row (%.0f km) the simulator keeps its values, up to the "
+		         "apogee, %.3f km.", last / 1000, top / 1000);
+	}
+	f->panel[1].legend = AP_LEGEND_TOP_LEFT; /* one legend for both: the second has room at the top left */
+	snprintf(f->title, sizeof f->title, "Atmosphere: density and temperature against altitude (paper Fig. 7 (a), (b))");
 	if (atm->kind == AP_ATMOS_US1976)
 		snprintf(f->caption, sizeof f->caption,
-		         "Air density on a logarithmic axis (a) and temperature (b) against altitude in %s: below 86 km "
-		         "from the standard's definition, above it the standard's temperature profile and its %zu published "
-		         "densities (marked) interpolated monotonically in log(density). The paper's Fig. 7.", name, nk);
+		         "%s as the simulator reads it: density on a logarithmic axis (a) and temperature (b) from the "
+		         "ground to %.3f km, and (c) the temperature below 100 km. Below 86 km it is the standard's "
+		         "definition; above, its temperature profile and its %zu published densities (marked) "
+		         "interpolated monotonically in log(density). The density falls from %.4g kg/m\u00b3 at the ground "
+		         "to %.4g kg/m\u00b3 at %.3f km; the coldest air below 100 km is %.2f K at %.3f km.", name,
+		         top / 1000, nk, dr[0], dr[dense - 1], top / 1000, ltm[tmin], lh[tmin]);
 	else
 		snprintf(f->caption, sizeof f->caption,
-		         "Air density on a logarithmic axis (a) and temperature (b) against altitude, as the simulator "
-		         "interpolates them (%s between the %zu knots of %s, marked; above %.0f km the last row's "
-		         "values). The paper's Fig. 7.", atm->log_density ? "linearly in log(density)" : "linearly", nk,
-		         name, top / 1000);
-	snprintf(f->alt, sizeof f->alt, "Two charts of air density and temperature against altitude from 0 to %.0f km "
-	         "with %zu knots marked.", top / 1000, nk);
+		         "The atmosphere as the simulator interpolates it (%s between the %zu rows of %s, marked): density on "
+		         "a logarithmic axis (a) and temperature (b) from the ground to %.3f km, and (c) the temperature "
+		         "below 100 km. The density falls from %.4g kg/m\u00b3 at the ground to %.4g kg/m\u00b3 at %.0f km; "
+		         "the coldest air below 100 km is %.2f K at %.3f km.%s", atm->log_density ? "linearly in "
+		         "log(density)" : "linearly", nk, name, top / 1000, kr[0], kr[nk - 1], last / 1000, ltm[tmin],
+		         lh[tmin], above);
+	snprintf(f->alt, sizeof f->alt,
+	         "Atmosphere: density falls by %.1f decades, from %.4g kg/m\u00b3 at the ground to %.4g kg/m\u00b3 at "
+	         "%.3f km; the temperature dips to %.2f K at %.3f km and rises to %.2f K above.",
+	         log10(dr[0] / dr[dense - 1]), dr[0], dr[dense - 1], top / 1000, ltm[tmin], lh[tmin], dtm[dense - 1]);
 	return 0;
 }
 
 size_t ap_figures_build(const struct ap_campaign *c, struct ap_figure *out, struct ap_diag *diag)
 {
-	char inputs[512];
+	char inputs[512], method[96];
 	size_t n = 0;
-	int k, bad = 0;
+	int bad = 0;
 
 	inputs_text(c, inputs, sizeof inputs);
+	ap_figures_method_text(&c->opts, method, sizeof method);
+	/* the vehicle is stated once, in the first figure */
 	if (c->nconv)
 		bad |= fig_convergence(&out[n++], c, inputs);
-	for (k = 0; k < 3 && !bad; k++)
-		bad |= fig_trajectory(&out[n++], c, k, inputs);
 	if (!bad)
-		bad |= fig_mach_altitude(&out[n++], c, inputs);
+		bad |= fig_trajectory(&out[n++], c, method, c->nconv ? NULL : inputs);
 	if (!bad)
-		bad |= fig_trajectory(&out[n++], c, 3, inputs);
+		bad |= fig_speed(&out[n++], c, method);
+	if (!bad)
+		bad |= fig_acceleration(&out[n++], c, method);
+	if (!bad)
+		bad |= fig_mach_altitude(&out[n++], c, method);
+	if (!bad)
+		bad |= fig_mass(&out[n++], c, method);
 	if (!bad && c->grid.n)
-		bad |= fig_sweep(&out[n++], c);
+		bad |= fig_sweep(&out[n++], c, method);
 	if (!bad && c->stage[0].n)
-		bad |= fig_stage_sweeps(&out[n++], c);
+		bad |= fig_stage_sweeps(&out[n++], c, method);
 	if (!bad)
 		bad |= fig_atmosphere(&out[n++], c);
 	if (bad) {

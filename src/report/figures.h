@@ -21,6 +21,10 @@ void ap_figures_sweep_xy(const struct ap_sweep *s, double *x, double *y);
  * has no line (fewer than two distinct mass fractions, or out of memory). */
 double ap_figures_sweep_slope(const struct ap_sweep *s);
 
+/* The method and its step as the captions name them: "Euler, dt = 0.01 s",
+ * "RK4, dt = 0.05 s", "DOPRI5, rtol 1e-09, atol 1e-06". */
+void ap_figures_method_text(const struct ap_flight_opts *o, char *buf, size_t size);
+
 /* The mass fractions of 'v' as "14.8073, 11.5534, 8.0905". */
 void ap_figures_mr_text(const struct ap_vehicle *v, char *buf, size_t size);
 
