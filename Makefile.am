@@ -79,6 +79,7 @@ check_PROGRAMS = \
 	tests/check_study \
 	tests/check_ticks \
 	tests/check_chart \
+	tests/check_figures \
 	tests/check_template \
 	tests/check_verify
 tests_check_table_SOURCES = tests/check_table.c tests/testutil.h
@@ -102,6 +103,9 @@ tests_check_ticks_LDADD = $(TEST_LIBS)
 tests_check_chart_SOURCES = tests/check_chart.c tests/testutil.h
 tests_check_chart_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS) $(CAIRO_CFLAGS) $(PNG_CFLAGS)
 tests_check_chart_LDADD = $(TEST_LIBS) $(CAIRO_LIBS) $(PNG_LIBS)
+tests_check_figures_SOURCES = tests/check_figures.c tests/testutil.h
+tests_check_figures_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS) $(CAIRO_CFLAGS)
+tests_check_figures_LDADD = $(TEST_LIBS) $(CAIRO_LIBS)
 tests_check_template_SOURCES = tests/check_template.c tests/testutil.h
 tests_check_template_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_template_LDADD = $(TEST_LIBS)
