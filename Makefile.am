@@ -116,13 +116,14 @@ tests_check_verify_LDADD = $(TEST_LIBS)
 SHELL_TESTS = \
 	tests/cli-commands.sh \
 	tests/cli-errors.sh \
-	tests/report.sh
+	tests/report.sh \
+	tests/report-layout.sh
 TESTS = $(check_PROGRAMS) $(SHELL_TESTS)
 AM_TESTS_ENVIRONMENT = \
 	top_srcdir='$(abs_top_srcdir)'; top_builddir='$(abs_top_builddir)'; \
 	export top_srcdir top_builddir; \
 	CK_DEFAULT_TIMEOUT=600; export CK_DEFAULT_TIMEOUT;
-EXTRA_DIST += $(SHELL_TESTS) tests/lib.sh tests/fixtures
+EXTRA_DIST += $(SHELL_TESTS) tests/lib.sh tests/report-layout.js tests/fixtures
 
 # --- benchmarks (never part of make check)
 EXTRA_PROGRAMS = bench/bench_flight
