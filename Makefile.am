@@ -117,7 +117,8 @@ SHELL_TESTS = \
 	tests/cli-commands.sh \
 	tests/cli-errors.sh \
 	tests/report.sh \
-	tests/report-layout.sh
+	tests/report-layout.sh \
+	tests/report-css.sh
 TESTS = $(check_PROGRAMS) $(SHELL_TESTS)
 AM_TESTS_ENVIRONMENT = \
 	top_srcdir='$(abs_top_srcdir)'; top_builddir='$(abs_top_builddir)'; \
