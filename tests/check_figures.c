@@ -24,23 +24,25 @@ struct run {
 	size_t nfig;
 };
 
-static struct run runs[3];
+/* euler, rk4, dopri5 on the paper's vehicle; and a vehicle that escapes (no apogee, no
+ * descent, no impact: tests/fixtures/escape.ini) */
+static struct run runs[4];
 
-static void run_campaign(struct run *r, enum ap_method method)
+static void run_campaign(struct run *r, const char *vehicle, enum ap_method method, double dt, const char *sweep)
 {
 	struct ap_campaign_def d;
 	struct ap_diag diag = { "" };
 
 	memset(r, 0, sizeof *r);
-	tu_model_load(&r->m, "data/vehicles/pegasus-xl.ini");
+	tu_model_load(&r->m, vehicle);
 	memset(&d, 0, sizeof d);
 	snprintf(d.name, sizeof d.name, "figures");
 	d.payload = NAN;
 	ap_flight_opts_default(&d.opts);
 	d.opts.method = method;
-	d.opts.dt = 0.05; /* coarse, to be quick; the paper's own step is 0.01 s */
+	d.opts.dt = dt;
 	d.opts.trace_interval = 0.1;
-	snprintf(d.stage_sweep, sizeof d.stage_sweep, "half:max:0.1"); /* the paper's Fig. 8 */
+	snprintf(d.stage_sweep, sizeof d.stage_sweep, "%s", sweep);
 	if (method != AP_METHOD_DOPRI5) {
 		/* the convergence figure is rebuilt for tolerance studies elsewhere; dopri5 runs
 		 * without one here */
@@ -56,16 +58,18 @@ static void run_campaign(struct run *r, enum ap_method method)
 
 static void setup(void)
 {
-	run_campaign(&runs[0], AP_METHOD_EULER);
-	run_campaign(&runs[1], AP_METHOD_RK4);
-	run_campaign(&runs[2], AP_METHOD_DOPRI5);
+	/* coarse steps, to be quick (the paper's own is 0.01 s); the paper's Fig. 8 sweeps */
+	run_campaign(&runs[0], "data/vehicles/pegasus-xl.ini", AP_METHOD_EULER, 0.05, "half:max:0.1");
+	run_campaign(&runs[1], "data/vehicles/pegasus-xl.ini", AP_METHOD_RK4, 0.05, "half:max:0.1");
+	run_campaign(&runs[2], "data/vehicles/pegasus-xl.ini", AP_METHOD_DOPRI5, 0.05, "half:max:0.1");
+	run_campaign(&runs[3], "tests/fixtures/escape.ini", AP_METHOD_EULER, 0.05, "half:max:2");
 }
 
 static void teardown(void)
 {
 	size_t k, i;
 
-	for (k = 0; k < 3; k++) {
+	for (k = 0; k < 4; k++) {
 		for (i = 0; i < runs[k].nfig; i++)
 			ap_figure_free(&runs[k].fig[i]);
 		ap_campaign_free(&runs[k].c);
@@ -240,6 +244,27 @@ START_TEST(test_one_width)
 }
 END_TEST
 
+/* No number in any words is "nan" or "inf": an event that did not happen is left out or
+ * "not reached" (the escaping vehicle has no apogee, descent or impact). */
+START_TEST(test_no_nan_in_words)
+{
+	const struct run *r = &runs[_i];
+	size_t i;
+
+	for (i = 0; i < r->nfig; i++) {
+		const struct ap_figure *f = &r->fig[i];
+
+		if (strcmp(f->id, "convergence") == 0)
+			continue; /* rebuilt elsewhere for tolerance studies */
+		ck_assert_msg(!contains_ci(f->title, "nan") && !contains_ci(f->caption, "nan") &&
+		              !contains_ci(f->alt, "nan") && !contains_ci(f->caption, "inf "),
+		              "%s (run %d): %s | %s", f->id, _i, f->caption, f->alt);
+	}
+	if (_i == 3)
+		ck_assert_msg(strstr(find(r, "trajectory")->caption, "still flying"), "%s", find(r, "trajectory")->caption);
+}
+END_TEST
+
 /* --- axes ----------------------------------------------------------------------------- */
 
 /* Paper Fig. 8: its finding (mass on stage 3 costs about 3.5 times what it costs on
@@ -411,6 +436,7 @@ static Suite *figures_suite(void)
 	tcase_add_test(words, test_one_name_and_the_papers_number);
 	tcase_add_test(words, test_symbols);
 	tcase_add_test(words, test_one_width);
+	tcase_add_loop_test(words, test_no_nan_in_words, 0, 4);
 	tcase_add_test(axes, test_stage_sweeps);
 	tcase_add_loop_test(axes, test_acceleration_window, 0, 3);
 	tcase_add_test(axes, test_atmosphere_ranges);

@@ -218,7 +218,7 @@ static int fig_trajectory(struct ap_figure *f, const struct ap_campaign *c, cons
 {
 	const struct ap_flight_result *r = &c->flight;
 	double *col[NCOLS];
-	char bl[128], up[48], end[128];
+	char bl[128], up[48], end[128], apo[96] = "", apo_alt[96] = "";
 	struct ap_chart *ch;
 
 	ap_figure_init(f, "trajectory", 1, 1, FIG_W, FIG_H1);
@@ -237,15 +237,18 @@ static int fig_trajectory(struct ap_figure *f, const struct ap_campaign *c, cons
 		                    AP_VERMILLION);
 	burnout_list(r, bl, sizeof bl);
 	end_text(end, sizeof end, r);
+	if (!isnan(r->apogee)) {
+		snprintf(apo, sizeof apo, " reaches its apogee of %.3f km at %.2f s and", r->apogee / 1000, r->t_apogee);
+		snprintf(apo_alt, sizeof apo_alt, " to the apogee, %.3f km at %.2f s, and falls back", r->apogee / 1000,
+		         r->t_apogee);
+	}
 	snprintf(f->title, sizeof f->title, "Trajectory: altitude against time (paper Fig. 4 (a))");
 	snprintf(f->caption, sizeof f->caption,
 	         "The reference flight%s%s (%s). The vehicle burns its stages one after another (burnouts %s, dashed), "
-	         "passes the K\u00e1rm\u00e1n line (100 km) going up %s, reaches its apogee of %.3f km at %.2f s and %s.",
-	         inputs ? " of the " : "", inputs ? inputs : "", method, bl, at_time(up, sizeof up, r->t_karman_up),
-	         r->apogee / 1000, r->t_apogee, end);
-	snprintf(f->alt, sizeof f->alt,
-	         "Trajectory: altitude rises through the burns (burnouts %s) to the apogee, %.3f km at %.2f s, and "
-	         "falls back; the vehicle %s.", bl, r->apogee / 1000, r->t_apogee, end);
+	         "passes the K\u00e1rm\u00e1n line (100 km) going up %s,%s %s.", inputs ? " of the " : "",
+	         inputs ? inputs : "", method, bl, at_time(up, sizeof up, r->t_karman_up), apo, end);
+	snprintf(f->alt, sizeof f->alt, "Trajectory: altitude rises through the burns (burnouts %s)%s; the vehicle %s.", bl,
+	         apo_alt, end);
 	return 0;
 }
 
@@ -256,7 +259,7 @@ static int fig_speed(struct ap_figure *f, const struct ap_campaign *c, const cha
 	const struct ap_burnout *b = last_burnout(r);
 	double *col[NCOLS], coast;
 	size_t hi, lo, n = c->trace.n;
-	char end[128], imp[48];
+	char end[128], imp[48], coast_s[128] = "", fall[128] = "", coast_alt[96] = "", fall_alt[96] = "";
 	struct ap_chart *ch;
 
 	ap_figure_init(f, "speed", 1, 1, FIG_W, FIG_H1);
@@ -275,18 +278,24 @@ static int fig_speed(struct ap_figure *f, const struct ap_campaign *c, const cha
 	imp[0] = '\0';
 	if (!isnan(r->v_impact))
 		snprintf(imp, sizeof imp, " at %.1f m/s", r->v_impact);
+	if (!isnan(coast)) {
+		snprintf(coast_s, sizeof coast_s, "; the coast then slows by %.3f g\u2080 on average to zero at the apogee "
+		         "(%.2f s)", coast, r->t_apogee);
+		snprintf(coast_alt, sizeof coast_alt, ", crosses zero at the apogee (%.2f s)", r->t_apogee);
+	}
+	if (n && col[COL_V][lo] < 0) {
+		snprintf(fall, sizeof fall, ". Falling, it is fastest, %.1f m/s downward, at %.2f s", -col[COL_V][lo],
+		         col[COL_T][lo]);
+		snprintf(fall_alt, sizeof fall_alt, " and falls at up to %.1f m/s at %.2f s", -col[COL_V][lo],
+		         col[COL_T][lo]);
+	}
 	snprintf(f->title, sizeof f->title, "Speed: vertical velocity against time (paper Fig. 4 (b))");
 	snprintf(f->caption, sizeof f->caption,
-	         "Vertical velocity, positive up (%s). The burns take it to %.1f m/s at %.2f s; the coast then slows "
-	         "by %.3f g\u2080 on average to zero at the apogee (%.2f s). Falling, it reaches %.1f m/s downward at "
-	         "%.2f s before the lower atmosphere brakes it; the vehicle %s%s. Dashed lines mark the burnouts, the "
-	         "K\u00e1rm\u00e1n-line crossings and the apogee.", method, n ? col[COL_V][hi] : NAN,
-	         n ? col[COL_T][hi] : NAN, coast, r->t_apogee, n ? -col[COL_V][lo] : NAN, n ? col[COL_T][lo] : NAN,
-	         end, imp);
-	snprintf(f->alt, sizeof f->alt,
-	         "Speed: vertical velocity peaks at %.1f m/s at %.2f s, crosses zero at the apogee (%.2f s) and reaches "
-	         "%.1f m/s downward at %.2f s before the atmosphere slows the fall.", n ? col[COL_V][hi] : NAN,
-	         n ? col[COL_T][hi] : NAN, r->t_apogee, n ? -col[COL_V][lo] : NAN, n ? col[COL_T][lo] : NAN);
+	         "Vertical velocity, positive up (%s). The burns take it to %.1f m/s at %.2f s%s%s; the vehicle %s%s. "
+	         "Dashed lines mark the burnouts, the K\u00e1rm\u00e1n-line crossings and the apogee.", method,
+	         n ? col[COL_V][hi] : 0.0, n ? col[COL_T][hi] : 0.0, coast_s, fall, end, imp);
+	snprintf(f->alt, sizeof f->alt, "Speed: vertical velocity peaks at %.1f m/s at %.2f s%s%s.", n ? col[COL_V][hi] : 0.0,
+	         n ? col[COL_T][hi] : 0.0, coast_alt, fall_alt);
 	return 0;
 }
 
@@ -298,7 +307,7 @@ static int fig_acceleration(struct ap_figure *f, const struct ap_campaign *c, co
 	const struct ap_burnout *b = last_burnout(r);
 	double *col[NCOLS], tw;
 	size_t nw, n = c->trace.n, up, top, coast;
-	char win[64];
+	char win[64], coast_s[96] = "", whole[256];
 	struct ap_chart *a = &f->panel[0], *w = &f->panel[1];
 
 	ap_figure_init(f, "acceleration", 2, 2, FIG_W, FIG_HN);
@@ -322,22 +331,26 @@ static int fig_acceleration(struct ap_figure *f, const struct ap_campaign *c, co
 	top = extreme_sample(col[COL_A], n, 1);  /* the whole flight's */
 	for (coast = 0; b && coast + 1 < n && col[COL_T][coast] <= b->t; coast++)
 		;
-	if (n) /* to the end of the data: no empty tick interval after it */
-		w->x.max = col[COL_T][n - 1];
 	snprintf(f->title, sizeof f->title, "Acceleration: acceleration in g\u2080 against time (paper Fig. 4 (c))");
+	if (!n)
+		return 0; /* no trace: the panels say "no data" */
+	w->x.max = col[COL_T][n - 1]; /* to the end of the data: no empty tick interval after it */
+	if (b && col[COL_T][coast] > b->t)
+		snprintf(coast_s, sizeof coast_s, "; the coast after the last burnout %s at %.3f g\u2080",
+		         col[COL_A][coast] < 0 ? "decelerates" : "accelerates", fabs(col[COL_A][coast]));
+	if (!isnan(r->apogee) && col[COL_T][top] > r->t_apogee)
+		snprintf(whole, sizeof whole, "braking in the lower atmosphere on the way down reaches %.3f g\u2080 at "
+		         "%.2f s, %.1f times the ascent's peak%s", col[COL_A][top], col[COL_T][top],
+		         col[COL_A][top] / col[COL_A][up], col[COL_A][top] > 2 * col[COL_A][up]
+		         ? ", which is why the burns have their own axis" : "");
+	else
+		snprintf(whole, sizeof whole, "the peak is %.3f g\u2080 at %.2f s", col[COL_A][top], col[COL_T][top]);
 	snprintf(f->caption, sizeof f->caption,
 	         "Acceleration in units of g\u2080 = %.3f m/s\u00b2 (%s). (a) The burns, %s: as propellant burns at a "
-	         "constant thrust the acceleration grows, to %.3f g\u2080 at %.2f s, and drops at each burnout; the coast "
-	         "after the last burnout decelerates at %.3f g\u2080. (b) The whole flight: braking in the lower "
-	         "atmosphere on the way down reaches %.3f g\u2080 at %.2f s, %.1f times the ascent's peak, which is why "
-	         "the burns have their own axis.", AP_G0, method, win, n ? col[COL_A][up] : NAN,
-	         n ? col[COL_T][up] : NAN, b && n ? -col[COL_A][coast] : NAN, n ? col[COL_A][top] : NAN,
-	         n ? col[COL_T][top] : NAN, n ? col[COL_A][top] / col[COL_A][up] : NAN);
-	snprintf(f->alt, sizeof f->alt,
-	         "Acceleration: during the burns it peaks at %.3f g\u2080 at %.2f s; the coast decelerates at about "
-	         "%.3f g\u2080; braking on the way down peaks at %.3f g\u2080 at %.2f s.", n ? col[COL_A][up] : NAN,
-	         n ? col[COL_T][up] : NAN, b && n ? -col[COL_A][coast] : NAN, n ? col[COL_A][top] : NAN,
-	         n ? col[COL_T][top] : NAN);
+	         "constant thrust the acceleration grows, to %.3f g\u2080 at %.2f s, and drops at each burnout%s. (b) The "
+	         "whole flight: %s.", AP_G0, method, win, col[COL_A][up], col[COL_T][up], coast_s, whole);
+	snprintf(f->alt, sizeof f->alt, "Acceleration: during the burns it peaks at %.3f g\u2080 at %.2f s%s; over the "
+	         "whole flight %s.", col[COL_A][up], col[COL_T][up], coast_s, whole);
 	return 0;
 }
 
@@ -350,6 +363,7 @@ static int fig_mach_altitude(struct ap_figure *f, const struct ap_campaign *c, c
 	double *col[NCOLS];
 	struct ap_chart *ch;
 	size_t i, k = 0, n = tr->n, ku, kd;
+	char down[160], down_alt[128];
 
 	ap_figure_init(f, "mach-altitude", 1, 1, FIG_W, FIG_H1);
 	if (trace_columns(f, tr, col) != 0)
@@ -374,19 +388,24 @@ static int fig_mach_altitude(struct ap_figure *f, const struct ap_campaign *c, c
 	if (!isnan(r->apogee))
 		ap_chart_add_marker(ch, AP_MARK_POINT, tr->p[k].mach, r->apogee / 1000,
 		                    ap_figure_label(f, "apogee %.3f km", r->apogee / 1000), AP_VERMILLION);
+	snprintf(f->title, sizeof f->title, "Mach-altitude profile: altitude against Mach number (paper Fig. 4 (d))");
+	if (!n)
+		return 0;
 	ku = nearest_sample(tr, r->t_mach_max_up);
 	kd = nearest_sample(tr, r->t_mach_max_down);
-	snprintf(f->title, sizeof f->title, "Mach-altitude profile: altitude against Mach number (paper Fig. 4 (d))");
+	down[0] = down_alt[0] = '\0';
+	if (!isnan(r->apogee) && k + 1 < n && r->mach_max_down > 0) {
+		snprintf(down, sizeof down, "; it coasts to its apogee of %.3f km and, falling, reaches Mach %.3f at "
+		         "%.3f km", r->apogee / 1000, r->mach_max_down, tr->p[kd].h / 1000);
+		snprintf(down_alt, sizeof down_alt, "; on the descent it peaks at %.3f near %.3f km; the apogee is %.3f km",
+		         r->mach_max_down, tr->p[kd].h / 1000, r->apogee / 1000);
+	}
 	snprintf(f->caption, sizeof f->caption,
-	         "The ascent (blue) and the descent (vermillion) of the reference flight (%s). Climbing, the vehicle "
-	         "reaches Mach %.3f at %.3f km; it coasts to its apogee of %.3f km and, falling, reaches Mach %.3f at "
-	         "%.3f km before the lower atmosphere slows it. The kinks are the atmosphere table's rows: the speed "
-	         "of sound follows its temperature.", method, r->mach_max_up, n ? tr->p[ku].h / 1000 : NAN,
-	         r->apogee / 1000, r->mach_max_down, n ? tr->p[kd].h / 1000 : NAN);
-	snprintf(f->alt, sizeof f->alt,
-	         "Mach-altitude profile: on the ascent the Mach number peaks at %.3f near %.3f km; on the descent it "
-	         "peaks at %.3f near %.3f km; the apogee is %.3f km.", r->mach_max_up, n ? tr->p[ku].h / 1000 : NAN,
-	         r->mach_max_down, n ? tr->p[kd].h / 1000 : NAN, r->apogee / 1000);
+	         "The ascent (blue)%s of the reference flight (%s). Climbing, the vehicle reaches Mach %.3f at %.3f km%s. "
+	         "The kinks are the atmosphere table's rows: the speed of sound follows its temperature.",
+	         down[0] ? " and the descent (vermillion)" : "", method, r->mach_max_up, tr->p[ku].h / 1000, down);
+	snprintf(f->alt, sizeof f->alt, "Mach-altitude profile: on the ascent the Mach number peaks at %.3f near %.3f km%s.",
+	         r->mach_max_up, tr->p[ku].h / 1000, down_alt);
 	return 0;
 }
 
@@ -506,7 +525,7 @@ static int fig_stage_sweeps(struct ap_figure *f, const struct ap_campaign *c, co
 	size_t k, n = c->vehicle.nstages, used, steep;
 	double slope[AP_MAX_STAGES], *fx[AP_MAX_STAGES], *fy[AP_MAX_STAGES];
 	struct ap_chart *ch = &f->panel[0];
-	char list[512] = "";
+	char list[512] = "", letters[16];
 
 	if (n > sizeof colour / sizeof colour[0]) /* the chart's series: a scatter and a line per stage */
 		n = sizeof colour / sizeof colour[0];
@@ -528,6 +547,11 @@ static int fig_stage_sweeps(struct ap_figure *f, const struct ap_campaign *c, co
 			fy[k][0] = a + slope[k] * fx[k][0];
 			fy[k][1] = a + slope[k] * fx[k][1];
 		}
+		if (isnan(slope[k])) { /* fewer than two mass fractions: no line, no slope */
+			ap_chart_add_series(ch, AP_SERIES_SCATTER, ap_figure_label(f, "(%c) stage %zu, %s", (int)('a' + k),
+			                    k + 1, c->vehicle.stage[k].motor.name), x, y, s->n, colour[k]);
+			continue;
+		}
 		ap_chart_add_series(ch, AP_SERIES_SCATTER,
 		                    ap_figure_label(f, "(%c) stage %zu, %s: %s%.1f km per unit MR", (int)('a' + k), k + 1,
 		                                    c->vehicle.stage[k].motor.name, slope[k] < 0 ? MINUS : "",
@@ -535,7 +559,7 @@ static int fig_stage_sweeps(struct ap_figure *f, const struct ap_campaign *c, co
 		                    x, y, s->n, colour[k]);
 		used = strlen(list);
 		snprintf(list + used, sizeof list - used, "%s %.1f km on stage %zu (%s)",
-		         k ? (k + 1 == c->vehicle.nstages || k + 1 == sizeof colour / sizeof colour[0] ? " and" : ",") : "",
+		         used ? (k + 1 == c->vehicle.nstages || k + 1 == sizeof colour / sizeof colour[0] ? " and" : ",") : "",
 		         -slope[k], k + 1, c->vehicle.stage[k].motor.name);
 	}
 	n = k;
@@ -546,23 +570,32 @@ static int fig_stage_sweeps(struct ap_figure *f, const struct ap_campaign *c, co
 			                    AP_BLACK)->dashed = 1;
 	if (n > 1 && !isnan(slope[0]) && !isnan(slope[n - 1]) && slope[0] != 0)
 		ch->note = ap_figure_label(f, "per unit MR, stage %zu costs %.2f\u00d7 what stage 1 does", n, slope[n - 1] / slope[0]);
+	if (n > 1)
+		snprintf(letters, sizeof letters, "(a)\u2013(%c)", (int)('a' + n - 1));
+	else
+		snprintf(letters, sizeof letters, "(a)");
 	snprintf(f->title, sizeof f->title, "Stage sweeps: apogee against overall mass fraction, one stage at a time "
-	         "(paper Fig. 8 (a)%s)", n > 1 ? "\u2013(c)" : "");
+	         "(paper Fig. 8 %s)", letters);
 	snprintf(f->caption, sizeof f->caption,
 	         "Each stage's mass fraction varied alone, the others held at the reference vehicle's (%s), on one pair "
-	         "of axes. One unit of overall mass fraction is %.1f kg (the payload's mass) added at lift-off; it "
-	         "costs%s of apogee, on the fitted lines.", method, c->vehicle.payload, list);
-	if (n > 1 && !isnan(slope[0]) && slope[0] != 0) {
+	         "of axes. One unit of overall mass fraction is %.1f kg (the payload's mass) added at lift-off; %s%s.",
+	         method, c->vehicle.payload, list[0] ? "on the fitted lines it costs the apogee" :
+	         "no stage has two mass fractions to fit a line to", list);
+	if (n > 1 && !isnan(slope[0]) && !isnan(slope[n - 1]) && slope[0] != 0) {
 		used = strlen(f->caption);
 		snprintf(f->caption + used, sizeof f->caption - used,
 		         " Mass on stage %zu costs %.2f times what it costs on stage 1: it is carried, and accelerated, "
 		         "through every burn.", n, slope[n - 1] / slope[0]);
 	}
 	for (k = 1, steep = 0; k < n; k++)
-		if (slope[k] < slope[steep])
+		if (slope[k] < slope[steep] || isnan(slope[steep]))
 			steep = k;
-	snprintf(f->alt, sizeof f->alt, "Stage sweeps: apogee falls in a straight line as each stage gets heavier; per unit "
-	         "of overall mass fraction it loses%s; stage %zu's line is the steepest.", list, steep + 1);
+	if (list[0])
+		snprintf(f->alt, sizeof f->alt, "Stage sweeps: apogee falls in a straight line as each stage gets heavier; "
+		         "per unit of overall mass fraction it loses%s; stage %zu's line is the steepest.", list, steep + 1);
+	else
+		snprintf(f->alt, sizeof f->alt, "Stage sweeps: the apogee of each stage's sweep against overall mass "
+		         "fraction; no stage has two mass fractions to fit a line to.");
 	return 0;
 }
 
