@@ -7,11 +7,14 @@ AC_CONFIG_MACRO_DIR([m4])
 AC_CONFIG_HEADERS([config.h])
 AM_INIT_AUTOMAKE([-Wall -Werror foreign subdir-objects])
 AM_SILENT_RULES([yes])
-AM_PROG_AR
-LT_INIT([disable-shared])
 
+# The compiler and its system extensions come first: LT_INIT, AM_PROG_AR and every check
+# below compile test programs, and they must see the same feature macros as the build
+# (autoconf warns "AC_COMPILE_IFELSE was called before AC_USE_SYSTEM_EXTENSIONS" otherwise).
 AC_PROG_CC
 AC_USE_SYSTEM_EXTENSIONS
+AM_PROG_AR
+LT_INIT([disable-shared])
 
 # The core is C11; we ask for it explicitly rather than rely on the compiler default.
 CFLAGS="$CFLAGS -std=c11"
