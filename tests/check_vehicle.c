@@ -1,4 +1,5 @@
-/* check_vehicle.c: catalog units, the paper's mass model and vehicle definitions.
+/* check_vehicle.c: catalog units, the paper's mass model, vehicle definitions, motor
+ * names and specific impulse (Isp = I / (mp g0), g0 = 9.80665 m/s^2 by definition).
  * Expected numbers are hand calculations from MODEL.md's formulas and catalog figures:
  * mp = propellant_lbm * 0.453592, MR_max = loaded / burnout,
  * m0 = MR/(MR - 1) mp, mf = mp/(MR - 1). */
@@ -132,6 +133,99 @@ START_TEST(test_any_number_of_stages)
 }
 END_TEST
 
+START_TEST(test_set_mr_text)
+{
+	struct ap_vehicle v;
+	struct ap_diag d;
+
+	load(&v, "data/vehicles/pegasus-xl.ini");
+	/* the catalog's loaded / burnout masses: 35656/2408, 9520/824, 1966/243 */
+	ck_assert_int_eq(ap_vehicle_set_mr_text(&v, "max,max,half", &d), AP_OK);
+	tu_assert_rel(v.stage[0].mr, 35656.0 / 2408.0, 1e-15);
+	tu_assert_rel(v.stage[1].mr, 9520.0 / 824.0, 1e-15);
+	tu_assert_rel(v.stage[2].mr, 1966.0 / 243.0 / 2, 1e-15);
+	ck_assert_int_eq(ap_vehicle_set_mr_text(&v, " half , 10 ,8", &d), AP_OK);
+	tu_assert_rel(v.stage[0].mr, 35656.0 / 2408.0 / 2, 1e-15);
+	tu_assert_rel(v.stage[1].mr, 10, 0);
+	ck_assert_int_eq(ap_vehicle_set_mr_text(&v, "max,maxi,8", &d), AP_EINVAL);
+	ck_assert_msg(strstr(d.msg, "stage 2") && strstr(d.msg, "'maxi'"), "%s", d.msg);
+	ck_assert_int_eq(ap_vehicle_set_mr_text(&v, "max,max", &d), AP_EINVAL);
+	ck_assert_msg(strstr(d.msg, "2 mass fractions given"), "%s", d.msg);
+	ck_assert_int_eq(ap_vehicle_set_mr_text(&v, "max,,8", &d), AP_EINVAL);
+	ck_assert_int_eq(ap_vehicle_set_mr_text(&v, "15,max,max", &d), AP_EINVAL);
+	ck_assert_msg(strstr(d.msg, "exceeds the motor's maximum 14.8073"), "%s", d.msg);
+	/* unchanged after the errors */
+	tu_assert_rel(v.stage[1].mr, 10, 0);
+}
+END_TEST
+
+START_TEST(test_specific_impulse)
+{
+	struct ap_vehicle v;
+
+	load(&v, "data/vehicles/pegasus-xl.ini");
+	/* Isp = I / (mp g0) = 9,737,000 lbf s x 4.44822 / (33,121 lbm x 0.453592 x 9.80665):
+	 * 293.98 s, the catalog's lbf s / lbm figure 9,737,000 / 33,121 = 293.98 */
+	tu_assert_rel(ap_motor_isp(&v.stage[0].motor), 9737000 * 4.44822 / (33121 * 0.453592 * 9.80665), 1e-12);
+	tu_assert_abs(ap_motor_isp(&v.stage[0].motor), 9737000.0 / 33121.0, 0.01);
+	tu_assert_abs(ap_motor_isp(&v.stage[1].motor), 2518000.0 / 8650.0, 0.01);
+	tu_assert_abs(ap_motor_isp(&v.stage[2].motor), 491000.0 / 1699.0, 0.01);
+	ck_assert_int_eq(v.stage[2].motor.impulse_derived, 0);
+	/* a motor without a total impulse: 20,000 N x 10 s / (80 kg x 9.80665) */
+	load(&v, "tests/fixtures/single-stage.ini");
+	tu_assert_rel(v.stage[0].motor.total_impulse, 200000, 1e-15);
+	ck_assert_int_eq(v.stage[0].motor.impulse_derived, 1);
+	tu_assert_rel(ap_motor_isp(&v.stage[0].motor), 200000 / (80 * 9.80665), 1e-12);
+	ck_assert(v.stage[0].motor.length == 0);
+}
+END_TEST
+
+START_TEST(test_unit_case)
+{
+	struct ap_vehicle v;
+	struct ap_motor m;
+	struct ap_diag d;
+
+	load(&v, "tests/fixtures/unit-case.ini");
+	tu_assert_rel(v.payload, 100, 0);
+	tu_assert_rel(v.stage[0].motor.thrust, 20000, 1e-15);
+	tu_assert_rel(v.stage[0].motor.burn_time, 40, 0);
+	tu_assert_rel(v.stage[0].motor.m_prop, 350, 0);
+	tu_assert_rel(v.stage[0].motor.diameter, 0.6, 0);
+	ap_motor_init(&m, "x");
+	ck_assert_int_eq(ap_motor_set_key(&m, "propellant_LBM", "1", &d), AP_OK);
+	tu_assert_rel(m.m_prop, 0.453592, 1e-15);
+	ck_assert_int_eq(ap_motor_set_key(&m, "avg_thrust_kgf", "1", &d), AP_EINVAL);
+	ck_assert_msg(strstr(d.msg, "unknown unit 'kgf' (expected avg_thrust_lbf, avg_thrust_n or avg_thrust_kn"), "%s",
+	              d.msg);
+	ck_assert_int_eq(ap_motor_set_key(&m, "length_ft", "1", &d), AP_EINVAL);
+	ck_assert_msg(strstr(d.msg, "(expected length_in or length_m"), "%s", d.msg);
+}
+END_TEST
+
+START_TEST(test_motor_names)
+{
+	const char names[][64] = { "orion-38", "orion-50-xl", "orion-50s-xl" };
+	char found[8][64];
+	struct ap_motor m;
+	struct ap_diag d;
+
+	ck_assert_str_eq(ap_motor_nearest("orion-50", names, 3), "orion-50-xl");
+	ck_assert_str_eq(ap_motor_nearest("Orion-38", names, 3), "orion-38");
+	ck_assert_str_eq(ap_motor_nearest("orion50s", names, 3), "orion-50s-xl");
+	ck_assert_ptr_null(ap_motor_nearest("xyz", names, 3));
+	ck_assert_ptr_null(ap_motor_nearest("orion-50", names, 0));
+	ck_assert_uint_eq(ap_motor_catalog_names(tu_path("data/motors"), found, 8), 3);
+	ck_assert_str_eq(found[0], "orion-38");
+	ck_assert_str_eq(found[2], "orion-50s-xl");
+	ck_assert_int_eq(ap_motor_catalog_load(&m, tu_path("data/motors"), "orion-50", NULL, 0, &d), AP_EDATA);
+	ck_assert_msg(strstr(d.msg, "orion-50.ini does not exist; did you mean 'orion-50-xl'?") &&
+	              strstr(d.msg, "known motors: orion-38, orion-50-xl, orion-50s-xl"), "%s", d.msg);
+	ck_assert_int_eq(ap_motor_catalog_load(&m, tu_path("data/motors"), "orion-38", NULL, 0, &d), AP_OK);
+	ck_assert_str_eq(m.name, "Orion 38");
+}
+END_TEST
+
 static void expect_error(const char *rel, const char *n1, const char *n2)
 {
 	struct ap_vehicle v;
@@ -145,6 +239,9 @@ START_TEST(test_file_errors)
 {
 	expect_error("tests/fixtures/bad-key.ini", "bad-key.ini:5:", "unknown key 'paylod_lbm'");
 	expect_error("tests/fixtures/missing-motor.ini", "missing-motor.ini:10:", "orion-99.ini");
+	expect_error("tests/fixtures/misspelt-motor.ini", "misspelt-motor.ini:10: stage 2: no motor 'orion-50'",
+	             "did you mean 'orion-50-xl'?");
+	expect_error("tests/fixtures/bad-unit.ini", "bad-unit.ini:12:", "unknown unit 'kgf'");
 	expect_error("tests/fixtures/mr-too-high.ini", "mr-too-high.ini:8:", "exceeds the motor's maximum 8.0905");
 	expect_error("tests/fixtures/stage-gap.ini", "stage-gap.ini", "[stage 2] is missing");
 	expect_error("tests/fixtures/nothing-here.ini", "nothing-here.ini", "cannot open");
@@ -162,6 +259,10 @@ static Suite *vehicle_suite(void)
 	tcase_add_test(core, test_mass_model_at_maxima);
 	tcase_add_test(core, test_set_mr_half);
 	tcase_add_test(core, test_any_number_of_stages);
+	tcase_add_test(core, test_set_mr_text);
+	tcase_add_test(core, test_specific_impulse);
+	tcase_add_test(core, test_unit_case);
+	tcase_add_test(core, test_motor_names);
 	tcase_add_test(limits, test_set_mr_errors);
 	tcase_add_test(limits, test_file_errors);
 	suite_add_tcase(s, core);

@@ -77,7 +77,7 @@ expect 2 "v2.csv:$line: first column 1.1 is not greater than the previous row's"
 rm "$SCRATCH/data/aero/v2.csv"
 expect 2 "v2.csv: cannot open" "$APOGEE" fly --data-dir "$SCRATCH/data"
 rm "$SCRATCH/data/motors/orion-38.ini"
-expect 2 "orion-38.ini: cannot open" "$APOGEE" motors --data-dir "$SCRATCH/data"
+expect 2 "no motor 'orion-38': $SCRATCH/data/motors/orion-38.ini does not exist" "$APOGEE" motors --data-dir "$SCRATCH/data"
 
 # --- output that cannot be written: status 1, and nothing lost
 if [ -w /dev/full ]; then

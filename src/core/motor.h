@@ -10,7 +10,8 @@
 struct ap_motor {
 	char name[64];
 	double burn_time;     /* s */
-	double total_impulse; /* N s (0 when the catalog gives none) */
+	double total_impulse; /* N s; after ap_motor_finish, thrust x burn time when not given */
+	int impulse_derived;  /* 1: total_impulse is thrust x burn time, not a catalog figure */
 	double thrust;        /* N, burn-time average */
 	double m_loaded;      /* kg, loaded motor */
 	double m_prop;        /* kg, propellant */
@@ -19,7 +20,7 @@ struct ap_motor {
 	double m_other;       /* kg (0 when not given) */
 	double m_burnout;     /* kg, motor after burnout */
 	double diameter;      /* m */
-	double length;        /* m (0 when not given) */
+	double length;        /* m (0 when not given: unknown) */
 	unsigned set;         /* which keys were given (internal bookkeeping) */
 };
 
@@ -36,10 +37,37 @@ enum ap_status ap_motor_set_key(struct ap_motor *m, const char *key, const char 
  * (propellant and burnout below loaded). */
 enum ap_status ap_motor_check(const struct ap_motor *m, struct ap_diag *diag);
 
-/* Load the motor in section [motor] of 'path'. Errors read "path:line: ...". */
+/* ap_motor_check, then fill what the catalog may leave out: a total impulse not given is
+ * the average thrust times the burn time (impulse_derived = 1). */
+enum ap_status ap_motor_finish(struct ap_motor *m, struct ap_diag *diag);
+
+/* Load the motor in section [motor] of 'path' (checked and finished). Errors read
+ * "path:line: ...". */
 enum ap_status ap_motor_load(struct ap_motor *m, const char *path, struct ap_diag *diag);
 
 /* The largest physical stage mass fraction: loaded over burnout mass. */
 double ap_motor_mr_max(const struct ap_motor *m);
+
+/* Standard gravity, m/s^2: the g0 of a specific impulse in seconds by definition (and the
+ * catalog's lbf s/lbm), not the model's surface gravity AP_G0 = 9.820 (0.14 % apart). */
+#define AP_MOTOR_ISP_G0 9.80665
+
+/* Specific impulse in s: total impulse / (propellant mass x AP_MOTOR_ISP_G0); thrust x
+ * burn time stands in for a total impulse not given. This function can't fail. */
+double ap_motor_isp(const struct ap_motor *m);
+
+/* Load catalog motor 'name' from 'dir'/name.ini. A name with no such file is AP_EDATA
+ * naming the file, listing the catalog's names and 'nextra' names of 'extra' (e.g. a
+ * vehicle file's own [motor NAME] sections; may be NULL) and suggesting the nearest. */
+enum ap_status ap_motor_catalog_load(struct ap_motor *m, const char *dir, const char *name,
+                                     const char (*extra)[64], size_t nextra, struct ap_diag *diag);
+
+/* The catalog's motor names (the stems of 'dir'/ *.ini), sorted, into 'names' (at most
+ * 'max'). Returns how many, 0 when the folder cannot be read. */
+size_t ap_motor_catalog_names(const char *dir, char (*names)[64], size_t max);
+
+/* Of 'names' ('n'), the one nearest 'name' (edit distance ignoring case, where letters
+ * missing from 'name' cost least), or NULL when none is near. */
+const char *ap_motor_nearest(const char *name, const char (*names)[64], size_t n);
 
 #endif

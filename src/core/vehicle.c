@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #define MAX_INLINE_MOTORS AP_MAX_STAGES
 
@@ -61,15 +62,25 @@ static enum ap_status vehicle_key(struct load_ctx *c, const char *key, const cha
 		snprintf(v->atmosphere, sizeof v->atmosphere, "%s", value);
 	} else if (strcmp(key, "aero") == 0) {
 		snprintf(v->aero, sizeof v->aero, "%s", value);
-	} else if (strcmp(key, "payload_kg") == 0 || strcmp(key, "payload_lbm") == 0) {
+	} else if (strcasecmp(key, "payload_kg") == 0 || strcasecmp(key, "payload_lbm") == 0) {
+		if (strncmp(key, "payload_", 8) != 0)
+			return ap_diag_set(diag, AP_EDATA, "unknown key '%s' in [vehicle] (expected payload_kg or payload_lbm)",
+			                   key);
 		if (ap_parse_double(value, &x) != 0 || !(x > 0))
 			return ap_diag_set(diag, AP_EDATA, "%s: '%s' is not a positive mass", key, value);
-		v->payload = key[8] == 'k' ? x : x * AP_LBM_KG;
+		v->payload = tolower((unsigned char)key[8]) == 'k' ? x : x * AP_LBM_KG;
 		c->have_payload = 1;
-	} else if (strcmp(key, "reference_diameter_m") == 0 || strcmp(key, "reference_diameter_in") == 0) {
+	} else if (strcasecmp(key, "reference_diameter_m") == 0 || strcasecmp(key, "reference_diameter_in") == 0) {
+		if (strncmp(key, "reference_diameter_", 19) != 0)
+			return ap_diag_set(diag, AP_EDATA, "unknown key '%s' in [vehicle] (expected reference_diameter_in or "
+			                   "reference_diameter_m)", key);
 		if (ap_parse_double(value, &x) != 0 || !(x > 0))
 			return ap_diag_set(diag, AP_EDATA, "%s: '%s' is not a positive length", key, value);
-		c->ref_diameter = key[19] == 'm' ? x : x * AP_IN_M;
+		c->ref_diameter = tolower((unsigned char)key[19]) == 'm' ? x : x * AP_IN_M;
+	} else if (strncmp(key, "payload_", 8) == 0 || strncmp(key, "reference_diameter_", 19) == 0) {
+		return ap_diag_set(diag, AP_EDATA, "key '%s': unknown unit '%s' (expected %s; units in any case)", key,
+		                   key[0] == 'r' ? key + 19 : key + 8,
+		                   key[0] == 'p' ? "payload_kg or payload_lbm" : "reference_diameter_in or reference_diameter_m");
 	} else {
 		return ap_diag_set(diag, AP_EDATA,
 		                   "unknown key '%s' in [vehicle] (expected name, payload_kg, atmosphere, aero, "
@@ -151,18 +162,14 @@ static enum ap_status vehicle_handler(void *user, const char *section, const cha
 static enum ap_status resolve_motor(const struct load_ctx *c, const char *id, const char *motor_dir,
                                     struct ap_motor *out, struct ap_diag *diag)
 {
-	char path[4096];
 	size_t i;
 
 	for (i = 0; i < c->ninline; i++)
 		if (strcmp(c->inline_id[i], id) == 0) {
 			*out = c->inline_motor[i];
-			return ap_motor_check(out, diag) == AP_OK ? AP_OK : AP_EDATA;
+			return ap_motor_finish(out, diag) == AP_OK ? AP_OK : AP_EDATA;
 		}
-	if (strchr(id, '/') || id[0] == '.')
-		return ap_diag_set(diag, AP_EDATA, "motor '%s': a motor name may not contain '/' or start with '.'", id);
-	snprintf(path, sizeof path, "%s/%s.ini", motor_dir, id);
-	return ap_motor_load(out, path, diag);
+	return ap_motor_catalog_load(out, motor_dir, id, (const char (*)[64])c->inline_id, c->ninline, diag);
 }
 
 static enum ap_status build_stages(struct load_ctx *c, const char *path, const char *motor_dir,
@@ -273,6 +280,53 @@ enum ap_status ap_vehicle_set_mr(struct ap_vehicle *v, const double *mr, size_t 
 		s->t_burnout = t;
 	}
 	return AP_OK;
+}
+
+int ap_stage_mr_parse(const char *text, double mr_max, double *out)
+{
+	while (isspace((unsigned char)*text))
+		text++;
+	if (strncmp(text, "max", 3) == 0 || strncmp(text, "half", 4) == 0) {
+		const char *p = text + (text[0] == 'm' ? 3 : 4);
+
+		while (isspace((unsigned char)*p))
+			p++;
+		if (*p)
+			return -1;
+		*out = text[0] == 'm' ? mr_max : mr_max / 2;
+		return 0;
+	}
+	return ap_parse_double(text, out);
+}
+
+enum ap_status ap_vehicle_set_mr_text(struct ap_vehicle *v, const char *text, struct ap_diag *diag)
+{
+	char buf[1024], *item[AP_MAX_STAGES + 1], *c;
+	double mr[AP_MAX_STAGES];
+	size_t n = 1, i, len = strlen(text);
+
+	if (len >= sizeof buf)
+		return ap_diag_set(diag, AP_EINVAL, "list too long");
+	if (len == 0 || text[0] == ',' || text[len - 1] == ',' || strstr(text, ",,"))
+		return ap_diag_set(diag, AP_EINVAL, "'%s' is not a comma-separated list of numbers, 'max' or 'half'",
+		                   text);
+	strcpy(buf, text);
+	item[0] = buf;
+	for (c = buf; *c; c++)
+		if (*c == ',') {
+			*c = '\0';
+			if (n <= AP_MAX_STAGES)
+				item[n] = c + 1;
+			n++;
+		}
+	if (n != v->nstages)
+		return ap_diag_set(diag, AP_EINVAL, "%zu mass fractions given; the vehicle '%s' has %zu stage%s",
+		                   n, v->name, v->nstages, v->nstages == 1 ? "" : "s");
+	for (i = 0; i < n; i++)
+		if (ap_stage_mr_parse(item[i], v->stage[i].mr_max, &mr[i]) != 0)
+			return ap_diag_set(diag, AP_EINVAL, "stage %zu: '%s' is not a finite number, 'max' or 'half'",
+			                   i + 1, item[i]);
+	return ap_vehicle_set_mr(v, mr, n, diag);
 }
 
 enum ap_status ap_vehicle_set_payload(struct ap_vehicle *v, double kg, struct ap_diag *diag)

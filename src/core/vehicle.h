@@ -49,6 +49,17 @@ enum ap_status ap_vehicle_load(struct ap_vehicle *v, const char *path, const cha
 enum ap_status ap_vehicle_set_mr(struct ap_vehicle *v, const double *mr, size_t n,
                                  struct ap_diag *diag);
 
+/* One mass fraction as a user writes it: a number, 'max' (the motor's maximum 'mr_max')
+ * or 'half' (half of it). Returns 0 and sets '*out', or -1 if 'text' is none of these.
+ * The value is not range-checked (ap_vehicle_set_mr does that). */
+int ap_stage_mr_parse(const char *text, double mr_max, double *out);
+
+/* Set every stage's mass fraction from 'text', a comma-separated list with one item per
+ * stage, each as ap_stage_mr_parse reads it ("14.5,max,half"). Errors are AP_EINVAL
+ * naming the item (a malformed list, a wrong count, a value out of range); on error 'v'
+ * is unchanged. */
+enum ap_status ap_vehicle_set_mr_text(struct ap_vehicle *v, const char *text, struct ap_diag *diag);
+
 /* Set the payload mass; it must be finite and > 0. On error 'v' is unchanged. */
 enum ap_status ap_vehicle_set_payload(struct ap_vehicle *v, double kg, struct ap_diag *diag);
 
