@@ -10,10 +10,10 @@ static const struct command {
 	int (*run)(int argc, char **argv);
 	const char *summary;
 } commands[] = {
-	{ "motors", cmd_motors, "the motor catalog in SI and each stage's maximum mass fraction" },
+	{ "motors", cmd_motors, "the motors in SI, their specific impulse and maximum mass fractions" },
 	{ "fly", cmd_fly, "one flight: the paper's flight summary, --json, --csv trace" },
 	{ "sweep", cmd_sweep, "a grid of stage mass fractions: best flight and apogee range" },
-	{ "converge", cmd_converge, "apogee and apogee time against the time step" },
+	{ "converge", cmd_converge, "apogee and apogee time against the time step (or dopri5's tolerance)" },
 	{ "interactive", cmd_interactive, "the paper's own question-and-answer run" },
 	{ "report", cmd_report, "every study and figure: index.html, report.pdf, data (the main job)" },
 };

@@ -42,7 +42,35 @@ enum {
 
 #define CLI_NCOMMON_OPTS 13
 
-/* The help text for CLI_COMMON_LONGOPTS. */
+/* The help text for CLI_COMMON_LONGOPTS, in parts a command may pick from when it takes
+ * an option with another meaning (converge's --dt LIST and --rtol LIST). */
+#define CLI_HELP_HEAD "Model options:\n"
+#define CLI_HELP_VEHICLE \
+	"      --vehicle FILE    vehicle definition (default: pegasus-xl, the paper's); a bare\n" \
+	"                        name is looked up in the data folder's vehicles/\n" \
+	"      --data-dir DIR    data folder (motors/, vehicles/, atmosphere/, aero/)\n" \
+	"      --payload KG      payload mass in kg (default: the vehicle's, 3000)\n"
+#define CLI_HELP_DT \
+	"      --dt S            time step of euler and rk4 in seconds (default 0.01)\n"
+#define CLI_HELP_T_MAX \
+	"      --t-max S         stop the flight at S seconds (default: run to impact)\n"
+#define CLI_HELP_MODEL \
+	"      --no-drag         switch drag off\n" \
+	"      --gravity MODEL   inverse-square (default) or uniform (g0 everywhere)\n"
+#define CLI_HELP_METHOD \
+	"      --method M        euler (default, the paper's), rk4 (fixed step) or dopri5\n" \
+	"                        (adaptive Dormand-Prince 5(4))\n"
+#define CLI_HELP_TOL \
+	"      --rtol R, --atol A  dopri5's relative and absolute (m, m/s) tolerances\n" \
+	"                        (default 1e-9 and 1e-6)\n"
+#define CLI_HELP_ATOL \
+	"      --atol A          dopri5's absolute tolerance (m, m/s; default: rtol x 1e-3)\n"
+#define CLI_HELP_ATMOSPHERE \
+	"      --atmosphere A    paper (the vehicle's table, default), us1976 (the U.S.\n" \
+	"                        Standard Atmosphere 1976, 0-1000 km) or a table's name\n" \
+	"      --density-interp I  linear (default) or log: interpolate log(density) in a table\n"
+#define CLI_HELP_HELP \
+	"      --help            show this help and exit\n"
 extern const char cli_common_help[];
 
 struct cli_common {
@@ -91,6 +119,10 @@ int cli_threads(const char *arg, unsigned *out);
 /* Parse a comma-separated list of at most 'max' finite numbers; returns the count or
  * -1 after printing the error. */
 int cli_number_list(const char *name, const char *arg, double *out, int max);
+
+/* The data folder: --data-dir, else $APOGEE_DATA_DIR, else the share folder's data/.
+ * Prints the error and returns -1 if it is not a folder. */
+int cli_data_dir(char *out, size_t size, const struct cli_common *c);
 
 /* Find the data folder, load the vehicle, its tables, and apply --payload and --mr.
  * Prints the error and returns EXIT_USAGE on failure, EXIT_OK on success. */

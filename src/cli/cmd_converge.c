@@ -16,16 +16,20 @@ static const double default_rtols[] = { 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-1
 static int usage(void)
 {
 	printf("Usage: apogee converge [OPTION]...\n"
-	       "Fly one vehicle with each time step of a list and print apogee and apogee time\n"
-	       "against the step, with the change from the previous step (the paper's Fig. 3).\n\n"
-	       "  --dt LIST         comma-separated time steps in seconds\n"
+	       "Fly one vehicle with each time step of a list (euler, rk4) or each tolerance (dopri5)\n"
+	       "and print apogee and apogee time against it, with the change from the previous\n"
+	       "point (the paper's Fig. 3).\n\n"
+	       "  --dt LIST         euler and rk4: comma-separated time steps in seconds\n"
 	       "                    (default 1,0.5,0.2,0.1,0.05,0.02,0.01,0.005)\n"
-	       "  --rtol LIST       with --method dopri5: relative tolerances instead\n"
-	       "                    (default 1e-4,...,1e-12; atol = rtol x 1e-3)\n"
-	       "  --mr A,B,C        stage mass fractions (default: the vehicle's)\n"
-	       "  --json            print {\"points\": [{\"dt_s\", \"apogee_m\", \"t_apogee_s\", \"steps\"}]}\n"
+	       "  --rtol LIST       dopri5: comma-separated relative tolerances, each flown with\n"
+	       "                    atol = rtol x 1e-3 (default 1e-4,1e-5,...,1e-12)\n"
+	       "  --mr A,B,C        stage mass fractions, each a number, 'max' or 'half'\n"
+	       "                    (default: the vehicle's)\n"
+	       "  --json            print {\"points\": [{\"dt_s\" (or \"rtol\"), \"apogee_m\",\n"
+	       "                    \"t_apogee_s\", \"steps\", \"rhs_evals\"}]}\n"
 	       "  --csv FILE        also write the points to FILE\n\n%s",
-	       cli_common_help);
+	       CLI_HELP_HEAD CLI_HELP_VEHICLE CLI_HELP_T_MAX CLI_HELP_MODEL CLI_HELP_METHOD CLI_HELP_ATMOSPHERE
+	       CLI_HELP_HELP);
 	return cli_finish_stdout(EXIT_OK);
 }
 
@@ -97,6 +101,8 @@ int cmd_converge(int argc, char **argv)
 				if (!(dts[i] > 0) || (opt == OPT_RTOL && dts[i] >= 1))
 					return cli_usage_error("%s: %g must be positive%s", name, dts[i],
 					                       opt == OPT_RTOL ? " and below 1" : " (a time step in s)");
+		} else if (opt == OPT_ATOL) {
+			return cli_usage_error("converge: --atol is not an option here: each rtol is flown with atol = rtol x 1e-3");
 		} else if (opt == OPT_JSON) {
 			json = 1;
 		} else if (opt == OPT_CSV) {

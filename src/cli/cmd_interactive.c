@@ -17,12 +17,10 @@ static int usage(void)
 	       "Ask for the stage mass fraction ranges, the step, the time step and the maximum time,\n"
 	       "as the paper's program does, then fly them. Answers are read from standard input, a\n"
 	       "terminal or a pipe. A range is 'MIN MAX' or one value; 'half' and 'max' are allowed.\n"
-	       "An empty max time runs each flight to impact.\n\n"
-	       "  --vehicle FILE    vehicle definition (default: pegasus-xl)\n"
-	       "  --data-dir DIR    data folder\n"
-	       "  --payload KG      payload mass in kg\n"
-	       "  --no-drag, --gravity MODEL   model switches, as for 'apogee fly'\n"
-	       "  --help            show this help and exit\n");
+	       "An empty max time runs each flight to impact. The time step and the maximum time are\n"
+	       "asked, so there is no --dt or --t-max here.\n\n%s",
+	       CLI_HELP_HEAD CLI_HELP_VEHICLE CLI_HELP_MODEL CLI_HELP_METHOD CLI_HELP_TOL CLI_HELP_ATMOSPHERE
+	       CLI_HELP_HELP);
 	return cli_finish_stdout(EXIT_OK);
 }
 
@@ -64,17 +62,6 @@ static int bad_answer(const struct prompter *p, const char *msg)
 	return EXIT_USAGE;
 }
 
-static int parse_value(const char *text, double mr_max, double *out)
-{
-	if (strcmp(text, "max") == 0)
-		*out = mr_max;
-	else if (strcmp(text, "half") == 0)
-		*out = mr_max / 2;
-	else if (ap_parse_double(text, out) != 0)
-		return -1;
-	return 0;
-}
-
 /* Ask stage 'i''s range "MIN MAX" or "VALUE" into lo/hi. Returns 0 or an exit code. */
 static int ask_range(struct prompter *p, const struct ap_stage *s, size_t i, double *lo, double *hi)
 {
@@ -86,8 +73,8 @@ static int ask_range(struct prompter *p, const struct ap_stage *s, size_t i, dou
 		if (ask(p, q) != 0)
 			return EXIT_USAGE;
 		n = sscanf(p->line, "%127s %127s %7s", a, b, extra);
-		if (n < 1 || n > 2 || parse_value(a, s->mr_max, lo) != 0 ||
-		    (n == 2 && parse_value(b, s->mr_max, hi) != 0)) {
+		if (n < 1 || n > 2 || ap_stage_mr_parse(a, s->mr_max, lo) != 0 ||
+		    (n == 2 && ap_stage_mr_parse(b, s->mr_max, hi) != 0)) {
 			snprintf(msg, sizeof msg, "stage %zu: '%s' is not 'MIN MAX' or one value", i + 1, p->line);
 		} else {
 			if (n == 1)
@@ -188,6 +175,9 @@ int cmd_interactive(int argc, char **argv)
 	while ((opt = cli_getopt(argc, argv, "", longopts)) != -1) {
 		if (opt == OPT_HELP)
 			return usage();
+		if (opt == OPT_DT || opt == OPT_T_MAX)
+			return cli_usage_error("interactive: %s is asked for, not an option here",
+			                       opt == OPT_DT ? "the time step" : "the maximum time");
 		if (opt == '?' || cli_common_option(&c, opt, optarg) != 1)
 			return EXIT_USAGE;
 	}

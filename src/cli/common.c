@@ -17,24 +17,8 @@
 
 const char *cli_command = NULL;
 
-const char cli_common_help[] =
-	"Model options:\n"
-	"      --vehicle FILE    vehicle definition (default: pegasus-xl, the paper's); a bare\n"
-	"                        name is looked up in the data folder's vehicles/\n"
-	"      --data-dir DIR    data folder (motors/, vehicles/, atmosphere/, aero/)\n"
-	"      --payload KG      payload mass in kg (default: the vehicle's, 3000)\n"
-	"      --dt S            Euler time step in seconds (default 0.01)\n"
-	"      --t-max S         stop the flight at S seconds (default: run to impact)\n"
-	"      --no-drag         switch drag off\n"
-	"      --gravity MODEL   inverse-square (default) or uniform (g0 everywhere)\n"
-	"      --method M        euler (default, the paper's), rk4 (fixed step) or dopri5\n"
-	"                        (adaptive Dormand-Prince 5(4))\n"
-	"      --rtol R, --atol A  dopri5's relative and absolute (m, m/s) tolerances\n"
-	"                        (default 1e-9 and 1e-6)\n"
-	"      --atmosphere A    paper (the vehicle's table, default), us1976 (the U.S.\n"
-	"                        Standard Atmosphere 1976, 0-1000 km) or a table's name\n"
-	"      --density-interp I  linear (default) or log: interpolate log(density) in a table\n"
-	"      --help            show this help and exit\n";
+const char cli_common_help[] = CLI_HELP_HEAD CLI_HELP_VEHICLE CLI_HELP_DT CLI_HELP_T_MAX CLI_HELP_MODEL
+	CLI_HELP_METHOD CLI_HELP_TOL CLI_HELP_ATMOSPHERE CLI_HELP_HELP;
 
 void cli_error(const char *fmt, ...)
 {
@@ -244,7 +228,7 @@ const char *cli_share_dir(void)
 	return share;
 }
 
-static int find_data_dir(char *out, size_t size, const struct cli_common *c)
+int cli_data_dir(char *out, size_t size, const struct cli_common *c)
 {
 	const char *env = getenv("APOGEE_DATA_DIR");
 
@@ -276,11 +260,9 @@ int cli_model_load(struct cli_model *m, const struct cli_common *c)
 {
 	char motors[4200], path[4200], vehicles[4200];
 	struct ap_diag d;
-	double mr[AP_MAX_STAGES];
-	int n;
 
 	memset(m, 0, sizeof *m);
-	if (find_data_dir(m->data_dir, sizeof m->data_dir, c) != 0)
+	if (cli_data_dir(m->data_dir, sizeof m->data_dir, c) != 0)
 		return EXIT_USAGE;
 	snprintf(vehicles, sizeof vehicles, "%s/vehicles", m->data_dir);
 	cli_named_file(m->vehicle_path, sizeof m->vehicle_path, vehicles, c->vehicle ? c->vehicle : "pegasus-xl");
@@ -303,14 +285,10 @@ int cli_model_load(struct cli_model *m, const struct cli_common *c)
 		goto fail;
 	if (!isnan(c->payload) && ap_vehicle_set_payload(&m->vehicle, c->payload, &d) != AP_OK)
 		goto fail;
-	if (c->mr) {
-		n = cli_number_list("--mr", c->mr, mr, AP_MAX_STAGES);
-		if (n < 0) {
-			cli_model_free(m);
-			return EXIT_USAGE;
-		}
-		if (ap_vehicle_set_mr(&m->vehicle, mr, (size_t)n, &d) != AP_OK)
-			goto fail;
+	if (c->mr && ap_vehicle_set_mr_text(&m->vehicle, c->mr, &d) != AP_OK) {
+		cli_usage_error("--mr: %s", d.msg);
+		cli_model_free(m);
+		return EXIT_USAGE;
 	}
 	return EXIT_OK;
 fail:
