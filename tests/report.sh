@@ -12,7 +12,7 @@ unset DISPLAY WAYLAND_DISPLAY
 unset SOURCE_DATE_EPOCH
 
 OUT="$SCRATCH/paper"
-expect 0 "wrote $OUT/index.html" "$APOGEE" report -o "$OUT" --format png,pdf,svg
+expect 0 "wrote $OUT/ (index.html, " "$APOGEE" report -o "$OUT" --format png,pdf,svg
 
 # --- the files
 for f in index.html report.css report.pdf data/summary.json data/trajectory.csv data/sweep.csv \

@@ -6,6 +6,8 @@
 #include "cli.h"
 #include "report.h"
 
+#include <dirent.h>
+#include <limits.h>
 #include <math.h>
 #include <signal.h>
 #include <stdlib.h>
@@ -22,7 +24,7 @@ static void on_signal(int sig)
 
 static int usage(void)
 {
-	printf("Usage: apogee report [REPORT.ini] [-o DIR] [--format LIST] [--self-contained]\n"
+	printf("Usage: apogee report [REPORT.ini] [OPTION]...\n"
 	       "Run every study of a report definition and write the report: DIR/index.html, the\n"
 	       "figures (figures/*.png, and .pdf/.svg with --format), report.pdf and data/ (the\n"
 	       "trajectory and sweep CSVs, summary.json). The default definition is the paper's\n"
@@ -32,13 +34,23 @@ static int usage(void)
 	       "  -o, --output DIR      the report folder (default: reports/out/NAME)\n"
 	       "      --format LIST     figure formats: png (always), pdf, svg; e.g. png,pdf,svg\n"
 	       "      --self-contained  one index.html with the CSS inline and the PNGs as data URIs\n"
-	       "      --method M        override the definition's method: euler, rk4 or dopri5\n"
-	       "      --atmosphere A    override its atmosphere: paper (the vehicle's table), us1976\n"
-	       "      --density-interp I  override its table interpolation: linear or log\n"
 	       "      --data-dir DIR    data folder (motors/, vehicles/, atmosphere/, aero/, reference/)\n"
 	       "      --threads N       flights flown at once (default: the number of processors)\n"
-	       "      --quiet           no progress bar or timing on stderr\n"
-	       "      --help            show this help and exit\n");
+	       "      --quiet           no progress bar or summary on stderr\n"
+	       "      --help            show this help and exit\n\n"
+	       "Overrides of the definition's [report] keys (every study uses them):\n"
+	       "      --vehicle FILE    vehicle (a path, or a name in the data folder's vehicles/)\n"
+	       "      --payload KG      payload mass in kg (payload_kg)\n"
+	       "      --mr A,B,C        the reference flight's mass fractions, each a number, 'max'\n"
+	       "                        or 'half' (mass_fractions)\n"
+	       "      --method M        euler, rk4 or dopri5 (method)\n"
+	       "      --dt S            time step of euler and rk4 in seconds (dt_s)\n"
+	       "      --rtol R, --atol A  dopri5's tolerances (rtol, atol)\n"
+	       "      --t-max S         stop each flight at S seconds\n"
+	       "      --no-drag         switch drag off (drag = off)\n"
+	       "      --gravity MODEL   inverse-square or uniform (gravity)\n"
+	       "      --atmosphere A    paper (the vehicle's table), us1976 or a table's name (atmosphere)\n"
+	       "      --density-interp I  linear or log (density_interp)\n");
 	return cli_finish_stdout(EXIT_OK);
 }
 
@@ -61,19 +73,33 @@ static int parse_formats(const char *arg, int *pdf, int *svg)
 	return EXIT_OK;
 }
 
+/* The model options given on the command line, in the order given, as "--opt value"
+ * pairs for the reproducing command. */
+#define MAX_OVERRIDES 16
+
 struct run_args {
-	const char *def_arg, *out, *formats, *data_dir, *method, *atmosphere, *density;
+	const char *def_arg, *out, *formats, *data_dir;
 	int pdf, svg, self_contained, quiet;
 	unsigned threads;
+	struct cli_common over;          /* the overrides, parsed and checked */
+	unsigned given;                  /* bit (opt - OPT_VEHICLE): that option was given */
+	const char *arg_name[MAX_OVERRIDES], *arg_value[MAX_OVERRIDES];
+	size_t nargs;
 };
+
+#define GIVEN(a, opt) (((a)->given >> ((opt) - OPT_VEHICLE)) & 1u)
 
 static void command_text(char *buf, size_t size, const struct run_args *a)
 {
-	snprintf(buf, size, "apogee report%s%s%s%s%s%s%s%s%s%s%s%s%s", a->def_arg ? " " : "", a->def_arg ? a->def_arg : "",
-	         a->out ? " -o " : "", a->out ? a->out : "", a->formats ? " --format " : "",
-	         a->formats ? a->formats : "", a->self_contained ? " --self-contained" : "",
-	         a->method ? " --method " : "", a->method ? a->method : "", a->atmosphere ? " --atmosphere " : "",
-	         a->atmosphere ? a->atmosphere : "", a->density ? " --density-interp " : "", a->density ? a->density : "");
+	size_t len, i;
+
+	len = (size_t)snprintf(buf, size, "apogee report%s%s%s%s%s%s%s", a->def_arg ? " " : "",
+	                       a->def_arg ? a->def_arg : "", a->out ? " -o " : "", a->out ? a->out : "",
+	                       a->formats ? " --format " : "", a->formats ? a->formats : "",
+	                       a->self_contained ? " --self-contained" : "");
+	for (i = 0; i < a->nargs && len < size; i++)
+		len += (size_t)snprintf(buf + len, size - len, " --%s%s%s", a->arg_name[i], a->arg_value[i] ? " " : "",
+		                        a->arg_value[i] ? a->arg_value[i] : "");
 }
 
 /* The atmospheres the verification compares: the definition's table (or the vehicle's,
@@ -105,21 +131,74 @@ fail:
 	return EXIT_USAGE;
 }
 
-/* Command-line overrides of the definition's model settings. */
-static int apply_overrides(const struct run_args *a, struct ap_campaign_def *def)
+/* Command-line overrides of the definition's [report] keys (checked when parsed). */
+static void apply_overrides(const struct run_args *a, struct ap_campaign_def *def)
 {
-	if (a->method && ap_method_parse(a->method, &def->opts.method) != 0)
-		return cli_usage_error("--method: '%s' is not a method (expected euler, rk4 or dopri5)", a->method);
-	if (a->atmosphere) {
-		if (!a->atmosphere[0] || strchr(a->atmosphere, '/') || a->atmosphere[0] == '.')
-			return cli_usage_error("--atmosphere: '%s' is not an atmosphere", a->atmosphere);
-		snprintf(def->atmosphere, sizeof def->atmosphere, "%s", a->atmosphere);
+	const struct cli_common *o = &a->over;
+
+	if (GIVEN(a, OPT_VEHICLE))
+		snprintf(def->vehicle, sizeof def->vehicle, "%s", o->vehicle);
+	if (GIVEN(a, OPT_PAYLOAD))
+		def->payload = o->payload;
+	if (GIVEN(a, OPT_MR))
+		snprintf(def->mr, sizeof def->mr, "%s", o->mr);
+	if (GIVEN(a, OPT_METHOD))
+		def->opts.method = o->opts.method;
+	if (GIVEN(a, OPT_DT))
+		def->opts.dt = o->opts.dt;
+	if (GIVEN(a, OPT_T_MAX))
+		def->opts.t_max = o->opts.t_max;
+	if (GIVEN(a, OPT_RTOL))
+		def->opts.rtol = o->opts.rtol;
+	if (GIVEN(a, OPT_ATOL))
+		def->opts.atol = o->opts.atol;
+	if (GIVEN(a, OPT_NO_DRAG))
+		def->opts.drag = 0;
+	if (GIVEN(a, OPT_GRAVITY))
+		def->opts.gravity = o->opts.gravity;
+	if (GIVEN(a, OPT_ATMOSPHERE))
+		snprintf(def->atmosphere, sizeof def->atmosphere, "%s", o->atmosphere);
+	if (GIVEN(a, OPT_DENSITY_INTERP))
+		def->log_density = o->log_density;
+}
+
+/* The vehicle to load: an override as given; the definition's own relative to its folder. */
+static void vehicle_path(char *out, size_t size, const struct run_args *a, const struct ap_campaign_def *def)
+{
+	const char *slash = strrchr(def->path, '/');
+	size_t len = strlen(def->vehicle);
+
+	snprintf(out, size, "%s", def->vehicle);
+	if (GIVEN(a, OPT_VEHICLE) || !slash || def->vehicle[0] == '/')
+		return;
+	if (strchr(def->vehicle, '/')) {
+		/* a relative vehicle path is relative to the definition's folder */
+		snprintf(out, size, "%.*s/%s", (int)(slash - def->path), def->path, def->vehicle);
+	} else if (len > 4 && strcmp(def->vehicle + len - 4, ".ini") == 0) {
+		/* so is a file name beside it ("vehicle = my-rocket.ini") */
+		snprintf(out, size, "%.*s/%s", (int)(slash - def->path), def->path, def->vehicle);
+		if (access(out, F_OK) != 0)
+			snprintf(out, size, "%s", def->vehicle);
 	}
-	if (a->density) {
-		if (strcmp(a->density, "linear") != 0 && strcmp(a->density, "log") != 0)
-			return cli_usage_error("--density-interp: '%s' (expected linear or log)", a->density);
-		def->log_density = strcmp(a->density, "log") == 0;
+}
+
+/* The definition's mass fractions ('max' and 'half' allowed) set on the loaded vehicle,
+ * and written back as numbers for the campaign. */
+static int apply_mr(struct cli_model *m, const struct run_args *a, struct ap_campaign_def *def)
+{
+	struct ap_diag d;
+	size_t i, len = 0;
+
+	if (!def->mr[0])
+		return EXIT_OK;
+	if (ap_vehicle_set_mr_text(&m->vehicle, def->mr, &d) != AP_OK) {
+		if (GIVEN(a, OPT_MR))
+			return cli_usage_error("--mr: %s", d.msg);
+		cli_error("%s: mass_fractions: %s", def->path, d.msg);
+		return EXIT_USAGE;
 	}
+	for (i = 0; i < m->vehicle.nstages && len < sizeof def->mr; i++)
+		len += (size_t)snprintf(def->mr + len, sizeof def->mr - len, "%s%.17g", i ? "," : "", m->vehicle.stage[i].mr);
 	return EXIT_OK;
 }
 
@@ -136,6 +215,83 @@ static int load_reference(struct ap_reference *ref, const struct ap_campaign_def
 	return EXIT_OK;
 }
 
+static int compare_str(const void *a, const void *b)
+{
+	return strcmp(a, b);
+}
+
+/* Count the files of 'dir' (not recursing); 'stems' gets the number of distinct names
+ * without their extension, 'exts' the extensions seen, sorted ("pdf/png/svg").
+ * Returns -1 if 'dir' cannot be read. */
+static int count_files(const char *dir, int *stems, char *exts, size_t esize)
+{
+	char seen[64][64], ext[8][16];
+	struct dirent *e;
+	DIR *d = opendir(dir);
+	int n = 0, ns = 0, ne = 0, k;
+	const char *dot;
+	size_t len = 0, stem;
+
+	exts[0] = '\0';
+	if (!d)
+		return -1;
+	while ((e = readdir(d)) != NULL) {
+		if (e->d_name[0] == '.')
+			continue;
+		n++;
+		dot = strrchr(e->d_name, '.');
+		stem = dot ? (size_t)(dot - e->d_name) : strlen(e->d_name);
+		for (k = 0; k < ns && (strlen(seen[k]) != stem || strncmp(seen[k], e->d_name, stem) != 0); k++)
+			;
+		if (k == ns && ns < 64)
+			snprintf(seen[ns++], sizeof seen[0], "%.*s", (int)stem, e->d_name);
+		for (k = 0; dot && k < ne && strcmp(ext[k], dot + 1) != 0; k++)
+			;
+		if (dot && k == ne && ne < 8)
+			snprintf(ext[ne++], sizeof ext[0], "%s", dot + 1);
+	}
+	closedir(d);
+	qsort(ext, (size_t)ne, sizeof ext[0], compare_str);
+	for (k = 0; k < ne && len < esize; k++)
+		len += (size_t)snprintf(exts + len, esize - len, "%s%s", k ? "/" : "", ext[k]);
+	*stems = ns;
+	return n;
+}
+
+/* The closing line: the report folder as an absolute path, what it holds, the time. */
+static void print_written(const char *out, double seconds)
+{
+	char dir[PATH_MAX + 8], cwd[PATH_MAX], sub[PATH_MAX + 16], exts[64], top[256], when[64];
+	const char *names[] = { "index.html", "report.css", "report.pdf" };
+	int nfig, stems, ndata, dummy;
+	size_t i, len = 0;
+	size_t olen = strlen(out);
+
+	if (out[0] != '/' && getcwd(cwd, sizeof cwd))
+		snprintf(dir, sizeof dir, "%s/%s", strcmp(cwd, "/") ? cwd : "", out);
+	else
+		snprintf(dir, sizeof dir, "%s", out);
+	if (olen && out[olen - 1] == '/')
+		dir[strlen(dir) - 1] = '\0';
+	top[0] = '\0';
+	for (i = 0; i < sizeof names / sizeof names[0]; i++) {
+		snprintf(sub, sizeof sub, "%s/%s", dir, names[i]);
+		if (access(sub, F_OK) == 0)
+			len += (size_t)snprintf(top + len, sizeof top - len, "%s%s", len ? ", " : "", names[i]);
+	}
+	snprintf(sub, sizeof sub, "%s/figures", dir);
+	nfig = count_files(sub, &stems, exts, sizeof exts);
+	if (nfig > 0)
+		len += (size_t)snprintf(top + len, sizeof top - len, "%s%d figure%s in %s", len ? ", " : "", stems,
+		                        stems == 1 ? "" : "s", exts);
+	snprintf(sub, sizeof sub, "%s/data", dir);
+	ndata = count_files(sub, &dummy, exts, sizeof exts);
+	if (ndata > 0)
+		snprintf(top + len, sizeof top - len, "%s%d data file%s", len ? ", " : "", ndata, ndata == 1 ? "" : "s");
+	cli_format_duration(when, sizeof when, seconds);
+	fprintf(stderr, "apogee: wrote %s/ (%s) in %s\n", dir, top, when);
+}
+
 static int run(const struct run_args *a)
 {
 	static struct ap_campaign camp;
@@ -148,7 +304,7 @@ static int run(const struct run_args *a)
 	struct cli_model m;
 	struct cli_progress prog;
 	struct ap_diag d;
-	char path[4300], reports[4200], out[4300], tdir[4300], cmd[8192], software[64], index[4400], when[64], vehicle[8400];
+	char path[4300], reports[4200], out[4300], tdir[4300], cmd[8192], software[64], index[4400], vehicle[8400];
 	int st;
 
 	snprintf(reports, sizeof reports, "%s/reports", cli_share_dir());
@@ -157,28 +313,17 @@ static int run(const struct run_args *a)
 		cli_error("%s", d.msg);
 		return EXIT_USAGE;
 	}
-	if ((st = apply_overrides(a, &def)) != EXIT_OK)
-		return st;
+	apply_overrides(a, &def);
 	cli_common_init(&c);
-	c.vehicle = def.vehicle;
+	vehicle_path(vehicle, sizeof vehicle, a, &def);
+	c.vehicle = vehicle;
 	c.atmosphere = def.atmosphere[0] ? def.atmosphere : NULL;
 	c.log_density = def.log_density;
-	if (strchr(def.vehicle, '/') && def.vehicle[0] != '/' && strrchr(def.path, '/')) {
-		/* a relative vehicle path is relative to the definition's folder */
-		snprintf(vehicle, sizeof vehicle, "%.*s/%s", (int)(strrchr(def.path, '/') - def.path), def.path,
-		         def.vehicle);
-		c.vehicle = vehicle;
-	} else if (!strchr(def.vehicle, '/') && strlen(def.vehicle) > 4 &&
-	           strcmp(def.vehicle + strlen(def.vehicle) - 4, ".ini") == 0 && strrchr(def.path, '/')) {
-		/* so is a file name beside it ("vehicle = my-rocket.ini") */
-		snprintf(vehicle, sizeof vehicle, "%.*s/%s", (int)(strrchr(def.path, '/') - def.path), def.path,
-		         def.vehicle);
-		if (access(vehicle, F_OK) == 0)
-			c.vehicle = vehicle;
-	}
 	c.data_dir = a->data_dir;
 	if ((st = cli_model_load(&m, &c)) != EXIT_OK)
 		return st;
+	if ((st = apply_mr(&m, a, &def)) != EXIT_OK)
+		goto out;
 	if (def.reference[0] && (st = load_reference(&ref, &def, m.data_dir)) != EXIT_OK)
 		goto out;
 	if (def.verify && (st = verification_atmospheres(&m, &vtable, &vus, &atms)) != EXIT_OK)
@@ -211,10 +356,8 @@ static int run(const struct run_args *a)
 		st = EXIT_FAIL;
 		goto out;
 	}
-	if (!a->quiet) {
-		cli_format_duration(when, sizeof when, cli_now() - prog.t_start);
-		fprintf(stderr, "apogee: wrote %s in %s\n", index, when);
-	}
+	if (!a->quiet)
+		print_written(out, cli_now() - prog.t_start);
 	st = cli_finish_stdout(EXIT_OK);
 out:
 	ap_campaign_free(&camp);
@@ -226,6 +369,20 @@ out:
 	return st;
 }
 
+/* A model option of the definition's: checked by the common parser, recorded for the
+ * reproducing command. Returns EXIT_OK or EXIT_USAGE. */
+static int override_option(struct run_args *a, int opt, const char *name, const char *arg)
+{
+	if (cli_common_option(&a->over, opt, arg) != 1)
+		return EXIT_USAGE;
+	a->given |= 1u << (opt - OPT_VEHICLE);
+	if (a->nargs < MAX_OVERRIDES) {
+		a->arg_name[a->nargs] = name;
+		a->arg_value[a->nargs++] = arg;
+	}
+	return EXIT_OK;
+}
+
 int cmd_report(int argc, char **argv)
 {
 	static const struct option longopts[] = {
@@ -235,16 +392,27 @@ int cmd_report(int argc, char **argv)
 		{ "data-dir", required_argument, NULL, OPT_DATA_DIR },
 		{ "threads", required_argument, NULL, OPT_THREADS },
 		{ "quiet", no_argument, NULL, OPT_QUIET },
+		{ "vehicle", required_argument, NULL, OPT_VEHICLE },
+		{ "payload", required_argument, NULL, OPT_PAYLOAD },
+		{ "mr", required_argument, NULL, OPT_MR },
 		{ "method", required_argument, NULL, OPT_METHOD },
+		{ "dt", required_argument, NULL, OPT_DT },
+		{ "t-max", required_argument, NULL, OPT_T_MAX },
+		{ "rtol", required_argument, NULL, OPT_RTOL },
+		{ "atol", required_argument, NULL, OPT_ATOL },
+		{ "no-drag", no_argument, NULL, OPT_NO_DRAG },
+		{ "gravity", required_argument, NULL, OPT_GRAVITY },
 		{ "atmosphere", required_argument, NULL, OPT_ATMOSPHERE },
 		{ "density-interp", required_argument, NULL, OPT_DENSITY_INTERP },
 		{ "help", no_argument, NULL, OPT_HELP },
 		{ NULL, 0, NULL, 0 }
 	};
-	struct run_args a;
+	static struct run_args a;
+	const struct option *lo;
 	int opt;
 
 	memset(&a, 0, sizeof a);
+	cli_common_init(&a.over);
 	a.threads = cli_default_threads();
 	while ((opt = cli_getopt(argc, argv, "o:", longopts)) != -1) {
 		switch (opt) {
@@ -262,11 +430,16 @@ int cmd_report(int argc, char **argv)
 		case OPT_YES: a.self_contained = 1; break;
 		case OPT_DATA_DIR: a.data_dir = optarg; break;
 		case OPT_QUIET: a.quiet = 1; break;
-		case OPT_METHOD: a.method = optarg; break;
-		case OPT_ATMOSPHERE: a.atmosphere = optarg; break;
-		case OPT_DENSITY_INTERP: a.density = optarg; break;
 		case OPT_THREADS:
 			if (cli_threads(optarg, &a.threads) != 0)
+				return EXIT_USAGE;
+			break;
+		case OPT_VEHICLE: case OPT_PAYLOAD: case OPT_MR: case OPT_METHOD: case OPT_DT: case OPT_T_MAX:
+		case OPT_RTOL: case OPT_ATOL: case OPT_NO_DRAG: case OPT_GRAVITY: case OPT_ATMOSPHERE:
+		case OPT_DENSITY_INTERP:
+			for (lo = longopts; lo->val != opt; lo++)
+				;
+			if (override_option(&a, opt, lo->name, lo->has_arg ? optarg : NULL) != EXIT_OK)
 				return EXIT_USAGE;
 			break;
 		default: return EXIT_USAGE;
