@@ -112,6 +112,7 @@ tests_check_verify_LDADD = $(TEST_LIBS)
 SHELL_TESTS = \
 	tests/cli-commands.sh \
 	tests/cli-errors.sh \
+	tests/cli-options.sh \
 	tests/report.sh
 TESTS = $(check_PROGRAMS) $(SHELL_TESTS)
 AM_TESTS_ENVIRONMENT = \
