@@ -135,8 +135,9 @@ want = "index.html, report.css, report.pdf, %d figures in %s, %d data files" % (
 sys.exit(0 if m and m.group(1) == out and m.group(2) == want else 1)
 PY
 # a relative -o is printed absolute
-(cd "$SCRATCH" && "$APOGEE" report "$SMALL" -o rel 2>"$SCRATCH/err" >/dev/null) || fail "report -o rel"
-grep -q "^apogee: wrote /.*/rel/ (" "$SCRATCH/err" || fail "a relative folder is not printed absolute: $(cat "$SCRATCH/err")"
+(cd "$SCRATCH" && "$APOGEE" report "$SMALL" -o ./rel 2>"$SCRATCH/err" >/dev/null) || fail "report -o ./rel"
+grep -qF "apogee: wrote $(cd "$SCRATCH" && pwd -P)/rel/ (" "$SCRATCH/err" ||
+	fail "a relative folder is not printed absolute: $(cat "$SCRATCH/err")"
 
 # --- every report-definition key is documented: in the README's table and in paper.ini
 # (the keys are the definition loader's own list, from its unknown-key messages)

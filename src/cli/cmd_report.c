@@ -264,9 +264,11 @@ static void print_written(const char *out, double seconds)
 	char dir[PATH_MAX + 8], cwd[PATH_MAX], sub[PATH_MAX + 16], exts[64], top[256], when[64];
 	const char *names[] = { "index.html", "report.css", "report.pdf" };
 	int nfig, stems, ndata, dummy;
-	size_t i, len = 0;
-	size_t olen = strlen(out);
+	size_t i, len = 0, olen;
 
+	while (out[0] == '.' && out[1] == '/') /* "./x": the same folder as "x" */
+		out += 2;
+	olen = strlen(out);
 	if (out[0] != '/' && getcwd(cwd, sizeof cwd))
 		snprintf(dir, sizeof dir, "%s/%s", strcmp(cwd, "/") ? cwd : "", out);
 	else
