@@ -116,6 +116,7 @@ tests_check_verify_LDADD = $(TEST_LIBS)
 SHELL_TESTS = \
 	tests/cli-commands.sh \
 	tests/cli-errors.sh \
+	tests/cli-options.sh \
 	tests/report.sh \
 	tests/report-layout.sh \
 	tests/report-css.sh
