@@ -118,6 +118,133 @@ START_TEST(test_labels)
 }
 END_TEST
 
+/* Negative tick labels carry the minus sign U+2212 (UTF-8 e2 88 92), never a hyphen. */
+START_TEST(test_minus_sign)
+{
+	struct ap_ticks t;
+	char buf[64];
+
+	ck_assert_int_eq(ap_ticks_linear(-6000, 4000, 6, &t), 0);
+	ap_ticks_label(&t, -2000, buf, sizeof buf);
+	ck_assert_str_eq(buf, "\xe2\x88\x92" "2000");
+	ck_assert_int_eq(ap_ticks_linear(-1, 1, 6, &t), 0);
+	ap_ticks_label(&t, -0.5, buf, sizeof buf);
+	ck_assert_str_eq(buf, "\xe2\x88\x92" "0.5");
+	ck_assert_ptr_null(strchr(buf, '-'));
+	ap_ticks_label(&t, 0.5, buf, sizeof buf);
+	ck_assert_str_eq(buf, "0.5");
+	/* log labels: superscript minus U+207B */
+	ck_assert_int_eq(ap_ticks_log(1e-3, 1, &t), 0);
+	ap_ticks_label(&t, 1e-2, buf, sizeof buf);
+	ck_assert_str_eq(buf, "10\xe2\x81\xbb\xc2\xb2");
+}
+END_TEST
+
+/* After ap_ticks_fit: the axis still covers the data, carries no more than 'slack' of the
+ * span as empty room on each side, its ticks lie inside it on a 1-2-5 grid, and there are
+ * at least two. */
+static void check_fit_linear(double lo, double hi, double slack)
+{
+	struct ap_ticks t;
+	size_t i;
+
+	ck_assert_int_eq(ap_ticks_linear(lo, hi, 6, &t), 0);
+	ap_ticks_fit(&t, lo, hi, slack, slack);
+	ck_assert_msg(t.lo <= lo && t.hi >= hi, "[%g, %g] does not cover [%g, %g]", t.lo, t.hi, lo, hi);
+	ck_assert_msg(lo - t.lo <= slack * (hi - lo) * (1 + 1e-9) && t.hi - hi <= slack * (hi - lo) * (1 + 1e-9),
+	              "[%g, %g] has more than %g of [%g, %g] as room", t.lo, t.hi, slack, lo, hi);
+	ck_assert_msg(t.n >= 2 && t.n <= 10, "%zu ticks for [%g, %g]", t.n, lo, hi);
+	ck_assert(is_125(t.step));
+	for (i = 0; i < t.n; i++) {
+		double v = ap_ticks_value(&t, i), q = v / t.step;
+
+		ck_assert_msg(v >= t.lo - 1e-9 * t.step && v <= t.hi + 1e-9 * t.step, "tick %g outside [%g, %g]", v,
+		              t.lo, t.hi);
+		ck_assert_msg(fabs(q - floor(q + 0.5)) < 1e-6, "tick %g is not a multiple of %g", v, t.step);
+	}
+	/* no tick of the grid left out: one more step on either side leaves the axis */
+	ck_assert(ap_ticks_value(&t, 0) - t.step < t.lo - 1e-9 * t.step);
+	ck_assert(ap_ticks_value(&t, t.n - 1) + t.step > t.hi + 1e-9 * t.step);
+}
+
+static void check_fit_log(double lo, double hi, double slack)
+{
+	struct ap_ticks t;
+	double span = log10(hi / lo);
+	size_t i;
+
+	ck_assert_int_eq(ap_ticks_log(lo, hi, &t), 0);
+	ap_ticks_fit(&t, lo, hi, slack, slack);
+	ck_assert(t.lo <= lo * (1 + 1e-12) && t.hi >= hi * (1 - 1e-12));
+	/* never a decade of room past the data */
+	ck_assert_msg(log10(lo / t.lo) < 1 && log10(t.hi / hi) < 1, "[%g, %g] for [%g, %g]", t.lo, t.hi, lo, hi);
+	/* and no more than 'slack' of the span where two decade ticks fit inside the data */
+	if (span >= 2 + 2 * slack * span)
+		ck_assert_msg(log10(lo / t.lo) <= slack * span + 1e-9 && log10(t.hi / hi) <= slack * span + 1e-9,
+		              "[%g, %g] for [%g, %g]", t.lo, t.hi, lo, hi);
+	ck_assert(t.n >= 2);
+	for (i = 0; i < t.n; i++) {
+		double v = ap_ticks_value(&t, i), e = log10(v);
+
+		ck_assert(v >= t.lo * (1 - 1e-9) && v <= t.hi * (1 + 1e-9));
+		ck_assert(fabs(e - floor(e + 0.5)) < 1e-9);
+	}
+}
+
+START_TEST(test_fit)
+{
+	struct ap_ticks t;
+	unsigned seed = 11;
+	int k;
+
+	/* by hand: -4300..3260 on ticks of 2000 is -6000..4000; with 5 % room allowed both
+	 * ends come in (1700 and 740 are more than 378), leaving -4000, -2000, 0, 2000, and
+	 * four ticks take the finer step 1000: -4000..3000, eight ticks */
+	ck_assert_int_eq(ap_ticks_linear(-4300, 3260, 6, &t), 0);
+	ck_assert_double_eq(t.lo, -6000);
+	ap_ticks_fit(&t, -4300, 3260, 0.05, 0.05);
+	ck_assert_double_eq(t.lo, -4300);
+	ck_assert_double_eq(t.hi, 3260);
+	ck_assert_double_eq(t.step, 1000);
+	ck_assert_uint_eq(t.n, 8);
+	ck_assert_double_eq(ap_ticks_value(&t, 0), -4000);
+	/* 0..1145 on 0..1200: 55 is within 5 % of 1145 (57.25), so the tick end stays */
+	ck_assert_int_eq(ap_ticks_linear(0, 1145, 6, &t), 0);
+	ap_ticks_fit(&t, 0, 1145, 0.05, 0.05);
+	ck_assert_double_eq(t.hi, 1200);
+	ck_assert_uint_eq(t.n, 7);
+	/* the convergence axis 0.005..1.17 s: 10^-3..10^1, both ends come in, 10^-2..10^0 stay */
+	ck_assert_int_eq(ap_ticks_log(0.005, 1.17, &t), 0);
+	ap_ticks_fit(&t, 0.005, 1.17, 0.05, 0.05);
+	ck_assert(t.lo == 0.005 && t.hi == 1.17 && t.n == 3);
+	tu_assert_rel(ap_ticks_value(&t, 0), 0.01, 1e-12);
+	/* within one decade a log axis keeps its decades: 2..8 on 1..10 */
+	ck_assert_int_eq(ap_ticks_log(2, 8, &t), 0);
+	ap_ticks_fit(&t, 2, 8, 0.05, 0.05);
+	ck_assert(t.lo == 1 && t.hi == 10 && t.n == 2);
+	/* slack 0: the end is the data's */
+	ck_assert_int_eq(ap_ticks_linear(0.3, 9.7, 6, &t), 0);
+	ap_ticks_fit(&t, 0.3, 9.7, 0, 0);
+	ck_assert(t.lo == 0.3 && t.hi == 9.7);
+	for (k = 0; k < 5000; k++) {
+		double a, b, scale, slack;
+
+		seed = seed * 1664525u + 1013904223u;
+		scale = pow(10, (double)(seed % 13) - 6);
+		seed = seed * 1664525u + 1013904223u;
+		a = ((double)(seed % 200001) - 100000) / 1000 * scale;
+		seed = seed * 1664525u + 1013904223u;
+		b = a + ((double)(seed % 100000) + 1) / 1000 * scale;
+		slack = (double)(k % 4) * 0.04;
+		check_fit_linear(a, b, slack);
+		seed = seed * 1664525u + 1013904223u;
+		a = pow(10, ((double)(seed % 4000) - 2000) / 100);
+		seed = seed * 1664525u + 1013904223u;
+		check_fit_log(a, a * pow(10, ((double)(seed % 2000) + 1) / 100), slack);
+	}
+}
+END_TEST
+
 START_TEST(test_fit_line)
 {
 	double x[] = { 1, 2, 3, 4, 5 }, y[5], yn[5], a, b, r2;
@@ -153,6 +280,8 @@ static Suite *ticks_suite(void)
 	tcase_add_test(core, test_linear_invariants);
 	tcase_add_test(core, test_log_ticks);
 	tcase_add_test(core, test_labels);
+	tcase_add_test(core, test_minus_sign);
+	tcase_add_test(core, test_fit);
 	tcase_add_test(core, test_fit_line);
 	tcase_add_test(limits, test_linear_rejects);
 	suite_add_tcase(s, core);

@@ -42,6 +42,7 @@ int ap_ticks_linear(double min, double max, int target, struct ap_ticks *t)
 				t->step = step;
 				t->n = (size_t)n;
 				t->decimals = e < 0 ? -e : 0;
+				t->first = lo;
 			}
 		}
 	}
@@ -67,14 +68,65 @@ int ap_ticks_log(double min, double max, struct ap_ticks *t)
 	t->lo = pow(10, d0);
 	t->hi = pow(10, d1);
 	t->n = (size_t)((d1 - d0) / per + 0.5) + 1;
+	t->first = t->lo;
 	return 0;
+}
+
+/* The ticks of 't' inside [lo, hi] on its grid (multiples of the step, in decades on a
+ * log axis): the first one and how many. */
+static void ticks_inside(const struct ap_ticks *t, double lo, double hi, double *first, size_t *n)
+{
+	double a = t->log ? log10(lo) : lo, b = t->log ? log10(hi) : hi;
+	double k0 = ceil(a / t->step - 1e-9), k1 = floor(b / t->step + 1e-9);
+
+	*first = t->log ? pow(10, k0 * t->step) : k0 * t->step;
+	*n = k1 >= k0 ? (size_t)(k1 - k0 + 0.5) + 1 : 0;
+}
+
+void ap_ticks_fit(struct ap_ticks *t, double min, double max, double slack_lo, double slack_hi)
+{
+	double span, lo = t->lo, hi = t->hi, first, step, mant;
+	size_t n;
+
+	if (t->n == 0 || !(max > min) || (t->log && !(min > 0)))
+		return;
+	span = t->log ? log10(max / min) : max - min;
+	/* and never a whole decade of room (ticks every few decades can leave more) */
+	if ((t->log ? log10(min / t->lo) : min - t->lo) > slack_lo * span || (t->log && log10(min / t->lo) >= 1))
+		lo = min;
+	if ((t->log ? log10(t->hi / max) : t->hi - max) > slack_hi * span || (t->log && log10(t->hi / max) >= 1))
+		hi = max;
+	ticks_inside(t, lo, hi, &first, &n);
+	if (t->log && n < 2)
+		return; /* a decade of room beats an axis with one label */
+	t->lo = lo;
+	t->hi = hi;
+	t->first = first;
+	t->n = n;
+	if (t->log || n >= 5)
+		return;
+	/* the next finer step of 1, 2, 5 x 10^k: 5 -> 2, 2 -> 1, 1 -> 0.5 */
+	mant = t->step / pow(10, floor(log10(t->step) + 1e-9));
+	step = t->step / (fabs(mant - 5) < 1e-6 ? 2.5 : 2);
+	{
+		struct ap_ticks finer = *t;
+
+		finer.step = step;
+		ticks_inside(&finer, lo, hi, &first, &n);
+		if (n <= 8) {
+			t->step = step;
+			t->first = first;
+			t->n = n;
+			t->decimals = step < 1 ? (int)ceil(-log10(step) - 1e-9) : 0;
+		}
+	}
 }
 
 double ap_ticks_value(const struct ap_ticks *t, size_t i)
 {
 	if (t->log)
-		return pow(10, log10(t->lo) + (double)i * t->step);
-	return t->lo + (double)i * t->step;
+		return pow(10, log10(t->first) + (double)i * t->step);
+	return t->first + (double)i * t->step;
 }
 
 void ap_ticks_label(const struct ap_ticks *t, double x, char *buf, size_t size)
@@ -88,7 +140,7 @@ void ap_ticks_label(const struct ap_ticks *t, double x, char *buf, size_t size)
 	if (!t->log) {
 		if (fabs(x) < t->step * 1e-9)
 			x = 0; /* no "-0" */
-		snprintf(buf, size, "%.*f", t->decimals, x);
+		snprintf(buf, size, "%s%.*f", x < 0 ? "\u2212" : "", t->decimals, fabs(x));
 		return;
 	}
 	e = (int)floor(log10(x) + 0.5);
