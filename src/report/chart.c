@@ -1,10 +1,15 @@
-/* chart.c: drawing line and scatter charts with Cairo (see chart.h). */
+/* chart.c: drawing line and scatter charts with Cairo (see chart.h). A chart is drawn in
+ * four steps: the furniture (title, axis labels, grid, ticks); the data (series and marker
+ * shapes), on 'cr' and into an occupancy grid of one cell per user unit; the placement of
+ * every label, the legend and the note in free space measured against that grid; and
+ * then those texts, last and without halos, so no label covers data. */
 #include <config.h>
 
 #include "chart.h"
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define TITLE_SIZE 14.0
@@ -12,6 +17,15 @@
 #define TICK_SIZE 10.5
 #define NOTE_SIZE 10.5
 #define PAD 8.0
+#define CLEAR 1.5        /* room between a label and the data, user units */
+#define INSET 2.0        /* room between a label and the frame */
+#define APART 2.0        /* room between two labels */
+#define SCAN 2.0         /* the step of the free-place search */
+#define POINT_R 6.6      /* a marked point's circle with its stroke */
+#define TEXT_RATIO 4.6   /* WCAG AA asks 4.5:1 of text; the margin survives 8-bit rounding */
+#define LINE_RATIO 3.0   /* WCAG's 3:1 for graphics, for series on the dark theme */
+
+/* --- colours and themes ----------------------------------------------------------------- */
 
 void ap_colour_rgb(enum ap_colour c, double rgb[3])
 {
@@ -25,13 +39,81 @@ void ap_colour_rgb(enum ap_colour c, double rgb[3])
 	rgb[2] = (v & 0xff) / 255.0;
 }
 
-static void set_colour(cairo_t *cr, enum ap_colour c, double alpha)
+static double linear(double c)
 {
-	double rgb[3];
+	return c <= 0.04045 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4);
+}
 
-	ap_colour_rgb(c, rgb);
+double ap_colour_luminance(const double rgb[3])
+{
+	return 0.2126 * linear(rgb[0]) + 0.7152 * linear(rgb[1]) + 0.0722 * linear(rgb[2]);
+}
+
+double ap_colour_contrast(const double a[3], const double b[3])
+{
+	double la = ap_colour_luminance(a), lb = ap_colour_luminance(b);
+
+	return (fmax(la, lb) + 0.05) / (fmin(la, lb) + 0.05);
+}
+
+/* 'rgb' mixed towards black or white (whichever 'bg' is further from) until it reaches
+ * 'ratio' against 'bg'; at worst it becomes black or white. */
+static void mix_readable(const double in[3], const double bg[3], double ratio, double rgb[3])
+{
+	double to = ap_colour_luminance(bg) > 0.18 ? 0 : 1;
+	int k, i;
+
+	for (k = 0; k <= 100; k++) {
+		for (i = 0; i < 3; i++)
+			rgb[i] = in[i] + (to - in[i]) * k / 100.0;
+		if (ap_colour_contrast(rgb, bg) >= ratio)
+			return;
+	}
+}
+
+void ap_colour_readable(enum ap_colour c, const double bg[3], double ratio, double rgb[3])
+{
+	double in[3];
+
+	ap_colour_rgb(c, in);
+	mix_readable(in, bg, ratio, rgb);
+}
+
+struct theme {
+	double bg[3], text[3], tick[3], muted[3], grid[3], frame[3], rule[3];
+	int dark;
+};
+
+static const struct theme light_theme = {
+	{ 1, 1, 1 }, { 0.1, 0.1, 0.1 }, { 0.2, 0.2, 0.2 }, { 0.4, 0.4, 0.4 },
+	{ 0.88, 0.88, 0.88 }, { 0.3, 0.3, 0.3 }, { 0.75, 0.75, 0.75 }, 0
+};
+/* the report page's dark background is #16181b; the charts sit a step lighter on it */
+static const struct theme dark_theme = {
+	{ 0.114, 0.125, 0.141 }, { 0.91, 0.91, 0.92 }, { 0.80, 0.81, 0.82 }, { 0.66, 0.67, 0.69 },
+	{ 0.24, 0.255, 0.28 }, { 0.60, 0.62, 0.65 }, { 0.40, 0.42, 0.45 }, 1
+};
+
+void ap_chart_background(const struct ap_chart_style *style, double rgb[3])
+{
+	memcpy(rgb, (style && style->dark ? &dark_theme : &light_theme)->bg, 3 * sizeof *rgb);
+}
+
+/* The colour a series or marker line is drawn in: the palette's, lightened on dark. */
+static void line_rgb(const struct theme *th, enum ap_colour c, double rgb[3])
+{
+	if (th->dark)
+		ap_colour_readable(c, th->bg, LINE_RATIO, rgb);
+	else
+		ap_colour_rgb(c, rgb);
+}
+
+static void set_rgb(cairo_t *cr, const double rgb[3], double alpha)
+{
 	cairo_set_source_rgba(cr, rgb[0], rgb[1], rgb[2], alpha);
 }
+
+/* --- building a chart ---------------------------------------------------------------------- */
 
 void ap_chart_init(struct ap_chart *c, const char *title, const char *xlabel, const char *ylabel)
 {
@@ -65,6 +147,8 @@ struct ap_marker *ap_chart_add_marker(struct ap_chart *c, enum ap_marker_kind ki
 	*m = (struct ap_marker){ kind, x, y, label, colour };
 	return m;
 }
+
+/* --- axis ranges ---------------------------------------------------------------------------- */
 
 static int usable(double v, int log) { return isfinite(v) && (!log || v > 0); }
 
@@ -105,59 +189,55 @@ static void data_span(const struct ap_chart *c, int which, double *lo, double *h
 		*hi = ax->max;
 }
 
-static double frac(const struct ap_ticks *t, double v);
-
-/* Whether a drawn point (a scatter point or a marked point) would sit within 1.5 % of
- * the axis span from its low (side 0) or high (side 1) end, on the frame. */
-static int point_near_edge(const struct ap_chart *c, int which, const struct ap_ticks *t, int side)
+/* Whether a drawn point (a scatter point or a marked point) lies within 1.5 % of 'span'
+ * (decades on a log axis) of the axis end 'end', where the frame would cut it. */
+static int point_near(const struct ap_chart *c, int which, double end, double span)
 {
+	int log = (which ? &c->y : &c->x)->log;
 	size_t i, k;
 
+#define NEAR(v) (usable(v, log) && fabs(log ? log10((v) / end) : (v) - end) < 0.015 * span)
 	for (i = 0; i < c->nseries; i++) {
 		const struct ap_series *s = &c->series[i];
 
-		for (k = 0; s->kind != AP_SERIES_LINE && k < s->n; k++) {
-			double v = which ? s->y[k] : s->x[k];
-
-			if (usable(v, (which ? &c->y : &c->x)->log) && fabs(frac(t, v) - side) < 0.015)
+		for (k = 0; s->kind != AP_SERIES_LINE && k < s->n; k++)
+			if (NEAR(which ? s->y[k] : s->x[k]))
 				return 1;
-		}
 	}
-	for (i = 0; i < c->nmarkers; i++) {
-		double v = which ? c->marker[i].y : c->marker[i].x;
-
-		if (c->marker[i].kind == AP_MARK_POINT && usable(v, (which ? &c->y : &c->x)->log) &&
-		    fabs(frac(t, v) - side) < 0.015)
+	for (i = 0; i < c->nmarkers; i++)
+		if (c->marker[i].kind == AP_MARK_POINT && NEAR(which ? c->marker[i].y : c->marker[i].x))
 			return 1;
-	}
+#undef NEAR
 	return 0;
 }
 
-static int make_ticks(const struct ap_axis *ax, double lo, double hi, struct ap_ticks *t)
+/* 'v' moved by 'f' of 'span' (decades on a log axis). */
+static double shift(double v, double f, double span, int log)
 {
-	return ax->log ? ap_ticks_log(lo, hi, t) : ap_ticks_linear(lo, hi, 6, t);
+	return log ? v * pow(10, f * span) : v + f * span;
 }
 
+/* The axis: nice ticks over the data, with 3 % of room where a point would sit on the
+ * frame; an automatic end whose tick lies more than 6 % of the span past the data comes
+ * in to 1.5 % (or the points' 3 %) past it, and an explicit end is exactly its value. */
 static int axis_ticks(const struct ap_chart *c, int which, struct ap_ticks *t)
 {
 	const struct ap_axis *ax = which ? &c->y : &c->x;
-	struct ap_ticks padded;
-	double lo, hi, pad;
+	int auto_lo = !isfinite(ax->min), auto_hi = !isfinite(ax->max), rc;
+	double lo, hi, span, plo, phi;
 
 	data_span(c, which, &lo, &hi);
-	if (!(hi > lo) || make_ticks(ax, lo, hi, t) != 0)
+	if (!(hi > lo) || (ax->log && !(lo > 0)))
 		return -1;
-	/* room for a point that would sit on the frame, on the automatic sides only, unless
-	 * the room would cost three quarters of the axis again */
-	pad = 0.03 * (ax->log ? log10(hi / lo) : hi - lo);
-	if (!isfinite(ax->min) && point_near_edge(c, which, t, 0))
-		lo = ax->log ? lo / pow(10, pad) : lo - pad;
-	if (!isfinite(ax->max) && point_near_edge(c, which, t, 1))
-		hi = ax->log ? hi * pow(10, pad) : hi + pad;
-	if (make_ticks(ax, lo, hi, &padded) == 0 &&
-	    (ax->log ? log10(padded.hi / padded.lo) <= 1.75 * log10(t->hi / t->lo)
-	             : padded.hi - padded.lo <= 1.75 * (t->hi - t->lo)))
-		*t = padded;
+	span = ax->log ? log10(hi / lo) : hi - lo;
+	plo = auto_lo && point_near(c, which, lo, span) ? 0.03 : 0;
+	phi = auto_hi && point_near(c, which, hi, span) ? 0.03 : 0;
+	rc = ax->log ? ap_ticks_log(shift(lo, -plo, span, 1), shift(hi, phi, span, 1), t)
+	             : ap_ticks_linear(shift(lo, -plo, span, 0), shift(hi, phi, span, 0), 6, t);
+	if (rc != 0)
+		return -1;
+	ap_ticks_fit(t, shift(lo, auto_lo ? -fmax(plo, 0.015) : 0, span, ax->log),
+	             shift(hi, auto_hi ? fmax(phi, 0.015) : 0, span, ax->log), auto_lo ? 0.06 : 0, auto_hi ? 0.06 : 0);
 	return 0;
 }
 
@@ -178,92 +258,196 @@ double ap_chart_py(const struct ap_chart_layout *l, double y)
 	return l->bottom - frac(&l->yt, y) * (l->bottom - l->top);
 }
 
-static void font(cairo_t *cr, double size, int bold)
+/* --- text ---------------------------------------------------------------------------------- */
+
+/* One drawing of one chart. */
+struct draw {
+	cairo_t *cr;
+	const struct ap_chart *c;
+	struct ap_chart_layout *l;
+	const struct theme *th;
+	const struct ap_chart_style *style;
+	double size;                /* the current font */
+	int bold;
+	unsigned *sat;              /* the occupancy grid's summed-area table, or NULL */
+	int gw, gh;                 /* its cells: one per user unit over the plot area */
+	int soft;                   /* the fallback search: covering data costs, not forbids */
+};
+
+static void font(struct draw *d, double size, int bold)
 {
-	cairo_select_font_face(cr, AP_CHART_FONT, CAIRO_FONT_SLANT_NORMAL,
+	cairo_select_font_face(d->cr, AP_CHART_FONT, CAIRO_FONT_SLANT_NORMAL,
 	                       bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-	cairo_set_font_size(cr, size);
+	cairo_set_font_size(d->cr, size);
+	d->size = size;
+	d->bold = bold;
 }
 
-/* Show 'text' with its anchor at (x, y): ax/ay 0 = left/top, 0.5 = centre, 1 = right/bottom. */
-static void text_at(cairo_t *cr, const char *text, double x, double y, double ax, double ay)
+/* 'in' with the hyphen of a negative number ("-341" at the start or after a space, '(',
+ * '[', '=', ',' or '/') typeset as the minus sign U+2212. Only ASCII bytes are looked
+ * at, so UTF-8 passes through whole. */
+static void typeset(const char *in, char *out, size_t size)
 {
-	cairo_text_extents_t e;
-	cairo_font_extents_t f;
+	size_t o = 0;
+	const char *p;
 
-	cairo_text_extents(cr, text, &e);
-	cairo_font_extents(cr, &f);
-	cairo_move_to(cr, x - ax * e.x_advance, y - ay * (f.ascent + f.descent) + f.ascent);
-	cairo_show_text(cr, text);
+	for (p = in; *p && o + 4 < size; p++) {
+		int num = p[1] >= '0' && p[1] <= '9';
+
+		if (*p == '-' && (num || (p[1] == '.' && p[2] >= '0' && p[2] <= '9')) &&
+		    (p == in || strchr(" ([=,/", p[-1]))) {
+			memcpy(out + o, "\u2212", 3);
+			o += 3;
+		} else {
+			out[o++] = *p;
+		}
+	}
+	out[o] = '\0';
 }
 
-static double text_width(cairo_t *cr, const char *text)
+static double text_width(struct draw *d, const char *text)
 {
 	cairo_text_extents_t e;
+	char buf[512];
 
-	cairo_text_extents(cr, text, &e);
+	typeset(text, buf, sizeof buf);
+	cairo_text_extents(d->cr, buf, &e);
 	return e.x_advance;
 }
 
+static double text_height(struct draw *d)
+{
+	cairo_font_extents_t f;
+
+	cairo_font_extents(d->cr, &f);
+	return f.ascent + f.descent;
+}
+
+/* Show 'text' in the current font with its anchor at (x, y): ax/ay 0 = left/top,
+ * 0.5 = centre, 1 = right/bottom, in the text's own frame rotated by 'angle' about the
+ * anchor. The style's observer sees it; with text_only no glyph is drawn. */
+static void put_text(struct draw *d, const char *text, double x, double y, double ax, double ay, double angle,
+                     enum ap_text_role role, const double rgb[3])
+{
+	struct ap_chart_text item;
+	cairo_text_extents_t e;
+	cairo_font_extents_t f;
+	char buf[512];
+	double b;
+
+	typeset(text, buf, sizeof buf);
+	cairo_text_extents(d->cr, buf, &e);
+	cairo_font_extents(d->cr, &f);
+	b = f.ascent - ay * (f.ascent + f.descent); /* the baseline below the anchor */
+	if (d->style && d->style->text) {
+		item = (struct ap_chart_text){ buf, x - b * sin(angle), y + b * cos(angle), ax, angle, d->size, d->bold,
+		                               { rgb[0], rgb[1], rgb[2] }, role };
+		d->style->text(&item, d->style->user);
+		if (d->style->text_only)
+			return;
+	}
+	cairo_save(d->cr);
+	cairo_translate(d->cr, x, y);
+	cairo_rotate(d->cr, angle);
+	set_rgb(d->cr, rgb, 1);
+	cairo_move_to(d->cr, -ax * e.x_advance, b);
+	cairo_show_text(d->cr, buf);
+	cairo_new_path(d->cr); /* text leaves a current point; the next path must not join it */
+	cairo_restore(d->cr);
+}
+
 /* Widest y tick label, to size the left margin. */
-static double ylabel_width(cairo_t *cr, const struct ap_ticks *yt)
+static double ylabel_width(struct draw *d, const struct ap_ticks *yt)
 {
 	char buf[64];
 	double w = 0;
 	size_t i;
 
-	font(cr, TICK_SIZE, 0);
+	font(d, TICK_SIZE, 0);
 	for (i = 0; i < yt->n; i++) {
 		ap_ticks_label(yt, ap_ticks_value(yt, i), buf, sizeof buf);
-		w = fmax(w, text_width(cr, buf));
+		w = fmax(w, text_width(d, buf));
 	}
 	return w;
 }
 
-static void draw_grid_and_ticks(cairo_t *cr, const struct ap_chart_layout *l)
+/* --- the furniture ------------------------------------------------------------------------- */
+
+static void draw_grid_and_ticks(struct draw *d)
 {
+	const struct ap_chart_layout *l = d->l;
+	cairo_t *cr = d->cr;
 	char buf[64];
 	size_t i;
 
-	font(cr, TICK_SIZE, 0);
+	font(d, TICK_SIZE, 0);
 	cairo_set_line_width(cr, 0.6);
 	for (i = 0; i < l->xt.n; i++) {
 		double v = ap_ticks_value(&l->xt, i), px = ap_chart_px(l, v);
 
-		cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+		set_rgb(cr, d->th->grid, 1);
 		cairo_move_to(cr, px, l->top);
 		cairo_line_to(cr, px, l->bottom);
 		cairo_stroke(cr);
-		cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
 		ap_ticks_label(&l->xt, v, buf, sizeof buf);
-		text_at(cr, buf, px, l->bottom + 5, 0.5, 0);
+		put_text(d, buf, px, l->bottom + 5, 0.5, 0, 0, AP_TEXT_TICK, d->th->tick);
 	}
 	for (i = 0; i < l->yt.n; i++) {
 		double v = ap_ticks_value(&l->yt, i), py = ap_chart_py(l, v);
 
-		cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+		set_rgb(cr, d->th->grid, 1);
 		cairo_move_to(cr, l->left, py);
 		cairo_line_to(cr, l->right, py);
 		cairo_stroke(cr);
-		cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
 		ap_ticks_label(&l->yt, v, buf, sizeof buf);
-		text_at(cr, buf, l->left - 6, py, 1, 0.5);
+		put_text(d, buf, l->left - 6, py, 1, 0.5, 0, AP_TEXT_TICK, d->th->tick);
 	}
 }
 
-static void draw_series(cairo_t *cr, const struct ap_chart *c, const struct ap_chart_layout *l,
-                        const struct ap_series *s)
+static void draw_titles(struct draw *d, double x, double y, double h)
+{
+	const struct ap_chart_layout *l = d->l;
+
+	if (d->c->title) {
+		font(d, TITLE_SIZE, 1);
+		put_text(d, d->c->title, l->left, y + PAD, 0, 0, 0, AP_TEXT_TITLE, d->th->text);
+	}
+	font(d, LABEL_SIZE, 0);
+	if (d->c->x.label)
+		put_text(d, d->c->x.label, (l->left + l->right) / 2, y + h - PAD, 0.5, 1, 0, AP_TEXT_AXIS, d->th->text);
+	if (d->c->y.label)
+		put_text(d, d->c->y.label, x + PAD, (l->top + l->bottom) / 2, 0.5, 0, -M_PI / 2, AP_TEXT_AXIS,
+		         d->th->text);
+}
+
+static void draw_frame(struct draw *d)
+{
+	const struct ap_chart_layout *l = d->l;
+
+	set_rgb(d->cr, d->th->frame, 1);
+	cairo_set_line_width(d->cr, 1.0);
+	cairo_rectangle(d->cr, l->left, l->top, l->right - l->left, l->bottom - l->top);
+	cairo_stroke(d->cr);
+}
+
+/* --- the data, on the chart or (mask) into the occupancy grid -------------------------------- */
+
+static void draw_series(cairo_t *cr, const struct draw *d, const struct ap_series *s, int mask)
 {
 	static const double dash[] = { 6, 4 };
+	const struct ap_chart *c = d->c;
+	const struct ap_chart_layout *l = d->l;
+	double rgb[3];
 	size_t k;
 	int pen = 0;
 
-	set_colour(cr, s->colour, 1);
+	line_rgb(d->th, s->colour, rgb);
+	set_rgb(cr, rgb, 1);
 	cairo_new_path(cr);
 	if (s->kind != AP_SERIES_SCATTER) {
 		cairo_set_line_width(cr, 2.0);
 		cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-		cairo_set_dash(cr, dash, s->dashed ? 2 : 0, 0);
+		cairo_set_dash(cr, dash, s->dashed && !mask ? 2 : 0, 0);
 		for (k = 0; k < s->n; k++) {
 			if (!usable(s->x[k], c->x.log) || !usable(s->y[k], c->y.log)) {
 				pen = 0;
@@ -289,104 +473,374 @@ static void draw_series(cairo_t *cr, const struct ap_chart *c, const struct ap_c
 	}
 }
 
-/* A label in a white box, anchored like text_at, kept inside the plot area. */
-static void boxed_label(cairo_t *cr, const struct ap_chart_layout *l, const char *text, double x, double y,
-                        double ax, double ay, enum ap_colour colour)
+/* Where a marker is drawn: 0 when it is off the plot (or its value unusable). */
+static int marker_at(const struct draw *d, const struct ap_marker *m, double *px, double *py)
 {
-	cairo_font_extents_t f;
-	double w, h;
+	const struct ap_chart_layout *l = d->l;
 
-	font(cr, NOTE_SIZE, 0);
-	cairo_font_extents(cr, &f);
-	w = text_width(cr, text) + 6;
-	h = f.ascent + f.descent + 4;
-	x -= ax * w;
-	y -= ay * h;
-	x = fmax(l->left + 2, fmin(x, l->right - w - 2));
-	y = fmax(l->top + 2, fmin(y, l->bottom - h - 2));
-	cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
-	cairo_rectangle(cr, x, y, w, h);
-	cairo_fill(cr);
-	set_colour(cr, colour, 1);
-	text_at(cr, text, x + 3, y + 2, 0, 0);
+	*px = usable(m->x, d->c->x.log) ? ap_chart_px(l, m->x) : NAN;
+	*py = usable(m->y, d->c->y.log) ? ap_chart_py(l, m->y) : NAN;
+	if (m->kind == AP_MARK_VLINE)
+		return *px >= l->left && *px <= l->right;
+	if (m->kind == AP_MARK_HLINE)
+		return *py >= l->top && *py <= l->bottom;
+	return isfinite(*px) && isfinite(*py);
 }
 
-static void draw_marker(cairo_t *cr, const struct ap_chart *c, const struct ap_chart_layout *l,
-                        const struct ap_marker *m, int index)
+static void draw_marker_shape(cairo_t *cr, const struct draw *d, const struct ap_marker *m, int mask)
 {
 	static const double dash[] = { 4, 3 };
-	double px, py;
+	const struct ap_chart_layout *l = d->l;
+	double px, py, rgb[3];
 
-	cairo_set_line_width(cr, 1.2);
-	set_colour(cr, m->colour, 0.9);
-	if (m->kind == AP_MARK_VLINE && usable(m->x, c->x.log)) {
-		px = ap_chart_px(l, m->x);
-		if (px < l->left || px > l->right)
-			return;
-		cairo_set_dash(cr, dash, 2, 0);
-		cairo_move_to(cr, px, l->top);
-		cairo_line_to(cr, px, l->bottom);
-		cairo_stroke(cr);
-		cairo_set_dash(cr, NULL, 0, 0);
-		if (m->label) /* stagger the labels so neighbouring lines do not collide */
-			boxed_label(cr, l, m->label, px + 3, l->top + 4 + 17 * (index % 4), 0, 0, m->colour);
-	} else if (m->kind == AP_MARK_HLINE && usable(m->y, c->y.log)) {
-		py = ap_chart_py(l, m->y);
-		if (py < l->top || py > l->bottom)
-			return;
-		cairo_set_dash(cr, dash, 2, 0);
-		cairo_move_to(cr, l->left, py);
-		cairo_line_to(cr, l->right, py);
-		cairo_stroke(cr);
-		cairo_set_dash(cr, NULL, 0, 0);
-		if (m->label)
-			boxed_label(cr, l, m->label, l->right - 4, py - 3, 1, 1, m->colour);
-	} else if (m->kind == AP_MARK_POINT && usable(m->x, c->x.log) && usable(m->y, c->y.log)) {
-		px = ap_chart_px(l, m->x);
-		py = ap_chart_py(l, m->y);
-		cairo_new_path(cr); /* text leaves a current point; the circle must not join it */
+	if (!marker_at(d, m, &px, &py))
+		return;
+	line_rgb(d->th, m->colour, rgb);
+	cairo_new_path(cr);
+	if (m->kind == AP_MARK_POINT) {
 		cairo_arc(cr, px, py, 5.5, 0, 2 * M_PI);
-		cairo_set_source_rgb(cr, 1, 1, 1);
+		set_rgb(cr, d->th->bg, 1);
 		cairo_fill_preserve(cr);
-		set_colour(cr, m->colour, 1);
+		set_rgb(cr, rgb, 1);
 		cairo_set_line_width(cr, 2.2);
 		cairo_stroke(cr);
-		if (m->label) /* below the point, to the right when there is room, else to the left */
-			boxed_label(cr, l, m->label, px + (px < (l->left + l->right) * 0.6 ? 9 : -9), py + 8,
-			            px < (l->left + l->right) * 0.6 ? 0 : 1, 0, m->colour);
+		return;
+	}
+	cairo_set_line_width(cr, 1.2);
+	set_rgb(cr, rgb, 0.9);
+	cairo_set_dash(cr, dash, mask ? 0 : 2, 0); /* the grid sees the dashes' gaps as taken */
+	cairo_move_to(cr, m->kind == AP_MARK_VLINE ? px : l->left, m->kind == AP_MARK_VLINE ? l->top : py);
+	cairo_line_to(cr, m->kind == AP_MARK_VLINE ? px : l->right, m->kind == AP_MARK_VLINE ? l->bottom : py);
+	cairo_stroke(cr);
+	cairo_set_dash(cr, NULL, 0, 0);
+}
+
+/* Rasterise the series and marker shapes into an A8 mask over the plot area and keep its
+ * summed-area table, so that how much data a rectangle covers is four look-ups. On
+ * failure the grid stays NULL and labels are placed as if the plot were empty. */
+static void grid_build(struct draw *d)
+{
+	const struct ap_chart_layout *l = d->l;
+	cairo_surface_t *s;
+	cairo_t *g;
+	const unsigned char *px;
+	int stride, i, j;
+	size_t k, row;
+
+	d->gw = (int)ceil(l->right - l->left);
+	d->gh = (int)ceil(l->bottom - l->top);
+	if (d->gw <= 0 || d->gh <= 0 || d->gw > 20000 || d->gh > 20000)
+		return;
+	s = cairo_image_surface_create(CAIRO_FORMAT_A8, d->gw, d->gh);
+	g = cairo_create(s);
+	cairo_translate(g, -l->left, -l->top);
+	for (k = 0; k < d->c->nseries; k++)
+		draw_series(g, d, &d->c->series[k], 1);
+	for (k = 0; k < d->c->nmarkers; k++)
+		draw_marker_shape(g, d, &d->c->marker[k], 1);
+	cairo_destroy(g);
+	cairo_surface_flush(s);
+	row = (size_t)d->gw + 1;
+	if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS && (d->sat = calloc(row * ((size_t)d->gh + 1), sizeof *d->sat))) {
+		px = cairo_image_surface_get_data(s);
+		stride = cairo_image_surface_get_stride(s);
+		for (j = 0; j < d->gh; j++) {
+			unsigned run = 0;
+
+			for (i = 0; i < d->gw; i++) {
+				run += px[(size_t)j * (size_t)stride + (size_t)i] != 0;
+				d->sat[(size_t)(j + 1) * row + (size_t)i + 1] = d->sat[(size_t)j * row + (size_t)i + 1] + run;
+			}
+		}
+	}
+	cairo_surface_destroy(s);
+}
+
+static int clampi(double v, int hi) { return v < 0 ? 0 : v > hi ? hi : (int)v; }
+
+/* Occupied cells in the rectangle [x0, x1] x [y0, y1] (user units, clipped to the plot). */
+static unsigned grid_count(const struct draw *d, double x0, double y0, double x1, double y1)
+{
+	size_t row = (size_t)d->gw + 1;
+	int i0, i1, j0, j1;
+
+	if (!d->sat)
+		return 0;
+	i0 = clampi(floor(x0 - d->l->left), d->gw);
+	i1 = clampi(ceil(x1 - d->l->left), d->gw);
+	j0 = clampi(floor(y0 - d->l->top), d->gh);
+	j1 = clampi(ceil(y1 - d->l->top), d->gh);
+	if (i1 <= i0 || j1 <= j0)
+		return 0;
+	return d->sat[(size_t)j1 * row + (size_t)i1] - d->sat[(size_t)j0 * row + (size_t)i1] -
+	       d->sat[(size_t)j1 * row + (size_t)i0] + d->sat[(size_t)j0 * row + (size_t)i0];
+}
+
+/* --- placing labels in free space ------------------------------------------------------------ */
+
+struct cand {
+	double cost, x, y, w, h;
+	int rotated, leader;
+	double lx0, ly0, lx1, ly1;  /* the leader line */
+};
+
+/* Whether a box may go at (x, y): inside the plot, apart from the boxes placed so far and
+ * clear of the data (in the soft search, data it covers adds to '*cost'). */
+static int box_ok(const struct draw *d, double x, double y, double w, double h, double *cost)
+{
+	const struct ap_chart_layout *l = d->l;
+	unsigned n;
+	size_t i;
+
+	if (x < l->left + INSET || y < l->top + INSET || x + w > l->right - INSET || y + h > l->bottom - INSET)
+		return 0;
+	for (i = 0; i < l->nboxes; i++) {
+		const struct ap_chart_box *b = &l->box[i];
+
+		if (x < b->x + b->w + APART && b->x < x + w + APART && y < b->y + b->h + APART && b->y < y + h + APART)
+			return 0;
+	}
+	n = grid_count(d, x - CLEAR, y - CLEAR, x + w + CLEAR, y + h + CLEAR);
+	if (n && !d->soft)
+		return 0;
+	*cost += 4.0 * n;
+	return 1;
+}
+
+/* Data cells a leader line from (x0, y0) to (x1, y1) crosses, sampled every unit. */
+static unsigned leader_crossings(const struct draw *d, double x0, double y0, double x1, double y1)
+{
+	double len = hypot(x1 - x0, y1 - y0), t;
+	unsigned n = 0;
+
+	for (t = 1; t < len; t += 1) {
+		double x = x0 + (x1 - x0) * t / len, y = y0 + (y1 - y0) * t / len;
+
+		n += grid_count(d, x - 0.5, y - 0.5, x + 0.5, y + 0.5) != 0;
+	}
+	return n;
+}
+
+/* Try a box at (x, y) for 'cost'; 'lead' draws a leader from (ax, ay) to the box. */
+static void try_box(const struct draw *d, struct cand *best, double x, double y, double w, double h, int rotated,
+                    double cost, int lead, double ax, double ay)
+{
+	double ex, ey;
+
+	if (cost >= best->cost || !box_ok(d, x, y, w, h, &cost) || cost >= best->cost)
+		return;
+	ex = fmax(x, fmin(ax, x + w));
+	ey = fmax(y, fmin(ay, y + h));
+	if (lead)
+		cost += 2.0 * leader_crossings(d, ax, ay, ex, ey);
+	if (cost >= best->cost)
+		return;
+	*best = (struct cand){ cost, x, y, w, h, rotated, lead, ax, ay, ex, ey };
+}
+
+/* Every position of a w x h box on the plot, at 'base' plus its distance from what it
+ * labels: the point (ax, ay), the vertical line x = ax (kind 1), the horizontal line
+ * y = ay (kind 2), or for a legend (kind 3) the box's corner nearest (ax, ay). Beyond
+ * 'lead' units away it gets a leader line. */
+static void scan(const struct draw *d, struct cand *best, double w, double h, int rotated, int kind, double ax,
+                 double ay, double base, double lead)
+{
+	const struct ap_chart_layout *l = d->l;
+	double x, y, H = l->bottom - l->top, W = l->right - l->left;
+
+	for (y = l->top + INSET; y + h <= l->bottom - INSET; y += SCAN)
+		for (x = l->left + INSET; x + w <= l->right - INSET; x += SCAN) {
+			double dx = x > ax ? x - ax : ax > x + w ? ax - x - w : 0;
+			double dy = y > ay ? y - ay : ay > y + h ? ay - y - h : 0;
+			double dist, cost, lx = ax, ly = ay;
+
+			if (kind == 1) { /* along the line: a little for the height, from the top */
+				dist = dx;
+				ly = fmax(y, fmin(y + h / 2, y + h));
+				cost = base + dist + 10 * (y - l->top) / H;
+			} else if (kind == 2) {
+				dist = dy;
+				lx = x + w / 2;
+				cost = base + dist + 10 * (l->right - x - w) / W;
+			} else if (kind == 3) {
+				dist = hypot((ax < (l->left + l->right) / 2 ? x : x + w) - ax,
+				             (ay < (l->top + l->bottom) / 2 ? y : y + h) - ay);
+				cost = base + dist;
+			} else {
+				dist = hypot(dx, dy);
+				cost = base + dist;
+			}
+			if (cost >= best->cost)
+				continue;
+			if (dist > lead && kind == 0) { /* the leader starts on the point's circle */
+				double ex = fmax(x, fmin(ax, x + w)), ey = fmax(y, fmin(ay, y + h)), r = hypot(ex - ax, ey - ay);
+
+				lx = ax + (ex - ax) * POINT_R / r;
+				ly = ay + (ey - ay) * POINT_R / r;
+			}
+			try_box(d, best, x, y, w, h, rotated, cost, dist > lead, lx, ly);
+		}
+}
+
+/* The candidates for the label of a marked point: beside it first, then anywhere. */
+static void place_point(const struct draw *d, struct cand *best, double px, double py, double w, double h)
+{
+	const double r = POINT_R + CLEAR + 2, q = r * 0.75;
+	const struct { double x, y; } at[] = {
+		{ px + r, py - h / 2 }, { px - r - w, py - h / 2 }, { px + q, py - q - h }, { px + q, py + q },
+		{ px - q - w, py - q - h }, { px - q - w, py + q }, { px - w / 2, py - r - h }, { px - w / 2, py + r },
+	};
+	size_t i;
+
+	for (i = 0; i < sizeof at / sizeof at[0]; i++)
+		try_box(d, best, at[i].x, at[i].y, w, h, 0, (double)i * 0.5, 0, px, py);
+	scan(d, best, w, h, 0, 0, px, py, 6, 6);
+}
+
+/* Along a vertical line: beside it, level or running upwards, nearest the top first. */
+static void place_vline(const struct draw *d, struct cand *best, double px, double w, double h)
+{
+	const struct ap_chart_layout *l = d->l;
+	const double gap = 0.6 + CLEAR + 1, H = l->bottom - l->top;
+	double y;
+
+	for (y = l->top + INSET; y + h <= l->bottom - INSET; y += SCAN) {
+		try_box(d, best, px + gap, y, w, h, 0, 10 * (y - l->top) / H, 0, px, y);
+		try_box(d, best, px - gap - w, y, w, h, 0, 3 + 10 * (y - l->top) / H, 0, px, y);
+	}
+	for (y = l->top + INSET; y + w <= l->bottom - INSET; y += SCAN) {
+		try_box(d, best, px + gap, y, h, w, 1, 6 + 10 * (y - l->top) / H, 0, px, y);
+		try_box(d, best, px - gap - h, y, h, w, 1, 9 + 10 * (y - l->top) / H, 0, px, y);
+	}
+	scan(d, best, w, h, 0, 1, px, l->top, 30, 6);
+	scan(d, best, h, w, 1, 1, px, l->top, 36, 6);
+}
+
+/* Along a horizontal line: above it, then below, nearest the right end first. */
+static void place_hline(const struct draw *d, struct cand *best, double py, double w, double h)
+{
+	const struct ap_chart_layout *l = d->l;
+	const double gap = 0.6 + CLEAR + 1, W = l->right - l->left;
+	double x;
+
+	for (x = l->right - INSET - w; x >= l->left + INSET; x -= SCAN) {
+		try_box(d, best, x, py - gap - h, w, h, 0, 10 * (l->right - x - w) / W, 0, x, py);
+		try_box(d, best, x, py + gap, w, h, 0, 3 + 10 * (l->right - x - w) / W, 0, x, py);
+	}
+	scan(d, best, w, h, 0, 2, l->right, py, 30, 6);
+}
+
+/* Keep 'best' as the next box of the layout; 0 if the layout is full. */
+static int keep_box(struct draw *d, const struct cand *best, enum ap_box_kind kind, int marker)
+{
+	struct ap_chart_layout *l = d->l;
+
+	if (l->nboxes == AP_CHART_MAX_BOXES)
+		return 0;
+	l->box[l->nboxes++] = (struct ap_chart_box){ best->x, best->y, best->w, best->h, kind, marker, best->leader,
+	                                             best->rotated };
+	return 1;
+}
+
+/* Run 'search' for a free place; when there is none, again with covering data allowed
+ * at a price (the chart counts it as crowded). Returns 0 when no place exists at all. */
+#define PLACE(d, best, crowded, call)                                                    \
+	do {                                                                                  \
+		(best)->cost = INFINITY;                                                          \
+		(d)->soft = 0;                                                                    \
+		call;                                                                             \
+		if (!isfinite((best)->cost)) {                                                    \
+			(d)->soft = 1;                                                                \
+			call;                                                                         \
+			(d)->soft = 0;                                                                \
+			*(crowded) = isfinite((best)->cost);                                          \
+		}                                                                                 \
+	} while (0)
+
+/* --- labels, legend and note ---------------------------------------------------------------- */
+
+struct label {
+	const char *text;
+	struct cand at;
+	double rgb[3];
+	int placed;
+};
+
+static void place_marker_labels(struct draw *d, struct label *lab)
+{
+	size_t i;
+
+	font(d, NOTE_SIZE, 0);
+	for (i = 0; i < d->c->nmarkers; i++) {
+		const struct ap_marker *m = &d->c->marker[i];
+		double px, py, w, h;
+		int crowded = 0;
+
+		lab[i].placed = 0;
+		if (!m->label || !*m->label || !marker_at(d, m, &px, &py))
+			continue;
+		w = text_width(d, m->label) + 2;
+		h = text_height(d);
+		if (m->kind == AP_MARK_POINT)
+			PLACE(d, &lab[i].at, &crowded, place_point(d, &lab[i].at, px, py, w, h));
+		else if (m->kind == AP_MARK_VLINE)
+			PLACE(d, &lab[i].at, &crowded, place_vline(d, &lab[i].at, px, w, h));
+		else
+			PLACE(d, &lab[i].at, &crowded, place_hline(d, &lab[i].at, py, w, h));
+		if (!isfinite(lab[i].at.cost) || !keep_box(d, &lab[i].at, AP_BOX_LABEL, (int)i))
+			continue;
+		d->l->ncrowded += (size_t)crowded;
+		lab[i].text = m->label;
+		lab[i].placed = 1;
+		ap_colour_readable(m->colour, d->th->bg, TEXT_RATIO, lab[i].rgb);
 	}
 }
 
-static void draw_legend(cairo_t *cr, const struct ap_chart *c, const struct ap_chart_layout *l)
+/* A box of w x h nearest the plot's corner 'where' (an AP_LEGEND_ value). */
+static int place_corner(struct draw *d, struct cand *best, int where, double w, double h, enum ap_box_kind kind)
 {
-	cairo_font_extents_t f;
-	double w = 0, row, x, y;
+	const struct ap_chart_layout *l = d->l;
+	double ax = where == AP_LEGEND_TOP_LEFT || where == 0 ? l->left + 6 : l->right - 6;
+	double ay = where == AP_LEGEND_BOTTOM_RIGHT || where == 0 ? l->bottom - 6 : l->top + 6;
+	int crowded = 0;
+
+	PLACE(d, best, &crowded, scan(d, best, w, h, 0, 3, ax, ay, 0, INFINITY));
+	if (!isfinite(best->cost))
+		return 0;
+	d->l->ncrowded += (size_t)crowded;
+	return keep_box(d, best, kind, -1);
+}
+
+static size_t legend_rows(const struct ap_chart *c)
+{
 	size_t i, n = 0;
 
-	font(cr, NOTE_SIZE, 0);
-	cairo_font_extents(cr, &f);
-	row = f.ascent + f.descent + 4;
 	for (i = 0; i < c->nseries; i++)
-		if (c->series[i].label) {
-			w = fmax(w, text_width(cr, c->series[i].label));
-			n++;
-		}
-	if (n == 0)
-		return;
-	x = c->legend == AP_LEGEND_TOP_LEFT ? l->left + 12 : l->right - w - 40;
-	y = c->legend == AP_LEGEND_BOTTOM_RIGHT ? l->bottom - (double)n * row - 10 : l->top + 10;
-	cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
-	cairo_rectangle(cr, x - 6, y - 4, w + 40, (double)n * row + 8);
+		n += c->series[i].label != NULL;
+	return n;
+}
+
+static void draw_legend(struct draw *d, const struct cand *at)
+{
+	cairo_t *cr = d->cr;
+	double row, x = at->x + 6, y = at->y + 4, rgb[3];
+	size_t i;
+
+	font(d, NOTE_SIZE, 0);
+	row = text_height(d) + 4;
+	cairo_rectangle(cr, at->x, at->y, at->w, at->h);
+	set_rgb(cr, d->th->bg, 1);
 	cairo_fill_preserve(cr);
-	cairo_set_source_rgb(cr, 0.75, 0.75, 0.75);
+	set_rgb(cr, d->th->rule, 1);
 	cairo_set_line_width(cr, 0.8);
 	cairo_stroke(cr);
-	for (i = 0; i < c->nseries; i++) {
-		const struct ap_series *s = &c->series[i];
+	for (i = 0; i < d->c->nseries; i++) {
+		const struct ap_series *s = &d->c->series[i];
 
 		if (!s->label)
 			continue;
-		set_colour(cr, s->colour, 1);
+		line_rgb(d->th, s->colour, rgb);
+		set_rgb(cr, rgb, 1);
 		if (s->kind == AP_SERIES_SCATTER) {
 			cairo_arc(cr, x + 11, y + row / 2, 3.2, 0, 2 * M_PI);
 			cairo_fill(cr);
@@ -396,81 +850,118 @@ static void draw_legend(cairo_t *cr, const struct ap_chart *c, const struct ap_c
 			cairo_line_to(cr, x + 22, y + row / 2);
 			cairo_stroke(cr);
 		}
-		cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
-		text_at(cr, s->label, x + 28, y + 2, 0, 0);
+		put_text(d, s->label, x + 28, y + row / 2, 0, 0.5, 0, AP_TEXT_LEGEND, d->th->text);
 		y += row;
 	}
 }
 
-static void draw_labels(cairo_t *cr, const struct ap_chart *c, const struct ap_chart_layout *l, double x,
-                        double y, double h)
+static void draw_label(struct draw *d, const struct label *lab)
 {
-	cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-	if (c->title) {
-		font(cr, TITLE_SIZE, 1);
-		text_at(cr, c->title, l->left, y + PAD, 0, 0);
-	}
-	font(cr, LABEL_SIZE, 0);
-	if (c->x.label)
-		text_at(cr, c->x.label, (l->left + l->right) / 2, y + h - PAD, 0.5, 1);
-	if (c->y.label) {
-		cairo_save(cr);
-		cairo_translate(cr, x + PAD, (l->top + l->bottom) / 2);
-		cairo_rotate(cr, -M_PI / 2);
-		text_at(cr, c->y.label, 0, 0, 0.5, 0);
-		cairo_restore(cr);
-	}
+	const struct cand *a = &lab->at;
+
+	font(d, NOTE_SIZE, 0);
+	if (a->rotated)
+		put_text(d, lab->text, a->x + a->w / 2, a->y + a->h / 2, 0.5, 0.5, -M_PI / 2, AP_TEXT_LABEL, lab->rgb);
+	else
+		put_text(d, lab->text, a->x + 1, a->y + a->h / 2, 0, 0.5, 0, AP_TEXT_LABEL, lab->rgb);
 }
 
-static void draw_frame(cairo_t *cr, const struct ap_chart_layout *l)
+static void draw_leaders(struct draw *d, const struct label *lab, size_t n)
 {
-	cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-	cairo_set_line_width(cr, 1.0);
-	cairo_rectangle(cr, l->left, l->top, l->right - l->left, l->bottom - l->top);
-	cairo_stroke(cr);
+	size_t i;
+
+	cairo_set_line_width(d->cr, 0.8);
+	for (i = 0; i < n; i++)
+		if (lab[i].placed && lab[i].at.leader) {
+			set_rgb(d->cr, lab[i].rgb, 1);
+			cairo_move_to(d->cr, lab[i].at.lx0, lab[i].at.ly0);
+			cairo_line_to(d->cr, lab[i].at.lx1, lab[i].at.ly1);
+			cairo_stroke(d->cr);
+		}
+}
+
+/* --- the whole chart ------------------------------------------------------------------------ */
+
+static void draw_plot(struct draw *d)
+{
+	struct label lab[AP_CHART_MAX_MARKERS];
+	struct cand legend = { INFINITY, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0 }, note = legend;
+	const struct ap_chart *c = d->c;
+	const struct ap_chart_layout *l = d->l;
+	size_t i, rows = c->legend ? legend_rows(c) : 0;
+	int have_legend = 0, have_note = 0;
+
+	draw_grid_and_ticks(d);
+	grid_build(d);
+	place_marker_labels(d, lab);
+	font(d, NOTE_SIZE, 0);
+	if (rows) {
+		double w = 0;
+
+		for (i = 0; i < c->nseries; i++)
+			if (c->series[i].label)
+				w = fmax(w, text_width(d, c->series[i].label));
+		have_legend = place_corner(d, &legend, c->legend, w + 40, (double)rows * (text_height(d) + 4) + 8,
+		                           AP_BOX_LEGEND);
+	}
+	if (c->note)
+		have_note = place_corner(d, &note, 0, text_width(d, c->note) + 2, text_height(d), AP_BOX_NOTE);
+	cairo_save(d->cr);
+	cairo_rectangle(d->cr, l->left, l->top, l->right - l->left, l->bottom - l->top);
+	cairo_clip(d->cr);
+	draw_leaders(d, lab, c->nmarkers); /* under the data, which stays whole */
+	for (i = 0; i < c->nseries; i++)
+		draw_series(d->cr, d, &c->series[i], 0);
+	for (i = 0; i < c->nmarkers; i++)
+		draw_marker_shape(d->cr, d, &c->marker[i], 0);
+	cairo_restore(d->cr);
+	draw_frame(d);
+	if (have_legend)
+		draw_legend(d, &legend);
+	if (have_note) {
+		font(d, NOTE_SIZE, 0);
+		put_text(d, c->note, note.x + 1, note.y + note.h / 2, 0, 0.5, 0, AP_TEXT_NOTE, d->th->text);
+	}
+	for (i = 0; i < c->nmarkers; i++)
+		if (lab[i].placed)
+			draw_label(d, &lab[i]);
+	free(d->sat);
+	d->sat = NULL;
+}
+
+void ap_chart_draw_styled(cairo_t *cr, const struct ap_chart *c, double x, double y, double w, double h,
+                          const struct ap_chart_style *style, struct ap_chart_layout *layout)
+{
+	struct ap_chart_layout l;
+	struct draw d;
+
+	memset(&l, 0, sizeof l);
+	d = (struct draw){ cr, c, &l, style && style->dark ? &dark_theme : &light_theme, style, 0, 0, NULL, 0, 0, 0 };
+	cairo_save(cr);
+	l.empty = axis_ticks(c, 0, &l.xt) != 0 || axis_ticks(c, 1, &l.yt) != 0;
+	l.left = x + PAD + LABEL_SIZE + 10 + (l.empty ? 20 : ylabel_width(&d, &l.yt));
+	l.right = x + w - PAD - 10;
+	l.top = y + PAD + TITLE_SIZE + 12;
+	l.bottom = y + h - PAD - LABEL_SIZE - TICK_SIZE - 14;
+	set_rgb(cr, d.th->bg, 1);
+	cairo_rectangle(cr, x, y, w, h);
+	cairo_fill(cr);
+	draw_titles(&d, x, y, h);
+	if (l.empty) {
+		draw_frame(&d);
+		font(&d, LABEL_SIZE + 2, 0);
+		put_text(&d, "no data", (l.left + l.right) / 2, (l.top + l.bottom) / 2, 0.5, 0.5, 0, AP_TEXT_EMPTY,
+		         d.th->muted);
+	} else {
+		draw_plot(&d);
+	}
+	cairo_restore(cr);
+	if (layout)
+		*layout = l;
 }
 
 void ap_chart_draw(cairo_t *cr, const struct ap_chart *c, double x, double y, double w, double h,
                    struct ap_chart_layout *layout)
 {
-	struct ap_chart_layout l;
-	size_t i;
-
-	memset(&l, 0, sizeof l);
-	cairo_save(cr);
-	l.empty = axis_ticks(c, 0, &l.xt) != 0 || axis_ticks(c, 1, &l.yt) != 0;
-	l.left = x + PAD + LABEL_SIZE + 10 + (l.empty ? 20 : ylabel_width(cr, &l.yt));
-	l.right = x + w - PAD - 10;
-	l.top = y + PAD + TITLE_SIZE + 12;
-	l.bottom = y + h - PAD - LABEL_SIZE - TICK_SIZE - 14;
-	cairo_set_source_rgb(cr, 1, 1, 1);
-	cairo_rectangle(cr, x, y, w, h);
-	cairo_fill(cr);
-	draw_labels(cr, c, &l, x, y, h);
-	if (l.empty) {
-		draw_frame(cr, &l);
-		font(cr, LABEL_SIZE + 2, 0);
-		cairo_set_source_rgb(cr, 0.45, 0.45, 0.45);
-		text_at(cr, "no data", (l.left + l.right) / 2, (l.top + l.bottom) / 2, 0.5, 0.5);
-	} else {
-		draw_grid_and_ticks(cr, &l);
-		cairo_save(cr);
-		cairo_rectangle(cr, l.left, l.top, l.right - l.left, l.bottom - l.top);
-		cairo_clip(cr);
-		for (i = 0; i < c->nseries; i++)
-			draw_series(cr, c, &l, &c->series[i]);
-		for (i = 0; i < c->nmarkers; i++)
-			draw_marker(cr, c, &l, &c->marker[i], (int)i);
-		cairo_restore(cr);
-		draw_frame(cr, &l);
-		if (c->legend)
-			draw_legend(cr, c, &l);
-		if (c->note) {
-			font(cr, NOTE_SIZE, 0);
-			boxed_label(cr, &l, c->note, l.left + 6, l.bottom - 6, 0, 1, AP_BLACK);
-		}
-	}
-	cairo_restore(cr);
-	if (layout)
-		*layout = l;
+	ap_chart_draw_styled(cr, c, x, y, w, h, NULL, layout);
 }

@@ -1,7 +1,11 @@
 /* chart.h: line and scatter charts drawn on a caller's cairo_t, so one routine makes PNG,
  * PDF and SVG. A chart borrows its data; it never owns a surface and never checks
  * cairo_status (the writers do, once). Non-finite points are skipped (a line breaks
- * there); a chart with no finite data, or a zero-width range, shows "no data". */
+ * there); a chart with no finite data, or a zero-width range, shows "no data".
+ * Labels never cover data: the series and markers are rasterised into an occupancy grid
+ * and every marker label, the legend and the note take the nearest free place (with a
+ * leader line when they had to move away). Text colours reach WCAG AA contrast (4.5:1)
+ * against the background, in the light and the dark theme. */
 #ifndef AP_CHART_H
 #define AP_CHART_H
 
@@ -20,6 +24,15 @@ enum ap_colour {
 	AP_GREY, AP_NCOLOURS
 };
 void ap_colour_rgb(enum ap_colour c, double rgb[3]);
+
+/* WCAG 2.x relative luminance of an sRGB colour (components 0..1), and the contrast
+ * ratio (L1 + 0.05) / (L2 + 0.05) of two colours, 1..21. */
+double ap_colour_luminance(const double rgb[3]);
+double ap_colour_contrast(const double a[3], const double b[3]);
+
+/* 'c' mixed towards black (on a light 'bg') or white (on a dark one) just enough to reach
+ * 'ratio' against 'bg': the colour text of that hue is drawn in. */
+void ap_colour_readable(enum ap_colour c, const double bg[3], double ratio, double rgb[3]);
 
 enum ap_series_kind { AP_SERIES_LINE, AP_SERIES_SCATTER, AP_SERIES_LINE_POINTS };
 
@@ -65,12 +78,55 @@ struct ap_chart {
 
 enum { AP_LEGEND_NONE, AP_LEGEND_BOTTOM_RIGHT, AP_LEGEND_TOP_RIGHT, AP_LEGEND_TOP_LEFT };
 
+/* A placed label, legend or note: its box in user units (rotated labels: the rotated
+ * box), and whether a leader line joins it to what it labels. */
+enum ap_box_kind { AP_BOX_LABEL, AP_BOX_LEGEND, AP_BOX_NOTE };
+struct ap_chart_box {
+	double x, y, w, h;
+	enum ap_box_kind kind;
+	int marker;                       /* the marker's index for AP_BOX_LABEL, else -1 */
+	int leader;                       /* a leader line was drawn to it */
+	int rotated;                      /* the text runs upwards along a vertical line */
+};
+#define AP_CHART_MAX_BOXES (AP_CHART_MAX_MARKERS + 2)
+
 /* Where a drawn chart put things, in the cairo_t's user units. */
 struct ap_chart_layout {
 	double left, right, top, bottom;  /* the plot area */
 	struct ap_ticks xt, yt;           /* the axes' spans and ticks */
 	int empty;                        /* "no data" was drawn */
+	struct ap_chart_box box[AP_CHART_MAX_BOXES]; /* every label, the legend, the note */
+	size_t nboxes;
+	size_t ncrowded;                  /* boxes that found no free place and overlap data */
 };
+
+/* One text item as the chart draws it, for writers that keep text as text (SVG) and for
+ * tests. The anchor point (x, y) is on the baseline; the text starts there (anchor 0),
+ * is centred on it (0.5) or ends there (1), and is rotated about it by 'angle'. */
+enum ap_text_role { AP_TEXT_TITLE, AP_TEXT_AXIS, AP_TEXT_TICK, AP_TEXT_LABEL, AP_TEXT_LEGEND,
+                    AP_TEXT_NOTE, AP_TEXT_EMPTY };
+struct ap_chart_text {
+	const char *text;           /* UTF-8 as drawn (minus signs typeset); valid during the call */
+	double x, y;                /* user units */
+	double anchor;
+	double angle;               /* radians, Cairo's sense: -pi/2 reads upwards */
+	double size;                /* font size, user units */
+	int bold;
+	double rgb[3];
+	enum ap_text_role role;
+};
+typedef void (*ap_chart_text_fn)(const struct ap_chart_text *t, void *user);
+
+/* How to draw: the theme, and an optional observer of the text. NULL means light, glyphs. */
+struct ap_chart_style {
+	int dark;                   /* dark background, light text, series lightened to 3:1 */
+	ap_chart_text_fn text;      /* NULL, or called for every text item drawn */
+	void *user;                 /* passed to 'text' */
+	int text_only;              /* with 'text': record text items instead of drawing glyphs */
+};
+
+/* The background colour of a chart drawn in 'style' (may be NULL). */
+void ap_chart_background(const struct ap_chart_style *style, double rgb[3]);
 
 /* Zero 'c' and set the axes to automatic ranges. */
 void ap_chart_init(struct ap_chart *c, const char *title, const char *xlabel, const char *ylabel);
@@ -82,9 +138,13 @@ struct ap_marker *ap_chart_add_marker(struct ap_chart *c, enum ap_marker_kind ki
                                       const char *label, enum ap_colour colour);
 
 /* Draw 'c' into the rectangle (x, y, w, h) of 'cr'. 'layout' (may be NULL) receives
- * where the plot went, for callers and tests that need to find a data point. */
+ * where the plot and the labels went, for callers and tests. Negative numbers in any
+ * chart text ("-341" after a space, '(' or '=') are typeset with the minus sign. */
 void ap_chart_draw(cairo_t *cr, const struct ap_chart *c, double x, double y, double w, double h,
                    struct ap_chart_layout *layout);
+/* The same in 'style' (may be NULL: light, glyphs). */
+void ap_chart_draw_styled(cairo_t *cr, const struct ap_chart *c, double x, double y, double w, double h,
+                          const struct ap_chart_style *style, struct ap_chart_layout *layout);
 
 /* The position of data coordinates on the drawn chart. */
 double ap_chart_px(const struct ap_chart_layout *l, double x);

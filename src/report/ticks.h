@@ -27,8 +27,7 @@ int ap_ticks_log(double min, double max, struct ap_ticks *t);
  * [min, max]) in to 'min' and 'max' where the end tick lies further out than 'slack_lo' /
  * 'slack_hi' times the span max - min (in decades on a log axis), so no axis carries more
  * than that much empty room past its data (nor, on a log axis, a whole decade); 0 puts
- * that end exactly at min (max). The
- * ticks stay on the same grid: 'first' and 'n' count those left inside; a linear axis left
+ * that end exactly at min (max). The ticks stay on the same grid: 'first' and 'n' count those left inside; a linear axis left
  * with fewer than 5 takes the next finer 1-2-5 step if that gives no more than 8, and a
  * log axis keeps its decade ends rather than fewer than two ticks. */
 void ap_ticks_fit(struct ap_ticks *t, double min, double max, double slack_lo, double slack_hi);
