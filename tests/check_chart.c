@@ -1,10 +1,14 @@
 /* check_chart.c: charts rendered to an image surface and read back (a data point's
- * pixel has the series colour; axes and labels are drawn; "no data"; NaN input), and the
- * PNG writer read back through libpng's reader (size, colour type, text chunks, and
- * byte-identical reruns). */
+ * pixel has the series colour; axes and labels are drawn; "no data"; NaN input); labels
+ * that cover no drawn data and no other label; axis ranges that fit their data; text in
+ * WCAG AA contrast, with minus signs and UTF-8 whole; the PNG writer read back through
+ * libpng's reader (size, colour type, text chunks, byte-identical reruns); and the SVG
+ * writer's text, parsed as XML by Python. */
 #include <config.h>
 
+#include <math.h>
 #include <png.h>
+#include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
 #include <unistd.h>
@@ -181,13 +185,452 @@ START_TEST(test_nan_and_log)
 }
 END_TEST
 
+/* --- labels in free space --------------------------------------------------------------- */
+
+/* A pixel the data drew: inside the plot (off the frame's line), neither the white
+ * background nor the light grey of the grid (grey at 0xe0 or lighter). */
+static int is_data(uint32_t p)
+{
+	int r = (p >> 16) & 0xff, g = (p >> 8) & 0xff, b = p & 0xff;
+	int lo = r < g ? (r < b ? r : b) : (g < b ? g : b);
+
+	return lo < 0xd8 || abs(r - g) > 6 || abs(g - b) > 6;
+}
+
+/* The same chart without its labels, legend and note: the data alone. */
+static void strip_labels(const struct ap_chart *c, struct ap_chart *bare)
+{
+	size_t i;
+
+	*bare = *c;
+	bare->legend = AP_LEGEND_NONE;
+	bare->note = NULL;
+	for (i = 0; i < bare->nmarkers; i++)
+		bare->marker[i].label = NULL;
+}
+
+/* Whether 'p' is exactly one of the chart's series colours: a pixel a series covers
+ * fully. */
+static int series_pixel(const struct ap_chart *c, uint32_t p)
+{
+	size_t i;
+
+	for (i = 0; i < c->nseries; i++)
+		if (p == colour_hex(c->series[i].colour))
+			return 1;
+	return 0;
+}
+
+/* The label invariants on 'c': every box inside the plot, apart from the others, over
+ * no pixel the data drew (in a render of the chart without labels), and every pixel a
+ * series covers fully still the same with the labels on: no halo erased any. */
+static void check_labels_free(const struct ap_chart *c, size_t nboxes_expected)
+{
+	struct ap_chart bare;
+	struct ap_chart_layout l, lb;
+	cairo_surface_t *s, *sb;
+	size_t i, j;
+	int x, y, changed = 0;
+
+	strip_labels(c, &bare);
+	s = render(c, &l);
+	sb = render(&bare, &lb);
+	ck_assert(!l.empty);
+	ck_assert(l.left == lb.left && l.bottom == lb.bottom);
+	ck_assert_uint_eq(l.nboxes, nboxes_expected);
+	ck_assert_uint_eq(l.ncrowded, 0);
+	for (i = 0; i < l.nboxes; i++) {
+		const struct ap_chart_box *b = &l.box[i];
+
+		ck_assert_msg(b->x >= l.left && b->y >= l.top && b->x + b->w <= l.right && b->y + b->h <= l.bottom,
+		              "box %zu (%g, %g, %g x %g) leaves the plot", i, b->x, b->y, b->w, b->h);
+		for (j = 0; j < i; j++) {
+			const struct ap_chart_box *o = &l.box[j];
+
+			ck_assert_msg(!(b->x < o->x + o->w && o->x < b->x + b->w && b->y < o->y + o->h && o->y < b->y + b->h),
+			              "boxes %zu and %zu overlap", i, j);
+		}
+		for (y = (int)floor(b->y); y < (int)ceil(b->y + b->h); y++)
+			for (x = (int)floor(b->x); x < (int)ceil(b->x + b->w); x++)
+				ck_assert_msg(!is_data(pixel(sb, x, y)), "box %zu (%g, %g, %g x %g) covers data at (%d, %d): %06x", i,
+				              b->x, b->y, b->w, b->h, x, y, pixel(sb, x, y));
+	}
+	for (y = (int)l.top + 2; y < (int)l.bottom - 1; y++)
+		for (x = (int)l.left + 2; x < (int)l.right - 1; x++) {
+			uint32_t p = pixel(sb, x, y);
+
+			if (series_pixel(c, p) && pixel(s, x, y) != p && changed++ < 5)
+				fprintf(stderr, "changed at (%d, %d): %06x -> %06x\n", x, y, p, pixel(s, x, y));
+		}
+	ck_assert_msg(changed == 0, "%d pixels of data changed under the labels", changed);
+	cairo_surface_destroy(s);
+	cairo_surface_destroy(sb);
+}
+
+/* A paper-like flight: powered climb in three burns, a ballistic arc to about 1145 km,
+ * the fall; burnout, Karman-crossing and apogee lines close together. */
+#define NT 1201
+static double ft[NT], fh[NT], fv[NT];
+
+static void make_flight(void)
+{
+	size_t i;
+
+	for (i = 0; i < NT; i++) {
+		double t = (double)i;
+
+		ft[i] = t;
+		/* v rises in three burns to 3260 m/s at 206 s, then falls at g */
+		fv[i] = t < 69 ? 2050 * pow(t / 69, 1.6) : t < 139 ? 2050 + 1200 * (t - 69) / 70 : t < 206 ? 3250
+		        : 3250 - 9.8 * (t - 206);
+		fh[i] = i ? fh[i - 1] + (fv[i] + fv[i - 1]) / 2 / 1000 : 0;
+		if (fh[i] < 0)
+			fh[i] = 0;
+	}
+}
+
+static void add_events(struct ap_chart *c)
+{
+	ap_chart_add_marker(c, AP_MARK_VLINE, 69.1, 0, "stage 1 burnout 69.1 s", AP_GREY);
+	ap_chart_add_marker(c, AP_MARK_VLINE, 90, 0, "100 km up 90 s", AP_SKY);
+	ap_chart_add_marker(c, AP_MARK_VLINE, 138.8, 0, "stage 2 burnout 138.8 s", AP_GREY);
+	ap_chart_add_marker(c, AP_MARK_VLINE, 206.5, 0, "stage 3 burnout 206.5 s", AP_GREY);
+	ap_chart_add_marker(c, AP_MARK_VLINE, 537, 0, "apogee 537 s", AP_VERMILLION);
+	ap_chart_add_marker(c, AP_MARK_VLINE, 1000, 0, "100 km down 1000 s", AP_SKY);
+}
+
+START_TEST(test_labels_trajectory)
+{
+	struct ap_chart c;
+	size_t i, top = 0;
+
+	make_flight();
+	for (i = 0; i < NT; i++)
+		if (fh[i] > fh[top])
+			top = i;
+	ap_chart_init(&c, "Trajectory", "Time (s)", "Altitude (km)");
+	ap_chart_add_series(&c, AP_SERIES_LINE, NULL, ft, fh, NT, AP_BLUE);
+	ap_chart_add_marker(&c, AP_MARK_VLINE, 69.1, 0, "stage 1 burnout 69.1 s", AP_GREY);
+	ap_chart_add_marker(&c, AP_MARK_VLINE, 138.8, 0, "stage 2 burnout 138.8 s", AP_GREY);
+	ap_chart_add_marker(&c, AP_MARK_VLINE, 206.5, 0, "stage 3 burnout 206.5 s", AP_GREY);
+	ap_chart_add_marker(&c, AP_MARK_HLINE, 0, 100, "K\u00e1rm\u00e1n line 100 km", AP_SKY);
+	ap_chart_add_marker(&c, AP_MARK_POINT, ft[top], fh[top], "apogee at its top", AP_VERMILLION);
+	check_labels_free(&c, 5);
+}
+END_TEST
+
+START_TEST(test_labels_speed)
+{
+	struct ap_chart c;
+
+	make_flight();
+	ap_chart_init(&c, "Flight speed", "Time (s)", "Vertical velocity (m/s)");
+	ap_chart_add_series(&c, AP_SERIES_LINE, NULL, ft, fv, NT, AP_BLUE);
+	add_events(&c);
+	check_labels_free(&c, 6);
+}
+END_TEST
+
+START_TEST(test_labels_scatter)
+{
+	static double x[400], y[400];
+	struct ap_chart c;
+	unsigned seed = 5;
+	size_t i, best = 0;
+
+	for (i = 0; i < 400; i++) { /* a band falling to the right, like the mass-fraction grid */
+		seed = seed * 1664525u + 1013904223u;
+		x[i] = 8.1 + 0.6 * (double)(seed % 1000) / 1000;
+		seed = seed * 1664525u + 1013904223u;
+		y[i] = 1145 - 450 * (x[i] - 8.1) - 120 * (double)(seed % 1000) / 1000;
+		if (y[i] > y[best])
+			best = i;
+	}
+	ap_chart_init(&c, "Overall rocket performance", "Overall mass fraction", "Maximum altitude (km)");
+	ap_chart_add_series(&c, AP_SERIES_SCATTER, "flights", x, y, 400, AP_BLUE);
+	ap_chart_add_marker(&c, AP_MARK_POINT, x[best], y[best], "best 1145.1 km at MR 8.095", AP_VERMILLION);
+	c.legend = AP_LEGEND_TOP_RIGHT;
+	c.note = "slope -341 km per unit MR";
+	check_labels_free(&c, 3);
+}
+END_TEST
+
+START_TEST(test_labels_loop)
+{
+	static double m[NT], h[NT];
+	struct ap_chart c;
+	size_t i;
+
+	/* a Mach-altitude-like loop: out fast low, back slow high, out again at the fall */
+	make_flight();
+	for (i = 0; i < NT; i++) {
+		m[i] = fabs(fv[i]) / 300 + (fh[i] < 100 ? 3 * (100 - fh[i]) / 100 : 0);
+		h[i] = fh[i];
+	}
+	ap_chart_init(&c, "Flight profile", "Mach number", "Altitude (km)");
+	ap_chart_add_series(&c, AP_SERIES_LINE, NULL, m, h, NT, AP_BLUE);
+	ap_chart_add_marker(&c, AP_MARK_HLINE, 0, 100, "Karman line 100 km", AP_SKY);
+	ap_chart_add_marker(&c, AP_MARK_POINT, m[69], h[69], "stage 1 burnout", AP_GREY);
+	ap_chart_add_marker(&c, AP_MARK_POINT, m[139], h[139], "stage 2 burnout", AP_GREY);
+	ap_chart_add_marker(&c, AP_MARK_POINT, m[206], h[206], "stage 3 burnout", AP_GREY);
+	ap_chart_add_series(&c, AP_SERIES_LINE, "ascent", m, h, 300, AP_VERMILLION);
+	c.legend = AP_LEGEND_BOTTOM_RIGHT;
+	check_labels_free(&c, 5);
+}
+END_TEST
+
+/* --- axis ranges ---------------------------------------------------------------------------- */
+
+/* Every automatic end of a drawn axis covers the data and leaves no more than 10 % of the
+ * data's span as room (a decade at most, on a log axis, and 10 % of the decades where the
+ * data span three or more); an explicit end is exactly its value. */
+static void check_axis(const struct ap_ticks *t, const struct ap_axis *ax, double lo, double hi)
+{
+	double span = t->log ? log10(hi / lo) : hi - lo;
+	double room_lo = t->log ? log10(lo / t->lo) : lo - t->lo, room_hi = t->log ? log10(t->hi / hi) : t->hi - hi;
+
+	if (isfinite(ax->min))
+		ck_assert_double_eq(t->lo, ax->min);
+	if (isfinite(ax->max))
+		ck_assert_double_eq(t->hi, ax->max);
+	ck_assert_msg(room_lo >= -1e-9 * span && room_hi >= -1e-9 * span, "[%g, %g] does not cover [%g, %g]", t->lo,
+	              t->hi, lo, hi);
+	if (t->log) {
+		ck_assert_msg(room_lo < 1 && room_hi < 1, "[%g, %g] runs a decade past [%g, %g]", t->lo, t->hi, lo, hi);
+		if (span >= 3)
+			ck_assert_msg(room_lo <= 0.1 * span && room_hi <= 0.1 * span, "[%g, %g] for [%g, %g]", t->lo, t->hi,
+			              lo, hi);
+	} else {
+		ck_assert_msg(room_lo <= 0.1 * span && room_hi <= 0.1 * span, "[%g, %g] for [%g, %g]", t->lo, t->hi, lo,
+		              hi);
+	}
+	ck_assert(t->n >= 2);
+}
+
+static void check_ranges(double x0, double x1, double y0, double y1, int xlog, int ylog, int kind)
+{
+	double x[40], y[40];
+	struct ap_chart c;
+	struct ap_chart_layout l;
+	cairo_surface_t *s;
+	size_t i;
+
+	for (i = 0; i < 40; i++) {
+		double f = (double)i / 39;
+
+		x[i] = xlog ? x0 * pow(x1 / x0, f) : x0 + (x1 - x0) * f;
+		y[i] = ylog ? y0 * pow(y1 / y0, f * f) : y0 + (y1 - y0) * sin(f * 1.3) / sin(1.3);
+	}
+	ap_chart_init(&c, "Range", "x", "y");
+	c.x.log = xlog;
+	c.y.log = ylog;
+	ap_chart_add_series(&c, kind, NULL, x, y, 40, AP_BLUE);
+	s = render(&c, &l);
+	ck_assert(!l.empty);
+	check_axis(&l.xt, &c.x, x0, x1);
+	check_axis(&l.yt, &c.y, fmin(y0, y1), fmax(y0, y1));
+	cairo_surface_destroy(s);
+}
+
+START_TEST(test_axis_ranges)
+{
+	unsigned seed = 3;
+	int k;
+
+	/* the cases seen: a speed chart's -4300..3260 m/s went to -6000..4000; the time
+	 * steps 0.005..1 s on a log axis went to 10^-3..10^1; densities 3.6e-15..1.225 to
+	 * 10^-16..10^2 */
+	check_ranges(0, 1200, -4300, 3260, 0, 0, AP_SERIES_LINE);
+	check_ranges(0.005, 1, 1127, 1145.2, 1, 0, AP_SERIES_LINE_POINTS);
+	check_ranges(3.6e-15, 1.225, 0, 1000, 1, 0, AP_SERIES_SCATTER);
+	for (k = 0; k < 300; k++) {
+		double a, b, c, d;
+
+		seed = seed * 1664525u + 1013904223u;
+		a = ((double)(seed % 20001) - 10000) * pow(10, (double)(seed % 7) - 3);
+		seed = seed * 1664525u + 1013904223u;
+		b = a + ((double)(seed % 10000) + 1) * pow(10, (double)(seed % 5) - 3);
+		seed = seed * 1664525u + 1013904223u;
+		c = pow(10, ((double)(seed % 3000) - 1500) / 100);
+		seed = seed * 1664525u + 1013904223u;
+		d = c * pow(10, ((double)(seed % 1500) + 5) / 100);
+		check_ranges(a, b, c, d, 0, 1, k % 3);
+		check_ranges(c, d, a, b, 1, 0, k % 3);
+	}
+}
+END_TEST
+
+START_TEST(test_axis_explicit_ends)
+{
+	static const double x[] = { 0.3, 5, 9.7 }, y[] = { -2, 7, 3 };
+	struct ap_chart c;
+	struct ap_chart_layout l;
+	cairo_surface_t *s;
+
+	ap_chart_init(&c, "Ends", "x", "y");
+	ap_chart_add_series(&c, AP_SERIES_LINE, NULL, x, y, 3, AP_BLUE);
+	c.x.min = 0;
+	c.y.max = 7.5;
+	s = render(&c, &l);
+	check_axis(&l.xt, &c.x, 0, 9.7);
+	check_axis(&l.yt, &c.y, -2, 7.5);
+	cairo_surface_destroy(s);
+}
+END_TEST
+
+/* --- text: contrast, minus signs, UTF-8 --------------------------------------------------- */
+
+/* WCAG 2.1 relative luminance and contrast ratio, written out from the definition. */
+static double wcag_channel(double c)
+{
+	return c <= 0.03928 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4);
+}
+
+static double wcag_luminance(double r, double g, double b)
+{
+	return 0.2126 * wcag_channel(r) + 0.7152 * wcag_channel(g) + 0.0722 * wcag_channel(b);
+}
+
+static double wcag_ratio(double l1, double l2)
+{
+	return l1 > l2 ? (l1 + 0.05) / (l2 + 0.05) : (l2 + 0.05) / (l1 + 0.05);
+}
+
+#define MAX_TEXTS 200
+struct texts {
+	size_t n;
+	char text[MAX_TEXTS][128];
+	double rgb[MAX_TEXTS][3];
+	enum ap_text_role role[MAX_TEXTS];
+};
+
+static void collect(const struct ap_chart_text *t, void *user)
+{
+	struct texts *tx = user;
+
+	if (tx->n == MAX_TEXTS)
+		return;
+	snprintf(tx->text[tx->n], sizeof tx->text[0], "%s", t->text);
+	memcpy(tx->rgb[tx->n], t->rgb, sizeof tx->rgb[0]);
+	tx->role[tx->n++] = t->role;
+}
+
+/* A chart with a label in every palette colour, a legend, a note and negative numbers. */
+static void make_colourful(struct ap_chart *c)
+{
+	static const double x[] = { -30, -10, 10, 30, 50 }, y[] = { -5, 2, 8, 3, -1 };
+	int k;
+
+	ap_chart_init(c, "K\u00e1rm\u00e1n line, m\u2080 and g\u2080", "Time (s)", "Acceleration (g\u2080)");
+	ap_chart_add_series(c, AP_SERIES_LINE, "ascent", x, y, 5, AP_ORANGE);
+	ap_chart_add_series(c, AP_SERIES_SCATTER, "knots", x, y, 5, AP_YELLOW);
+	for (k = 0; k < AP_NCOLOURS && k < AP_CHART_MAX_MARKERS; k++)
+		ap_chart_add_marker(c, k % 2 ? AP_MARK_VLINE : AP_MARK_POINT, x[k % 5] + k, y[k % 5], "label",
+		                    (enum ap_colour)k);
+	c->legend = AP_LEGEND_TOP_LEFT;
+	c->note = "slope -341 km per unit MR";
+}
+
+static void check_contrast(int dark)
+{
+	struct ap_chart_style style = { dark, collect, NULL, 0 };
+	struct texts *tx = calloc(1, sizeof *tx);
+	struct ap_chart c;
+	cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
+	cairo_t *cr = cairo_create(s);
+	uint32_t bg;
+	double lbg;
+	size_t i, labels = 0;
+
+	style.user = tx;
+	make_colourful(&c);
+	ap_chart_draw_styled(cr, &c, 0, 0, W, H, &style, NULL);
+	cairo_destroy(cr);
+	cairo_surface_flush(s);
+	bg = pixel(s, 1, 1); /* the background, as drawn */
+	ck_assert(dark ? (bg & 0xff) < 0x60 : bg == 0xffffff);
+	lbg = wcag_luminance(((bg >> 16) & 0xff) / 255.0, ((bg >> 8) & 0xff) / 255.0, (bg & 0xff) / 255.0);
+	ck_assert(tx->n > 20);
+	for (i = 0; i < tx->n; i++) {
+		/* 8-bit, as the PNG stores it */
+		double r = floor(tx->rgb[i][0] * 255 + 0.5) / 255, g = floor(tx->rgb[i][1] * 255 + 0.5) / 255,
+		       b = floor(tx->rgb[i][2] * 255 + 0.5) / 255;
+		double ratio = wcag_ratio(wcag_luminance(r, g, b), lbg);
+
+		ck_assert_msg(ratio >= 4.5, "'%s' (role %d) at %.2f:1 on %06x", tx->text[i], tx->role[i], ratio, bg);
+		labels += tx->role[i] == AP_TEXT_LABEL;
+	}
+	ck_assert_uint_eq(labels, AP_NCOLOURS);
+	cairo_surface_destroy(s);
+	free(tx);
+}
+
+START_TEST(test_text_contrast)
+{
+	double white[3] = { 1, 1, 1 }, rgb[3];
+
+	/* the palette itself: Okabe-Ito orange on white is about 2.0:1 by hand
+	 * (L = 0.2126 * 0.791 + 0.7152 * 0.347 + 0.0722 * 0 = 0.416; 1.05 / 0.466) */
+	ap_colour_rgb(AP_ORANGE, rgb);
+	tu_assert_abs(wcag_ratio(wcag_luminance(rgb[0], rgb[1], rgb[2]), 1), 2.25, 0.05);
+	ap_colour_readable(AP_ORANGE, white, 4.5, rgb);
+	ck_assert(wcag_ratio(wcag_luminance(rgb[0], rgb[1], rgb[2]), 1) >= 4.5);
+	check_contrast(0);
+	check_contrast(1);
+}
+END_TEST
+
+START_TEST(test_text_minus_and_utf8)
+{
+	struct ap_chart_style style = { 0, collect, NULL, 0 };
+	struct texts *tx = calloc(1, sizeof *tx);
+	struct ap_chart c;
+	cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
+	cairo_t *cr = cairo_create(s);
+	cairo_glyph_t *glyphs = NULL;
+	int nglyphs = 0, negative = 0, k;
+	size_t i, found = 0;
+
+	style.user = tx;
+	make_colourful(&c);
+	ap_chart_draw_styled(cr, &c, 0, 0, W, H, &style, NULL);
+	for (i = 0; i < tx->n; i++) {
+		if (tx->role[i] == AP_TEXT_TICK) {
+			ck_assert_msg(strchr(tx->text[i], '-') == NULL, "tick label '%s' has a hyphen", tx->text[i]);
+			negative += strncmp(tx->text[i], "\xe2\x88\x92", 3) == 0;
+		}
+		if (tx->role[i] == AP_TEXT_NOTE)
+			ck_assert_str_eq(tx->text[i], "slope \xe2\x88\x92" "341 km per unit MR");
+		if (tx->role[i] == AP_TEXT_TITLE) {
+			/* UTF-8 reaches Cairo whole, and the chart font has every glyph: none is
+			 * glyph 0, the font's "missing" box */
+			ck_assert_str_eq(tx->text[i], "K\xc3\xa1rm\xc3\xa1n line, m\xe2\x82\x80 and g\xe2\x82\x80");
+			cairo_select_font_face(cr, AP_CHART_FONT, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
+			ck_assert_int_eq(cairo_scaled_font_text_to_glyphs(cairo_get_scaled_font(cr), 0, 0, tx->text[i], -1,
+			                                                  &glyphs, &nglyphs, NULL, NULL, NULL),
+			                 CAIRO_STATUS_SUCCESS);
+			ck_assert_int_eq(nglyphs, 22); /* K á r m á n, space, l i n e , space m ₀ space a n d space g ₀ */
+			for (k = 0; k < nglyphs; k++)
+				ck_assert_msg(glyphs[k].index != 0, "no glyph for character %d of the title", k);
+			cairo_glyph_free(glyphs);
+			found++;
+		}
+	}
+	ck_assert_uint_eq(found, 1);
+	ck_assert_msg(negative >= 2, "%d negative tick labels with U+2212", negative);
+	cairo_destroy(cr);
+	cairo_surface_destroy(s);
+	free(tx);
+}
+END_TEST
+
 /* --- PNG round trip ------------------------------------------------------------------ */
 
 static void make_figure(struct ap_figure *f)
 {
 	static const double x[] = { 0, 1, 2 }, y[] = { 0, 1, 4 };
 
-	ap_figure_init(f, "test", 1, 1, 300, 200);
+	ap_figure_init(f, "test", 1, 1, 300, 200); /* 300 is ignored: AP_FIGURE_WIDTH */
 	ap_chart_init(&f->panel[0], "Test chart", "x (s)", "y (m)");
 	ap_chart_add_series(&f->panel[0], AP_SERIES_LINE, NULL, x, y, 3, AP_BLUE);
 	snprintf(f->title, sizeof f->title, "A test figure \u2013 1145 km");
@@ -236,7 +679,7 @@ START_TEST(test_png_round_trip)
 		ck_abort_msg("libpng could not read the file");
 	png_init_io(png, fp);
 	png_read_info(png, info);
-	ck_assert_uint_eq(png_get_image_width(png, info), 600);  /* 300 pt at 2x */
+	ck_assert_uint_eq(png_get_image_width(png, info), 1440); /* 720 pt at 2x */
 	ck_assert_uint_eq(png_get_image_height(png, info), 400);
 	ck_assert_int_eq(png_get_color_type(png, info), PNG_COLOR_TYPE_RGB);
 	ck_assert_int_eq(png_get_bit_depth(png, info), 8);
@@ -304,6 +747,14 @@ static Suite *chart_suite(void)
 	tcase_add_test(core, test_line_passes_through_points);
 	tcase_add_test(core, test_png_round_trip);
 	tcase_add_test(core, test_vector_writers);
+	tcase_add_test(core, test_labels_trajectory);
+	tcase_add_test(core, test_labels_speed);
+	tcase_add_test(core, test_labels_scatter);
+	tcase_add_test(core, test_labels_loop);
+	tcase_add_test(core, test_axis_ranges);
+	tcase_add_test(core, test_axis_explicit_ends);
+	tcase_add_test(core, test_text_contrast);
+	tcase_add_test(core, test_text_minus_and_utf8);
 	tcase_add_test(limits, test_no_data);
 	tcase_add_test(limits, test_nan_and_log);
 	suite_add_tcase(s, core);

@@ -224,7 +224,7 @@ static int axis_ticks(const struct ap_chart *c, int which, struct ap_ticks *t)
 {
 	const struct ap_axis *ax = which ? &c->y : &c->x;
 	int auto_lo = !isfinite(ax->min), auto_hi = !isfinite(ax->max), rc;
-	double lo, hi, span, plo, phi;
+	double lo, hi, span, plo, phi, lo_end, hi_end;
 
 	data_span(c, which, &lo, &hi);
 	if (!(hi > lo) || (ax->log && !(lo > 0)))
@@ -236,8 +236,12 @@ static int axis_ticks(const struct ap_chart *c, int which, struct ap_ticks *t)
 	             : ap_ticks_linear(shift(lo, -plo, span, 0), shift(hi, phi, span, 0), 6, t);
 	if (rc != 0)
 		return -1;
-	ap_ticks_fit(t, shift(lo, auto_lo ? -fmax(plo, 0.015) : 0, span, ax->log),
-	             shift(hi, auto_hi ? fmax(phi, 0.015) : 0, span, ax->log), auto_lo ? 0.06 : 0, auto_hi ? 0.06 : 0);
+	lo_end = shift(lo, auto_lo ? -fmax(plo, 0.015) : 0, span, ax->log);
+	hi_end = shift(hi, auto_hi ? fmax(phi, 0.015) : 0, span, ax->log);
+	ap_ticks_fit(t, lo_end, hi_end, auto_lo ? 0.06 : 0, auto_hi ? 0.06 : 0);
+	/* the padding may leave a decade ticks every few decades would keep: not past the data */
+	if (ax->log && (log10(lo / t->lo) >= 0.95 || log10(t->hi / hi) >= 0.95))
+		ap_ticks_fit(t, lo_end, hi_end, log10(lo / t->lo) >= 0.95 ? 0 : 1, log10(t->hi / hi) >= 0.95 ? 0 : 1);
 	return 0;
 }
 
@@ -607,16 +611,17 @@ static int box_ok(const struct draw *d, double x, double y, double w, double h, 
 	return 1;
 }
 
-/* Data cells a leader line from (x0, y0) to (x1, y1) crosses, sampled every unit. */
+/* Places a leader line from (x0, y0) to (x1, y1) passes within a unit of data, sampled
+ * every unit from 2.5 units past its start (which touches what it labels). */
 static unsigned leader_crossings(const struct draw *d, double x0, double y0, double x1, double y1)
 {
 	double len = hypot(x1 - x0, y1 - y0), t;
 	unsigned n = 0;
 
-	for (t = 1; t < len; t += 1) {
+	for (t = 2.5; t < len; t += 1) {
 		double x = x0 + (x1 - x0) * t / len, y = y0 + (y1 - y0) * t / len;
 
-		n += grid_count(d, x - 0.5, y - 0.5, x + 0.5, y + 0.5) != 0;
+		n += grid_count(d, x - 1, y - 1, x + 1, y + 1) != 0;
 	}
 	return n;
 }
@@ -631,8 +636,8 @@ static void try_box(const struct draw *d, struct cand *best, double x, double y,
 		return;
 	ex = fmax(x, fmin(ax, x + w));
 	ey = fmax(y, fmin(ay, y + h));
-	if (lead)
-		cost += 2.0 * leader_crossings(d, ax, ay, ex, ey);
+	if (lead) /* a leader may pass behind data, at a price: it is drawn under it */
+		cost += 4.0 * leader_crossings(d, ax, ay, ex, ey);
 	if (cost >= best->cost)
 		return;
 	*best = (struct cand){ cost, x, y, w, h, rotated, lead, ax, ay, ex, ey };

@@ -7,6 +7,7 @@
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <errno.h>
+#include <math.h>
 #include <png.h>
 #include <stdint.h>
 #include <stdarg.h>
@@ -24,7 +25,8 @@ void ap_figure_init(struct ap_figure *f, const char *id, size_t npanels, int col
 	snprintf(f->id, sizeof f->id, "%s", id);
 	f->npanels = npanels > AP_FIGURE_MAX_PANELS ? AP_FIGURE_MAX_PANELS : npanels;
 	f->columns = columns > 0 ? columns : 1;
-	f->width = width;
+	(void)width; /* one width for every figure: one type size on the page */
+	f->width = AP_FIGURE_WIDTH;
 	f->height = height;
 	for (i = 0; i < f->npanels; i++)
 		ap_chart_init(&f->panel[i], NULL, NULL, NULL);
@@ -67,18 +69,30 @@ const char *ap_figure_label(struct ap_figure *f, const char *fmt, ...)
 	return s;
 }
 
-void ap_figure_draw(cairo_t *cr, const struct ap_figure *f)
+double ap_figure_css_width(const struct ap_figure *f)
+{
+	return f->width;
+}
+
+void ap_figure_draw_styled(cairo_t *cr, const struct ap_figure *f, const struct ap_chart_style *style,
+                           struct ap_chart_layout *layouts)
 {
 	size_t i, rows = (f->npanels + (size_t)f->columns - 1) / (size_t)f->columns;
-	double pw = f->width / f->columns, ph = f->height / (double)(rows ? rows : 1);
+	double pw = f->width / f->columns, ph = f->height / (double)(rows ? rows : 1), bg[3];
 
 	cairo_save(cr);
-	cairo_set_source_rgb(cr, 1, 1, 1);
+	ap_chart_background(style, bg);
+	cairo_set_source_rgb(cr, bg[0], bg[1], bg[2]);
 	cairo_paint(cr);
 	for (i = 0; i < f->npanels; i++)
-		ap_chart_draw(cr, &f->panel[i], pw * (double)(i % (size_t)f->columns),
-		              ph * (double)(i / (size_t)f->columns), pw, ph, NULL);
+		ap_chart_draw_styled(cr, &f->panel[i], pw * (double)(i % (size_t)f->columns),
+		                     ph * (double)(i / (size_t)f->columns), pw, ph, style, layouts ? &layouts[i] : NULL);
 	cairo_restore(cr);
+}
+
+void ap_figure_draw(cairo_t *cr, const struct ap_figure *f)
+{
+	ap_figure_draw_styled(cr, f, NULL, NULL);
 }
 
 const char *ap_writer_create_date(void)
@@ -173,6 +187,13 @@ static void png_set_chunk(png_text *t, const char *key, const char *value)
 enum ap_status ap_figure_write_png(const struct ap_figure *f, const char *path, double scale,
                                    const struct ap_writer_meta *meta, struct ap_diag *diag)
 {
+	return ap_figure_write_png_theme(f, path, scale, 0, meta, diag);
+}
+
+enum ap_status ap_figure_write_png_theme(const struct ap_figure *f, const char *path, double scale, int dark,
+                                         const struct ap_writer_meta *meta, struct ap_diag *diag)
+{
+	struct ap_chart_style style = { dark, NULL, NULL, 0 };
 	struct ap_atomic_file a;
 	struct png_job j;
 	cairo_surface_t *s;
@@ -187,7 +208,7 @@ enum ap_status ap_figure_write_png(const struct ap_figure *f, const char *path, 
 	s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, j.width, j.height);
 	cr = cairo_create(s);
 	cairo_scale(cr, scale, scale);
-	ap_figure_draw(cr, f);
+	ap_figure_draw_styled(cr, f, &style, NULL);
 	cairo_destroy(cr);
 	cairo_surface_flush(s);
 	if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
@@ -285,21 +306,154 @@ enum ap_status ap_pdf_write_pages(const char *path, size_t npages, double w, dou
 	return finish_vector(s, &a, diag);
 }
 
+/* --- SVG: Cairo draws the shapes, the text goes in as <text> ------------------------------ */
+
+/* A growing byte buffer; 'fail' once memory ran out. */
+struct buf {
+	char *p;
+	size_t len, cap;
+	int fail;
+};
+
+static void buf_put(struct buf *b, const char *s, size_t n)
+{
+	char *q;
+
+	if (b->fail)
+		return;
+	if (b->len + n + 1 > b->cap) {
+		size_t cap = b->cap ? b->cap : 4096;
+
+		while (cap < b->len + n + 1)
+			cap *= 2;
+		if (!(q = realloc(b->p, cap))) {
+			b->fail = 1;
+			return;
+		}
+		b->p = q;
+		b->cap = cap;
+	}
+	memcpy(b->p + b->len, s, n);
+	b->len += n;
+	b->p[b->len] = '\0';
+}
+
+static void buf_printf(struct buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void buf_printf(struct buf *b, const char *fmt, ...)
+{
+	char tmp[512];
+	va_list ap;
+	int n;
+
+	va_start(ap, fmt);
+	n = vsnprintf(tmp, sizeof tmp, fmt, ap);
+	va_end(ap);
+	if (n > 0)
+		buf_put(b, tmp, (size_t)n < sizeof tmp ? (size_t)n : sizeof tmp - 1);
+}
+
+/* 's' as XML character data or an attribute value. */
+static void buf_escaped(struct buf *b, const char *s)
+{
+	for (; *s; s++) {
+		switch (*s) {
+		case '&': buf_put(b, "&amp;", 5); break;
+		case '<': buf_put(b, "&lt;", 4); break;
+		case '>': buf_put(b, "&gt;", 4); break;
+		case '"': buf_put(b, "&quot;", 6); break;
+		default: buf_put(b, s, 1);
+		}
+	}
+}
+
+static cairo_status_t buf_write(void *closure, const unsigned char *data, unsigned int length)
+{
+	struct buf *b = closure;
+
+	buf_put(b, (const char *)data, length);
+	return b->fail ? CAIRO_STATUS_NO_MEMORY : CAIRO_STATUS_SUCCESS;
+}
+
+static int hex_byte(double v) { return (int)(fmax(0, fmin(1, v)) * 255 + 0.5); }
+
+/* One chart text as an SVG <text>: the anchor on the baseline, rotated about it. */
+static void svg_text(const struct ap_chart_text *t, void *user)
+{
+	struct buf *b = user;
+
+	buf_printf(b, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"%.2f\"%s fill=\"#%02x%02x%02x\"%s", t->x, t->y,
+	           t->size, t->bold ? " font-weight=\"bold\"" : "", hex_byte(t->rgb[0]), hex_byte(t->rgb[1]),
+	           hex_byte(t->rgb[2]), t->anchor > 0.75 ? " text-anchor=\"end\"" : t->anchor > 0.25 ? " text-anchor=\"middle\"" : "");
+	if (t->angle != 0)
+		buf_printf(b, " transform=\"rotate(%.2f %.2f %.2f)\"", t->angle * 180 / M_PI, t->x, t->y);
+	buf_put(b, ">", 1);
+	buf_escaped(b, t->text);
+	buf_put(b, "</text>\n", 8);
+}
+
+/* Cairo's SVG 'svg' with <title> and <desc> after the opening tag and the text items
+ * before the closing one; 0, or -1 when 'svg' is not the SVG Cairo writes. */
+static int svg_assemble(const struct ap_figure *f, const struct buf *svg, const struct buf *text, struct buf *out)
+{
+	const char *open = strstr(svg->p, "<svg"), *body, *close, *p;
+
+	if (!open || !(body = strchr(open, '>')))
+		return -1;
+	body++;
+	for (close = NULL, p = body; (p = strstr(p, "</svg>")); p++)
+		close = p;
+	if (!close)
+		return -1;
+	buf_put(out, svg->p, (size_t)(body - svg->p));
+	buf_put(out, "\n<title>", 8);
+	buf_escaped(out, f->title);
+	buf_put(out, "</title>\n<desc>", 15);
+	buf_escaped(out, f->alt);
+	buf_put(out, "</desc>", 7);
+	buf_put(out, body, (size_t)(close - body));
+	buf_printf(out, "<g font-family=\"%s, sans-serif\">\n", AP_CHART_FONT);
+	if (text->len)
+		buf_put(out, text->p, text->len);
+	buf_put(out, "</g>\n</svg>\n", 12);
+	return out->fail ? -1 : 0;
+}
+
 enum ap_status ap_figure_write_svg(const struct ap_figure *f, const char *path,
                                    const struct ap_writer_meta *meta, struct ap_diag *diag)
 {
+	struct buf svg = { 0 }, text = { 0 }, out = { 0 };
+	struct ap_chart_style style = { 0, svg_text, &text, 1 };
 	struct ap_atomic_file a;
 	cairo_surface_t *s;
+	cairo_status_t cs;
 	cairo_t *cr;
 	enum ap_status st;
 
 	(void)meta;
-	if ((st = ap_atomic_open(&a, path, diag)) != AP_OK)
-		return st;
-	s = cairo_svg_surface_create_for_stream(stream_write, a.f, f->width, f->height);
+	s = cairo_svg_surface_create_for_stream(buf_write, &svg, f->width, f->height);
 	cairo_svg_surface_restrict_to_version(s, CAIRO_SVG_VERSION_1_1);
 	cr = cairo_create(s);
-	ap_figure_draw(cr, f);
+	ap_figure_draw_styled(cr, f, &style, NULL);
 	cairo_destroy(cr);
-	return finish_vector(s, &a, diag);
+	cairo_surface_finish(s);
+	cs = cairo_surface_status(s);
+	cairo_surface_destroy(s);
+	if (cs != CAIRO_STATUS_SUCCESS || svg.fail || text.fail || svg_assemble(f, &svg, &text, &out) != 0) {
+		st = ap_diag_set(diag, AP_EIO, "%s: %s", path,
+		                 cs != CAIRO_STATUS_SUCCESS ? cairo_status_to_string(cs) : "out of memory writing SVG");
+		goto out;
+	}
+	if ((st = ap_atomic_open(&a, path, diag)) != AP_OK)
+		goto out;
+	if (fwrite(out.p, 1, out.len, a.f) != out.len) {
+		ap_atomic_abort(&a);
+		st = ap_diag_set(diag, AP_EIO, "%s: write failed", path);
+		goto out;
+	}
+	st = ap_atomic_commit(&a, diag);
+out:
+	free(svg.p);
+	free(text.p);
+	free(out.p);
+	return st;
 }

@@ -13,6 +13,10 @@
 
 #define AP_FIGURE_MAX_PANELS 3
 #define AP_FIGURE_MAX_LABELS 48
+/* Every figure is this wide, in points, whatever its panels, so that a page showing each
+ * PNG at the same CSS width (width: 100% of one column) shows all chart text at one type
+ * size. At the report's 2x PNG scale, 1 pt is one CSS px at the natural size. */
+#define AP_FIGURE_WIDTH 720.0
 
 struct ap_figure {
 	char id[32];            /* file stem: figures/<id>.png */
@@ -29,9 +33,14 @@ struct ap_figure {
 	size_t nlabels;
 };
 
-/* Start an empty figure of 'npanels' panels (width x height points). */
+/* Start an empty figure of 'npanels' panels, AP_FIGURE_WIDTH x 'height' points. 'width'
+ * is kept for the callers written before every figure had one width, and ignored. */
 void ap_figure_init(struct ap_figure *f, const char *id, size_t npanels, int columns, double width,
                     double height);
+
+/* The figure's natural width in CSS px (its width in points): the page may show it at
+ * 'width: 100%' with 'max-width' this, the same for every figure. */
+double ap_figure_css_width(const struct ap_figure *f);
 void ap_figure_free(struct ap_figure *f);
 
 /* An array of 'n' doubles owned by the figure (freed by ap_figure_free); NULL if out of
@@ -41,8 +50,12 @@ double *ap_figure_alloc(struct ap_figure *f, size_t n);
 /* A printf-formatted label kept by the figure (an empty string when full). */
 const char *ap_figure_label(struct ap_figure *f, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/* Draw the figure's panels at the origin of 'cr', in points. */
+/* Draw the figure's panels at the origin of 'cr', in points; styled: in 'style' (may be
+ * NULL: light, glyphs), see ap_chart_draw_styled. 'layouts' (may be NULL) receives each
+ * panel's layout, f->npanels of them. */
 void ap_figure_draw(cairo_t *cr, const struct ap_figure *f);
+void ap_figure_draw_styled(cairo_t *cr, const struct ap_figure *f, const struct ap_chart_style *style,
+                           struct ap_chart_layout *layouts);
 
 struct ap_writer_meta {
 	const char *software;     /* "apogee 0.1.0" */
@@ -59,8 +72,15 @@ const char *ap_writer_create_date(void);
  * the path) the previous file is untouched. */
 enum ap_status ap_figure_write_png(const struct ap_figure *f, const char *path, double scale,
                                    const struct ap_writer_meta *meta, struct ap_diag *diag);
+/* The same with 'dark' set: the dark theme (a dark background, light text, series
+ * lightened to 3:1 on it), for a page in dark mode (<picture> with
+ * prefers-color-scheme: dark). */
+enum ap_status ap_figure_write_png_theme(const struct ap_figure *f, const char *path, double scale, int dark,
+                                         const struct ap_writer_meta *meta, struct ap_diag *diag);
 
-/* One vector page of 'f' as PDF / SVG, atomically. */
+/* One vector page of 'f' as PDF / SVG, atomically. The SVG keeps every chart text as a
+ * <text> element (not glyph outlines) and opens with a <title> (f->title) and a <desc>
+ * (f->alt). */
 enum ap_status ap_figure_write_pdf(const struct ap_figure *f, const char *path,
                                    const struct ap_writer_meta *meta, struct ap_diag *diag);
 enum ap_status ap_figure_write_svg(const struct ap_figure *f, const char *path,
