@@ -501,6 +501,7 @@ struct texts {
 	size_t n;
 	char text[MAX_TEXTS][128];
 	double rgb[MAX_TEXTS][3];
+	double x[MAX_TEXTS], y[MAX_TEXTS], size[MAX_TEXTS], anchor[MAX_TEXTS];
 	enum ap_text_role role[MAX_TEXTS];
 };
 
@@ -512,6 +513,10 @@ static void collect(const struct ap_chart_text *t, void *user)
 		return;
 	snprintf(tx->text[tx->n], sizeof tx->text[0], "%s", t->text);
 	memcpy(tx->rgb[tx->n], t->rgb, sizeof tx->rgb[0]);
+	tx->x[tx->n] = t->x;
+	tx->y[tx->n] = t->y;
+	tx->size[tx->n] = t->size;
+	tx->anchor[tx->n] = t->anchor;
 	tx->role[tx->n++] = t->role;
 }
 
@@ -618,6 +623,42 @@ START_TEST(test_text_minus_and_utf8)
 	}
 	ck_assert_uint_eq(found, 1);
 	ck_assert_msg(negative >= 2, "%d negative tick labels with U+2212", negative);
+	cairo_destroy(cr);
+	cairo_surface_destroy(s);
+	free(tx);
+}
+END_TEST
+
+/* On a narrow panel the x tick labels ("8.100", "8.120", ...) do not touch: measured with
+ * the chart's font at the size each was drawn, their extents keep a gap. */
+START_TEST(test_tick_labels_apart)
+{
+	static const double x[] = { 8.095, 8.17, 8.245 }, y[] = { 1145, 1080, 1016 };
+	struct ap_chart_style style = { 0, collect, NULL, 0 };
+	struct texts *tx = calloc(1, sizeof *tx);
+	struct ap_chart c;
+	cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
+	cairo_t *cr = cairo_create(s);
+	double prev_end = -INFINITY;
+	size_t i, n = 0;
+
+	style.user = tx;
+	ap_chart_init(&c, "(b) stage 2", "Overall mass fraction", "Maximum altitude (km)");
+	ap_chart_add_series(&c, AP_SERIES_SCATTER, NULL, x, y, 3, AP_BLUE);
+	ap_chart_draw_styled(cr, &c, 0, 0, 240, 400, &style, NULL);
+	cairo_select_font_face(cr, AP_CHART_FONT, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+	for (i = 0; i < tx->n; i++) {
+		cairo_text_extents_t e;
+
+		if (tx->role[i] != AP_TEXT_TICK || tx->anchor[i] != 0.5) /* x ticks are centred */
+			continue;
+		cairo_set_font_size(cr, tx->size[i]);
+		cairo_text_extents(cr, tx->text[i], &e);
+		ck_assert_msg(tx->x[i] - e.x_advance / 2 > prev_end + 2, "x tick '%s' touches its neighbour", tx->text[i]);
+		prev_end = tx->x[i] + e.x_advance / 2;
+		n++;
+	}
+	ck_assert_uint_ge(n, 2);
 	cairo_destroy(cr);
 	cairo_surface_destroy(s);
 	free(tx);
@@ -755,6 +796,7 @@ static Suite *chart_suite(void)
 	tcase_add_test(core, test_axis_explicit_ends);
 	tcase_add_test(core, test_text_contrast);
 	tcase_add_test(core, test_text_minus_and_utf8);
+	tcase_add_test(core, test_tick_labels_apart);
 	tcase_add_test(limits, test_no_data);
 	tcase_add_test(limits, test_nan_and_log);
 	suite_add_tcase(s, core);

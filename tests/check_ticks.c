@@ -191,6 +191,37 @@ static void check_fit_log(double lo, double hi, double slack)
 	}
 }
 
+START_TEST(test_coarsen)
+{
+	struct ap_ticks t;
+	double prev;
+	int k;
+
+	/* 8.095..8.245 on steps of 0.02: 0.05, then 0.1, then too few */
+	ck_assert_int_eq(ap_ticks_linear(8.095, 8.245, 6, &t), 0);
+	ap_ticks_fit(&t, 8.095, 8.245, 0, 0);
+	tu_assert_abs(t.step, 0.02, 1e-12);
+	ck_assert_int_eq(ap_ticks_coarsen(&t), 0);
+	tu_assert_abs(t.step, 0.05, 1e-12);
+	ck_assert_uint_eq(t.n, 3); /* 8.10, 8.15, 8.20 */
+	tu_assert_abs(ap_ticks_value(&t, 0), 8.10, 1e-9);
+	ck_assert_int_eq(ap_ticks_coarsen(&t), 0);
+	ck_assert_uint_eq(t.n, 2); /* 8.1, 8.2 */
+	ck_assert_int_eq(t.decimals, 1);
+	ck_assert_int_eq(ap_ticks_coarsen(&t), -1);
+	tu_assert_abs(t.step, 0.1, 1e-12);
+	/* the 1-2-5 sequence, the span untouched */
+	ck_assert_int_eq(ap_ticks_linear(0, 1000, 10, &t), 0);
+	for (k = 0, prev = t.step; k < 3 && ap_ticks_coarsen(&t) == 0; k++, prev = t.step) {
+		ck_assert(is_125(t.step) && t.step > prev && t.step <= 2.5 * prev + 1e-9);
+		ck_assert(t.lo == 0 && t.hi == 1000);
+	}
+	ck_assert_int_eq(ap_ticks_log(1e-15, 1, &t), 0);
+	ck_assert_int_eq(ap_ticks_coarsen(&t), 0);
+	ck_assert_double_eq(t.step, 3);
+}
+END_TEST
+
 START_TEST(test_fit)
 {
 	struct ap_ticks t;
@@ -282,6 +313,7 @@ static Suite *ticks_suite(void)
 	tcase_add_test(core, test_labels);
 	tcase_add_test(core, test_minus_sign);
 	tcase_add_test(core, test_fit);
+	tcase_add_test(core, test_coarsen);
 	tcase_add_test(core, test_fit_line);
 	tcase_add_test(limits, test_linear_rejects);
 	suite_add_tcase(s, core);

@@ -377,6 +377,32 @@ static double ylabel_width(struct draw *d, const struct ap_ticks *yt)
 
 /* --- the furniture ------------------------------------------------------------------------- */
 
+/* The distance between neighbouring ticks of 't' over 'length' user units. */
+static double tick_spacing(const struct ap_ticks *t, double length)
+{
+	return length * t->step / (t->log ? log10(t->hi / t->lo) : t->hi - t->lo);
+}
+
+/* Coarser ticks while the labels would touch: x labels need their width and a gap, y
+ * labels their height and a gap. */
+static void space_tick_labels(struct draw *d)
+{
+	struct ap_chart_layout *l = d->l;
+	char buf[64];
+	double w;
+	size_t i;
+
+	font(d, TICK_SIZE, 0);
+	do {
+		for (w = 0, i = 0; i < l->xt.n; i++) {
+			ap_ticks_label(&l->xt, ap_ticks_value(&l->xt, i), buf, sizeof buf);
+			w = fmax(w, text_width(d, buf));
+		}
+	} while (w + 8 > tick_spacing(&l->xt, l->right - l->left) && ap_ticks_coarsen(&l->xt) == 0);
+	while (text_height(d) + 4 > tick_spacing(&l->yt, l->bottom - l->top) && ap_ticks_coarsen(&l->yt) == 0)
+		;
+}
+
 static void draw_grid_and_ticks(struct draw *d)
 {
 	const struct ap_chart_layout *l = d->l;
@@ -765,37 +791,88 @@ static int keep_box(struct draw *d, const struct cand *best, enum ap_box_kind ki
 /* --- labels, legend and note ---------------------------------------------------------------- */
 
 struct label {
-	const char *text;
+	char line[2][128];          /* the text, on one line or broken in two */
+	int nlines;
 	struct cand at;
 	double rgb[3];
 	int placed;
 };
 
+/* Break 'text' at the space nearest its middle; 0 when it has none. */
+static int split_text(const char *text, char a[128], char b[128])
+{
+	size_t n = strlen(text), i, best = 0;
+
+	for (i = 1; i + 1 < n && i < 127; i++)
+		if (text[i] == ' ' && (best == 0 || fabs((double)i - n / 2.0) < fabs((double)best - n / 2.0)))
+			best = i;
+	if (best == 0 || n - best > 127)
+		return 0;
+	snprintf(a, 128, "%.*s", (int)best, text);
+	snprintf(b, 128, "%s", text + best + 1);
+	return 1;
+}
+
+/* The best place for a w x h label of marker 'm' at (px, py); '*crowded' if it covers data. */
+static void place_one(struct draw *d, const struct ap_marker *m, double px, double py, double w, double h,
+                      struct cand *at, int *crowded)
+{
+	*crowded = 0;
+	if (m->kind == AP_MARK_POINT)
+		PLACE(d, at, crowded, place_point(d, at, px, py, w, h));
+	else if (m->kind == AP_MARK_VLINE)
+		PLACE(d, at, crowded, place_vline(d, at, px, w, h));
+	else
+		PLACE(d, at, crowded, place_hline(d, at, py, w, h));
+}
+
+/* A marker's label: on one line where that finds a place beside its marker, else broken
+ * in two lines if that does better (free rather than crowded, or cheaper). */
+static void place_label(struct draw *d, const struct ap_marker *m, double px, double py, struct label *lab)
+{
+	struct cand two;
+	double h = text_height(d);
+	int crowded, crowded2;
+
+	snprintf(lab->line[0], sizeof lab->line[0], "%s", m->label);
+	lab->nlines = 1;
+	place_one(d, m, px, py, text_width(d, m->label) + 2, h, &lab->at, &crowded);
+	if (!crowded && lab->at.cost < 30)
+		return;
+	if (!split_text(m->label, lab->line[0], lab->line[1]))
+		return;
+	place_one(d, m, px, py, fmax(text_width(d, lab->line[0]), text_width(d, lab->line[1])) + 2, 2 * h, &two,
+	          &crowded2);
+	two.cost += 5;
+	if (isfinite(two.cost) && (!isfinite(lab->at.cost) || crowded > crowded2 ||
+	                           (crowded == crowded2 && two.cost < lab->at.cost))) {
+		lab->at = two;
+		lab->nlines = 2;
+		crowded = crowded2;
+	} else {
+		snprintf(lab->line[0], sizeof lab->line[0], "%s", m->label);
+	}
+	d->l->ncrowded += (size_t)crowded; /* counted here and undone by the caller if dropped */
+}
+
 static void place_marker_labels(struct draw *d, struct label *lab)
 {
-	size_t i;
+	size_t i, before;
 
 	font(d, NOTE_SIZE, 0);
 	for (i = 0; i < d->c->nmarkers; i++) {
 		const struct ap_marker *m = &d->c->marker[i];
-		double px, py, w, h;
-		int crowded = 0;
+		double px, py;
 
 		lab[i].placed = 0;
 		if (!m->label || !*m->label || !marker_at(d, m, &px, &py))
 			continue;
-		w = text_width(d, m->label) + 2;
-		h = text_height(d);
-		if (m->kind == AP_MARK_POINT)
-			PLACE(d, &lab[i].at, &crowded, place_point(d, &lab[i].at, px, py, w, h));
-		else if (m->kind == AP_MARK_VLINE)
-			PLACE(d, &lab[i].at, &crowded, place_vline(d, &lab[i].at, px, w, h));
-		else
-			PLACE(d, &lab[i].at, &crowded, place_hline(d, &lab[i].at, py, w, h));
-		if (!isfinite(lab[i].at.cost) || !keep_box(d, &lab[i].at, AP_BOX_LABEL, (int)i))
+		before = d->l->ncrowded;
+		place_label(d, m, px, py, &lab[i]);
+		if (!isfinite(lab[i].at.cost) || !keep_box(d, &lab[i].at, AP_BOX_LABEL, (int)i)) {
+			d->l->ncrowded = before;
 			continue;
-		d->l->ncrowded += (size_t)crowded;
-		lab[i].text = m->label;
+		}
 		lab[i].placed = 1;
 		ap_colour_readable(m->colour, d->th->bg, TEXT_RATIO, lab[i].rgb);
 	}
@@ -863,12 +940,20 @@ static void draw_legend(struct draw *d, const struct cand *at)
 static void draw_label(struct draw *d, const struct label *lab)
 {
 	const struct cand *a = &lab->at;
+	double th;
+	int k;
 
 	font(d, NOTE_SIZE, 0);
-	if (a->rotated)
-		put_text(d, lab->text, a->x + a->w / 2, a->y + a->h / 2, 0.5, 0.5, -M_PI / 2, AP_TEXT_LABEL, lab->rgb);
-	else
-		put_text(d, lab->text, a->x + 1, a->y + a->h / 2, 0, 0.5, 0, AP_TEXT_LABEL, lab->rgb);
+	th = text_height(d);
+	for (k = 0; k < lab->nlines; k++) {
+		double off = ((double)k - (lab->nlines - 1) / 2.0) * th; /* the line's centre, across the text */
+
+		if (a->rotated)
+			put_text(d, lab->line[k], a->x + a->w / 2 + off, a->y + a->h / 2, 0.5, 0.5, -M_PI / 2, AP_TEXT_LABEL,
+			         lab->rgb);
+		else
+			put_text(d, lab->line[k], a->x + 1, a->y + a->h / 2 + off, 0, 0.5, 0, AP_TEXT_LABEL, lab->rgb);
+	}
 }
 
 static void draw_leaders(struct draw *d, const struct label *lab, size_t n)
@@ -896,6 +981,7 @@ static void draw_plot(struct draw *d)
 	size_t i, rows = c->legend ? legend_rows(c) : 0;
 	int have_legend = 0, have_note = 0;
 
+	space_tick_labels(d);
 	draw_grid_and_ticks(d);
 	grid_build(d);
 	place_marker_labels(d, lab);

@@ -122,6 +122,27 @@ void ap_ticks_fit(struct ap_ticks *t, double min, double max, double slack_lo, d
 	}
 }
 
+int ap_ticks_coarsen(struct ap_ticks *t)
+{
+	struct ap_ticks c = *t;
+	double mant;
+
+	if (t->n == 0)
+		return -1;
+	if (t->log) {
+		c.step = t->step + 1;
+	} else {
+		mant = t->step / pow(10, floor(log10(t->step) + 1e-9));
+		c.step = t->step * (fabs(mant - 2) < 1e-6 ? 2.5 : 2);
+		c.decimals = c.step < 1 ? (int)ceil(-log10(c.step) - 1e-9) : 0;
+	}
+	ticks_inside(&c, c.lo, c.hi, &c.first, &c.n);
+	if (c.n < 2)
+		return -1;
+	*t = c;
+	return 0;
+}
+
 double ap_ticks_value(const struct ap_ticks *t, size_t i)
 {
 	if (t->log)

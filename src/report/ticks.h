@@ -32,6 +32,11 @@ int ap_ticks_log(double min, double max, struct ap_ticks *t);
  * log axis keeps its decade ends rather than fewer than two ticks. */
 void ap_ticks_fit(struct ap_ticks *t, double min, double max, double slack_lo, double slack_hi);
 
+/* The next coarser step for 't' (1 -> 2 -> 5 -> 10 x 10^k; on a log axis one more decade
+ * per tick), keeping lo and hi and the ticks on the new grid inside them. Returns 0, or
+ * -1 (and 't' unchanged) when fewer than two ticks would be left. */
+int ap_ticks_coarsen(struct ap_ticks *t);
+
 /* The value of tick 'i' (0-based). */
 double ap_ticks_value(const struct ap_ticks *t, size_t i);
 
