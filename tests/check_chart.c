@@ -779,6 +779,64 @@ START_TEST(test_vector_writers)
 }
 END_TEST
 
+/* The SVG keeps text as text: parsed as XML by Python's xml.etree, it opens with a
+ * <title> (the figure's, escaped), has a <desc> (the alt text), and its <text> elements
+ * hold the title, the axis labels, the tick labels (with the minus sign) and the marker
+ * label; and no glyph is drawn as a path besides. */
+START_TEST(test_svg_text)
+{
+	static const double x[] = { 0, 1, 2 }, y[] = { -3, 1, 4 };
+	static const char *want[] = { "Test chart", "x (s)", "y (m)", "\xe2\x88\x92" "2", "0", "4", "mark & sweep", NULL };
+	struct ap_writer_meta meta = { "apogee 9.9.9", "inputs", "" };
+	const char *path = "check_chart.tmp.svg";
+	char cmd[1024], line[512], *svg;
+	struct ap_figure f;
+	struct ap_diag d;
+	size_t i, n;
+	int seen[8] = { 0 }, title = 0, desc = 0, first = 0, texts = 0;
+	FILE *p;
+
+	ap_figure_init(&f, "test", 1, 1, 300, 200);
+	ap_chart_init(&f.panel[0], "Test chart", "x (s)", "y (m)");
+	ap_chart_add_series(&f.panel[0], AP_SERIES_LINE, NULL, x, y, 3, AP_BLUE);
+	ap_chart_add_marker(&f.panel[0], AP_MARK_POINT, 1, 1, "mark & sweep", AP_ORANGE);
+	snprintf(f.title, sizeof f.title, "A <test> figure & more");
+	snprintf(f.alt, sizeof f.alt, "A line rising from \xe2\x88\x92" "3 to 4.");
+	ck_assert_msg(ap_figure_write_svg(&f, path, &meta, &d) == AP_OK, "%s", d.msg);
+	svg = slurp(path, &n);
+	ck_assert_msg(memmem(svg, n, "<symbol", 7) == NULL && memmem(svg, n, "glyph", 5) == NULL,
+	              "glyphs drawn as outlines");
+	free(svg);
+	ck_assert_msg(system("python3 -c 'import xml.etree.ElementTree' 2>/dev/null") == 0, "python3 is needed");
+	snprintf(cmd, sizeof cmd,
+	         "python3 -c 'import sys, xml.etree.ElementTree as E\n"
+	         "r = E.parse(sys.argv[1]).getroot(); n = \"{http://www.w3.org/2000/svg}\"\n"
+	         "print(\"FIRST\", list(r)[0].tag == n + \"title\")\n"
+	         "print(\"TITLE\", r.find(n + \"title\").text)\nprint(\"DESC\", r.find(n + \"desc\").text)\n"
+	         "[print(\"TEXT\", t.text) for t in r.iter(n + \"text\")]' %s", path);
+	p = popen(cmd, "r");
+	ck_assert_ptr_nonnull(p);
+	while (fgets(line, sizeof line, p)) {
+		line[strcspn(line, "\n")] = '\0';
+		first |= strcmp(line, "FIRST True") == 0;
+		title |= strcmp(line, "TITLE A <test> figure & more") == 0;
+		desc |= strcmp(line, "DESC A line rising from \xe2\x88\x92" "3 to 4.") == 0;
+		if (strncmp(line, "TEXT ", 5) == 0) {
+			texts++;
+			for (i = 0; want[i]; i++)
+				seen[i] |= strcmp(line + 5, want[i]) == 0;
+		}
+	}
+	ck_assert_int_eq(pclose(p), 0); /* the XML parsed */
+	ck_assert(first && title && desc);
+	for (i = 0; want[i]; i++)
+		ck_assert_msg(seen[i], "no <text> '%s'", want[i]);
+	ck_assert_int_ge(texts, 10);
+	unlink(path);
+	ap_figure_free(&f);
+}
+END_TEST
+
 static Suite *chart_suite(void)
 {
 	Suite *s = suite_create("chart");
@@ -797,6 +855,7 @@ static Suite *chart_suite(void)
 	tcase_add_test(core, test_text_contrast);
 	tcase_add_test(core, test_text_minus_and_utf8);
 	tcase_add_test(core, test_tick_labels_apart);
+	tcase_add_test(core, test_svg_text);
 	tcase_add_test(limits, test_no_data);
 	tcase_add_test(limits, test_nan_and_log);
 	suite_add_tcase(s, core);
