@@ -23,7 +23,7 @@
 #define SCAN 2.0         /* the step of the free-place search */
 #define POINT_R 6.6      /* a marked point's circle with its stroke */
 #define TEXT_RATIO 4.6   /* WCAG AA asks 4.5:1 of text; the margin survives 8-bit rounding */
-#define LINE_RATIO 3.0   /* WCAG's 3:1 for graphics, for series on the dark theme */
+#define LINE_RATIO 4.0   /* series on the dark theme: past WCAG's 3:1 for graphics, so they do not look dim */
 
 /* --- colours and themes ----------------------------------------------------------------- */
 

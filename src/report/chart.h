@@ -119,7 +119,7 @@ typedef void (*ap_chart_text_fn)(const struct ap_chart_text *t, void *user);
 
 /* How to draw: the theme, and an optional observer of the text. NULL means light, glyphs. */
 struct ap_chart_style {
-	int dark;                   /* dark background, light text, series lightened to 3:1 */
+	int dark;                   /* dark background, light text, series lightened to 4:1 */
 	ap_chart_text_fn text;      /* NULL, or called for every text item drawn */
 	void *user;                 /* passed to 'text' */
 	int text_only;              /* with 'text': record text items instead of drawing glyphs */

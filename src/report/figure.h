@@ -73,7 +73,7 @@ const char *ap_writer_create_date(void);
 enum ap_status ap_figure_write_png(const struct ap_figure *f, const char *path, double scale,
                                    const struct ap_writer_meta *meta, struct ap_diag *diag);
 /* The same with 'dark' set: the dark theme (a dark background, light text, series
- * lightened to 3:1 on it), for a page in dark mode (<picture> with
+ * lightened to 4:1 on it), for a page in dark mode (<picture> with
  * prefers-color-scheme: dark). */
 enum ap_status ap_figure_write_png_theme(const struct ap_figure *f, const char *path, double scale, int dark,
                                          const struct ap_writer_meta *meta, struct ap_diag *diag);
