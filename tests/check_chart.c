@@ -751,6 +751,41 @@ START_TEST(test_png_round_trip)
 }
 END_TEST
 
+/* The dark and narrow PNG variants: the size in pixels (720 pt x 2, or the narrow 360 pt
+ * with the panels stacked, each no more than 300 pt high) and the background as drawn. */
+START_TEST(test_png_variants)
+{
+	struct ap_writer_meta meta = { "apogee 9.9.9", "inputs", "" };
+	const char *path = "check_chart.tmp3.png";
+	struct ap_figure f;
+	struct ap_diag d;
+	cairo_surface_t *s;
+	double w, h;
+
+	make_figure(&f);
+	f.npanels = 2; /* a second, empty panel beside the first: "no data" */
+	f.columns = 2;
+	f.height = 400;
+	ck_assert_int_eq(ap_figure_write_png_variant(&f, path, 2.0, AP_PNG_DARK, &meta, &d), AP_OK);
+	s = cairo_image_surface_create_from_png(path);
+	ck_assert_int_eq(cairo_image_surface_get_width(s), 1440);
+	ck_assert_int_eq(cairo_image_surface_get_height(s), 800);
+	ck_assert_msg((pixel(s, 2, 2) & 0xff) < 0x40 && ((pixel(s, 2, 2) >> 16) & 0xff) < 0x40, "background %06x",
+	              pixel(s, 2, 2));
+	cairo_surface_destroy(s);
+	ck_assert_int_eq(ap_figure_write_png_variant(&f, path, 2.0, AP_PNG_NARROW, &meta, &d), AP_OK);
+	s = cairo_image_surface_create_from_png(path);
+	ck_assert_int_eq(cairo_image_surface_get_width(s), 720);       /* 360 pt */
+	ck_assert_int_eq(cairo_image_surface_get_height(s), 2 * 600);  /* two panels of 300 pt */
+	ck_assert_uint_eq(pixel(s, 2, 2), 0xffffff);
+	cairo_surface_destroy(s);
+	ap_figure_size(&f, 0, &w, &h);
+	ck_assert(w == AP_FIGURE_WIDTH && h == 400);
+	unlink(path);
+	ap_figure_free(&f);
+}
+END_TEST
+
 START_TEST(test_vector_writers)
 {
 	struct ap_writer_meta meta = { "apogee 9.9.9", "inputs", "" };
@@ -846,6 +881,7 @@ static Suite *chart_suite(void)
 	tcase_add_test(core, test_line_passes_through_points);
 	tcase_add_test(core, test_png_round_trip);
 	tcase_add_test(core, test_vector_writers);
+	tcase_add_test(core, test_png_variants);
 	tcase_add_test(core, test_labels_trajectory);
 	tcase_add_test(core, test_labels_speed);
 	tcase_add_test(core, test_labels_scatter);

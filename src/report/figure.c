@@ -74,20 +74,49 @@ double ap_figure_css_width(const struct ap_figure *f)
 	return f->width;
 }
 
-void ap_figure_draw_styled(cairo_t *cr, const struct ap_figure *f, const struct ap_chart_style *style,
-                           struct ap_chart_layout *layouts)
+void ap_figure_size(const struct ap_figure *f, unsigned flags, double *width, double *height)
 {
-	size_t i, rows = (f->npanels + (size_t)f->columns - 1) / (size_t)f->columns;
-	double pw = f->width / f->columns, ph = f->height / (double)(rows ? rows : 1), bg[3];
+	size_t rows = (f->npanels + (size_t)f->columns - 1) / (size_t)f->columns;
+	double ph = f->height / (double)(rows ? rows : 1);
+
+	*width = f->width;
+	*height = f->height;
+	if (flags & AP_PNG_NARROW) {
+		*width = AP_FIGURE_NARROW_WIDTH;
+		*height = fmin(ph, AP_FIGURE_NARROW_PANEL) * (double)(f->npanels ? f->npanels : 1);
+	}
+}
+
+/* Panels on a 'columns'-wide grid of w x h points. */
+static void draw_panels(cairo_t *cr, const struct ap_figure *f, int columns, double w, double h,
+                        const struct ap_chart_style *style, struct ap_chart_layout *layouts)
+{
+	size_t i, rows = (f->npanels + (size_t)columns - 1) / (size_t)columns;
+	double pw = w / columns, ph = h / (double)(rows ? rows : 1), bg[3];
 
 	cairo_save(cr);
 	ap_chart_background(style, bg);
 	cairo_set_source_rgb(cr, bg[0], bg[1], bg[2]);
 	cairo_paint(cr);
 	for (i = 0; i < f->npanels; i++)
-		ap_chart_draw_styled(cr, &f->panel[i], pw * (double)(i % (size_t)f->columns),
-		                     ph * (double)(i / (size_t)f->columns), pw, ph, style, layouts ? &layouts[i] : NULL);
+		ap_chart_draw_styled(cr, &f->panel[i], pw * (double)(i % (size_t)columns), ph * (double)(i / (size_t)columns),
+		                     pw, ph, style, layouts ? &layouts[i] : NULL);
 	cairo_restore(cr);
+}
+
+void ap_figure_draw_styled(cairo_t *cr, const struct ap_figure *f, const struct ap_chart_style *style,
+                           struct ap_chart_layout *layouts)
+{
+	draw_panels(cr, f, f->columns, f->width, f->height, style, layouts);
+}
+
+void ap_figure_draw_narrow(cairo_t *cr, const struct ap_figure *f, const struct ap_chart_style *style,
+                           struct ap_chart_layout *layouts)
+{
+	double w, h;
+
+	ap_figure_size(f, AP_PNG_NARROW, &w, &h);
+	draw_panels(cr, f, 1, w, h, style, layouts);
 }
 
 void ap_figure_draw(cairo_t *cr, const struct ap_figure *f)
@@ -187,13 +216,15 @@ static void png_set_chunk(png_text *t, const char *key, const char *value)
 enum ap_status ap_figure_write_png(const struct ap_figure *f, const char *path, double scale,
                                    const struct ap_writer_meta *meta, struct ap_diag *diag)
 {
-	return ap_figure_write_png_theme(f, path, scale, 0, meta, diag);
+	return ap_figure_write_png_variant(f, path, scale, 0, meta, diag);
 }
 
-enum ap_status ap_figure_write_png_theme(const struct ap_figure *f, const char *path, double scale, int dark,
-                                         const struct ap_writer_meta *meta, struct ap_diag *diag)
+enum ap_status ap_figure_write_png_variant(const struct ap_figure *f, const char *path, double scale,
+                                           unsigned flags, const struct ap_writer_meta *meta,
+                                           struct ap_diag *diag)
 {
-	struct ap_chart_style style = { dark, NULL, NULL, 0 };
+	struct ap_chart_style style = { (flags & AP_PNG_DARK) != 0, NULL, NULL, 0 };
+	double fw, fh;
 	struct ap_atomic_file a;
 	struct png_job j;
 	cairo_surface_t *s;
@@ -202,13 +233,17 @@ enum ap_status ap_figure_write_png_theme(const struct ap_figure *f, const char *
 	enum ap_status st;
 
 	memset(&j, 0, sizeof j);
-	j.width = (int)(f->width * scale + 0.5);
-	j.height = (int)(f->height * scale + 0.5);
+	ap_figure_size(f, flags, &fw, &fh);
+	j.width = (int)(fw * scale + 0.5);
+	j.height = (int)(fh * scale + 0.5);
 	j.scale = scale;
 	s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, j.width, j.height);
 	cr = cairo_create(s);
 	cairo_scale(cr, scale, scale);
-	ap_figure_draw_styled(cr, f, &style, NULL);
+	if (flags & AP_PNG_NARROW)
+		ap_figure_draw_narrow(cr, f, &style, NULL);
+	else
+		ap_figure_draw_styled(cr, f, &style, NULL);
 	cairo_destroy(cr);
 	cairo_surface_flush(s);
 	if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {

@@ -52,9 +52,11 @@ const char *ap_figure_label(struct ap_figure *f, const char *fmt, ...) __attribu
 
 /* Draw the figure's panels at the origin of 'cr', in points; styled: in 'style' (may be
  * NULL: light, glyphs), see ap_chart_draw_styled. 'layouts' (may be NULL) receives each
- * panel's layout, f->npanels of them. */
+ * panel's layout, f->npanels of them. The narrow variant (AP_PNG_NARROW): see below. */
 void ap_figure_draw(cairo_t *cr, const struct ap_figure *f);
 void ap_figure_draw_styled(cairo_t *cr, const struct ap_figure *f, const struct ap_chart_style *style,
+                           struct ap_chart_layout *layouts);
+void ap_figure_draw_narrow(cairo_t *cr, const struct ap_figure *f, const struct ap_chart_style *style,
                            struct ap_chart_layout *layouts);
 
 struct ap_writer_meta {
@@ -72,11 +74,21 @@ const char *ap_writer_create_date(void);
  * the path) the previous file is untouched. */
 enum ap_status ap_figure_write_png(const struct ap_figure *f, const char *path, double scale,
                                    const struct ap_writer_meta *meta, struct ap_diag *diag);
-/* The same with 'dark' set: the dark theme (a dark background, light text, series
- * lightened to 4:1 on it), for a page in dark mode (<picture> with
- * prefers-color-scheme: dark). */
-enum ap_status ap_figure_write_png_theme(const struct ap_figure *f, const char *path, double scale, int dark,
-                                         const struct ap_writer_meta *meta, struct ap_diag *diag);
+/* Variants of the PNG for the page: AP_PNG_DARK draws the dark theme (a dark background,
+ * light text, series lightened to 4:1 on it) for prefers-color-scheme: dark;
+ * AP_PNG_NARROW draws the figure AP_FIGURE_NARROW_WIDTH wide with its panels stacked one
+ * per row (each at most AP_FIGURE_NARROW_PANEL high), same type sizes, for a phone
+ * (<picture><source media="(max-width: ...)">). The labels are placed anew for the size. */
+#define AP_PNG_DARK 1u
+#define AP_PNG_NARROW 2u
+#define AP_FIGURE_NARROW_WIDTH 360.0
+#define AP_FIGURE_NARROW_PANEL 300.0
+enum ap_status ap_figure_write_png_variant(const struct ap_figure *f, const char *path, double scale,
+                                           unsigned flags, const struct ap_writer_meta *meta,
+                                           struct ap_diag *diag);
+
+/* The size in points of 'f' drawn as 'flags' (AP_PNG_NARROW or not). */
+void ap_figure_size(const struct ap_figure *f, unsigned flags, double *width, double *height);
 
 /* One vector page of 'f' as PDF / SVG, atomically. The SVG keeps every chart text as a
  * <text> element (not glyph outlines) and opens with a <title> (f->title) and a <desc>
