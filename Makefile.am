@@ -32,7 +32,11 @@ src_report_libapreport_la_SOURCES = \
 	src/report/figures.c src/report/figures.h \
 	src/report/reference.c src/report/reference.h \
 	src/report/template.c src/report/template.h \
-	src/report/report.c src/report/report.h
+	src/report/report.c src/report/report.h \
+	src/report/report_io.c src/report/report_io.h \
+	src/report/report_sections.c src/report/report_sections.h \
+	src/report/report_html.c src/report/report_html.h \
+	src/report/report_pdf.c src/report/report_pdf.h
 src_report_libapreport_la_CFLAGS = $(AM_CFLAGS) $(CAIRO_CFLAGS) $(PNG_CFLAGS)
 src_report_libapreport_la_LIBADD = src/core/libapcore.la $(CAIRO_LIBS) $(PNG_LIBS) -lm
 
