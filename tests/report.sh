@@ -130,7 +130,8 @@ grep -q '<script\|<b>bold' "$ONE/index.html" && fail "markup from the inputs rea
 # another method and atmosphere, from the command line
 TWO="$SCRATCH/us1976"
 expect 0 "" "$APOGEE" report "$FIX/small-report.ini" -o "$TWO" --method dopri5 --atmosphere us1976 --quiet
-grep -qF "DOPRI5 integration (rtol" "$TWO/index.html" || fail "the dopri5 report does not say its method"
+# the flight's default tolerances (flight.h: rtol 1e-9, atol 1e-6)
+grep -qF "(DOPRI5, rtol 1e-09, atol 1e-06)" "$TWO/index.html" || fail "the dopri5 report does not say its method"
 grep -qF "U.S. Standard Atmosphere 1976" "$TWO/index.html" || fail "the us1976 report does not name its atmosphere"
 tidy -e -q "$TWO/index.html" >"$SCRATCH/tidy" 2>&1 || fail "tidy (us1976): $(cat "$SCRATCH/tidy")"
 expect 2 "--method: 'heun' is not a method" "$APOGEE" report "$FIX/small-report.ini" -o "$TWO" --method heun

@@ -10,16 +10,20 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* A list of positive time steps. */
-static enum ap_status parse_steps(const char *value, double *out, size_t max, size_t *n, struct ap_diag *diag)
+/* A list of positive time steps ('tol' = 0) or of tolerances between 0 and 1. */
+static enum ap_status parse_steps(const char *value, double *out, size_t max, size_t *n, int tol,
+                                  struct ap_diag *diag)
 {
 	size_t i;
 
 	if (ap_parse_list(value, out, max, n, diag) != AP_OK)
 		return AP_EDATA;
-	for (i = 0; i < *n; i++)
-		if (!(out[i] > 0))
+	for (i = 0; i < *n; i++) {
+		if (!tol && !(out[i] > 0))
 			return ap_diag_set(diag, AP_EDATA, "%g is not a positive time step", out[i]);
+		if (tol && !(out[i] > 0 && out[i] < 1))
+			return ap_diag_set(diag, AP_EDATA, "rtol: %g is not a tolerance between 0 and 1", out[i]);
+	}
 	return AP_OK;
 }
 
@@ -105,9 +109,12 @@ static enum ap_status def_handler(void *user, const char *section, const char *k
 	if (strcmp(section, "report") == 0)
 		return report_key(d, key, value, diag);
 	if (strcmp(section, "convergence") == 0) {
-		if (strcmp(key, "dt_s") != 0)
-			return ap_diag_set(diag, AP_EDATA, "unknown key '%s' in [convergence] (expected dt_s)", key);
-		return parse_steps(value, d->conv_dt, AP_CAMPAIGN_MAX_DT, &d->nconv, diag);
+		d->have_convergence = 1;
+		if (strcmp(key, "dt_s") == 0)
+			return parse_steps(value, d->conv_dt, AP_CAMPAIGN_MAX_DT, &d->nconv_dt, 0, diag);
+		if (strcmp(key, "rtol") == 0)
+			return parse_steps(value, d->conv_rtol, AP_CAMPAIGN_MAX_DT, &d->nconv_rtol, 1, diag);
+		return ap_diag_set(diag, AP_EDATA, "unknown key '%s' in [convergence] (expected dt_s or rtol)", key);
 	}
 	if (strcmp(section, "grid") == 0) {
 		n = strncmp(key, "mr", 2) == 0 ? strtol(key + 2, &end, 10) : 0;
@@ -243,14 +250,54 @@ static enum ap_status apply_vehicle(struct ap_campaign *c, const struct ap_campa
 	return ap_vehicle_set_mr(&c->vehicle, mr, n, diag);
 }
 
+static const double default_rtols[] = AP_CAMPAIGN_DEFAULT_RTOLS;
+
+/* The values the convergence study of 'def' varies under 'o': the time steps, or for
+ * dopri5 its tolerances (the default list when it gives none). */
+static void conv_list(const struct ap_campaign_def *def, const struct ap_flight_opts *o, const double **v,
+                      size_t *n)
+{
+	*v = def->conv_dt;
+	*n = def->have_convergence ? def->nconv_dt : 0;
+	if (o->method != AP_METHOD_DOPRI5)
+		return;
+	*v = def->nconv_rtol ? def->conv_rtol : default_rtols;
+	*n = !def->have_convergence ? 0 : def->nconv_rtol ? def->nconv_rtol : sizeof default_rtols / sizeof default_rtols[0];
+}
+
+/* The convergence study and the converged run its errors are measured against: DOPRI5
+ * at AP_CAMPAIGN_CONV_REF_RTOL or a decade below the tightest tolerance flown. */
+static enum ap_status run_convergence(struct ap_campaign *c, const double *v, size_t n, const struct ap_atmos *atm,
+                                      const struct ap_aero *aero, struct ap_diag *diag)
+{
+	struct ap_flight_opts o = c->opts;
+	enum ap_status st;
+	size_t i;
+
+	c->nconv = n;
+	if (n == 0)
+		return AP_OK;
+	if ((st = ap_converge_run(&c->vehicle, atm, aero, &c->opts, v, n, c->conv, diag)) != AP_OK)
+		return st;
+	o.method = AP_METHOD_DOPRI5;
+	o.rtol = AP_CAMPAIGN_CONV_REF_RTOL;
+	for (i = 0; c->opts.method == AP_METHOD_DOPRI5 && i < n; i++)
+		o.rtol = fmin(o.rtol, v[i] / 10);
+	o.rtol = fmax(o.rtol, AP_CAMPAIGN_CONV_REF_RTOL_MIN);
+	o.atol = o.rtol * 1e-3;
+	c->conv_ref_opts = o;
+	return ap_flight_run(&c->vehicle, atm, aero, &o, &c->conv_ref, NULL, diag);
+}
+
 enum ap_status ap_campaign_run(struct ap_campaign *c, const struct ap_campaign_def *def,
                                const struct ap_vehicle *v, const struct ap_atmos *atm,
                                const struct ap_aero *aero, unsigned threads, ap_progress_fn progress,
                                void *user, struct ap_diag *diag)
 {
 	struct progress_ctx pc = { progress, user, 0, 0 };
+	const double *conv;
 	enum ap_status st;
-	size_t k;
+	size_t k, nconv;
 
 	memset(c, 0, sizeof *c);
 	ap_trace_init(&c->trace);
@@ -264,16 +311,16 @@ enum ap_status ap_campaign_run(struct ap_campaign *c, const struct ap_campaign_d
 		return st;
 	if (def->stage_sweep[0] && (st = stage_ranges(c, def, diag)) != AP_OK)
 		return st;
-	pc.total = 1 + def->nconv + (def->have_grid ? ap_sweep_count(c->grid_range, c->vehicle.nstages) : 0);
+	conv_list(def, &c->opts, &conv, &nconv);
+	pc.total = 1 + nconv + (nconv > 0) + (def->have_grid ? ap_sweep_count(c->grid_range, c->vehicle.nstages) : 0);
 	for (k = 0; def->stage_sweep[0] && k < c->vehicle.nstages; k++)
 		pc.total += ap_sweep_count(c->stage_range[k], c->vehicle.nstages);
 	if ((st = ap_flight_run(&c->vehicle, atm, aero, &c->opts, &c->flight, &c->trace, diag)) != AP_OK)
 		return st;
 	pc.offset = 1;
-	c->nconv = def->nconv;
-	if ((st = ap_converge_run(&c->vehicle, atm, aero, &c->opts, def->conv_dt, def->nconv, c->conv, diag)) != AP_OK)
+	if ((st = run_convergence(c, conv, nconv, atm, aero, diag)) != AP_OK)
 		return st;
-	pc.offset += def->nconv;
+	pc.offset += nconv + (nconv > 0);
 	if (def->have_grid) {
 		st = ap_sweep_run(&c->vehicle, atm, aero, &c->opts, c->grid_range, threads, forward_progress, &pc,
 		                  &c->grid, diag);

@@ -8,6 +8,13 @@
 #include "study.h"
 
 #define AP_CAMPAIGN_MAX_DT 32
+/* dopri5's convergence tolerances when a definition gives none: 1e-4 down to 1e-11 */
+#define AP_CAMPAIGN_DEFAULT_RTOLS { 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11 }
+/* The converged value a convergence study's errors are measured against: DOPRI5 at this
+ * relative tolerance (atol = rtol x 1e-3), or a decade below the study's tightest
+ * tolerance when that is tighter, but never below AP_CAMPAIGN_CONV_REF_RTOL_MIN. */
+#define AP_CAMPAIGN_CONV_REF_RTOL 1e-12
+#define AP_CAMPAIGN_CONV_REF_RTOL_MIN 1e-14
 
 struct ap_campaign_def {
 	char path[4096];
@@ -17,8 +24,14 @@ struct ap_campaign_def {
 	double payload;         /* kg; NAN: the vehicle's */
 	char mr[512];           /* the reference flight's mass fractions ("" = the vehicle's) */
 	struct ap_flight_opts opts;  /* dt, drag, gravity, trace interval */
+	/* [convergence]: the time steps the fixed-step methods fly (dt_s) and the tolerances
+	 * dopri5 flies (rtol; atol = rtol x 1e-3), so one definition serves every method;
+	 * dopri5 without an rtol list flies AP_CAMPAIGN_DEFAULT_RTOLS */
+	int have_convergence;
 	double conv_dt[AP_CAMPAIGN_MAX_DT];
-	size_t nconv;
+	size_t nconv_dt;
+	double conv_rtol[AP_CAMPAIGN_MAX_DT];
+	size_t nconv_rtol;
 	char grid[AP_MAX_STAGES][64];  /* per-stage ranges of the grid ("" = not swept) */
 	int have_grid;
 	char stage_sweep[64];   /* range every stage runs alone, e.g. "half:max:0.1"; "" = none */
@@ -37,8 +50,10 @@ struct ap_campaign {
 	struct ap_flight_opts opts;
 	struct ap_flight_result flight;   /* the reference flight */
 	struct ap_trace trace;            /* its trace */
-	struct ap_converge_point conv[AP_CAMPAIGN_MAX_DT];
+	struct ap_converge_point conv[AP_CAMPAIGN_MAX_DT]; /* dt for euler and rk4, rtol for dopri5 */
 	size_t nconv;
+	struct ap_flight_opts conv_ref_opts;  /* the converged run: DOPRI5, see AP_CAMPAIGN_CONV_REF_RTOL */
+	struct ap_flight_result conv_ref;     /* its result (when nconv > 0) */
 	struct ap_range grid_range[AP_MAX_STAGES];
 	struct ap_sweep grid;             /* n = 0 when not run */
 	struct ap_range stage_range[AP_MAX_STAGES][AP_MAX_STAGES]; /* [swept stage][stage] */

@@ -68,7 +68,7 @@ struct ap_converge_point {
 };
 
 /* Fly 'v' once per value in 'dts' ('n' of them) and fill 'out' (n points): time steps for
- * the fixed-step methods, relative tolerances for dopri5. */
+ * the fixed-step methods, relative tolerances for dopri5 (with atol = rtol x 1e-3). */
 enum ap_status ap_converge_run(const struct ap_vehicle *v, const struct ap_atmos *atm,
                                const struct ap_aero *aero, const struct ap_flight_opts *opts,
                                const double *dts, size_t n, struct ap_converge_point *out,

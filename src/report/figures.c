@@ -199,43 +199,103 @@ static int fig_mach_altitude(struct ap_figure *f, const struct ap_campaign *c, c
 	return 0;
 }
 
+/* A slope guide for order 'p' on log-log axes: error ~ evals^-p through the point
+ * (x0, y0), drawn only where it stays inside the data's ranges [xlo, xhi] x [ylo, yhi],
+ * so the guides never widen the axes. Fills fx, fy (2 points); 0 if no part is inside. */
+static int slope_guide(double p, double x0, double y0, double xlo, double xhi, double ylo, double yhi, double *fx,
+                       double *fy)
+{
+	double a = fmax(xlo, x0 * pow(yhi / y0, -1 / p)), b = fmin(xhi, x0 * pow(ylo / y0, -1 / p));
+
+	if (!(b > a))
+		return 0;
+	fx[0] = a;
+	fx[1] = b;
+	fy[0] = y0 * pow(a / x0, -p);
+	fy[1] = y0 * pow(b / x0, -p);
+	return 1;
+}
+
+/* Panel (b): |apogee error| against rhs evaluations, log-log, with slope guides for the
+ * orders of the three methods (1 Euler, 4 RK4, 5 DOPRI5), each through the coarsest run. */
+static int convergence_errors(struct ap_figure *f, const struct ap_campaign *c, struct ap_chart *ch)
+{
+	static const struct {
+		double p;
+		enum ap_colour colour;
+		const char *label;
+	} guides[] = { { 1, AP_GREY, "slope \u22121 (order 1)" }, { 4, AP_GREEN, "slope \u22124 (order 4)" },
+		       { 5, AP_PURPLE, "slope \u22125 (order 5)" } };
+	double *ev, *err, xlo = INFINITY, xhi = 0, ylo = INFINITY, yhi = 0;
+	size_t i, n = c->nconv, first = n;
+
+	if (!(ev = ap_figure_alloc(f, n)) || !(err = ap_figure_alloc(f, n)))
+		return -1;
+	for (i = 0; i < n; i++) {
+		ev[i] = (double)c->conv[i].rhs_evals;
+		err[i] = fabs(c->conv[i].apogee - c->conv_ref.apogee);
+		if (!(err[i] > 0) || !(ev[i] > 0)) {
+			err[i] = NAN; /* equal to the converged value: nothing to draw on a log axis */
+			continue;
+		}
+		if (first == n || ev[i] < ev[first])
+			first = i;
+		xlo = fmin(xlo, ev[i]), xhi = fmax(xhi, ev[i]), ylo = fmin(ylo, err[i]), yhi = fmax(yhi, err[i]);
+	}
+	ch->x.log = ch->y.log = 1;
+	ap_chart_add_series(ch, AP_SERIES_LINE_POINTS, "runs", ev, err, n, AP_VERMILLION);
+	for (i = 0; first < n && i < sizeof guides / sizeof guides[0]; i++) {
+		double *gx, *gy;
+
+		if (!(gx = ap_figure_alloc(f, 2)) || !(gy = ap_figure_alloc(f, 2)))
+			return -1;
+		if (slope_guide(guides[i].p, ev[first], err[first], xlo, xhi, ylo, yhi, gx, gy))
+			ap_chart_add_series(ch, AP_SERIES_LINE, guides[i].label, gx, gy, 2, guides[i].colour)->dashed = 1;
+	}
+	ch->legend = AP_LEGEND_TOP_RIGHT; /* the errors fall towards the lower right */
+	return 0;
+}
+
 static int fig_convergence(struct ap_figure *f, const struct ap_campaign *c, const char *inputs)
 {
-	double *dt, *apo, *tap;
+	int tol = c->opts.method == AP_METHOD_DOPRI5;
+	const char *method = tol ? "DOPRI5" : c->opts.method == AP_METHOD_RK4 ? "RK4" : "Euler";
+	const char *var = tol ? "Relative tolerance rtol" : "Time step dt (s)";
+	double *x, *apo;
 	size_t i, n = c->nconv;
 
 	ap_figure_init(f, "convergence", 2, 2, 960, 400);
-	if (!(dt = ap_figure_alloc(f, n)) || !(apo = ap_figure_alloc(f, n)) || !(tap = ap_figure_alloc(f, n)))
+	if (!(x = ap_figure_alloc(f, n)) || !(apo = ap_figure_alloc(f, n)))
 		return -1;
 	for (i = 0; i < n; i++) {
-		dt[i] = c->conv[i].dt;
+		x[i] = tol ? c->conv[i].rtol : c->conv[i].dt;
 		apo[i] = c->conv[i].apogee / 1000;
-		tap[i] = c->conv[i].t_apogee;
 	}
-	ap_chart_init(&f->panel[0], "Apogee", "Time step (s)", "Maximum altitude (km)");
-	ap_chart_init(&f->panel[1], "Apogee time", "Time step (s)", "Apogee time (s)");
-	f->panel[0].x.log = f->panel[1].x.log = 1;
-	ap_chart_add_series(&f->panel[0], AP_SERIES_LINE_POINTS, NULL, dt, apo, n, AP_BLUE);
-	ap_chart_add_series(&f->panel[1], AP_SERIES_LINE_POINTS, NULL, dt, tap, n, AP_VERMILLION);
-	if (n) {
-		f->panel[0].note = ap_figure_label(f, "dt = %g s: %.3f km", dt[n - 1], apo[n - 1]);
-		f->panel[1].note = ap_figure_label(f, "dt = %g s: %.2f s", dt[n - 1], tap[n - 1]);
-	}
-	if (c->verified) { /* the limit Euler converges to, from an independent integrator */
-		ap_chart_add_marker(&f->panel[0], AP_MARK_HLINE, 0, c->converged.apogee / 1000,
-		                    ap_figure_label(f, "converged (DOPRI5) %.3f km", c->converged.apogee / 1000), AP_GREEN);
-		ap_chart_add_marker(&f->panel[1], AP_MARK_HLINE, 0, c->converged.t_apogee,
-		                    ap_figure_label(f, "converged (DOPRI5) %.2f s", c->converged.t_apogee), AP_GREEN);
-	}
-	snprintf(f->title, sizeof f->title, "Time-step convergence");
+	ap_chart_init(&f->panel[0], ap_figure_label(f, "(a) Apogee against the %s", tol ? "tolerance" : "time step"), var,
+	              "Maximum altitude (km)");
+	f->panel[0].x.log = 1;
+	ap_chart_add_series(&f->panel[0], AP_SERIES_LINE_POINTS, NULL, x, apo, n, AP_BLUE);
+	ap_chart_add_marker(&f->panel[0], AP_MARK_HLINE, 0, c->conv_ref.apogee / 1000,
+	                    ap_figure_label(f, "converged %.3f km", c->conv_ref.apogee / 1000), AP_GREEN);
+	ap_chart_init(&f->panel[1], "(b) Error against cost", "Right-hand-side evaluations",
+	              "|Apogee \u2212 converged| (m)");
+	if (convergence_errors(f, c, &f->panel[1]) != 0)
+		return -1;
+	snprintf(f->title, sizeof f->title, "%s convergence", tol ? "Tolerance" : "Time-step");
 	snprintf(f->caption, sizeof f->caption,
-	         "Apogee (left) and apogee time (right) against the %s time step on a logarithmic axis (the paper's "
-	         "Fig. 3), for %zu steps from %g s to %g s: %s.%s", c->opts.method == AP_METHOD_RK4 ? "RK4" : "Euler", n,
-	         n ? dt[0] : 0.0, n ? dt[n - 1] : 0.0, inputs,
-	         c->verified ? " The green line is the converged value (DOPRI5 at a tight tolerance), the limit the "
-	                       "time steps approach." : "");
-	snprintf(f->alt, sizeof f->alt, "Two line charts of apogee and apogee time against the time step, %zu points each.",
-	         n);
+	         "(a) Apogee against the %s %s on a logarithmic axis (the paper's Fig. 3), %zu runs from %g%s to %g%s; "
+	         "(b) the apogee's distance from the converged value against the right-hand-side evaluations the run "
+	         "cost, on log-log axes, with dashed slope guides: an order-p method's error falls as evals^-p. The "
+	         "converged value, %.6f km (green line), is a separate DOPRI5 run at rtol %g, atol %g. %s.",
+	         method, tol ? "relative tolerance (atol = rtol \u00d7 1e-3)" : "time step", n, n ? x[0] : 0.0,
+	         tol ? "" : " s", n ? x[n - 1] : 0.0, tol ? "" : " s", c->conv_ref.apogee / 1000, c->conv_ref_opts.rtol,
+	         c->conv_ref_opts.atol, inputs);
+	snprintf(f->alt, sizeof f->alt,
+	         "Two charts: apogee against the %s, approaching %.3f km; and the apogee error against the evaluations "
+	         "on log-log axes, falling from %.3g m to %.3g m along the %s guide.", tol ? "tolerance" : "time step",
+	         c->conv_ref.apogee / 1000, n ? fabs(c->conv[0].apogee - c->conv_ref.apogee) : 0.0,
+	         n ? fabs(c->conv[n - 1].apogee - c->conv_ref.apogee) : 0.0,
+	         tol ? "order-5" : c->opts.method == AP_METHOD_RK4 ? "order-4" : "order-1");
 	return 0;
 }
 

@@ -3,8 +3,10 @@
 
 #include "reference.h"
 #include "inifile.h"
+#include "figures.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -48,6 +50,34 @@ static int quantity_index(const char *q, int *stage)
 	return -1;
 }
 
+/* The conditions a reference's run may state, in [conditions]. */
+static const char *const cond_keys[] = { "motors", "payload_kg", "mass_fractions", "method", "dt_s", "drag",
+	                                 "gravity", "atmosphere", "density_interp", "aero" };
+#define NCOND (sizeof cond_keys / sizeof cond_keys[0])
+
+static enum ap_status cond_key(struct ap_reference *r, const char *key, const char *value, struct ap_diag *diag)
+{
+	enum ap_method m;
+	double x;
+	size_t i;
+
+	for (i = 0; i < NCOND && strcmp(key, cond_keys[i]) != 0; i++)
+		;
+	if (i == NCOND)
+		return ap_diag_set(diag, AP_EDATA, "unknown key '%s' in [conditions] (expected motors, payload_kg, "
+		                   "mass_fractions, method, dt_s, drag, gravity, atmosphere, density_interp or aero)", key);
+	if (r->ncond == AP_REFERENCE_COND_MAX)
+		return ap_diag_set(diag, AP_EDATA, "more than %d conditions", AP_REFERENCE_COND_MAX);
+	if ((strcmp(key, "payload_kg") == 0 || strcmp(key, "dt_s") == 0) && (ap_parse_double(value, &x) != 0 || !(x > 0)))
+		return ap_diag_set(diag, AP_EDATA, "%s: '%s' is not a positive number", key, value);
+	if (strcmp(key, "method") == 0 && ap_method_parse(value, &m) != 0)
+		return ap_diag_set(diag, AP_EDATA, "method: '%s' is not a method (expected euler, rk4 or dopri5)", value);
+	snprintf(r->cond[r->ncond].key, sizeof r->cond[0].key, "%s", key);
+	snprintf(r->cond[r->ncond].value, sizeof r->cond[0].value, "%s", value);
+	r->ncond++;
+	return AP_OK;
+}
+
 struct load_ctx {
 	struct ap_reference *r;
 	int have_value[AP_REFERENCE_MAX];
@@ -68,6 +98,8 @@ static enum ap_status ref_handler(void *user, const char *section, const char *k
 		snprintf(r->title, sizeof r->title, "%s", value);
 		return AP_OK;
 	}
+	if (strcmp(section, "conditions") == 0)
+		return cond_key(r, key, value, diag);
 	if ((q = quantity_index(section, &stage)) < 0)
 		return ap_diag_set(diag, AP_EDATA, "unknown quantity [%s] (expected apogee, t_apogee, t_karman_up, "
 		                   "t_karman_down, t_impact, v_impact, mach_max_ascent, mach_max_descent, mr_overall, "
@@ -157,4 +189,171 @@ double ap_reference_ours(const struct ap_campaign *c, const char *quantity)
 		return NAN;
 	if (strcmp(name, "grid_apogee_min") == 0) return c->grid.point[c->grid.worst].apogee / 1000;
 	return c->grid.point[c->grid.best].apogee / 1000; /* grid_apogee_max */
+}
+
+/* --- does a campaign fly the reference's run? ------------------------------------------- */
+
+struct why {
+	char *buf;
+	size_t size, used;
+};
+
+static void differs(struct why *w, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void differs(struct why *w, const char *fmt, ...)
+{
+	va_list ap;
+	int n;
+
+	if (w->used >= w->size)
+		return;
+	if (w->used)
+		w->used += (size_t)snprintf(w->buf + w->used, w->size - w->used, "; ");
+	if (w->used >= w->size)
+		return;
+	va_start(ap, fmt);
+	n = vsnprintf(w->buf + w->used, w->size - w->used, fmt, ap);
+	va_end(ap);
+	w->used += n > 0 ? (size_t)n : 0;
+}
+
+static const char *method_name(enum ap_method m)
+{
+	return m == AP_METHOD_RK4 ? "RK4" : m == AP_METHOD_DOPRI5 ? "DOPRI5" : "Euler";
+}
+
+static void method_text(const struct ap_flight_opts *o, char *buf, size_t size)
+{
+	if (o->method == AP_METHOD_DOPRI5)
+		snprintf(buf, size, "DOPRI5 (rtol %g)", o->rtol);
+	else
+		snprintf(buf, size, "%s, dt = %g s", method_name(o->method), o->dt);
+}
+
+/* The atmosphere 'c' flew: "us1976" or its table's name. */
+static void atmos_name(const struct ap_campaign *c, char *buf, size_t size)
+{
+	const char *base, *dot;
+
+	if (c->atm->kind == AP_ATMOS_US1976) {
+		snprintf(buf, size, "us1976");
+		return;
+	}
+	base = strrchr(c->atm->path, '/') ? strrchr(c->atm->path, '/') + 1 : c->atm->path;
+	dot = strrchr(base, '.');
+	snprintf(buf, size, "%.*s", dot ? (int)(dot - base) : (int)strlen(base), base);
+}
+
+static void check_motors(const struct ap_campaign *c, const char *want, struct why *w)
+{
+	char have[512];
+	size_t i, used = 0;
+
+	have[0] = '\0';
+	for (i = 0; i < c->vehicle.nstages && used < sizeof have; i++)
+		used += (size_t)snprintf(have + used, sizeof have - used, "%s%s", i ? ", " : "", c->vehicle.stage[i].motor.name);
+	if (strcmp(have, want) != 0)
+		differs(w, "its run flies the motors %s, this one %s", want, have);
+}
+
+/* Mass fractions as the reference prints them: each matches to its last printed digit. */
+static void check_mr(const struct ap_campaign *c, const char *want, struct why *w)
+{
+	char have[256], *end;
+	const char *p = want;
+	size_t i, ok = 1, n = 0;
+
+	for (i = 0; *p && ok; i++, n++) {
+		const char *dot;
+		double x = strtod(p, &end), half;
+		int dec;
+
+		if (end == p)
+			break;
+		for (dot = p; dot < end && *dot != '.'; dot++)
+			;
+		dec = dot < end ? (int)(end - dot - 1) : 0;
+		half = 0.5 * pow(10, -dec);
+		ok = i < c->vehicle.nstages && fabs(c->vehicle.stage[i].mr - x) <= half + 1e-12;
+		p = end;
+		while (*p == ',' || *p == ' ')
+			p++;
+	}
+	if (!ok || n != c->vehicle.nstages) {
+		ap_figures_mr_text(&c->vehicle, have, sizeof have);
+		differs(w, "its run has the stage mass fractions %s, this one %s", want, have);
+	}
+}
+
+static void check_one(const struct ap_campaign *c, const struct ap_reference_cond *k, struct why *w)
+{
+	const struct ap_flight_opts *o = &c->opts;
+	char have[128], want[128];
+	double x = NAN;
+
+	if (strcmp(k->key, "payload_kg") == 0 || strcmp(k->key, "dt_s") == 0)
+		ap_parse_double(k->value, &x);
+	if (strcmp(k->key, "method") == 0 || strcmp(k->key, "dt_s") == 0) {
+		(void)x; /* with the method, in check_method */
+	} else if (strcmp(k->key, "motors") == 0) {
+		check_motors(c, k->value, w);
+	} else if (strcmp(k->key, "mass_fractions") == 0) {
+		check_mr(c, k->value, w);
+	} else if (strcmp(k->key, "payload_kg") == 0) {
+		if (!(fabs(c->vehicle.payload - x) <= 1e-9 * x))
+			differs(w, "its run carries %g kg, this one %g kg", x, c->vehicle.payload);
+	} else if (strcmp(k->key, "drag") == 0) {
+		if ((strcmp(k->value, "on") == 0) != (o->drag != 0))
+			differs(w, "its run has drag %s, this one %s", k->value, o->drag ? "on" : "off");
+	} else if (strcmp(k->key, "gravity") == 0) {
+		snprintf(have, sizeof have, "%s", o->gravity == AP_GRAVITY_UNIFORM ? "uniform" : "inverse-square");
+		if (strcmp(k->value, have) != 0)
+			differs(w, "its run has %s gravity, this one %s", k->value, have);
+	} else if (strcmp(k->key, "atmosphere") == 0) {
+		atmos_name(c, have, sizeof have);
+		if (strcmp(k->value, have) != 0)
+			differs(w, "its run flies the atmosphere '%s', this one '%s'", k->value, have);
+	} else if (strcmp(k->key, "density_interp") == 0) {
+		snprintf(have, sizeof have, "%s", c->atm->log_density ? "log" : "linear");
+		snprintf(want, sizeof want, "%s", k->value);
+		if (c->atm->kind == AP_ATMOS_TABLE && strcmp(want, have) != 0)
+			differs(w, "its run interpolates density %s, this one %s", want, have);
+	} else if (strcmp(k->key, "aero") == 0) {
+		if (strcmp(k->value, c->vehicle.aero) != 0)
+			differs(w, "its run has the drag table '%s', this one '%s'", k->value, c->vehicle.aero);
+	}
+}
+
+/* The method and, for the fixed-step methods, the time step, as one condition. */
+static void check_method(const struct ap_reference *r, const struct ap_campaign *c, struct why *w)
+{
+	struct ap_flight_opts want = c->opts;
+	char a[128], b[128];
+	int have = 0;
+	size_t i;
+
+	for (i = 0; i < r->ncond; i++) {
+		if (strcmp(r->cond[i].key, "method") == 0 && ap_method_parse(r->cond[i].value, &want.method) == 0)
+			have = 1;
+		else if (strcmp(r->cond[i].key, "dt_s") == 0 && ap_parse_double(r->cond[i].value, &want.dt) == 0)
+			have = 1;
+	}
+	if (!have || (want.method == c->opts.method &&
+	              (want.method == AP_METHOD_DOPRI5 || fabs(want.dt - c->opts.dt) <= 1e-12 * want.dt)))
+		return;
+	method_text(&want, a, sizeof a);
+	method_text(&c->opts, b, sizeof b);
+	differs(w, "its run flies %s, this one %s", a, b);
+}
+
+int ap_reference_matches(const struct ap_reference *r, const struct ap_campaign *c, char *why, size_t size)
+{
+	struct why w = { why, size, 0 };
+	size_t i;
+
+	if (size)
+		why[0] = '\0';
+	check_method(r, c, &w);
+	for (i = 0; i < r->ncond; i++)
+		check_one(c, &r->cond[i], &w);
+	return w.used == 0;
 }

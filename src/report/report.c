@@ -204,22 +204,50 @@ static enum ap_status make_tmp(const char *dir, char *tmp, size_t size, struct a
 	return AP_OK;
 }
 
+/* A self-contained page holds the PNGs and the data files: remove them from 'tmp' (the
+ * figures' PDF and SVG files stay when asked for). */
+static enum ap_status drop_embedded(const struct ap_figure *fig, size_t nfig, const struct ap_report_opts *o,
+                                    const char *tmp, struct ap_diag *diag)
+{
+	char path[4300];
+	size_t i;
+
+	for (i = 0; i < nfig; i++) {
+		snprintf(path, sizeof path, "%s/figures/%s.png", tmp, fig[i].id);
+		if (remove(path) != 0)
+			return ap_diag_set(diag, AP_EIO, "%s: cannot remove: %s", path, strerror(errno));
+	}
+	snprintf(path, sizeof path, "%s/figures", tmp);
+	if (!o->pdf && !o->svg && rmdir(path) != 0)
+		return ap_diag_set(diag, AP_EIO, "%s: cannot remove: %s", path, strerror(errno));
+	snprintf(path, sizeof path, "%s/data", tmp);
+	ap_report_rm_rf(path);
+	return AP_OK;
+}
+
 static enum ap_status write_all(const struct ap_campaign *c, const struct ap_report_opts *o, const char *tmp,
                                 struct ap_figure *fig, size_t nfig, struct ap_diag *diag)
 {
-	struct ap_report_summary s;
+	struct ap_report_summary *s = malloc(sizeof *s);
 	char path[4300];
 	enum ap_status st;
 
-	ap_report_summary_build(c, o->reference, &s);
+	if (!s)
+		return ap_diag_set(diag, AP_ENOMEM, "out of memory");
+	ap_report_summary_build(c, o->def, o->reference, s);
 	if ((st = write_figures(fig, nfig, o, tmp, diag)) != AP_OK || cancelled(o))
-		return st;
+		goto out;
 	snprintf(path, sizeof path, "%s/report.pdf", tmp);
-	if ((st = ap_report_pdf_write(path, c, o, &s, fig, nfig, diag)) != AP_OK || cancelled(o))
-		return st;
+	/* a self-contained page is one file: no report.pdf beside it */
+	if (!o->self_contained && ((st = ap_report_pdf_write(path, c, o, s, fig, nfig, diag)) != AP_OK || cancelled(o)))
+		goto out;
 	if ((st = write_data(c, tmp, diag)) != AP_OK || cancelled(o))
-		return st;
-	return ap_report_html_write(c, o, &s, fig, nfig, tmp, diag);
+		goto out;
+	if ((st = ap_report_html_write(c, o, s, fig, nfig, tmp, diag)) == AP_OK && o->self_contained)
+		st = drop_embedded(fig, nfig, o, tmp, diag);
+out:
+	free(s);
+	return st;
 }
 
 enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_report_opts *o, char *index,

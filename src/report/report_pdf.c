@@ -114,7 +114,9 @@ static void pdf_summary_page(cairo_t *cr, const struct pdf_args *a)
 		pdf_text(cr, 40, y, b, 0);
 		y += 15;
 	}
-	if (a->s->ncompare) {
+	if (a->s->compare) {
+		const struct ap_report_table *t = &a->s->comparison;
+
 		y = pdf_heading(cr, y + 10, "Comparison");
 		pdf_font(cr, 9.5, 1);
 		pdf_text(cr, 40, y, "Quantity", 0);
@@ -124,13 +126,13 @@ static void pdf_summary_page(cairo_t *cr, const struct pdf_args *a)
 		pdf_text(cr, 700, y, "relative", 1);
 		y += 14;
 		pdf_font(cr, 9.5, 0);
-		for (i = 0; i < a->s->ncompare && y < PAGE_H - 20; i++) {
-			pdf_text(cr, 40, y, a->s->compare[i].label, 0);
-			pdf_text(cr, 420, y, a->s->cmp[i][0], 1);
-			pdf_text(cr, 520, y, a->s->cmp[i][1], 1);
-			pdf_text(cr, 620, y, a->s->cmp[i][2], 1);
-			pdf_text(cr, 700, y, a->s->cmp[i][3], 1);
-			pdf_text(cr, 708, y, a->s->compare[i].unit, 0);
+		for (i = 0; i < t->nrows && y < PAGE_H - 20; i++) {
+			pdf_text(cr, 40, y, t->cell[i][0], 0);
+			pdf_text(cr, 420, y, t->cell[i][1], 1);
+			pdf_text(cr, 520, y, t->cell[i][2], 1);
+			pdf_text(cr, 620, y, t->cell[i][3], 1);
+			pdf_text(cr, 700, y, t->cell[i][4], 1);
+			pdf_text(cr, 708, y, t->cell[i][5], 0);
 			y += 12.5;
 		}
 	}

@@ -5,6 +5,7 @@
 #include "figures.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -26,13 +27,6 @@ static void add_row(struct ap_report_summary *s, const char *label, const char *
 	snprintf(r->unit, sizeof r->unit, "%s", unit);
 }
 
-/* Decimals for our side of a comparison: enough to show the difference from a figure
- * the paper gives to four digits. */
-static int ref_decimals(const char *unit)
-{
-	return strcmp(unit, "s") == 0 ? 2 : 3;
-}
-
 void ap_report_signed_num(char *buf, size_t size, double x, int dec)
 {
 	if (fabs(x) < 0.5 * pow(10, -dec))
@@ -41,44 +35,376 @@ void ap_report_signed_num(char *buf, size_t size, double x, int dec)
 		snprintf(buf, size, "%+.*f", dec, x);
 }
 
-void ap_report_summary_build(const struct ap_campaign *c, const struct ap_reference *ref, struct ap_report_summary *s)
+/* --- tables ------------------------------------------------------------------------- */
+
+/* Start 't' with its columns: "class:header" each ("num:Apogee (km)", ":Quantity"). */
+static void table_init(struct ap_report_table *t, size_t ncols, const char *const *cols)
+{
+	size_t i;
+
+	t->ncols = ncols < AP_REPORT_COLS ? ncols : AP_REPORT_COLS;
+	t->nrows = 0;
+	for (i = 0; i < t->ncols; i++) {
+		const char *colon = strchr(cols[i], ':');
+
+		snprintf(t->cls[i], sizeof t->cls[i], "%.*s", (int)(colon - cols[i]), cols[i]);
+		snprintf(t->head[i], sizeof t->head[i], "%s", colon + 1);
+	}
+}
+
+/* Append a row of t->ncols cells, one string argument each. A full table drops it. */
+static void table_row(struct ap_report_table *t, ...)
+{
+	va_list ap;
+	size_t i;
+
+	if (t->nrows == AP_REPORT_ROWS)
+		return;
+	va_start(ap, t);
+	for (i = 0; i < t->ncols; i++)
+		snprintf(t->cell[t->nrows][i], AP_REPORT_CELL, "%s", va_arg(ap, const char *));
+	va_end(ap);
+	t->nrows++;
+}
+
+/* Scratch strings for one row's cells. */
+struct cells {
+	char c[AP_REPORT_COLS][AP_REPORT_CELL];
+};
+
+static const char *fmt(char *buf, const char *f, ...) __attribute__((format(printf, 2, 3)));
+static const char *fmt(char *buf, const char *f, ...)
+{
+	va_list ap;
+
+	va_start(ap, f);
+	vsnprintf(buf, AP_REPORT_CELL, f, ap);
+	va_end(ap);
+	return buf;
+}
+
+void ap_report_method_text(const struct ap_flight_opts *o, char *buf, size_t size)
+{
+	if (o->method == AP_METHOD_DOPRI5)
+		snprintf(buf, size, "DOPRI5, rtol %g, atol %g", o->rtol, o->atol);
+	else
+		snprintf(buf, size, "%s, dt = %g s", o->method == AP_METHOD_RK4 ? "RK4" : "Euler", o->dt);
+}
+
+/* Standard gravity, the g0 of specific impulse in seconds (catalog Isp: lbf s per lbm). */
+#define STANDARD_G0 9.80665
+
+/* The specific impulse of 'm' in s: total impulse (thrust x burn time when the catalog
+ * gives none) over propellant mass x standard gravity; NAN without propellant. */
+static double motor_isp(const struct ap_motor *m)
+{
+	double impulse = m->total_impulse > 0 ? m->total_impulse : m->thrust * m->burn_time;
+
+	return m->m_prop > 0 && impulse > 0 ? impulse / (m->m_prop * STANDARD_G0) : NAN;
+}
+
+static void build_motors(const struct ap_vehicle *v, struct ap_report_table *t)
+{
+	static const char *const cols[] = { "num:Stage", "name:Motor", "num:Burn time (s)", "num:Thrust (kN)",
+		                            "num:Total impulse (MN\u00b7s)", "num:Isp (s)", "num:Loaded (kg)",
+		                            "num:Propellant (kg)", "num:Burnout (kg)", "num:Diameter (m)",
+		                            "num:Mass fraction", "num:Maximum" };
+	struct cells x;
+	size_t i;
+
+	table_init(t, 12, cols);
+	for (i = 0; i < v->nstages; i++) {
+		const struct ap_motor *m = &v->stage[i].motor;
+
+		table_row(t, fmt(x.c[0], "%zu", i + 1), m->name, fmt(x.c[2], "%.1f", m->burn_time),
+		          fmt(x.c[3], "%.3f", m->thrust / 1e3),
+		          ap_report_num(x.c[4], AP_REPORT_CELL, m->total_impulse > 0 ? m->total_impulse / 1e6 : NAN, 3),
+		          ap_report_num(x.c[5], AP_REPORT_CELL, motor_isp(m), 1), fmt(x.c[6], "%.1f", m->m_loaded),
+		          fmt(x.c[7], "%.1f", m->m_prop), fmt(x.c[8], "%.1f", m->m_burnout), fmt(x.c[9], "%.3f", m->diameter),
+		          fmt(x.c[10], "%.4f", v->stage[i].mr), fmt(x.c[11], "%.4f", v->stage[i].mr_max));
+	}
+}
+
+static void build_stages(const struct ap_flight_result *r, struct ap_report_table *t)
+{
+	static const char *const cols[] = { "num:Stage", "num:Delta-v (km/s)", "num:Burnout time (s)",
+		                            "num:Burnout altitude (km)", "num:Burnout speed (km/s)" };
+	struct cells x;
+	size_t i;
+
+	table_init(t, 5, cols);
+	for (i = 0; i < r->nstages; i++)
+		table_row(t, fmt(x.c[0], "%zu", i + 1), ap_report_num(x.c[1], AP_REPORT_CELL, r->stage_dv[i] / 1000, 3),
+		          ap_report_num(x.c[2], AP_REPORT_CELL, r->burnout[i].t, 2),
+		          ap_report_num(x.c[3], AP_REPORT_CELL, r->burnout[i].h / 1000, 3),
+		          ap_report_num(x.c[4], AP_REPORT_CELL, r->burnout[i].v / 1000, 3));
+}
+
+/* Decimals for our side of a comparison: enough to show the difference from a figure
+ * the paper gives to four digits. */
+static int ref_decimals(const char *unit)
+{
+	return strcmp(unit, "s") == 0 ? 2 : 3;
+}
+
+static void build_comparison(const struct ap_campaign *c, const struct ap_reference *ref, struct ap_report_summary *s)
+{
+	const char *cols[] = { ":Quantity", "num:", "num:apogee", "num:Difference", "num:Relative", "unit:Unit" };
+	struct ap_report_table *t = &s->comparison;
+	char why[400];
+	struct cells x;
+	size_t i;
+
+	table_init(t, 6, cols);
+	snprintf(t->head[1], sizeof t->head[1], "%s", ref->title);
+	if (!ap_reference_matches(ref, c, why, sizeof why)) {
+		snprintf(s->compare_note, sizeof s->compare_note, "No comparison with %s: %s.", ref->title, why);
+		return;
+	}
+	s->compare = 1;
+	for (i = 0; i < ref->n; i++) {
+		const struct ap_reference_row *rr = &ref->row[i];
+		double ours = ap_reference_ours(c, rr->quantity);
+		int dec = ref_decimals(rr->unit);
+
+		ap_report_num(x.c[2], AP_REPORT_CELL, ours, dec);
+		snprintf(x.c[3], AP_REPORT_CELL, "\u2014");
+		snprintf(x.c[4], AP_REPORT_CELL, "\u2014");
+		if (isfinite(ours)) {
+			ap_report_signed_num(x.c[3], AP_REPORT_CELL, ours - rr->value, dec);
+			ap_report_signed_num(x.c[4], AP_REPORT_CELL - 4, 100 * (ours - rr->value) / rr->value, 2);
+			strcat(x.c[4], " %");
+		}
+		table_row(t, rr->label, rr->text, x.c[2], x.c[3], x.c[4], rr->unit);
+	}
+}
+
+static void sweep_row(struct ap_report_table *t, const char *study, const struct ap_sweep *s, int slope)
+{
+	struct cells x;
+
+	table_row(t, study, fmt(x.c[1], "%zu", s->n), fmt(x.c[2], "%.3f", s->point[s->worst].apogee / 1000),
+	          fmt(x.c[3], "%.4f", s->point[s->worst].mr_overall), fmt(x.c[4], "%.3f", s->point[s->best].apogee / 1000),
+	          fmt(x.c[5], "%.4f", s->point[s->best].mr_overall),
+	          ap_report_num(x.c[6], AP_REPORT_CELL, slope ? ap_figures_sweep_slope(s) : NAN, 1));
+}
+
+static void build_sweeps(const struct ap_campaign *c, struct ap_report_table *t)
+{
+	static const char *const cols[] = { "name:Study", "num:Flights", "num:Lowest apogee (km)", "num:at overall MR",
+		                            "num:Highest apogee (km)", "num:at overall MR",
+		                            "num:Slope (km per unit MR)" };
+	char b[96];
+	size_t k;
+
+	table_init(t, 7, cols);
+	if (c->grid.n)
+		sweep_row(t, "Mass-fraction grid (Fig. 5)", &c->grid, 0);
+	for (k = 0; k < c->vehicle.nstages && c->stage[k].n; k++) {
+		snprintf(b, sizeof b, "Stage %zu alone (Fig. 8%c)", k + 1, (int)('a' + k));
+		sweep_row(t, b, &c->stage[k], 1);
+	}
+}
+
+/* An error in m with three significant digits in fixed point: -18054, -91.4, -0.000139. */
+static const char *err_text(char *buf, double e)
+{
+	int dec = e == 0 || !isfinite(e) ? 0 : 2 - (int)floor(log10(fabs(e)));
+
+	snprintf(buf, AP_REPORT_CELL, "%+.*f", dec < 0 ? 0 : dec > 9 ? 9 : dec, e);
+	return buf;
+}
+
+/* The convergence table and its words: what varied, and the converged value. */
+static void build_convergence(const struct ap_campaign *c, struct ap_report_summary *s)
+{
+	static const char *const cols[] = { "num:", "num:Apogee (km)", "num:Change (km)", "num:Apogee time (s)",
+		                            "num:Change (s)", "num:Steps", "num:RHS evaluations",
+		                            "num:Error vs converged (m)" };
+	const struct ap_flight_opts *ro = &c->conv_ref_opts;
+	int tol = c->opts.method == AP_METHOD_DOPRI5;
+	struct ap_report_table *t = &s->convergence;
+	size_t i, used = 0;
+	struct cells x;
+
+	table_init(t, 8, cols);
+	snprintf(t->head[0], sizeof t->head[0], "%s", tol ? "Relative tolerance rtol" : "Time step dt (s)");
+	snprintf(s->conv_title, sizeof s->conv_title, "%s", tol ? "Tolerance convergence" : "Time-step convergence");
+	if (!c->nconv)
+		return;
+	for (i = 0; i < c->nconv; i++) {
+		const struct ap_converge_point *p = &c->conv[i], *q = i ? &c->conv[i - 1] : NULL;
+
+		table_row(t, fmt(x.c[0], "%g", tol ? p->rtol : p->dt), fmt(x.c[1], "%.4f", p->apogee / 1000),
+		          q ? fmt(x.c[2], "%+.4f", (p->apogee - q->apogee) / 1000) : "", fmt(x.c[3], "%.2f", p->t_apogee),
+		          q ? fmt(x.c[4], "%+.2f", p->t_apogee - q->t_apogee) : "", fmt(x.c[5], "%llu", p->steps),
+		          fmt(x.c[6], "%llu", p->rhs_evals), err_text(x.c[7], p->apogee - c->conv_ref.apogee));
+		used += (size_t)snprintf(s->conv_values + used, used < sizeof s->conv_values ? sizeof s->conv_values - used : 0,
+		                         "%s%s%g", i ? ", " : "", tol && !i ? "rtol " : "", tol ? p->rtol : p->dt);
+	}
+	if (used < sizeof s->conv_values)
+		snprintf(s->conv_values + used, sizeof s->conv_values - used, "%s", tol ? " (atol = rtol \u00d7 1e-3)" : " s");
+	snprintf(s->conv_text, sizeof s->conv_text,
+	         "%s flown once per %s of the definition's [convergence] %s list (%zu runs), the mass fractions and "
+	         "model as above. Each error is the apogee minus the converged apogee, %.6f km at %.3f s, from a "
+	         "separate DOPRI5 run at rtol %g, atol %g (%llu evaluations).",
+	         tol ? "DOPRI5" : c->opts.method == AP_METHOD_RK4 ? "RK4" : "Euler", tol ? "tolerance" : "time step",
+	         tol ? "rtol" : "dt_s", c->nconv, c->conv_ref.apogee / 1000, c->conv_ref.t_apogee, ro->rtol, ro->atol,
+	         c->conv_ref.rhs_evals);
+}
+
+static void verify_row(struct ap_report_table *t, const char *label, double a, double b, int dec, const char *unit)
+{
+	struct cells x;
+
+	ap_report_signed_num(x.c[3], AP_REPORT_CELL, a - b, dec);
+	table_row(t, label, ap_report_num(x.c[1], AP_REPORT_CELL, a, dec), ap_report_num(x.c[2], AP_REPORT_CELL, b, dec),
+	          isfinite(a - b) ? x.c[3] : "\u2014", unit);
+}
+
+static void atm_row(struct ap_report_table *t, const char *label, const struct ap_flight_result *r, double base)
+{
+	struct cells x;
+
+	ap_report_signed_num(x.c[2], AP_REPORT_CELL, (r->apogee - base) / 1000, 3);
+	table_row(t, label, ap_report_num(x.c[1], AP_REPORT_CELL, r->apogee / 1000, 3),
+	          isfinite(r->apogee - base) ? x.c[2] : "\u2014", ap_report_num(x.c[3], AP_REPORT_CELL, r->mach_max_up, 3),
+	          ap_report_num(x.c[4], AP_REPORT_CELL, r->mach_max_down, 3),
+	          ap_report_num(x.c[5], AP_REPORT_CELL, r->q_max / 1000, 1));
+}
+
+static void build_verification(const struct ap_campaign *c, struct ap_report_summary *s)
+{
+	static const char *const vcols[] = { "name:Quantity", "num:This report", "num:Converged", "num:Difference",
+		                             "unit:Unit" };
+	static const char *const bcols[] = { "num:Stage", "num:Ideal (km/s)", "num:Gravity loss (km/s)",
+		                             "num:Drag loss (km/s)", "num:Achieved (km/s)" };
+	static const char *const acols[] = { "name:Atmosphere", "num:Apogee (km)", "num:vs the paper's (km)",
+		                             "num:Mach, ascent", "num:Mach, descent", "num:Max q (kPa)" };
+	const struct ap_flight_result *e = &c->flight, *v = &c->converged;
+	char label[64];
+	struct cells x;
+	size_t i;
+
+	table_init(&s->verify, 5, vcols);
+	table_init(&s->budget, 5, bcols);
+	table_init(&s->atmos, 6, acols);
+	if (!c->verified)
+		return;
+	verify_row(&s->verify, "Maximum altitude", e->apogee / 1000, v->apogee / 1000, 3, "km");
+	verify_row(&s->verify, "Apogee time", e->t_apogee, v->t_apogee, 3, "s");
+	verify_row(&s->verify, "Passes 100 km going up", e->t_karman_up, v->t_karman_up, 3, "s");
+	verify_row(&s->verify, "Re-enters 100 km going down", e->t_karman_down, v->t_karman_down, 3, "s");
+	verify_row(&s->verify, "Returns to the ground", e->t_impact, v->t_impact, 3, "s");
+	verify_row(&s->verify, "Maximum Mach number, ascent", e->mach_max_up, v->mach_max_up, 4, "");
+	verify_row(&s->verify, "Maximum Mach number, descent", e->mach_max_down, v->mach_max_down, 4, "");
+	verify_row(&s->verify, "Maximum dynamic pressure", e->q_max / 1000, v->q_max / 1000, 2, "kPa");
+	verify_row(&s->verify, "Maximum acceleration", e->accel_max_g0, v->accel_max_g0, 3, "g0");
+	for (i = 0; i < c->vehicle.nstages; i++) {
+		snprintf(label, sizeof label, "Stage %zu delta-v", i + 1);
+		verify_row(&s->verify, label, e->stage_dv[i] / 1000, v->stage_dv[i] / 1000, 4, "km/s");
+	}
+	atm_row(&s->atmos, "The paper's table, linear in density (the paper's)", &c->atm_linear, c->atm_linear.apogee);
+	atm_row(&s->atmos, "The paper's table, linear in log(density)", &c->atm_log, c->atm_linear.apogee);
+	atm_row(&s->atmos, "U.S. Standard Atmosphere 1976", &c->atm_us1976, c->atm_linear.apogee);
+	for (i = 0; i < c->vehicle.nstages; i++) {
+		const struct ap_dv_budget *b = &v->budget[i];
+
+		table_row(&s->budget, fmt(x.c[0], "%zu", i + 1), ap_report_num(x.c[1], AP_REPORT_CELL, b->ideal / 1000, 4),
+		          ap_report_num(x.c[2], AP_REPORT_CELL, b->gravity_loss / 1000, 4),
+		          ap_report_num(x.c[3], AP_REPORT_CELL, b->drag_loss / 1000, 4),
+		          ap_report_num(x.c[4], AP_REPORT_CELL, b->achieved / 1000, 4));
+	}
+}
+
+/* --- the summary ------------------------------------------------------------------------ */
+
+static void build_flight(const struct ap_campaign *c, struct ap_report_summary *s)
 {
 	const struct ap_flight_result *r = &c->flight;
 	char b[96], b2[64];
-	size_t i;
 
-	memset(s, 0, sizeof *s);
 	ap_figures_mr_text(&c->vehicle, b, sizeof b);
 	add_row(s, "Stage mass fractions", b, "");
 	add_row(s, "Overall mass fraction", ap_report_num(b, sizeof b, ap_vehicle_mr_overall(&c->vehicle), 4), "");
 	add_row(s, "Maximum altitude", ap_report_num(b, sizeof b, r->apogee / 1000, 3), "km");
 	add_row(s, "Apogee time", ap_report_num(b, sizeof b, r->t_apogee, 2), "s");
-	snprintf(b, sizeof b, "%s / %s", ap_report_num(b2, 32, r->mach_max_up, 3), ap_report_num(b2 + 32, 32, r->mach_max_down, 3));
+	snprintf(b, sizeof b, "%s / %s", ap_report_num(b2, 32, r->mach_max_up, 3),
+	         ap_report_num(b2 + 32, 32, r->mach_max_down, 3));
 	add_row(s, "Maximum Mach, ascent / descent", b, "");
-	snprintf(b, sizeof b, "%s to %s", ap_report_num(b2, 32, r->t_karman_up, 2), ap_report_num(b2 + 32, 32, r->t_karman_down, 2));
+	snprintf(b, sizeof b, "%s to %s", ap_report_num(b2, 32, r->t_karman_up, 2),
+	         ap_report_num(b2 + 32, 32, r->t_karman_down, 2));
 	add_row(s, "Above 100 km", b, "s");
 	add_row(s, "Time above 100 km", ap_report_num(b, sizeof b, r->t_karman_down - r->t_karman_up, 2), "s");
 	add_row(s, "Impact (crash) time", ap_report_num(b, sizeof b, r->t_impact, 2), "s");
 	add_row(s, "Impact speed", ap_report_num(b, sizeof b, r->v_impact, 1), "m/s");
 	snprintf(b, sizeof b, "%llu", r->steps);
 	add_row(s, "Integration steps", b, "");
-	for (i = 0; ref && i < ref->n; i++) {
-		const struct ap_reference_row *rr = &ref->row[i];
-		double ours = ap_reference_ours(c, rr->quantity);
-		int dec = ref_decimals(rr->unit);
+}
 
-		snprintf(s->compare[i].label, sizeof s->compare[i].label, "%s", rr->label);
-		snprintf(s->compare[i].unit, sizeof s->compare[i].unit, "%s", rr->unit);
-		snprintf(s->cmp[i][0], 32, "%s", rr->text);
-		ap_report_num(s->cmp[i][1], 32, ours, dec);
-		if (isfinite(ours)) {
-			ap_report_signed_num(s->cmp[i][2], 32, ours - rr->value, dec);
-			ap_report_signed_num(s->cmp[i][3], 28, 100 * (ours - rr->value) / rr->value, 2);
-			strcat(s->cmp[i][3], " %");
-		} else {
-			snprintf(s->cmp[i][2], 32, "\u2014");
-			snprintf(s->cmp[i][3], 32, "\u2014");
-		}
-		s->ncompare++;
+static void range_text(const struct ap_range *r, size_t n, char *buf, size_t size)
+{
+	size_t i, used = 0;
+
+	buf[0] = '\0';
+	for (i = 0; i < n && used < size; i++) {
+		if (r[i].max > r[i].min)
+			snprintf(buf + used, size - used, "%sstage %zu %.4f to %.4f by %g", i ? "; " : "", i + 1, r[i].min,
+			         r[i].max, r[i].step);
+		else
+			snprintf(buf + used, size - used, "%sstage %zu %.4f", i ? "; " : "", i + 1, r[i].min);
+		used = strlen(buf);
 	}
+}
+
+static void add_range(struct ap_report_summary *s, const char *label, const char *value)
+{
+	struct ap_report_kv *r = &s->ranges[s->nranges++];
+
+	snprintf(r->label, sizeof r->label, "%s", label);
+	snprintf(r->value, sizeof r->value, "%s", value);
+}
+
+/* The inputs: the model in words and the studies' ranges. */
+static void build_inputs(const struct ap_campaign *c, const struct ap_campaign_def *def, struct ap_report_summary *s)
+{
+	const struct ap_atmos *a = c->atm;
+	char b[512];
+
+	ap_report_method_text(&c->opts, s->method, sizeof s->method);
+	snprintf(s->model, sizeof s->model, "%s gravity, drag %s",
+	         c->opts.gravity == AP_GRAVITY_UNIFORM ? "uniform" : "inverse-square", c->opts.drag ? "on" : "off");
+	if (a->kind == AP_ATMOS_US1976)
+		snprintf(s->atmosphere, sizeof s->atmosphere, "U.S. Standard Atmosphere 1976; %s Cd(Mach) table",
+		         c->vehicle.aero);
+	else
+		snprintf(s->atmosphere, sizeof s->atmosphere, "%s table, %s; %s Cd(Mach) table",
+		         strrchr(a->path, '/') ? strrchr(a->path, '/') + 1 : a->path,
+		         a->log_density ? "linear in log(density)" : "linear in density", c->vehicle.aero);
+	if (c->grid.n) {
+		range_text(c->grid_range, c->vehicle.nstages, b, sizeof b);
+		add_range(s, "Grid (Fig. 5)", b);
+	}
+	if (c->stage[0].n) {
+		snprintf(b, sizeof b, "each stage over %s, the others at the reference values", def->stage_sweep);
+		add_range(s, "Stage sweeps (Fig. 8)", b);
+	}
+	if (c->nconv)
+		add_range(s, c->opts.method == AP_METHOD_DOPRI5 ? "Convergence tolerances" : "Convergence time steps",
+		          s->conv_values);
+}
+
+void ap_report_summary_build(const struct ap_campaign *c, const struct ap_campaign_def *def,
+                             const struct ap_reference *ref, struct ap_report_summary *s)
+{
+	memset(s, 0, sizeof *s);
+	build_flight(c, s);
+	build_motors(&c->vehicle, &s->motors);
+	build_stages(&c->flight, &s->stages);
+	if (ref)
+		build_comparison(c, ref, s);
+	build_sweeps(c, &s->sweeps);
+	build_convergence(c, s);
+	build_verification(c, s);
+	build_inputs(c, def, s);
 }

@@ -1,6 +1,7 @@
 /* report_sections.h: what index.html and report.pdf both show, as text: the flight
- * summary rows and the comparison with published results, with the number formatting
- * both use. */
+ * summary rows, the method in words, and every table's header and cells (motors, stage
+ * delta-v, comparison, sweeps, convergence, verification), so the page and the PDF can
+ * never disagree. The writers only lay the text out. */
 #ifndef AP_REPORT_SECTIONS_H
 #define AP_REPORT_SECTIONS_H
 
@@ -9,16 +10,49 @@
 #include "campaign.h"
 #include "reference.h"
 
+#define AP_REPORT_COLS 12
+#define AP_REPORT_ROWS 64
+#define AP_REPORT_CELL 80
+
 struct ap_report_row {
 	char label[96], value[96], unit[16];
 };
 
+struct ap_report_kv {
+	char label[64], value[512];
+};
+
+/* A table: a header per column, the class of its cells ("num", "name", "unit" or "") and
+ * its rows. */
+struct ap_report_table {
+	size_t ncols, nrows;
+	char head[AP_REPORT_COLS][AP_REPORT_CELL];
+	char cls[AP_REPORT_COLS][8];
+	char cell[AP_REPORT_ROWS][AP_REPORT_COLS][AP_REPORT_CELL];
+};
+
 struct ap_report_summary {
-	struct ap_report_row flight[16];
+	char method[128];                 /* "Euler, dt = 0.01 s", "DOPRI5, rtol 1e-09, atol 1e-06" */
+	char model[128];                  /* "inverse-square gravity, drag on" */
+	char atmosphere[320];             /* "paper.csv table, linear in density; v2 Cd(Mach) table" */
+	struct ap_report_kv ranges[8];    /* the studies' inputs: grid, stage sweeps, convergence */
+	size_t nranges;
+	struct ap_report_row flight[16];  /* the paper's "Best Flight Data" */
 	size_t nflight;
-	struct ap_report_row compare[AP_REFERENCE_MAX]; /* label, "theirs | ours | diff | rel" kept apart below */
-	char cmp[AP_REFERENCE_MAX][4][32];
-	size_t ncompare;
+	struct ap_report_table motors;    /* the catalog figures of each stage's motor */
+	struct ap_report_table stages;    /* each stage's delta-v and burnout */
+	/* the comparison with the reference: a table when the run is the reference's run,
+	 * otherwise 'compare_note' says why there is none ("" when no reference is named) */
+	int compare;
+	char compare_note[512];
+	struct ap_report_table comparison;
+	struct ap_report_table sweeps;
+	/* the convergence study: what varied, in the heading, the inputs and the table */
+	char conv_title[64];              /* "Time-step convergence" or "Tolerance convergence" */
+	char conv_values[512];            /* "1, 0.5, 0.2 s" or "rtol 1e-04, ... (atol = rtol x 1e-3)" */
+	char conv_text[768];              /* how it was flown and where the converged value comes from */
+	struct ap_report_table convergence;
+	struct ap_report_table verify, budget, atmos;
 };
 
 /* 'x' with 'dec' decimals into 'buf' (returned), or an em dash when it is not a number. */
@@ -27,8 +61,13 @@ const char *ap_report_num(char *buf, size_t size, double x, int dec);
 /* A signed difference, without a sign when it rounds to zero. */
 void ap_report_signed_num(char *buf, size_t size, double x, int dec);
 
-/* The summary of 'c', compared with 'ref' (may be NULL: no comparison). */
-void ap_report_summary_build(const struct ap_campaign *c, const struct ap_reference *ref,
-                             struct ap_report_summary *s);
+/* The method and its step as flown: "Euler, dt = 0.01 s", "RK4, dt = 0.05 s",
+ * "DOPRI5, rtol 1e-09, atol 1e-06". */
+void ap_report_method_text(const struct ap_flight_opts *o, char *buf, size_t size);
+
+/* Fill 's' for 'c'; 'ref' (may be NULL: no comparison) is compared only when 'c' flew
+ * its run. 's' is large: allocate it. */
+void ap_report_summary_build(const struct ap_campaign *c, const struct ap_campaign_def *def,
+                             const struct ap_reference *ref, struct ap_report_summary *s);
 
 #endif
