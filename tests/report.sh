@@ -57,8 +57,10 @@ grep -qF "U.S. Standard Atmosphere 1976" "$OUT/index.html" || fail "no atmospher
 
 # --- the PDFs
 pdfinfo "$OUT/report.pdf" >"$SCRATCH/info" || fail "pdfinfo report.pdf"
-# the summary, the verification, then the nine figures
-grep -q '^Pages: *11$' "$SCRATCH/info" || fail "report.pdf should have 11 pages: $(grep Pages "$SCRATCH/info")"
+# the inputs and tables (at least two pages: page 1 is the inputs and flight data), then
+# the nine figures, one page each
+pages=$(sed -n 's/^Pages: *//p' "$SCRATCH/info")
+[ "${pages:-0}" -ge 11 ] || fail "report.pdf should have at least 11 pages: $pages"
 grep -q "^Title: *Pegasus XL sounding rocket: the paper's studies" "$SCRATCH/info" || fail "report.pdf title"
 grep -q '^Creator: *apogee ' "$SCRATCH/info" || fail "report.pdf creator"
 grep -q '^CreationDate:' "$SCRATCH/info" && fail "report.pdf has a creation date without SOURCE_DATE_EPOCH"

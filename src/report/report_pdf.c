@@ -1,22 +1,35 @@
-/* report_pdf.c: report.pdf (see report_pdf.h): A4 landscape pages drawn with Cairo, the
- * summary first, then the verification, then one page per figure. */
+/* report_pdf.c: report.pdf (see report_pdf.h): A4 landscape pages drawn with Cairo. Page
+ * 1 holds the title, the inputs and the flight data; the tables follow in the order of
+ * the page (stages, motors, comparison, sweeps, convergence, verification), flowing onto
+ * as many pages as they need with their header repeated; then one page per figure.
+ * Every page is numbered "page N of M" and every section is a PDF outline entry. The
+ * layout runs twice: once into a discarding stream to count the pages, then for real,
+ * on the same kind of surface so the text measures the same. */
 #include <config.h>
 
 #include "report_pdf.h"
+#include "atomic.h"
 
+#include <cairo-pdf.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #define PAGE_W 842.0 /* A4 landscape, points */
 #define PAGE_H 595.0
+#define MARGIN 40.0
+#define BOTTOM (PAGE_H - 48.0) /* the last baseline above the footer */
 
-struct pdf_args {
+struct pdf {
+	cairo_surface_t *surface;
+	cairo_t *cr;
 	const struct ap_campaign *c;
 	const struct ap_report_opts *o;
 	const struct ap_report_summary *s;
-	const struct ap_figure *fig;
-	size_t nfig;
+	size_t page;    /* the current page, 1-based (0 before the first) */
+	size_t npages;  /* the total, known in the second pass (0 in the first) */
+	int outline;    /* add outline entries (the second pass) */
+	double y;       /* the next baseline */
 };
 
 static void pdf_font(cairo_t *cr, double size, int bold)
@@ -69,122 +82,275 @@ static double pdf_wrap(cairo_t *cr, double x, double y, double w, double lead, c
 	return y;
 }
 
-static double pdf_heading(cairo_t *cr, double y, const char *s)
+
+
+static void pdf_footer(struct pdf *p)
 {
-	pdf_font(cr, 13, 1);
-	cairo_set_source_rgb(cr, 0, 0.447, 0.698);
-	pdf_text(cr, 40, y, s, 0);
-	cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-	return y + 18;
+	char b[64];
+
+	pdf_font(p->cr, 8.5, 0);
+	cairo_set_source_rgb(p->cr, 0.35, 0.35, 0.35);
+	pdf_text(p->cr, MARGIN, PAGE_H - 22, p->o->def->title, 0);
+	if (p->npages)
+		snprintf(b, sizeof b, "page %zu of %zu", p->page, p->npages);
+	else
+		snprintf(b, sizeof b, "page %zu", p->page);
+	pdf_text(p->cr, PAGE_W - MARGIN, PAGE_H - 22, b, 1);
+	cairo_set_source_rgb(p->cr, 0.1, 0.1, 0.1);
 }
 
-static void pdf_summary_page(cairo_t *cr, const struct pdf_args *a)
+/* End the current page (if any) and start the next. */
+static void pdf_new_page(struct pdf *p)
 {
-	const struct ap_campaign *c = a->c;
-	char b[512];
-	double y = 52;
-	size_t i;
-
-	cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-	pdf_font(cr, 20, 1);
-	pdf_text(cr, 40, y, a->o->def->title, 0);
-	pdf_font(cr, 10, 0);
-	snprintf(b, sizeof b, "%s \u00b7 report '%s' \u00b7 reproduce with: %s", a->o->software, a->o->def->name,
-	         a->o->command);
-	y = pdf_wrap(cr, 40, y + 20, 760, 13, b) + 10;
-	y = pdf_heading(cr, y, "Flight data");
-	pdf_font(cr, 10.5, 0);
-	for (i = 0; i < a->s->nflight; i++) {
-		cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
-		pdf_text(cr, 40, y, a->s->flight[i].label, 0);
-		cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-		pdf_text(cr, 400, y, a->s->flight[i].value, 1);
-		pdf_text(cr, 408, y, a->s->flight[i].unit, 0);
-		y += 15;
+	if (p->page) {
+		pdf_footer(p);
+		cairo_show_page(p->cr);
 	}
-	y = pdf_heading(cr, y + 10, "Stages");
-	pdf_font(cr, 10.5, 0);
-	for (i = 0; i < c->vehicle.nstages; i++) {
-		const struct ap_stage *s = &c->vehicle.stage[i];
-		const struct ap_burnout *bo = &c->flight.burnout[i];
+	p->page++;
+	cairo_set_source_rgb(p->cr, 1, 1, 1);
+	cairo_paint(p->cr);
+	cairo_set_source_rgb(p->cr, 0.1, 0.1, 0.1);
+	p->y = MARGIN + 12;
+}
 
-		snprintf(b, sizeof b, "Stage %zu: %s, MR %.4f (max %.4f), delta-v %.3f km/s, burnout at %.2f s, %.3f km, "
-		         "%.3f km/s", i + 1, s->motor.name, s->mr, s->mr_max, c->flight.stage_dv[i] / 1000, bo->t, bo->h / 1000,
-		         bo->v / 1000);
-		pdf_text(cr, 40, y, b, 0);
-		y += 15;
-	}
-	if (a->s->compare) {
-		const struct ap_report_table *t = &a->s->comparison;
+/* Room for 'h' more points on this page, or a new page. */
+static void pdf_need(struct pdf *p, double h)
+{
+	if (p->y + h > BOTTOM)
+		pdf_new_page(p);
+}
 
-		y = pdf_heading(cr, y + 10, "Comparison");
-		pdf_font(cr, 9.5, 1);
-		pdf_text(cr, 40, y, "Quantity", 0);
-		pdf_text(cr, 420, y, a->o->reference->title, 1);
-		pdf_text(cr, 520, y, "apogee", 1);
-		pdf_text(cr, 620, y, "difference", 1);
-		pdf_text(cr, 700, y, "relative", 1);
-		y += 14;
-		pdf_font(cr, 9.5, 0);
-		for (i = 0; i < t->nrows && y < PAGE_H - 20; i++) {
-			pdf_text(cr, 40, y, t->cell[i][0], 0);
-			pdf_text(cr, 420, y, t->cell[i][1], 1);
-			pdf_text(cr, 520, y, t->cell[i][2], 1);
-			pdf_text(cr, 620, y, t->cell[i][3], 1);
-			pdf_text(cr, 700, y, t->cell[i][4], 1);
-			pdf_text(cr, 708, y, t->cell[i][5], 0);
-			y += 12.5;
+/* An outline entry for what starts here, under 'parent'; returns its id. */
+static int pdf_outline(struct pdf *p, int parent, const char *name)
+{
+	char link[64];
+
+	if (!p->outline)
+		return 0;
+	snprintf(link, sizeof link, "page=%zu pos=[0 %.0f]", p->page, fmax(0, p->y - 30));
+	return cairo_pdf_surface_add_outline(p->surface, parent, name, link, 0);
+}
+
+/* A section heading, kept with at least 'keep' points of what follows. */
+static int pdf_section(struct pdf *p, const char *title, double keep, int parent)
+{
+	int id;
+
+	pdf_need(p, 22 + keep);
+	id = pdf_outline(p, parent, title);
+	pdf_font(p->cr, 13, 1);
+	cairo_set_source_rgb(p->cr, 0, 0.447, 0.698);
+	pdf_text(p->cr, MARGIN, p->y, title, 0);
+	cairo_set_source_rgb(p->cr, 0.1, 0.1, 0.1);
+	p->y += 18;
+	return id;
+}
+
+static void pdf_para(struct pdf *p, const char *text)
+{
+	pdf_font(p->cr, 9.5, 0);
+	pdf_need(p, 13);
+	p->y = pdf_wrap(p->cr, MARGIN, p->y, PAGE_W - 2 * MARGIN, 12.5, text) + 4;
+}
+
+/* A label and its value (wrapped beside it). */
+static void pdf_kv(struct pdf *p, const char *label, const char *value, const char *unit)
+{
+	char b[700];
+
+	pdf_need(p, 13);
+	pdf_font(p->cr, 9.5, 0);
+	cairo_set_source_rgb(p->cr, 0.35, 0.35, 0.35);
+	pdf_text(p->cr, MARGIN, p->y, label, 0);
+	cairo_set_source_rgb(p->cr, 0.1, 0.1, 0.1);
+	snprintf(b, sizeof b, "%s%s%s", value, unit[0] ? " " : "", unit);
+	p->y = pdf_wrap(p->cr, MARGIN + 190, p->y, PAGE_W - 2 * MARGIN - 190, 12.5, b) + 0.5;
+}
+
+/* A header split before its unit ("Apogee (km)" -> "Apogee", "(km)"). */
+static void head_lines(const char *h, char *l1, char *l2, size_t size)
+{
+	const char *paren = strstr(h, " (");
+
+	snprintf(l1, size, "%.*s", paren ? (int)(paren - h) : (int)strlen(h), h);
+	snprintf(l2, size, "%s", paren ? paren + 1 : "");
+}
+
+/* Column widths at font size 'fs': each the widest of its header lines and cells. */
+static double table_widths(cairo_t *cr, const struct ap_report_table *t, double fs, double *w)
+{
+	char l1[AP_REPORT_CELL], l2[AP_REPORT_CELL];
+	cairo_text_extents_t e;
+	double total = 0;
+	size_t i, k;
+
+	for (k = 0; k < t->ncols; k++) {
+		head_lines(t->head[k], l1, l2, sizeof l1);
+		pdf_font(cr, fs, 1);
+		cairo_text_extents(cr, l1, &e);
+		w[k] = e.x_advance;
+		cairo_text_extents(cr, l2, &e);
+		w[k] = fmax(w[k], e.x_advance);
+		pdf_font(cr, fs, 0);
+		for (i = 0; i < t->nrows; i++) {
+			cairo_text_extents(cr, t->cell[i][k], &e);
+			w[k] = fmax(w[k], e.x_advance);
 		}
+		w[k] += 14; /* the gap to the next column */
+		total += w[k];
 	}
+	return total;
 }
 
-static void pdf_verification_page(cairo_t *cr, const struct pdf_args *a)
+static void table_header(struct pdf *p, const struct ap_report_table *t, const double *x, const double *w, double fs)
 {
-	const struct ap_campaign *c = a->c;
-	const struct ap_flight_result *e = &c->flight, *v = &c->converged;
-	const struct {
-		const char *label;
-		const struct ap_flight_result *r;
-	} atm[] = { { "The paper's table, linear in density", &c->atm_linear },
-	            { "The paper's table, linear in log(density)", &c->atm_log },
-	            { "U.S. Standard Atmosphere 1976", &c->atm_us1976 } };
-	char b[512], x[64];
-	double y = 52;
+	char l1[AP_REPORT_CELL], l2[AP_REPORT_CELL];
+	int two = 0;
+	size_t k;
+
+	for (k = 0; k < t->ncols; k++)
+		two |= strstr(t->head[k], " (") != NULL;
+	pdf_font(p->cr, fs, 1);
+	for (k = 0; k < t->ncols; k++) {
+		int right = strcmp(t->cls[k], "num") == 0;
+		double at = right ? x[k] + w[k] - 14 : x[k];
+
+		head_lines(t->head[k], l1, l2, sizeof l1);
+		pdf_text(p->cr, at, p->y, l1, right);
+		pdf_text(p->cr, at, p->y + fs + 2, l2, right);
+	}
+	p->y += (two ? fs + 2 : 0) + fs + 6;
+	cairo_set_line_width(p->cr, 0.6);
+	cairo_move_to(p->cr, MARGIN, p->y - fs - 1);
+	cairo_line_to(p->cr, x[t->ncols - 1] + w[t->ncols - 1] - 14, p->y - fs - 1);
+	cairo_stroke(p->cr);
+	pdf_font(p->cr, fs, 0);
+}
+
+/* A table at the width it needs, its font shrunk (to 6.5 pt at least) when it would not
+ * fit the page; rows flow onto new pages with the header repeated. */
+static void pdf_table(struct pdf *p, const struct ap_report_table *t)
+{
+	double w[AP_REPORT_COLS], x[AP_REPORT_COLS], fs = 9.5, avail = PAGE_W - 2 * MARGIN, total;
+	size_t i, k;
+
+	if (!t->nrows)
+		return;
+	while ((total = table_widths(p->cr, t, fs, w)) > avail && fs > 6.5)
+		fs -= 0.5;
+	for (k = 0; k < t->ncols; k++)
+		x[k] = k ? x[k - 1] + w[k - 1] : MARGIN;
+	pdf_need(p, 2 * fs + 6 + 2 * (fs + 3.5));
+	table_header(p, t, x, w, fs);
+	for (i = 0; i < t->nrows; i++) {
+		if (p->y + fs > BOTTOM) {
+			pdf_new_page(p);
+			table_header(p, t, x, w, fs);
+		}
+		for (k = 0; k < t->ncols; k++) {
+			int right = strcmp(t->cls[k], "num") == 0;
+
+			pdf_text(p->cr, right ? x[k] + w[k] - 14 : x[k], p->y, t->cell[i][k], right);
+		}
+		p->y += fs + 3.5;
+	}
+	p->y += 8;
+}
+
+static void pdf_inputs(struct pdf *p)
+{
+	const struct ap_campaign *c = p->c;
+	const struct ap_report_summary *s = p->s;
+	char b[512];
 	size_t i;
 
-	cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-	pdf_font(cr, 20, 1);
-	pdf_text(cr, 40, y, "Verification", 0);
-	pdf_font(cr, 10.5, 0);
-	snprintf(b, sizeof b, "The report's flight (%s, dt = %g s, %llu right-hand-side evaluations) beside the same flight "
-	         "converged with DOPRI5 (rtol %g, atol %g, %llu evaluations): the apogee differs by %.1f m.",
-	         ap_method_name(c->opts.method), c->opts.dt, e->rhs_evals, c->verify_opts.rtol, c->verify_opts.atol,
-	         v->rhs_evals, e->apogee - v->apogee);
-	y = pdf_wrap(cr, 40, y + 24, 760, 14, b) + 8;
-	y = pdf_heading(cr, y, "Apogee and events");
-	pdf_font(cr, 10.5, 0);
-	snprintf(b, sizeof b, "Maximum altitude: %.3f km (report) vs %.3f km (converged)", e->apogee / 1000, v->apogee / 1000);
-	pdf_text(cr, 40, y, b, 0);
-	y += 15;
-	snprintf(b, sizeof b, "Apogee time: %.3f s vs %.3f s; impact %.3f s vs %.3f s; Mach %.4f / %.4f vs %.4f / %.4f",
-	         e->t_apogee, v->t_apogee, e->t_impact, v->t_impact, e->mach_max_up, e->mach_max_down, v->mach_max_up,
-	         v->mach_max_down);
-	pdf_text(cr, 40, y, b, 0);
-	y = pdf_heading(cr, y + 26, "Atmosphere (DOPRI5)");
-	pdf_font(cr, 10.5, 0);
-	for (i = 0; i < 3; i++) {
-		snprintf(b, sizeof b, "%s: apogee %s km", atm[i].label, ap_report_num(x, sizeof x, atm[i].r->apogee / 1000, 3));
-		pdf_text(cr, 40, y, b, 0);
-		y += 15;
-	}
+	pdf_section(p, "Inputs", 40, 0);
+	snprintf(b, sizeof b, "%s (vehicle '%s'), %zu stages", c->vehicle.name, p->o->def->vehicle, c->vehicle.nstages);
+	pdf_kv(p, "Vehicle", b, "");
+	snprintf(b, sizeof b, "%.1f", c->vehicle.payload);
+	pdf_kv(p, "Payload", b, "kg");
+	snprintf(b, sizeof b, "%.1f", ap_vehicle_mass0(&c->vehicle));
+	pdf_kv(p, "Lift-off mass", b, "kg");
+	pdf_kv(p, "Method", s->method, "");
+	pdf_kv(p, "Model", s->model, "");
+	pdf_kv(p, "Atmosphere, drag", s->atmosphere, "");
+	for (i = 0; i < s->nranges; i++)
+		pdf_kv(p, s->ranges[i].label, s->ranges[i].value, "");
+	pdf_kv(p, "Program", p->o->software, "");
+	p->y += 8;
 }
 
-static void pdf_figure_page(cairo_t *cr, const struct ap_figure *f, size_t n)
+static void pdf_first_page(struct pdf *p)
 {
-	double scale = fmin((PAGE_W - 60) / f->width, (PAGE_H - 120) / f->height);
+	char b[8400];
+	size_t i;
+
+	pdf_font(p->cr, 20, 1);
+	pdf_outline(p, 0, p->o->def->title);
+	pdf_text(p->cr, MARGIN, p->y, p->o->def->title, 0);
+	pdf_font(p->cr, 9.5, 0);
+	snprintf(b, sizeof b, "%s \u00b7 report '%s' \u00b7 reproduce with: %s", p->o->software, p->o->def->name,
+	         p->o->command);
+	p->y = pdf_wrap(p->cr, MARGIN, p->y + 20, PAGE_W - 2 * MARGIN, 12.5, b) + 10;
+	pdf_inputs(p);
+	pdf_section(p, "Flight data", 40, 0);
+	for (i = 0; i < p->s->nflight; i++)
+		pdf_kv(p, p->s->flight[i].label, p->s->flight[i].value, p->s->flight[i].unit);
+	p->y += 8;
+}
+
+static void pdf_tables(struct pdf *p)
+{
+	const struct ap_report_summary *s = p->s;
+	const struct ap_campaign *c = p->c;
+	char b[1024];
+	int id;
+
+	pdf_section(p, "Stages", 60, 0);
+	pdf_table(p, &s->stages);
+	pdf_section(p, "Motors (catalog figures in SI units)", 60, 0);
+	pdf_table(p, &s->motors);
+	if (s->compare || s->compare_note[0]) {
+		snprintf(b, sizeof b, "Comparison with %s", p->o->reference->title);
+		pdf_section(p, b, 60, 0);
+		if (s->compare_note[0])
+			pdf_para(p, s->compare_note);
+		pdf_table(p, &s->comparison);
+	}
+	if (s->sweeps.nrows) {
+		pdf_section(p, "Sweeps", 60, 0);
+		pdf_table(p, &s->sweeps);
+	}
+	if (s->convergence.nrows) {
+		pdf_section(p, s->conv_title, 60, 0);
+		pdf_para(p, s->conv_text);
+		pdf_table(p, &s->convergence);
+	}
+	if (!c->verified)
+		return;
+	id = pdf_section(p, "Verification", 60, 0);
+	snprintf(b, sizeof b, "The report's flight (%s, %llu right-hand-side evaluations) beside the same flight "
+	         "converged with DOPRI5 (rtol %g, atol %g, %llu evaluations): the apogee differs by %.1f m.", s->method,
+	         c->flight.rhs_evals, c->verify_opts.rtol, c->verify_opts.atol, c->converged.rhs_evals,
+	         c->flight.apogee - c->converged.apogee);
+	pdf_para(p, b);
+	pdf_table(p, &s->verify);
+	pdf_section(p, "Delta-v budget (converged)", 60, id);
+	pdf_table(p, &s->budget);
+	pdf_section(p, "Atmosphere (DOPRI5)", 60, id);
+	pdf_table(p, &s->atmos);
+}
+
+static void pdf_figure_page(struct pdf *p, const struct ap_figure *f, size_t n, int parent)
+{
+	cairo_t *cr = p->cr;
+	double scale = fmin((PAGE_W - 60) / f->width, (PAGE_H - 130) / f->height);
 	char b[1400];
 	double y;
 
+	pdf_new_page(p);
+	snprintf(b, sizeof b, "Figure %zu. %s", n, f->title);
+	pdf_outline(p, parent, b);
 	cairo_save(cr);
 	cairo_translate(cr, (PAGE_W - f->width * scale) / 2, 30);
 	cairo_scale(cr, scale, scale);
@@ -197,29 +363,92 @@ static void pdf_figure_page(cairo_t *cr, const struct ap_figure *f, size_t n)
 	pdf_wrap(cr, 40, y, PAGE_W - 80, 13, b);
 }
 
-static void pdf_page(cairo_t *cr, size_t page, double w, double h, void *user)
-{
-	const struct pdf_args *a = user;
 
-	(void)w, (void)h;
-	cairo_set_source_rgb(cr, 1, 1, 1);
-	cairo_paint(cr);
-	if (page == 0)
-		pdf_summary_page(cr, a);
-	else if (a->c->verified && page == 1)
-		pdf_verification_page(cr, a);
-	else
-		pdf_figure_page(cr, &a->fig[page - 1 - (size_t)a->c->verified], page - (size_t)a->c->verified);
+static void pdf_all(struct pdf *p, const struct ap_figure *fig, size_t nfig)
+{
+	size_t i;
+	int id = 0;
+
+	pdf_new_page(p);
+	pdf_first_page(p);
+	pdf_tables(p);
+	for (i = 0; i < nfig; i++) {
+		if (i == 0 && p->outline) {
+			p->page++; /* the figures' entry points at the first figure's page */
+			id = pdf_outline(p, 0, "Figures");
+			p->page--;
+		}
+		pdf_figure_page(p, &fig[i], i + 1, id);
+	}
+	pdf_footer(p);
+	cairo_show_page(p->cr);
+}
+
+static cairo_status_t stream_write(void *closure, const unsigned char *data, unsigned int length)
+{
+	return fwrite(data, 1, length, closure) == length ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
+}
+
+static cairo_status_t stream_discard(void *closure, const unsigned char *data, unsigned int length)
+{
+	(void)closure, (void)data, (void)length;
+	return CAIRO_STATUS_SUCCESS;
+}
+
+static void pdf_meta(cairo_surface_t *s, const struct ap_report_opts *o)
+{
+	const char *date = ap_writer_create_date();
+
+	cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_TITLE, o->def->title);
+	cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATOR, o->software);
+	cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_SUBJECT, o->def->title);
+	/* An empty date stops Cairo from stamping the current time. */
+	cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATE_DATE, date ? date : "");
+	cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_MOD_DATE, date ? date : "");
+}
+
+/* One pass of the layout into 's' (owned: finished and destroyed here); returns its
+ * status and the page count. */
+static cairo_status_t pdf_pass(struct pdf *p, cairo_surface_t *s, const struct ap_figure *fig, size_t nfig,
+                               size_t *npages)
+{
+	cairo_status_t cs;
+
+	p->surface = s;
+	p->cr = cairo_create(s);
+	p->page = 0;
+	pdf_all(p, fig, nfig);
+	*npages = p->page;
+	cairo_destroy(p->cr);
+	cairo_surface_finish(s);
+	cs = cairo_surface_status(s);
+	cairo_surface_destroy(s);
+	return cs;
 }
 
 enum ap_status ap_report_pdf_write(const char *path, const struct ap_campaign *c, const struct ap_report_opts *o,
                                    const struct ap_report_summary *s, const struct ap_figure *fig, size_t nfig,
                                    struct ap_diag *diag)
 {
-	struct ap_writer_meta meta = { o->software, NULL, ap_writer_create_date() };
-	struct pdf_args pa = { c, o, s, fig, nfig };
+	struct pdf p = { NULL, NULL, c, o, s, 0, 0, 0, 0 };
+	struct ap_atomic_file a;
+	cairo_surface_t *surf;
+	cairo_status_t cs;
+	enum ap_status st;
+	size_t n;
 
-	meta.description = o->def->title;
-	return ap_pdf_write_pages(path, nfig + 1 + (size_t)c->verified, PAGE_W, PAGE_H, pdf_page, &pa, o->def->title,
-	                          &meta, diag);
+	surf = cairo_pdf_surface_create_for_stream(stream_discard, NULL, PAGE_W, PAGE_H);
+	if ((cs = pdf_pass(&p, surf, fig, nfig, &n)) != CAIRO_STATUS_SUCCESS)
+		return ap_diag_set(diag, AP_EIO, "%s: %s", path, cairo_status_to_string(cs));
+	if ((st = ap_atomic_open(&a, path, diag)) != AP_OK)
+		return st;
+	surf = cairo_pdf_surface_create_for_stream(stream_write, a.f, PAGE_W, PAGE_H);
+	pdf_meta(surf, o);
+	p.npages = n;
+	p.outline = 1;
+	if ((cs = pdf_pass(&p, surf, fig, nfig, &n)) != CAIRO_STATUS_SUCCESS) {
+		ap_atomic_abort(&a);
+		return ap_diag_set(diag, AP_EIO, "%s: %s", path, cairo_status_to_string(cs));
+	}
+	return ap_atomic_commit(&a, diag);
 }
