@@ -116,7 +116,8 @@ tests_check_verify_LDADD = $(TEST_LIBS)
 SHELL_TESTS = \
 	tests/cli-commands.sh \
 	tests/cli-errors.sh \
-	tests/report.sh
+	tests/report.sh \
+	tests/report-methods.sh
 TESTS = $(check_PROGRAMS) $(SHELL_TESTS)
 AM_TESTS_ENVIRONMENT = \
 	top_srcdir='$(abs_top_srcdir)'; top_builddir='$(abs_top_builddir)'; \

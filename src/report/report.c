@@ -89,6 +89,16 @@ static void put_summary(FILE *f, const void *arg)
 		ap_json_end(&j, '}');
 	}
 	ap_export_converge_points(&j, "convergence", c->conv, c->nconv);
+	if (c->nconv) { /* the converged value the convergence errors are measured against */
+		ap_json_object(&j, "convergence_reference");
+		ap_json_string(&j, "method", "dopri5");
+		ap_json_number(&j, "rtol", c->conv_ref_opts.rtol);
+		ap_json_number(&j, "atol", c->conv_ref_opts.atol);
+		ap_json_number(&j, "apogee_m", c->conv_ref.apogee);
+		ap_json_number(&j, "t_apogee_s", c->conv_ref.t_apogee);
+		ap_json_uint(&j, "rhs_evals", c->conv_ref.rhs_evals);
+		ap_json_end(&j, '}');
+	}
 	ap_json_end(&j, '}');
 }
 
