@@ -216,7 +216,8 @@ static const char *err_text(char *buf, double e)
 }
 
 /* The convergence table and its words: what varied, and the converged value. */
-static void build_convergence(const struct ap_campaign *c, struct ap_report_summary *s)
+static void build_convergence(const struct ap_campaign *c, const struct ap_campaign_def *def,
+                              struct ap_report_summary *s)
 {
 	static const char *const cols[] = { "num:", "num:Apogee (km)", "num:Change (km)", "num:Apogee time (s)",
 		                            "num:Change (s)", "num:Steps", "num:RHS evaluations",
@@ -245,12 +246,14 @@ static void build_convergence(const struct ap_campaign *c, struct ap_report_summ
 	if (used < sizeof s->conv_values)
 		snprintf(s->conv_values + used, sizeof s->conv_values - used, "%s", tol ? " (atol = rtol \u00d7 1e-3)" : " s");
 	snprintf(s->conv_text, sizeof s->conv_text,
-	         "%s flown once per %s of the definition's [convergence] %s list (%zu runs), the mass fractions and "
-	         "model as above. Each error is the apogee minus the converged apogee, %.6f km at %.3f s, from a "
-	         "separate DOPRI5 run at rtol %g, atol %g (%llu evaluations).",
-	         tol ? "DOPRI5" : c->opts.method == AP_METHOD_RK4 ? "RK4" : "Euler", tol ? "tolerance" : "time step",
-	         tol ? "rtol" : "dt_s", c->nconv, c->conv_ref.apogee / 1000, c->conv_ref.t_apogee, ro->rtol, ro->atol,
-	         c->conv_ref.rhs_evals);
+	         "%s flown once per %s of %s, %zu runs, the mass fractions and model as above. Each error is the apogee "
+	         "minus the converged apogee, %.6f km at %.3f s, from a separate DOPRI5 run at rtol %g, atol %g (%llu "
+	         "evaluations).", tol ? "DOPRI5" : c->opts.method == AP_METHOD_RK4 ? "RK4" : "Euler",
+	         tol ? "tolerance" : "time step",
+	         !tol ? "the definition's [convergence] dt_s list"
+	         : def->nconv_rtol ? "the definition's [convergence] rtol list"
+	                           : "the default list (the definition gives no [convergence] rtol)",
+	         c->nconv, c->conv_ref.apogee / 1000, c->conv_ref.t_apogee, ro->rtol, ro->atol, c->conv_ref.rhs_evals);
 }
 
 static void verify_row(struct ap_report_table *t, const char *label, double a, double b, int dec, const char *unit)
@@ -404,7 +407,7 @@ void ap_report_summary_build(const struct ap_campaign *c, const struct ap_campai
 	if (ref)
 		build_comparison(c, ref, s);
 	build_sweeps(c, &s->sweeps);
-	build_convergence(c, s);
+	build_convergence(c, def, s);
 	build_verification(c, s);
 	build_inputs(c, def, s);
 }
