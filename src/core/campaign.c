@@ -262,7 +262,9 @@ static void conv_list(const struct ap_campaign_def *def, const struct ap_flight_
 	if (o->method != AP_METHOD_DOPRI5)
 		return;
 	*v = def->nconv_rtol ? def->conv_rtol : default_rtols;
-	*n = !def->have_convergence ? 0 : def->nconv_rtol ? def->nconv_rtol : sizeof default_rtols / sizeof default_rtols[0];
+	*n = def->nconv_rtol ? def->nconv_rtol : sizeof default_rtols / sizeof default_rtols[0];
+	if (!def->have_convergence)
+		*n = 0;
 }
 
 /* The convergence study and the converged run its errors are measured against: DOPRI5

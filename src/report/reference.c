@@ -287,18 +287,17 @@ static void check_mr(const struct ap_campaign *c, const char *want, struct why *
 static void check_one(const struct ap_campaign *c, const struct ap_reference_cond *k, struct why *w)
 {
 	const struct ap_flight_opts *o = &c->opts;
-	char have[128], want[128];
+	char have[128];
 	double x = NAN;
 
-	if (strcmp(k->key, "payload_kg") == 0 || strcmp(k->key, "dt_s") == 0)
-		ap_parse_double(k->value, &x);
 	if (strcmp(k->key, "method") == 0 || strcmp(k->key, "dt_s") == 0) {
-		(void)x; /* with the method, in check_method */
+		return; /* together, in check_method */
 	} else if (strcmp(k->key, "motors") == 0) {
 		check_motors(c, k->value, w);
 	} else if (strcmp(k->key, "mass_fractions") == 0) {
 		check_mr(c, k->value, w);
 	} else if (strcmp(k->key, "payload_kg") == 0) {
+		ap_parse_double(k->value, &x);
 		if (!(fabs(c->vehicle.payload - x) <= 1e-9 * x))
 			differs(w, "its run carries %g kg, this one %g kg", x, c->vehicle.payload);
 	} else if (strcmp(k->key, "drag") == 0) {
@@ -314,9 +313,8 @@ static void check_one(const struct ap_campaign *c, const struct ap_reference_con
 			differs(w, "its run flies the atmosphere '%s', this one '%s'", k->value, have);
 	} else if (strcmp(k->key, "density_interp") == 0) {
 		snprintf(have, sizeof have, "%s", c->atm->log_density ? "log" : "linear");
-		snprintf(want, sizeof want, "%s", k->value);
-		if (c->atm->kind == AP_ATMOS_TABLE && strcmp(want, have) != 0)
-			differs(w, "its run interpolates density %s, this one %s", want, have);
+		if (c->atm->kind == AP_ATMOS_TABLE && strcmp(k->value, have) != 0)
+			differs(w, "its run interpolates density %s, this one %s", k->value, have);
 	} else if (strcmp(k->key, "aero") == 0) {
 		if (strcmp(k->value, c->vehicle.aero) != 0)
 			differs(w, "its run has the drag table '%s', this one '%s'", k->value, c->vehicle.aero);

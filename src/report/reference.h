@@ -1,5 +1,8 @@
 /* reference.h: published results to set beside ours (data/reference/NAME.ini): for each
- * quantity apogee computes, a label, the reported value and its unit. */
+ * quantity apogee computes, a label, the reported value and its unit; and in
+ * [conditions] the run they come from (motors, payload_kg, mass_fractions as printed,
+ * method, dt_s, drag, gravity, atmosphere, density_interp, aero), so a report compares
+ * only a run that is the same. */
 #ifndef AP_REFERENCE_H
 #define AP_REFERENCE_H
 
