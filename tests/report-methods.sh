@@ -99,6 +99,16 @@ printf '[report]\nname = mine\nvehicle = pegasus-xl\nmethod = euler\ndt_s = 0.01
 expect 0 "" "$APOGEE" report "$SCRATCH/mine.ini" -o "$SCRATCH/mine" --quiet
 grep -qF '<td class="num">1145.138</td>' "$SCRATCH/mine/index.html" || fail "the paper's run is not compared"
 grep -qF 'No comparison' "$SCRATCH/mine/index.html" && fail "the paper's run is said not to compare"
+# a coarser grid and coarser stage sweeps than the paper's Fig. 5 and Fig. 8 (steps 1 and
+# 0.1): their rows are left out, and the page says why
+printf '[grid]\nmr1 = half:max:4\nmr2 = half:max:4\nmr3 = half:max:4\n[stage sweeps]\nrange = half:max:2\n' \
+	>>"$SCRATCH/mine.ini"
+expect 0 "" "$APOGEE" report "$SCRATCH/mine.ini" -o "$SCRATCH/coarse" --quiet
+grep -qF '<td>Fig. 5 grid' "$SCRATCH/coarse/index.html" && fail "a coarser grid is compared with the paper's Fig. 5"
+grep -qF '<td>Fig. 8 stage 1' "$SCRATCH/coarse/index.html" && fail "coarser sweeps are compared with the paper's Fig. 8"
+grep -qF "Left out of the comparison: its grid runs every stage over half:max:1" "$SCRATCH/coarse/index.html" ||
+	fail "the page does not say why the grid's rows are left out"
+grep -qF '<td class="num">1145.138</td>' "$SCRATCH/coarse/index.html" || fail "the flight itself is not compared"
 
 # --- the motors table: Isp = total impulse / (propellant x g0) from the catalog's own units
 # (lbf s / lbm is seconds): 9,737,000 / 33,121 = 294.0, 2,518,000 / 8,650 = 291.1,

@@ -52,7 +52,7 @@ static int quantity_index(const char *q, int *stage)
 
 /* The conditions a reference's run may state, in [conditions]. */
 static const char *const cond_keys[] = { "motors", "payload_kg", "mass_fractions", "method", "dt_s", "drag",
-	                                 "gravity", "atmosphere", "density_interp", "aero" };
+	                                 "gravity", "atmosphere", "density_interp", "aero", "grid", "stage_sweeps" };
 #define NCOND (sizeof cond_keys / sizeof cond_keys[0])
 
 static enum ap_status cond_key(struct ap_reference *r, const char *key, const char *value, struct ap_diag *diag)
@@ -65,7 +65,8 @@ static enum ap_status cond_key(struct ap_reference *r, const char *key, const ch
 		;
 	if (i == NCOND)
 		return ap_diag_set(diag, AP_EDATA, "unknown key '%s' in [conditions] (expected motors, payload_kg, "
-		                   "mass_fractions, method, dt_s, drag, gravity, atmosphere, density_interp or aero)", key);
+		                   "mass_fractions, method, dt_s, drag, gravity, atmosphere, density_interp, aero, grid or "
+		                   "stage_sweeps)", key);
 	if (r->ncond == AP_REFERENCE_COND_MAX)
 		return ap_diag_set(diag, AP_EDATA, "more than %d conditions", AP_REFERENCE_COND_MAX);
 	if ((strcmp(key, "payload_kg") == 0 || strcmp(key, "dt_s") == 0) && (ap_parse_double(value, &x) != 0 || !(x > 0)))
@@ -290,8 +291,9 @@ static void check_one(const struct ap_campaign *c, const struct ap_reference_con
 	char have[128];
 	double x = NAN;
 
-	if (strcmp(k->key, "method") == 0 || strcmp(k->key, "dt_s") == 0) {
-		return; /* together, in check_method */
+	if (strcmp(k->key, "method") == 0 || strcmp(k->key, "dt_s") == 0 || strcmp(k->key, "grid") == 0 ||
+	    strcmp(k->key, "stage_sweeps") == 0) {
+		return; /* the method with its step, in check_method; the studies per row */
 	} else if (strcmp(k->key, "motors") == 0) {
 		check_motors(c, k->value, w);
 	} else if (strcmp(k->key, "mass_fractions") == 0) {
@@ -354,4 +356,40 @@ int ap_reference_matches(const struct ap_reference *r, const struct ap_campaign 
 	for (i = 0; i < r->ncond; i++)
 		check_one(c, &r->cond[i], &w);
 	return w.used == 0;
+}
+
+static int same_range(const struct ap_range *a, const struct ap_range *b)
+{
+	return fabs(a->min - b->min) < 1e-9 && fabs(a->max - b->max) < 1e-9 &&
+	       (a->max == a->min || fabs(a->step - b->step) < 1e-9);
+}
+
+int ap_reference_row_matches(const struct ap_reference *r, const struct ap_reference_row *row,
+                             const struct ap_campaign *c, char *why, size_t size)
+{
+	int grid = strncmp(row->quantity, "grid_", 5) == 0, sweep = strncmp(row->quantity, "stage_sweep_", 12) == 0;
+	const char *key = grid ? "grid" : "stage_sweeps";
+	struct ap_diag d;
+	struct ap_range want;
+	size_t i, k;
+
+	if (size)
+		why[0] = '\0';
+	if ((!grid && !sweep) || (grid && !c->grid.n) || (sweep && !c->stage[0].n))
+		return 1; /* not a study's row, or a study not flown (its value shows as missing) */
+	for (i = 0; i < r->ncond && strcmp(r->cond[i].key, key) != 0; i++)
+		;
+	if (i == r->ncond)
+		return 1;
+	for (k = 0; k < c->vehicle.nstages; k++) {
+		const struct ap_range *have = grid ? &c->grid_range[k] : &c->stage_range[k][k];
+
+		if (ap_range_parse(&want, r->cond[i].value, c->vehicle.stage[k].mr_max, k + 1, &d) != AP_OK ||
+		    !same_range(&want, have)) {
+			snprintf(why, size, "its %s every stage over %s, this one stage %zu from %.4f to %.4f by %g",
+			         grid ? "grid runs" : "stage sweeps run", r->cond[i].value, k + 1, have->min, have->max, have->step);
+			return 0;
+		}
+	}
+	return 1;
 }

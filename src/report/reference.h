@@ -1,8 +1,8 @@
 /* reference.h: published results to set beside ours (data/reference/NAME.ini): for each
  * quantity apogee computes, a label, the reported value and its unit; and in
  * [conditions] the run they come from (motors, payload_kg, mass_fractions as printed,
- * method, dt_s, drag, gravity, atmosphere, density_interp, aero), so a report compares
- * only a run that is the same. */
+ * method, dt_s, drag, gravity, atmosphere, density_interp, aero; grid and stage_sweeps
+ * for the studies' rows), so a report compares only a run that is the same. */
 #ifndef AP_REFERENCE_H
 #define AP_REFERENCE_H
 
@@ -42,6 +42,12 @@ enum ap_status ap_reference_load(struct ap_reference *r, const char *path, struc
  * 'why' (size 'size') saying how it differs, e.g. "its run carries 3000 kg, this one
  * 1000 kg; it flies Euler, dt = 0.01 s, this one RK4, dt = 0.05 s". */
 int ap_reference_matches(const struct ap_reference *r, const struct ap_campaign *c, char *why, size_t size);
+
+/* Whether 'row' (a row of 'r') compares with 'c': the grid's rows need the grid of
+ * [conditions] grid, the stage sweeps' rows the range of [conditions] stage_sweeps. If
+ * not, 0 with 'why' saying how the study differs. */
+int ap_reference_row_matches(const struct ap_reference *r, const struct ap_reference_row *row,
+                             const struct ap_campaign *c, char *why, size_t size);
 
 /* Our value of 'quantity' in its display unit; NAN when the campaign did not compute it
  * (e.g. no grid was flown). */

@@ -147,6 +147,16 @@ static int ref_decimals(const char *unit)
 	return strcmp(unit, "s") == 0 ? 2 : 3;
 }
 
+/* Add "Left out: 'why'." to 'note' unless it says so already. */
+static void note_once(char *note, size_t size, const char *why)
+{
+	size_t used = strlen(note);
+
+	if (strstr(note, why))
+		return;
+	snprintf(note + used, size - used, "%sLeft out of the comparison: %s.", used ? " " : "", why);
+}
+
 static void build_comparison(const struct ap_campaign *c, const struct ap_reference *ref, struct ap_report_summary *s)
 {
 	const char *cols[] = { ":Quantity", "num:", "num:apogee", "num:Difference", "num:Relative", "unit:Unit" };
@@ -167,6 +177,10 @@ static void build_comparison(const struct ap_campaign *c, const struct ap_refere
 		double ours = ap_reference_ours(c, rr->quantity);
 		int dec = ref_decimals(rr->unit);
 
+		if (!ap_reference_row_matches(ref, rr, c, why, sizeof why)) {
+			note_once(s->compare_note, sizeof s->compare_note, why);
+			continue;
+		}
 		ap_report_num(x.c[2], AP_REPORT_CELL, ours, dec);
 		snprintf(x.c[3], AP_REPORT_CELL, "\u2014");
 		snprintf(x.c[4], AP_REPORT_CELL, "\u2014");
