@@ -1,9 +1,11 @@
 /* check_study.c: mass-fraction ranges and the paper's sweeps (Figs. 5 and 8), each
- * extreme within 0.1 % of the paper's figures. */
+ * extreme within 0.1 % of the paper's figures; a report definition's convergence lists
+ * and the study each method flies from them. */
 #include <config.h>
 
 #include <string.h>
 
+#include "campaign.h"
 #include "study.h"
 #include "testutil.h"
 
@@ -154,6 +156,57 @@ START_TEST(test_threads_agree)
 }
 END_TEST
 
+/* [convergence] holds a list for each kind of study: dt_s and rtol. */
+START_TEST(test_campaign_lists)
+{
+	static const double dt[] = { 0.2, 0.1, 0.05, 0.02 }, rtol[] = { 1e-6, 1e-8, 1e-10 };
+	struct ap_campaign_def d;
+	struct ap_diag diag;
+	size_t i;
+
+	ck_assert_int_eq(ap_campaign_def_load(&d, tu_path("tests/fixtures/methods-report.ini"), &diag), AP_OK);
+	ck_assert(d.have_convergence);
+	ck_assert_uint_eq(d.nconv_dt, 4);
+	ck_assert_uint_eq(d.nconv_rtol, 3);
+	for (i = 0; i < 4; i++)
+		ck_assert(d.conv_dt[i] == dt[i]);
+	for (i = 0; i < 3; i++)
+		ck_assert(d.conv_rtol[i] == rtol[i]);
+}
+END_TEST
+
+/* dopri5 varies its tolerance (never the time steps), the fixed-step methods their step;
+ * the converged value is DOPRI5 at 1e-12, the model's converged apogee 1,145.3205 km
+ * (MODEL.md). Without an rtol list dopri5 flies 1e-4 ... 1e-11. */
+START_TEST(test_campaign_convergence)
+{
+	struct ap_campaign_def d;
+	struct ap_diag diag;
+	static struct ap_campaign c;
+	size_t i;
+
+	ck_assert_int_eq(ap_campaign_def_load(&d, tu_path("tests/fixtures/methods-report.ini"), &diag), AP_OK);
+	d.opts.method = AP_METHOD_DOPRI5;
+	ck_assert_int_eq(ap_campaign_run(&c, &d, &model.v, &model.atm, &model.aero, 1, NULL, NULL, &diag), AP_OK);
+	ck_assert_uint_eq(c.nconv, 3);
+	for (i = 0; i < 3; i++)
+		ck_assert(c.conv[i].rtol == d.conv_rtol[i] && isnan(c.conv[i].dt));
+	ck_assert(c.conv_ref_opts.method == AP_METHOD_DOPRI5 && c.conv_ref_opts.rtol == 1e-12);
+	ck_assert(fabs(c.conv_ref.apogee - 1145320.5) < 1);
+	ap_campaign_free(&c);
+	d.nconv_rtol = 0;
+	ck_assert_int_eq(ap_campaign_run(&c, &d, &model.v, &model.atm, &model.aero, 1, NULL, NULL, &diag), AP_OK);
+	ck_assert_uint_eq(c.nconv, 8);
+	ck_assert(c.conv[0].rtol == 1e-4 && c.conv[7].rtol == 1e-11);
+	ap_campaign_free(&c);
+	d.opts.method = AP_METHOD_RK4;
+	ck_assert_int_eq(ap_campaign_run(&c, &d, &model.v, &model.atm, &model.aero, 1, NULL, NULL, &diag), AP_OK);
+	ck_assert_uint_eq(c.nconv, 4);
+	ck_assert(c.conv[3].dt == 0.02 && isnan(c.conv[3].rtol));
+	ap_campaign_free(&c);
+}
+END_TEST
+
 static Suite *study_suite(void)
 {
 	Suite *s = suite_create("study");
@@ -166,6 +219,8 @@ static Suite *study_suite(void)
 	tcase_add_test(paper, test_fig8_stage_sweeps);
 	tcase_add_test(paper, test_fig5_grid);
 	tcase_add_test(paper, test_threads_agree);
+	tcase_add_test(core, test_campaign_lists);
+	tcase_add_test(paper, test_campaign_convergence);
 	suite_add_tcase(s, core);
 	suite_add_tcase(s, limits);
 	suite_add_tcase(s, paper);
