@@ -49,8 +49,9 @@ static void pdf_text(cairo_t *cr, double x, double y, const char *s, int right)
 	cairo_show_text(cr, s);
 }
 
-/* Word-wrap 's' into lines no wider than 'w'; returns the y after the last line. */
-static double pdf_wrap(cairo_t *cr, double x, double y, double w, double lead, const char *s)
+/* Word-wrap 's' into lines no wider than 'w', drawn when 'draw'; returns the y after the
+ * last line. */
+static double wrap(cairo_t *cr, double x, double y, double w, double lead, const char *s, int draw)
 {
 	char line[1024], word[256];
 	cairo_text_extents_t e;
@@ -68,7 +69,8 @@ static double pdf_wrap(cairo_t *cr, double x, double y, double w, double lead, c
 		snprintf(trial, sizeof trial, "%s%s%s", line, line[0] ? " " : "", word);
 		cairo_text_extents(cr, trial, &e);
 		if (e.x_advance > w && line[0]) {
-			pdf_text(cr, x, y, line, 0);
+			if (draw)
+				pdf_text(cr, x, y, line, 0);
 			y += lead;
 			snprintf(line, sizeof line, "%s", word);
 		} else {
@@ -76,10 +78,16 @@ static double pdf_wrap(cairo_t *cr, double x, double y, double w, double lead, c
 		}
 	}
 	if (line[0]) {
-		pdf_text(cr, x, y, line, 0);
+		if (draw)
+			pdf_text(cr, x, y, line, 0);
 		y += lead;
 	}
 	return y;
+}
+
+static double pdf_wrap(cairo_t *cr, double x, double y, double w, double lead, const char *s)
+{
+	return wrap(cr, x, y, w, lead, s, 1);
 }
 
 
@@ -344,13 +352,17 @@ static void pdf_tables(struct pdf *p)
 static void pdf_figure_page(struct pdf *p, const struct ap_figure *f, size_t n, int parent)
 {
 	cairo_t *cr = p->cr;
-	double scale = fmin((PAGE_W - 60) / f->width, (PAGE_H - 130) / f->height);
 	char b[1400];
-	double y;
+	double scale, y, caption;
 
 	pdf_new_page(p);
 	snprintf(b, sizeof b, "Figure %zu. %s", n, f->title);
 	pdf_outline(p, parent, b);
+	/* the figure as large as the page allows once its caption has room above the footer */
+	snprintf(b, sizeof b, "Figure %zu. %s. %s", n, f->title, f->caption);
+	pdf_font(cr, 10, 0);
+	caption = wrap(cr, 40, 0, PAGE_W - 80, 13, b, 0);
+	scale = fmin((PAGE_W - 60) / f->width, (BOTTOM - 30 - 22 - caption) / f->height);
 	cairo_save(cr);
 	cairo_translate(cr, (PAGE_W - f->width * scale) / 2, 30);
 	cairo_scale(cr, scale, scale);
@@ -359,7 +371,6 @@ static void pdf_figure_page(struct pdf *p, const struct ap_figure *f, size_t n, 
 	y = 30 + f->height * scale + 22;
 	cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
 	pdf_font(cr, 10, 0);
-	snprintf(b, sizeof b, "Figure %zu. %s. %s", n, f->title, f->caption);
 	pdf_wrap(cr, 40, y, PAGE_W - 80, 13, b);
 }
 
