@@ -254,9 +254,10 @@ static void build_convergence(const struct ap_campaign *c, const struct ap_campa
 		          q ? fmt(x.c[2], "%+.4f", (p->apogee - q->apogee) / 1000) : "", fmt(x.c[3], "%.2f", p->t_apogee),
 		          q ? fmt(x.c[4], "%+.2f", p->t_apogee - q->t_apogee) : "", fmt(x.c[5], "%llu", p->steps),
 		          fmt(x.c[6], "%llu", p->rhs_evals), err_text(x.c[7], p->apogee - c->conv_ref.apogee));
-		used += (size_t)snprintf(s->conv_values + used, used < sizeof s->conv_values ? sizeof s->conv_values - used : 0,
-		                         "%s%s%g", i ? ", " : "", tol && !i ? "rtol " : "", tol ? p->rtol : p->dt);
 	}
+	for (i = 0; i < c->nconv && used < sizeof s->conv_values; i++)
+		used += (size_t)snprintf(s->conv_values + used, sizeof s->conv_values - used, "%s%s%g", i ? ", " : "",
+		                         tol && !i ? "rtol " : "", tol ? c->conv[i].rtol : c->conv[i].dt);
 	if (used < sizeof s->conv_values)
 		snprintf(s->conv_values + used, sizeof s->conv_values - used, "%s", tol ? " (atol = rtol \u00d7 1e-3)" : " s");
 	snprintf(s->conv_text, sizeof s->conv_text,
