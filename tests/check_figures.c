@@ -43,13 +43,14 @@ static void run_campaign(struct run *r, const char *vehicle, enum ap_method meth
 	d.opts.dt = dt;
 	d.opts.trace_interval = 0.1;
 	snprintf(d.stage_sweep, sizeof d.stage_sweep, "%s", sweep);
-	if (method != AP_METHOD_DOPRI5) {
-		/* the convergence figure is rebuilt for tolerance studies elsewhere; dopri5 runs
-		 * without one here */
-		d.conv_dt[0] = 0.2;
-		d.conv_dt[1] = 0.1;
-		d.nconv = 2;
-	}
+	/* a short convergence study of what the method varies: dt, or dopri5's tolerance */
+	d.have_convergence = 1;
+	d.conv_dt[0] = 0.2;
+	d.conv_dt[1] = 0.1;
+	d.nconv_dt = 2;
+	d.conv_rtol[0] = 1e-6;
+	d.conv_rtol[1] = 1e-8;
+	d.nconv_rtol = 2;
 	ck_assert_msg(ap_campaign_run(&r->c, &d, &r->m.v, &r->m.atm, &r->m.aero, 2, NULL, NULL, &diag) == AP_OK, "%s",
 	              diag.msg);
 	r->nfig = ap_figures_build(&r->c, r->fig, &diag);
@@ -254,8 +255,6 @@ START_TEST(test_no_nan_in_words)
 	for (i = 0; i < r->nfig; i++) {
 		const struct ap_figure *f = &r->fig[i];
 
-		if (strcmp(f->id, "convergence") == 0)
-			continue; /* rebuilt elsewhere for tolerance studies */
 		ck_assert_msg(!contains_ci(f->title, "nan") && !contains_ci(f->caption, "nan") &&
 		              !contains_ci(f->alt, "nan") && !contains_ci(f->caption, "inf "),
 		              "%s (run %d): %s | %s", f->id, _i, f->caption, f->alt);

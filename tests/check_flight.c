@@ -321,8 +321,6 @@ START_TEST(test_design_loads)
 	tu_assert_rel(r.q_max_descent, 0.5 * m.atm.t.y[AP_ATMOS_RHO][0] * r.v_impact * r.v_impact, 1e-9);
 	tu_assert_abs(r.h_q_max_descent, 0, 0);
 	ck_assert(r.q_max_descent > r.q_max_ascent && r.accel_max_descent_g0 > r.accel_max_ascent_g0);
-	/* the deprecated whole-flight maxima are the larger side's */
-	ck_assert(r.q_max == r.q_max_descent && r.accel_max_g0 == r.accel_max_descent_g0);
 	ap_trace_free(&tr);
 	tu_model_free(&m);
 }

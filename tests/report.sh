@@ -57,8 +57,10 @@ grep -qF "U.S. Standard Atmosphere 1976" "$OUT/index.html" || fail "no atmospher
 
 # --- the PDFs
 pdfinfo "$OUT/report.pdf" >"$SCRATCH/info" || fail "pdfinfo report.pdf"
-# the summary, the verification, then the nine figures
-grep -q '^Pages: *11$' "$SCRATCH/info" || fail "report.pdf should have 11 pages: $(grep Pages "$SCRATCH/info")"
+# the inputs and tables (at least two pages: page 1 is the inputs and flight data), then
+# the nine figures, one page each
+pages=$(sed -n 's/^Pages: *//p' "$SCRATCH/info")
+[ "${pages:-0}" -ge 11 ] || fail "report.pdf should have at least 11 pages: $pages"
 grep -q "^Title: *Pegasus XL sounding rocket: the paper's studies" "$SCRATCH/info" || fail "report.pdf title"
 grep -q '^Creator: *apogee ' "$SCRATCH/info" || fail "report.pdf creator"
 grep -q '^CreationDate:' "$SCRATCH/info" && fail "report.pdf has a creation date without SOURCE_DATE_EPOCH"
@@ -130,7 +132,8 @@ grep -q '<script\|<b>bold' "$ONE/index.html" && fail "markup from the inputs rea
 # another method and atmosphere, from the command line
 TWO="$SCRATCH/us1976"
 expect 0 "" "$APOGEE" report "$FIX/small-report.ini" -o "$TWO" --method dopri5 --atmosphere us1976 --quiet
-grep -qF "DOPRI5 integration (rtol" "$TWO/index.html" || fail "the dopri5 report does not say its method"
+# the flight's default tolerances (flight.h: rtol 1e-9, atol 1e-6)
+grep -qF "(DOPRI5, rtol 1e-09, atol 1e-06)" "$TWO/index.html" || fail "the dopri5 report does not say its method"
 grep -qF "U.S. Standard Atmosphere 1976" "$TWO/index.html" || fail "the us1976 report does not name its atmosphere"
 tidy -e -q "$TWO/index.html" >"$SCRATCH/tidy" 2>&1 || fail "tidy (us1976): $(cat "$SCRATCH/tidy")"
 expect 2 "--method: 'heun' is not a method" "$APOGEE" report "$FIX/small-report.ini" -o "$TWO" --method heun

@@ -1082,16 +1082,10 @@ static void put_extreme(const struct extreme *e, int valid, double *v, double *t
 		*h = ok ? e->h : NAN;
 }
 
-/* The larger of a quantity's two sides (the deprecated whole-flight maxima). */
-static const struct extreme *larger(const struct extreme *up, const struct extreme *down)
-{
-	return down->best > up->best ? down : up;
-}
-
 static void result_finish(struct drive *d)
 {
 	struct ap_flight_result *r = d->r;
-	const struct extreme *up = d->res[SIDE_UP], *dn = d->res[SIDE_DOWN], *e;
+	const struct extreme *up = d->res[SIDE_UP], *dn = d->res[SIDE_DOWN];
 	double prev = 0;
 	size_t i;
 
@@ -1107,10 +1101,6 @@ static void result_finish(struct drive *d)
 	put_extreme(&up[X_ACCEL], d->airborne, &r->accel_max_ascent_g0, &r->t_accel_max_ascent, &r->h_accel_max_ascent);
 	put_extreme(&dn[X_ACCEL], d->descended, &r->accel_max_descent_g0, &r->t_accel_max_descent,
 	            &r->h_accel_max_descent);
-	e = larger(&up[X_Q], &dn[X_Q]);
-	put_extreme(e, 1, &r->q_max, &r->t_q_max, &r->h_q_max);
-	e = larger(&up[X_ACCEL], &dn[X_ACCEL]);
-	put_extreme(e, 1, &r->accel_max_g0, &r->t_accel_max, NULL);
 	r->rhs_evals = d->md.evals;
 	for (i = 0; i < r->nstages && !isnan(r->burnout[i].v); i++) {
 		r->stage_dv[i] = r->burnout[i].v - prev;

@@ -94,12 +94,6 @@ struct ap_flight_result {
 	double accel_max_descent_g0; /* in g0 */
 	double t_accel_max_descent;  /* s */
 	double h_accel_max_descent;  /* m */
-	/* deprecated: whole-flight maxima; the report moves to the ascent/descent fields */
-	double q_max;           /* Pa, the larger of q_max_ascent and q_max_descent */
-	double t_q_max;         /* s */
-	double h_q_max;         /* m */
-	double accel_max_g0;    /* the larger of the ascent's and the descent's */
-	double t_accel_max;     /* s */
 	struct ap_burnout burnout[AP_MAX_STAGES];
 	double stage_dv[AP_MAX_STAGES]; /* m/s, burnout speed minus the previous burnout's */
 	struct ap_dv_budget budget[AP_MAX_STAGES];
