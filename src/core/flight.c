@@ -32,6 +32,7 @@ void ap_flight_opts_default(struct ap_flight_opts *o)
 	o->drag = 1;
 	o->gravity = AP_GRAVITY_INVERSE_SQUARE;
 	o->trace_interval = 0.0;
+	o->cancel = NULL;
 }
 
 enum ap_status ap_flight_opts_check(const struct ap_flight_opts *o, struct ap_diag *diag)

@@ -5,6 +5,7 @@
 #ifndef AP_FLIGHT_H
 #define AP_FLIGHT_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "atmos.h"
@@ -44,6 +45,8 @@ struct ap_flight_opts {
 	enum ap_gravity gravity;
 	double trace_interval;  /* s between trace samples (0: every step of a fixed-step
 	                           method, 0.1 s for dopri5); used with a trace */
+	volatile sig_atomic_t *cancel; /* set (by a signal handler) to stop the flight and any
+	                                  study flying it with AP_ECANCEL; NULL: never */
 };
 
 /* A stage's delta-v budget: ideal (Tsiolkovsky, v_e ln(m_ignition / m_burnout) with

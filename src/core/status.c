@@ -19,6 +19,7 @@ const char *ap_strerror(enum ap_status status)
 	case AP_EIO: return "output error";
 	case AP_ENOMEM: return "out of memory";
 	case AP_ESIM: return "simulation failed";
+	case AP_ECANCEL: return "cancelled";
 	}
 	return "unknown error";
 }

@@ -13,7 +13,8 @@ enum ap_status {
 	AP_EDATA,   /* a data file is missing, unreadable or malformed */
 	AP_EIO,     /* an output could not be written */
 	AP_ENOMEM,  /* out of memory */
-	AP_ESIM     /* the simulation could not run (e.g. a non-finite state) */
+	AP_ESIM,    /* the simulation could not run (e.g. a non-finite state) */
+	AP_ECANCEL  /* stopped by the caller's cancel flag (a signal) */
 };
 
 #define AP_DIAG_MAX 512
