@@ -158,6 +158,13 @@ START_TEST(test_caption_quotes_the_runs_apogee)
 	ck_assert_msg(strstr(f->alt, want), "trajectory alt text lacks the apogee '%s': %s", want, f->alt);
 	snprintf(want, sizeof want, "Mach %.3f", r->c.flight.mach_max_up);
 	ck_assert_msg(strstr(find(r, "mach-altitude")->caption, want), "mach-altitude caption lacks '%s'", want);
+	/* the acceleration peaks quoted are the flight's located ones (the page's table prints
+	 * the same), not the nearest trace sample's; the ascent's is at stage 1 burnout */
+	snprintf(want, sizeof want, "%.3f g\u2080 at %.2f s", r->c.flight.accel_max_ascent_g0,
+	         r->c.flight.t_accel_max_ascent);
+	ck_assert_msg(strstr(find(r, "acceleration")->caption, want), "acceleration caption lacks '%s': %s", want,
+	              find(r, "acceleration")->caption);
+	tu_assert_abs(r->c.flight.t_accel_max_ascent, r->c.flight.burnout[0].t, 1e-6);
 }
 END_TEST
 

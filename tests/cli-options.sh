@@ -128,7 +128,8 @@ import os, re, sys
 line = open(sys.argv[1]).read().strip().splitlines()[-1]
 out = os.path.abspath(sys.argv[2])
 m = re.fullmatch(r"apogee: wrote (/\S+)/ \((.*)\) in [0-9.]+ m?s", line)
-figs = {os.path.splitext(f)[0] for f in os.listdir(os.path.join(out, "figures"))}
+# a figure's phone-sized variant (NAME-narrow.png) is the same figure
+figs = {re.sub(r"-narrow$", "", os.path.splitext(f)[0]) for f in os.listdir(os.path.join(out, "figures"))}
 want = "index.html, report.css, report.pdf, %d figures in %s, %d data files" % (
     len(figs), "/".join(sorted({os.path.splitext(f)[1][1:] for f in os.listdir(os.path.join(out, "figures"))})),
     len(os.listdir(os.path.join(out, "data"))))

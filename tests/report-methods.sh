@@ -137,9 +137,11 @@ class P(html.parser.HTMLParser):
             s.bad += not (s.stack and s.stack[-1][0] == "div" and s.stack[-1][1].get("class") == "table-scroll")
         if tag == "img":
             s.imgs += 1
-            link = s.stack[-1] if s.stack and s.stack[-1][0] == "a" else None
+            # <a href><picture><source><img></picture></a>: the link holds the picture
+            up = [t for t in s.stack if t[0] not in ("picture",)]
+            link = up[-1] if up and up[-1][0] == "a" else None
             s.bad += not (link and link[1].get("href") == a["src"] and os.path.isfile(os.path.join(out, a["src"])))
-        if tag not in ("img", "meta", "link", "br"): s.stack.append((tag, a))
+        if tag not in ("img", "meta", "link", "br", "source"): s.stack.append((tag, a))
     def handle_endtag(s, tag):
         while s.stack and s.stack.pop()[0] != tag: pass
 p = P(); p.feed(open(os.path.join(out, "index.html"), encoding="utf-8").read())

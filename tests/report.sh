@@ -24,6 +24,17 @@ for fig in convergence trajectory speed acceleration mach-altitude mass sweep st
 		[ -s "$OUT/figures/$fig.$ext" ] || fail "figures/$fig.$ext is missing"
 	done
 done
+for fig in convergence trajectory speed acceleration mach-altitude mass sweep stage-sweeps atmosphere; do
+	[ -s "$OUT/figures/$fig-narrow.png" ] || fail "figures/$fig-narrow.png (the phone-sized variant) is missing"
+	grep -qF "<source media=\"(max-width: 40rem)\" srcset=\"figures/$fig-narrow.png\">" "$OUT/index.html" ||
+		fail "index.html does not offer figures/$fig-narrow.png to narrow screens"
+done
+# the flight table carries the design loads, ascent and descent apart, each in the unit that
+# fits (the paper's run: about 100 kPa on the ascent, MPa at the impact)
+for s in "Maximum dynamic pressure, ascent" "kPa at 39." "Maximum dynamic pressure, descent" "MPa at 1198." \
+	"Maximum acceleration, ascent" "g₀ at 69.10 s"; do
+	grep -qF "$s" "$OUT/index.html" || fail "the flight table lacks '$s'"
+done
 ls -a "$SCRATCH" | grep -q '\.tmp-' && fail "a temporary folder was left behind"
 
 # --- the page: every <img src> exists, every figure has alt text and a caption

@@ -241,6 +241,8 @@ static int count_files(const char *dir, int *stems, char *exts, size_t esize)
 		n++;
 		dot = strrchr(e->d_name, '.');
 		stem = dot ? (size_t)(dot - e->d_name) : strlen(e->d_name);
+		if (stem > 7 && strncmp(e->d_name + stem - 7, "-narrow", 7) == 0)
+			stem -= 7; /* a figure's phone-sized variant is the same figure */
 		for (k = 0; k < ns && (strlen(seen[k]) != stem || strncmp(seen[k], e->d_name, stem) != 0); k++)
 			;
 		if (k == ns && ns < 64)

@@ -305,7 +305,7 @@ static int fig_acceleration(struct ap_figure *f, const struct ap_campaign *c, co
 {
 	const struct ap_flight_result *r = &c->flight;
 	const struct ap_burnout *b = last_burnout(r);
-	double *col[NCOLS], tw;
+	double *col[NCOLS], tw, a_up, t_up, a_dn, t_dn;
 	size_t nw, n = c->trace.n, up, top, coast;
 	char win[64], coast_s[96] = "", whole[256];
 	struct ap_chart *a = &f->panel[0], *w = &f->panel[1];
@@ -335,22 +335,26 @@ static int fig_acceleration(struct ap_figure *f, const struct ap_campaign *c, co
 	if (!n)
 		return 0; /* no trace: the panels say "no data" */
 	w->x.max = col[COL_T][n - 1]; /* to the end of the data: no empty tick interval after it */
+	/* the peaks the flight located on its dense output (the trace's samples where it has none) */
+	a_up = isfinite(r->accel_max_ascent_g0) ? r->accel_max_ascent_g0 : col[COL_A][up];
+	t_up = isfinite(r->accel_max_ascent_g0) ? r->t_accel_max_ascent : col[COL_T][up];
+	a_dn = isfinite(r->accel_max_descent_g0) ? r->accel_max_descent_g0 : col[COL_A][top];
+	t_dn = isfinite(r->accel_max_descent_g0) ? r->t_accel_max_descent : col[COL_T][top];
 	if (b && col[COL_T][coast] > b->t)
 		snprintf(coast_s, sizeof coast_s, "; the coast after the last burnout %s at %.3f g\u2080",
 		         col[COL_A][coast] < 0 ? "decelerates" : "accelerates", fabs(col[COL_A][coast]));
-	if (!isnan(r->apogee) && col[COL_T][top] > r->t_apogee)
+	if (!isnan(r->apogee) && isfinite(r->accel_max_descent_g0))
 		snprintf(whole, sizeof whole, "braking in the lower atmosphere on the way down reaches %.3f g\u2080 at "
-		         "%.2f s, %.1f times the ascent's peak%s", col[COL_A][top], col[COL_T][top],
-		         col[COL_A][top] / col[COL_A][up], col[COL_A][top] > 2 * col[COL_A][up]
-		         ? ", which is why the burns have their own axis" : "");
+		         "%.2f s, %.1f times the ascent's peak%s", a_dn, t_dn, a_dn / a_up,
+		         a_dn > 2 * a_up ? ", which is why the burns have their own axis" : "");
 	else
-		snprintf(whole, sizeof whole, "the peak is %.3f g\u2080 at %.2f s", col[COL_A][top], col[COL_T][top]);
+		snprintf(whole, sizeof whole, "the peak is %.3f g\u2080 at %.2f s", a_dn, t_dn);
 	snprintf(f->caption, sizeof f->caption,
 	         "Acceleration in units of g\u2080 = %.3f m/s\u00b2 (%s). (a) The burns, %s: as propellant burns at a "
 	         "constant thrust the acceleration grows, to %.3f g\u2080 at %.2f s, and drops at each burnout%s. (b) The "
-	         "whole flight: %s.", AP_G0, method, win, col[COL_A][up], col[COL_T][up], coast_s, whole);
+	         "whole flight: %s.", AP_G0, method, win, a_up, t_up, coast_s, whole);
 	snprintf(f->alt, sizeof f->alt, "Acceleration: during the burns it peaks at %.3f g\u2080 at %.2f s%s; over the "
-	         "whole flight %s.", col[COL_A][up], col[COL_T][up], coast_s, whole);
+	         "whole flight %s.", a_up, t_up, coast_s, whole);
 	return 0;
 }
 
@@ -719,7 +723,7 @@ static int fig_atmosphere(struct ap_figure *f, const struct ap_campaign *c)
 			tmin = i;
 	ap_chart_init(&f->panel[0], "(a) Air density", "Density (kg/m\u00b3)", "Altitude (km)");
 	ap_chart_init(&f->panel[1], "(b) Temperature", "Temperature (K)", "Altitude (km)");
-	ap_chart_init(&f->panel[2], "(c) Temperature below 100 km", "Temperature (K)", "Altitude (km)");
+	ap_chart_init(&f->panel[2], "(c) Temperature, 0\u2013100 km", "Temperature (K)", "Altitude (km)");
 	f->panel[0].x.log = 1;
 	f->panel[0].y.min = f->panel[1].y.min = f->panel[2].y.min = 0;
 	f->panel[2].y.max = AP_KARMAN / 1000;

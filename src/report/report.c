@@ -144,6 +144,12 @@ static enum ap_status write_figures(const struct ap_figure *fig, size_t nfig, co
 		snprintf(path, sizeof path, "%s/figures/%s.png", tmp, fig[i].id);
 		if ((st = ap_figure_write_png(&fig[i], path, o->png_scale, &meta, diag)) != AP_OK)
 			return st;
+		/* the phone-sized variant the page offers below 40rem: one panel a row, the same type
+		 * size at 360 pt (a self-contained page carries one image a figure) */
+		snprintf(path, sizeof path, "%s/figures/%s-narrow.png", tmp, fig[i].id);
+		if (!o->self_contained &&
+		    (st = ap_figure_write_png_variant(&fig[i], path, o->png_scale, AP_PNG_NARROW, &meta, diag)) != AP_OK)
+			return st;
 		snprintf(path, sizeof path, "%s/figures/%s.pdf", tmp, fig[i].id);
 		if (o->pdf && (st = ap_figure_write_pdf(&fig[i], path, &meta, diag)) != AP_OK)
 			return st;

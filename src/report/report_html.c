@@ -142,6 +142,7 @@ static enum ap_status tpl_figures(struct ap_tpl *t, const struct ap_figure *fig,
 		} else {
 			ap_tpl_set(it, "src", "figures/%s.png", fig[i].id);
 			ap_tpl_set(it, "href", "figures/%s.png", fig[i].id); /* the image links to its full size */
+			ap_tpl_set(it, "narrow", "figures/%s-narrow.png", fig[i].id);
 		}
 		if ((o->pdf || o->svg) && (fl = ap_tpl_add(it, "links")) &&
 		    ((o->pdf && (st = tpl_format(fl, o, tmp, fig[i].id, "pdf", diag)) != AP_OK) ||

@@ -323,6 +323,22 @@ static void build_verification(const struct ap_campaign *c, struct ap_report_sum
 
 /* --- the summary ------------------------------------------------------------------------ */
 
+/* A design load with when and where it peaks: a pressure 'pa' in the unit that fits (kPa
+ * below 1 MPa, MPa above), else an acceleration in g0; "not reached" when it never was. */
+static void load_row(struct ap_report_summary *s, const char *label, double v, double t, double h, int pressure)
+{
+	char b[96];
+
+	if (!isfinite(v))
+		snprintf(b, sizeof b, "not reached");
+	else if (pressure)
+		snprintf(b, sizeof b, "%.*f %s at %.2f s, %.3f km", v < 1e6 ? 1 : 3, v < 1e6 ? v / 1e3 : v / 1e6,
+		         v < 1e6 ? "kPa" : "MPa", t, h / 1000);
+	else
+		snprintf(b, sizeof b, "%.3f g\u2080 at %.2f s, %.3f km", v, t, h / 1000);
+	add_row(s, label, b, "");
+}
+
 static void build_flight(const struct ap_campaign *c, struct ap_report_summary *s)
 {
 	const struct ap_flight_result *r = &c->flight;
@@ -342,6 +358,12 @@ static void build_flight(const struct ap_campaign *c, struct ap_report_summary *
 	add_row(s, "Time above 100 km", ap_report_num(b, sizeof b, r->t_karman_down - r->t_karman_up, 2), "s");
 	add_row(s, "Impact (crash) time", ap_report_num(b, sizeof b, r->t_impact, 2), "s");
 	add_row(s, "Impact speed", ap_report_num(b, sizeof b, r->v_impact, 1), "m/s");
+	load_row(s, "Maximum dynamic pressure, ascent", r->q_max_ascent, r->t_q_max_ascent, r->h_q_max_ascent, 1);
+	load_row(s, "Maximum dynamic pressure, descent", r->q_max_descent, r->t_q_max_descent, r->h_q_max_descent, 1);
+	load_row(s, "Maximum acceleration, ascent", r->accel_max_ascent_g0, r->t_accel_max_ascent, r->h_accel_max_ascent,
+	         0);
+	load_row(s, "Maximum acceleration, descent", r->accel_max_descent_g0, r->t_accel_max_descent,
+	         r->h_accel_max_descent, 0);
 	snprintf(b, sizeof b, "%llu", r->steps);
 	add_row(s, "Integration steps", b, "");
 }
