@@ -183,6 +183,25 @@ cp -R "$SCRATCH/small" "$SCRATCH/small-first"
 expect 0 "" "$APOGEE" report "$FIX/small-report.ini" -o "$SCRATCH/small" --quiet
 diff -r "$SCRATCH/small-first" "$SCRATCH/small" >/dev/null || fail "a rerun of the small report differs"
 
+# --- a user's own definition end to end: another vehicle (four stages) and payload, DOPRI5
+# with a tolerance study, a grid and four stage sweeps
+CU="$SCRATCH/custom"
+expect 0 "" "$APOGEE" report "$FIX/custom-report.ini" -o "$CU" --quiet
+tidy -e -q "$CU/index.html" >"$SCRATCH/tidy" 2>&1 || fail "tidy (custom): $(cat "$SCRATCH/tidy")"
+grep -qi 'nan' "$CU/index.html" "$CU/data/summary.json" && fail "the custom report prints nan"
+grep -qF "No comparison with the paper" "$CU/index.html" || fail "the custom report compares with the paper"
+grep -qF "this one 800 kg" "$CU/index.html" || fail "the custom report does not say why it does not compare"
+grep -qF "Relative tolerance rtol" "$CU/index.html" || fail "the custom convergence table is not by tolerance"
+grep -qF "on stage 4 (Orion 38)" "$CU/index.html" || fail "the stage sweeps do not name the fourth stage's motor"
+for k in 1 2 3 4; do [ -s "$CU/data/stage-sweep-$k.csv" ] || fail "custom: no stage-sweep-$k.csv"; done
+cp "$CU/data/summary.json" "$SCRATCH/out"
+# the lighter payload on a bigger stack flies far above the paper's 1,145 km
+json_check "j['payload_kg'] == 800 and j['method'] == 'dopri5' and j['apogee_m'] > 2 * 1145e3"
+pdftotext "$CU/report.pdf" "$SCRATCH/custom.txt"
+grep -qF "DOPRI5, rtol 1e-09, atol 1e-06" "$SCRATCH/custom.txt" || fail "the custom PDF does not name its method"
+grep -q "Euler" "$CU/index.html" && grep -v "its run flies Euler" "$CU/index.html" | grep -q "Euler" &&
+	fail "the custom (dopri5) page says Euler outside the comparison note"
+
 # --- self-contained: index.html alone works, and nothing else is written
 ONE="$SCRATCH/one"
 expect 0 "" "$APOGEE" report "$FIX/small-report.ini" -o "$ONE" --self-contained --quiet
