@@ -318,39 +318,6 @@ static double dopri5_initial_step(struct model *md, const struct phase *p, doubl
 
 /* --- events and extrema on the dense output -------------------------------------------- */
 
-/* Root of component 'c' of the dense output minus 'level' in [s->t0, s->t1], where it
- * changes sign; regula falsi with the Illinois modification. */
-static double seg_root(const struct seg *s, int c, double level)
-{
-	double a = s->t0, b = s->t1, fa = s->y0[c] - level, fb = s->y1[c] - level, hv[2];
-	int i, side = 0;
-
-	if (fa == 0)
-		return a;
-	for (i = 0; i < 100 && b - a > 1e-13 * fmax(1.0, fabs(b)); i++) {
-		double t = (a * fb - b * fa) / (fb - fa), ft;
-
-		if (!(t > a && t < b))
-			t = 0.5 * (a + b);
-		seg_eval(s, t, hv);
-		ft = hv[c] - level;
-		if (ft == 0)
-			return t;
-		if ((ft < 0) == (fa < 0)) {
-			a = t, fa = ft;
-			if (side == -1)
-				fb /= 2;
-			side = -1;
-		} else {
-			b = t, fb = ft;
-			if (side == 1)
-				fa /= 2;
-			side = 1;
-		}
-	}
-	return fabs(fa) < fabs(fb) ? a : b;
-}
-
 enum { X_MACH, X_Q, X_ACCEL, NX };
 enum { SIDE_UP, SIDE_DOWN };
 
@@ -579,6 +546,22 @@ static double root_in(struct drive *d, const struct seg *s, seg_fn fn, double le
 	return fabs(fa) < fabs(fb) ? a : b;
 }
 
+static double fn_v(struct drive *d, const struct seg *s, double t)
+{
+	double hv[2];
+
+	(void)d;
+	seg_eval(s, t, hv);
+	return hv[1];
+}
+
+/* Root of component 'c' (0: h, 1: v) of the dense output minus 'level' in [s->t0, s->t1],
+ * where it changes sign. */
+static double seg_root(struct drive *d, const struct seg *s, int c, double level)
+{
+	return root_in(d, s, c ? fn_v : fn_h, level, s->t0, s->y0[c], s->t1, s->y1[c]);
+}
+
 /* A point of a step's scan: its time, altitude and the three quantities. */
 struct scan_pt {
 	double t, h, q[NX];
@@ -718,7 +701,7 @@ static void turn(struct drive *d, const struct seg *s, double t)
  * samples are at the ground. */
 static void land(struct drive *d, const struct seg *s, double a)
 {
-	double t = seg_root(s, 0, 0), h, hv[2];
+	double t = seg_root(d, s, 0, 0), h, hv[2];
 	int k;
 
 	scan_interval(d, s, a, t);
@@ -747,13 +730,13 @@ static int step_events(struct drive *d, const double *y1, const struct aux *x1)
 
 	if (d->karman == 0 && s->y1[0] >= AP_KARMAN) {
 		d->karman = 1;
-		d->r->t_karman_up = seg_root(s, 0, AP_KARMAN);
+		d->r->t_karman_up = seg_root(d, s, 0, AP_KARMAN);
 	} else if (d->karman == 1 && s->y1[0] < AP_KARMAN) {
 		d->karman = 2;
-		d->r->t_karman_down = seg_root(s, 0, AP_KARMAN);
+		d->r->t_karman_down = seg_root(d, s, 0, AP_KARMAN);
 	}
 	if (d->side == SIDE_UP ? s->y0[1] > 0 && s->y1[1] <= 0 : s->y1[1] > 0) { /* apogee, or climbing again */
-		double t = seg_root(s, 1, 0);
+		double t = seg_root(d, s, 1, 0);
 
 		if (d->side == SIDE_UP) { /* as before: the root's altitude, then the step end's */
 			seg_eval(s, t, hv);
