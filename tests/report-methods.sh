@@ -202,6 +202,16 @@ grep -qF "DOPRI5, rtol 1e-09, atol 1e-06" "$SCRATCH/custom.txt" || fail "the cus
 grep -q "Euler" "$CU/index.html" && grep -v "its run flies Euler" "$CU/index.html" | grep -q "Euler" &&
 	fail "the custom (dopri5) page says Euler outside the comparison note"
 
+# --- a flight cut short before its apogee: the page says "not reached", never nan
+TM="$SCRATCH/tmax"
+expect 0 "" "$APOGEE" report "$FIX/other-payload.ini" -o "$TM" --t-max 300 --quiet
+grep -qi 'nan' "$TM/index.html" "$TM/data/summary.json" && fail "a report cut short at 300 s prints nan"
+pdftotext "$TM/report.pdf" - | grep -qi 'nan' && fail "the PDF of a report cut short at 300 s prints nan"
+grep -qF "not reached" "$TM/index.html" || fail "a report cut short at 300 s does not say 'not reached'"
+grep -qF "Highest altitude reached" "$TM/index.html" || fail "a report cut short does not give the highest altitude"
+grep -qF ", with command-line overrides" "$TM/index.html" || fail "an overridden run keeps the definition's title as is"
+grep -qF "the paper's &ldquo;Best Flight Data" "$TM/index.html" && fail "a run that is not the paper's calls itself the paper's"
+
 # --- self-contained: index.html alone works, and nothing else is written
 ONE="$SCRATCH/one"
 expect 0 "" "$APOGEE" report "$FIX/small-report.ini" -o "$ONE" --self-contained --quiet
@@ -223,6 +233,8 @@ if p.bad: print(p.bad, file=sys.stderr)
 sys.exit(0 if not p.bad and p.data >= 9 + 6 else 1)
 PY
 grep -qF 'data:text/csv;base64,' "$ONE/index.html" || fail "self-contained: the CSVs are not embedded"
+grep -qF '<source media="(max-width: 40rem)" srcset="data:image/png;base64,' "$ONE/index.html" ||
+	fail "self-contained: no phone-sized figures"
 tidy -e -q "$ONE/index.html" >"$SCRATCH/tidy" 2>&1 || fail "tidy (self-contained): $(cat "$SCRATCH/tidy")"
 # asked for, the figures' PDF files are written, and the page embeds them too
 expect 0 "" "$APOGEE" report "$FIX/small-report.ini" -o "$ONE" --self-contained --format pdf --quiet

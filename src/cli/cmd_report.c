@@ -160,6 +160,12 @@ static void apply_overrides(const struct run_args *a, struct ap_campaign_def *de
 		snprintf(def->atmosphere, sizeof def->atmosphere, "%s", o->atmosphere);
 	if (GIVEN(a, OPT_DENSITY_INTERP))
 		def->log_density = o->log_density;
+	/* the definition's title describes the definition's run: say that this one differs */
+	if (a->given) {
+		size_t len = strlen(def->title);
+
+		snprintf(def->title + len, sizeof def->title - len, "%s", ", with command-line overrides");
+	}
 }
 
 /* The vehicle to load: an override as given; the definition's own relative to its folder. */

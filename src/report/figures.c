@@ -545,7 +545,7 @@ static int fig_convergence(struct ap_figure *f, const struct ap_campaign *c, con
 	snprintf(f->caption, sizeof f->caption,
 	         "(a) Apogee against the %s %s on a logarithmic axis, %zu runs from %g%s to %g%s; "
 	         "(b) the apogee's distance from the converged value against the right-hand-side evaluations the run "
-	         "cost, on log-log axes, with dashed slope guides: an order-p method's error falls as evals^\u2212p. The "
+	         "cost, on log-log axes, with dashed slope guides: an order-p method's error falls as the evaluations to the power \u2212p. The "
 	         "converged value, %.3f km (green line), is a separate DOPRI5 run at rtol %g, atol %g. %s.",
 	         method, tol ? "relative tolerance (atol = rtol \u00d7 1e-3)" : "time step", n, n ? x[0] : 0.0,
 	         tol ? "" : " s", n ? x[n - 1] : 0.0, tol ? "" : " s", c->conv_ref.apogee / 1000, c->conv_ref_opts.rtol,
@@ -723,7 +723,7 @@ static int fig_atmosphere(struct ap_figure *f, const struct ap_campaign *c)
 			tmin = i;
 	ap_chart_init(&f->panel[0], "(a) Air density", "Density (kg/m\u00b3)", "Altitude (km)");
 	ap_chart_init(&f->panel[1], "(b) Temperature", "Temperature (K)", "Altitude (km)");
-	ap_chart_init(&f->panel[2], "(c) Temperature, 0\u2013100 km", "Temperature (K)", "Altitude (km)");
+	ap_chart_init(&f->panel[2], "(c) 0\u2013100 km", "Temperature (K)", "Altitude (km)");
 	f->panel[0].x.log = 1;
 	f->panel[0].y.min = f->panel[1].y.min = f->panel[2].y.min = 0;
 	f->panel[2].y.max = AP_KARMAN / 1000;

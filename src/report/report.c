@@ -145,10 +145,9 @@ static enum ap_status write_figures(const struct ap_figure *fig, size_t nfig, co
 		if ((st = ap_figure_write_png(&fig[i], path, o->png_scale, &meta, diag)) != AP_OK)
 			return st;
 		/* the phone-sized variant the page offers below 40rem: one panel a row, the same type
-		 * size at 360 pt (a self-contained page carries one image a figure) */
+		 * size at 360 pt */
 		snprintf(path, sizeof path, "%s/figures/%s-narrow.png", tmp, fig[i].id);
-		if (!o->self_contained &&
-		    (st = ap_figure_write_png_variant(&fig[i], path, o->png_scale, AP_PNG_NARROW, &meta, diag)) != AP_OK)
+		if ((st = ap_figure_write_png_variant(&fig[i], path, o->png_scale, AP_PNG_NARROW, &meta, diag)) != AP_OK)
 			return st;
 		snprintf(path, sizeof path, "%s/figures/%s.pdf", tmp, fig[i].id);
 		if (o->pdf && (st = ap_figure_write_pdf(&fig[i], path, &meta, diag)) != AP_OK)
@@ -228,8 +227,8 @@ static enum ap_status drop_embedded(const struct ap_figure *fig, size_t nfig, co
 	char path[4300];
 	size_t i;
 
-	for (i = 0; i < nfig; i++) {
-		snprintf(path, sizeof path, "%s/figures/%s.png", tmp, fig[i].id);
+	for (i = 0; i < 2 * nfig; i++) {
+		snprintf(path, sizeof path, "%s/figures/%s%s.png", tmp, fig[i / 2].id, i % 2 ? "-narrow" : "");
 		if (remove(path) != 0)
 			return ap_diag_set(diag, AP_EIO, "%s: cannot remove: %s", path, strerror(errno));
 	}

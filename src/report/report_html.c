@@ -139,6 +139,9 @@ static enum ap_status tpl_figures(struct ap_tpl *t, const struct ap_figure *fig,
 			snprintf(path, sizeof path, "%s/figures/%s.png", tmp, fig[i].id);
 			if ((st = tpl_uri(it, "src", path, "image/png", diag)) != AP_OK)
 				return st;
+			snprintf(path, sizeof path, "%s/figures/%s-narrow.png", tmp, fig[i].id);
+			if ((st = tpl_uri(it, "narrow", path, "image/png", diag)) != AP_OK)
+				return st;
 		} else {
 			ap_tpl_set(it, "src", "figures/%s.png", fig[i].id);
 			ap_tpl_set(it, "href", "figures/%s.png", fig[i].id); /* the image links to its full size */
@@ -173,7 +176,7 @@ static void tpl_sections(struct ap_tpl *t, const struct ap_campaign *c, const st
 		ap_tpl_set(it, "name", "%s", s->ranges[i].label);
 		ap_tpl_set(it, "text", "%s", s->ranges[i].value);
 	}
-	if (c->grid.n) {
+	if (c->grid.n && isfinite(c->grid.point[c->grid.best].apogee)) {
 		const struct ap_sweep_point *p = &c->grid.point[c->grid.best];
 		char mr[256];
 
@@ -185,6 +188,7 @@ static void tpl_sections(struct ap_tpl *t, const struct ap_campaign *c, const st
 	tpl_table(t, "stages", &s->stages);
 	ap_tpl_set(t, "have_compare_section", "%s", s->compare || s->compare_note[0] ? "1" : "");
 	ap_tpl_set(t, "compare_note", "%s", s->compare_note);
+	ap_tpl_set(t, "compare_matches", "%s", s->compare ? "1" : "");
 	tpl_table(t, "compare", &s->comparison);
 	tpl_table(t, "sweeps", &s->sweeps);
 	tpl_table(t, "convergence", &s->convergence);
@@ -305,8 +309,14 @@ static void tpl_main(struct ap_tpl *t, const struct ap_campaign *c, const struct
 	ap_tpl_set(t, "model", "%s", s->model);
 	ap_tpl_set(t, "reference_title", "%s", o->reference ? o->reference->title : "");
 	ap_tpl_set(t, "atmosphere", "%s", s->atmosphere);
-	ap_tpl_set(t, "apogee_km", "%.3f", c->flight.apogee / 1000);
-	ap_tpl_set(t, "t_apogee", "%.2f", c->flight.t_apogee);
+	if (isfinite(c->flight.apogee)) {
+		ap_tpl_set(t, "apogee_km", "%.3f", c->flight.apogee / 1000);
+		ap_tpl_set(t, "t_apogee", "%.2f", c->flight.t_apogee);
+	} else {
+		ap_tpl_set(t, "apogee_km", "%s", "");
+		ap_tpl_set(t, "no_apogee", "the flight reaches no apogee: it ends (%s) at %.2f s, %.3f km up",
+		           ap_flight_end_name(c->flight.end), c->flight.t_end, c->flight.h_max / 1000);
+	}
 }
 
 enum ap_status ap_report_html_write(const struct ap_campaign *c, const struct ap_report_opts *o,

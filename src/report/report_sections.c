@@ -27,9 +27,30 @@ static void add_row(struct ap_report_summary *s, const char *label, const char *
 	snprintf(r->unit, sizeof r->unit, "%s", unit);
 }
 
+/* 'x' with 'dec' decimals, or "not reached" for an event the flight did not reach (NAN). */
+static const char *reached(char *buf, size_t size, double x, int dec)
+{
+	if (!isfinite(x))
+		snprintf(buf, size, "not reached");
+	else
+		ap_report_num(buf, size, x, dec);
+	return buf;
+}
+
+/* A row of the flight table for an event: its value and unit, or "not reached". */
+static void event_row(struct ap_report_summary *s, const char *label, double x, int dec, const char *unit)
+{
+	char b[64];
+
+	add_row(s, label, reached(b, sizeof b, x, dec), isfinite(x) ? unit : "");
+}
+
+
 void ap_report_signed_num(char *buf, size_t size, double x, int dec)
 {
-	if (fabs(x) < 0.5 * pow(10, -dec))
+	if (!isfinite(x))
+		snprintf(buf, size, "\u2014");
+	else if (fabs(x) < 0.5 * pow(10, -dec))
 		snprintf(buf, size, "%.*f", dec, 0.0);
 	else
 		snprintf(buf, size, "%+.*f", dec, x);
@@ -88,20 +109,24 @@ static void build_motors(const struct ap_vehicle *v, struct ap_report_table *t)
 	static const char *const cols[] = { "num:Stage", "name:Motor", "num:Burn time (s)", "num:Thrust (kN)",
 		                            "num:Total impulse (MN\u00b7s)", "num:Isp (s)", "num:Loaded (kg)",
 		                            "num:Propellant (kg)", "num:Burnout (kg)", "num:Diameter (m)",
-		                            "num:Mass fraction", "num:Maximum" };
+		                            "num:Length (m)", "num:Mass fraction", "num:Maximum" };
 	struct cells x;
 	size_t i;
 
-	table_init(t, 12, cols);
+	table_init(t, 13, cols);
 	for (i = 0; i < v->nstages; i++) {
 		const struct ap_motor *m = &v->stage[i].motor;
 
+		/* an impulse the file does not state is thrust x burn time, marked '*'; an unknown
+		 * length is '-' (as `apogee motors` prints them) */
+		ap_report_num(x.c[4], AP_REPORT_CELL, m->total_impulse > 0 ? m->total_impulse / 1e6 : NAN, 3);
+		if (m->impulse_derived)
+			strncat(x.c[4], "*", AP_REPORT_CELL - strlen(x.c[4]) - 1);
 		table_row(t, fmt(x.c[0], "%zu", i + 1), m->name, fmt(x.c[2], "%.1f", m->burn_time),
-		          fmt(x.c[3], "%.3f", m->thrust / 1e3),
-		          ap_report_num(x.c[4], AP_REPORT_CELL, m->total_impulse > 0 ? m->total_impulse / 1e6 : NAN, 3),
-		          ap_report_num(x.c[5], AP_REPORT_CELL, ap_motor_isp(m), 1), fmt(x.c[6], "%.1f", m->m_loaded),
-		          fmt(x.c[7], "%.1f", m->m_prop), fmt(x.c[8], "%.1f", m->m_burnout), fmt(x.c[9], "%.3f", m->diameter),
-		          fmt(x.c[10], "%.4f", v->stage[i].mr), fmt(x.c[11], "%.4f", v->stage[i].mr_max));
+		          fmt(x.c[3], "%.3f", m->thrust / 1e3), x.c[4], ap_report_num(x.c[5], AP_REPORT_CELL, ap_motor_isp(m), 1),
+		          fmt(x.c[6], "%.1f", m->m_loaded), fmt(x.c[7], "%.1f", m->m_prop), fmt(x.c[8], "%.1f", m->m_burnout),
+		          fmt(x.c[9], "%.3f", m->diameter), m->length > 0 ? fmt(x.c[10], "%.3f", m->length) : "-",
+		          fmt(x.c[11], "%.4f", v->stage[i].mr), fmt(x.c[12], "%.4f", v->stage[i].mr_max));
 	}
 }
 
@@ -177,8 +202,9 @@ static void sweep_row(struct ap_report_table *t, const char *study, const struct
 {
 	struct cells x;
 
-	table_row(t, study, fmt(x.c[1], "%zu", s->n), fmt(x.c[2], "%.3f", s->point[s->worst].apogee / 1000),
-	          fmt(x.c[3], "%.4f", s->point[s->worst].mr_overall), fmt(x.c[4], "%.3f", s->point[s->best].apogee / 1000),
+	table_row(t, study, fmt(x.c[1], "%zu", s->n), ap_report_num(x.c[2], AP_REPORT_CELL, s->point[s->worst].apogee / 1000, 3),
+	          fmt(x.c[3], "%.4f", s->point[s->worst].mr_overall),
+	          ap_report_num(x.c[4], AP_REPORT_CELL, s->point[s->best].apogee / 1000, 3),
 	          fmt(x.c[5], "%.4f", s->point[s->best].mr_overall),
 	          ap_report_num(x.c[6], AP_REPORT_CELL, slope ? ap_figures_sweep_slope(s) : NAN, 1));
 }
@@ -205,7 +231,10 @@ static const char *err_text(char *buf, double e)
 {
 	int dec = e == 0 || !isfinite(e) ? 0 : 2 - (int)floor(log10(fabs(e)));
 
-	snprintf(buf, AP_REPORT_CELL, "%+.*f", dec < 0 ? 0 : dec > 9 ? 9 : dec, e);
+	if (!isfinite(e))
+		snprintf(buf, AP_REPORT_CELL, "\u2014");
+	else
+		snprintf(buf, AP_REPORT_CELL, "%+.*f", dec < 0 ? 0 : dec > 9 ? 9 : dec, e);
 	return buf;
 }
 
@@ -230,16 +259,28 @@ static void build_convergence(const struct ap_campaign *c, const struct ap_campa
 	for (i = 0; i < c->nconv; i++) {
 		const struct ap_converge_point *p = &c->conv[i], *q = i ? &c->conv[i - 1] : NULL;
 
-		table_row(t, fmt(x.c[0], "%g", tol ? p->rtol : p->dt), fmt(x.c[1], "%.4f", p->apogee / 1000),
-		          q ? fmt(x.c[2], "%+.4f", (p->apogee - q->apogee) / 1000) : "", fmt(x.c[3], "%.2f", p->t_apogee),
-		          q ? fmt(x.c[4], "%+.2f", p->t_apogee - q->t_apogee) : "", fmt(x.c[5], "%llu", p->steps),
-		          fmt(x.c[6], "%llu", p->rhs_evals), err_text(x.c[7], p->apogee - c->conv_ref.apogee));
+		if (q) {
+			ap_report_signed_num(x.c[2], AP_REPORT_CELL, (p->apogee - q->apogee) / 1000, 4);
+			ap_report_signed_num(x.c[4], AP_REPORT_CELL, p->t_apogee - q->t_apogee, 2);
+		}
+		table_row(t, fmt(x.c[0], "%g", tol ? p->rtol : p->dt), reached(x.c[1], AP_REPORT_CELL, p->apogee / 1000, 4),
+		          q ? x.c[2] : "", reached(x.c[3], AP_REPORT_CELL, p->t_apogee, 2), q ? x.c[4] : "",
+		          fmt(x.c[5], "%llu", p->steps), fmt(x.c[6], "%llu", p->rhs_evals),
+		          err_text(x.c[7], p->apogee - c->conv_ref.apogee));
 	}
 	for (i = 0; i < c->nconv && used < sizeof s->conv_values; i++)
 		used += (size_t)snprintf(s->conv_values + used, sizeof s->conv_values - used, "%s%s%g", i ? ", " : "",
 		                         tol && !i ? "rtol " : "", tol ? c->conv[i].rtol : c->conv[i].dt);
 	if (used < sizeof s->conv_values)
 		snprintf(s->conv_values + used, sizeof s->conv_values - used, "%s", tol ? " (atol = rtol \u00d7 1e-3)" : " s");
+	if (!isfinite(c->conv_ref.apogee)) {
+		snprintf(s->conv_text, sizeof s->conv_text,
+		         "%s flown once per %s, %zu runs. The converged run (DOPRI5 at rtol %g) reaches no apogee (the "
+		         "flight ends: %s), so there is no error to measure.",
+		         tol ? "DOPRI5" : c->opts.method == AP_METHOD_RK4 ? "RK4" : "Euler", tol ? "tolerance" : "time step",
+		         c->nconv, ro->rtol, ap_flight_end_name(c->conv_ref.end));
+		return;
+	}
 	snprintf(s->conv_text, sizeof s->conv_text,
 	         "%s flown once per %s of %s, %zu runs, the mass fractions and model as above. Each error is the apogee "
 	         "minus the converged apogee, %.6f km at %.3f s, from a separate DOPRI5 run at rtol %g, atol %g (%llu "
@@ -347,17 +388,20 @@ static void build_flight(const struct ap_campaign *c, struct ap_report_summary *
 	ap_figures_mr_text(&c->vehicle, b, sizeof b);
 	add_row(s, "Stage mass fractions", b, "");
 	add_row(s, "Overall mass fraction", ap_report_num(b, sizeof b, ap_vehicle_mr_overall(&c->vehicle), 4), "");
-	add_row(s, "Maximum altitude", ap_report_num(b, sizeof b, r->apogee / 1000, 3), "km");
-	add_row(s, "Apogee time", ap_report_num(b, sizeof b, r->t_apogee, 2), "s");
-	snprintf(b, sizeof b, "%s / %s", ap_report_num(b2, 32, r->mach_max_up, 3),
-	         ap_report_num(b2 + 32, 32, r->mach_max_down, 3));
+	event_row(s, "Maximum altitude", r->apogee / 1000, 3, "km");
+	if (!isfinite(r->apogee)) {
+		snprintf(b, sizeof b, "%.3f km at %.2f s (the flight ended: %s)", r->h_max / 1000, r->t_h_max,
+		         ap_flight_end_name(r->end));
+		add_row(s, "Highest altitude reached", b, "");
+	}
+	event_row(s, "Apogee time", r->t_apogee, 2, "s");
+	snprintf(b, sizeof b, "%s / %s", reached(b2, 32, r->mach_max_up, 3), reached(b2 + 32, 32, r->mach_max_down, 3));
 	add_row(s, "Maximum Mach, ascent / descent", b, "");
-	snprintf(b, sizeof b, "%s to %s", ap_report_num(b2, 32, r->t_karman_up, 2),
-	         ap_report_num(b2 + 32, 32, r->t_karman_down, 2));
-	add_row(s, "Above 100 km", b, "s");
-	add_row(s, "Time above 100 km", ap_report_num(b, sizeof b, r->t_karman_down - r->t_karman_up, 2), "s");
-	add_row(s, "Impact (crash) time", ap_report_num(b, sizeof b, r->t_impact, 2), "s");
-	add_row(s, "Impact speed", ap_report_num(b, sizeof b, r->v_impact, 1), "m/s");
+	snprintf(b, sizeof b, "%s to %s", reached(b2, 32, r->t_karman_up, 2), reached(b2 + 32, 32, r->t_karman_down, 2));
+	add_row(s, "Above 100 km", isfinite(r->t_karman_up) ? b : "not reached", isfinite(r->t_karman_down) ? "s" : "");
+	event_row(s, "Time above 100 km", r->t_karman_down - r->t_karman_up, 2, "s");
+	event_row(s, "Impact (crash) time", r->t_impact, 2, "s");
+	event_row(s, "Impact speed", r->v_impact, 1, "m/s");
 	load_row(s, "Maximum dynamic pressure, ascent", r->q_max_ascent, r->t_q_max_ascent, r->h_q_max_ascent, 1);
 	load_row(s, "Maximum dynamic pressure, descent", r->q_max_descent, r->t_q_max_descent, r->h_q_max_descent, 1);
 	load_row(s, "Maximum acceleration, ascent", r->accel_max_ascent_g0, r->t_accel_max_ascent, r->h_accel_max_ascent,

@@ -10,7 +10,7 @@
 #include "campaign.h"
 #include "reference.h"
 
-#define AP_REPORT_COLS 12
+#define AP_REPORT_COLS 13
 #define AP_REPORT_ROWS 64
 #define AP_REPORT_CELL 80
 
