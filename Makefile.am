@@ -8,6 +8,7 @@ AM_CPPFLAGS = -I$(top_srcdir)/src/core -I$(top_srcdir)/src/report
 noinst_LTLIBRARIES = src/core/libapcore.la src/report/libapreport.la
 src_core_libapcore_la_SOURCES = \
 	src/core/status.c src/core/status.h \
+	src/core/text.c src/core/text.h \
 	src/core/model.h \
 	src/core/table.c src/core/table.h \
 	src/core/inifile.c src/core/inifile.h \
