@@ -2,8 +2,8 @@
 #include <config.h>
 
 #include "table.h"
+#include "text.h"
 
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -124,21 +124,20 @@ static int is_blank_or_comment(const char *line)
 	return *line == '#' || *line == '\0' || *line == '\n' || *line == '\r';
 }
 
-/* Read all data rows of an open CSV file into 'rows'; the header is checked for width. */
-static enum ap_status read_rows(FILE *f, const char *path, struct csv_rows *rows,
-                                const double *scale, int *last_line, struct ap_diag *diag)
+/* Read all data rows of a CSV file's text 'data' (NUL-terminated, changed in place) into
+ * 'rows'; the header is checked for width. */
+static enum ap_status read_rows(char *data, const char *path, struct csv_rows *rows,
+                                const double *scale, struct ap_diag *diag)
 {
-	char line[1024];
-	char *field[AP_TABLE_MAXCOL + 2];
+	char *field[AP_TABLE_MAXCOL + 2], *line, *nl;
 	double row[AP_TABLE_MAXCOL + 1];
 	size_t want = rows->ncol + 1, nf, c;
 	int lineno = 0, have_header = 0;
 
-	while (fgets(line, sizeof line, f)) {
+	for (line = data; *line; line = nl ? nl + 1 : line + strlen(line)) {
 		lineno++;
-		if (!strchr(line, '\n') && !feof(f))
-			return ap_diag_set_at(diag, AP_EDATA, path, lineno, "line longer than %zu characters",
-			                      sizeof line - 2);
+		if ((nl = strchr(line, '\n')) != NULL)
+			*nl = '\0';
 		if (is_blank_or_comment(line))
 			continue;
 		nf = split_fields(line, field, want + 1);
@@ -163,9 +162,6 @@ static enum ap_status read_rows(FILE *f, const char *path, struct csv_rows *rows
 		if (rows_push(rows, row) != 0)
 			return ap_diag_set(diag, AP_ENOMEM, "out of memory reading %s", path);
 	}
-	*last_line = lineno;
-	if (ferror(f))
-		return ap_diag_set_at(diag, AP_EDATA, path, 0, "read error");
 	if (rows->n == 0)
 		return ap_diag_set_at(diag, AP_EDATA, path, lineno,
 		                      "no data rows (expected a header line and then rows of %zu numbers)", want);
@@ -178,20 +174,18 @@ enum ap_status ap_table_load_csv(struct ap_table *t, const char *path, size_t nc
 	struct csv_rows rows = { 0, 0, ncol, NULL };
 	double *cols[AP_TABLE_MAXCOL + 1] = { NULL };
 	enum ap_status st;
-	FILE *f;
-	size_t i, c;
-	int last_line = 0;
+	char *data;
+	size_t i, c, len;
 
 	memset(t, 0, sizeof *t);
 	if (ncol < 1 || ncol > AP_TABLE_MAXCOL)
 		return ap_diag_set(diag, AP_EINVAL, "bad column count %zu", ncol);
-	f = fopen(path, "r");
-	if (!f) {
-		int err = errno;
-		return ap_diag_set(diag, AP_EDATA, "%s: cannot open: %s", path, strerror(err));
-	}
-	st = read_rows(f, path, &rows, scale, &last_line, diag);
-	fclose(f);
+	if ((st = ap_text_read_file(path, AP_TEXT_MAX_FILE, &data, &len, diag)) != AP_OK)
+		return st;
+	st = ap_text_check(path, data, len, diag);
+	if (st == AP_OK)
+		st = read_rows(data, path, &rows, scale, diag);
+	free(data);
 	if (st != AP_OK)
 		goto out;
 	for (c = 0; c <= ncol; c++) {

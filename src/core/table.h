@@ -64,7 +64,8 @@ double ap_table_eval(const struct ap_table *t, size_t col, double x, size_t *hin
 /* Load a numeric CSV table from 'path': lines starting with '#' are comments, the first
  * other line is the header naming 'ncol' + 1 columns, each further line holds that many
  * numbers. 'scale' (ncol + 1 factors, or NULL for 1) multiplies each column, so a file in
- * km can be kept in m. Errors (AP_EDATA) read "path:line: what was expected". */
+ * km can be kept in m. The file must be a regular file of at most AP_TEXT_MAX_FILE bytes
+ * of UTF-8 text (see text.h). Errors (AP_EDATA) read "path:line: what was expected". */
 enum ap_status ap_table_load_csv(struct ap_table *t, const char *path, size_t ncol,
                                  const double *scale, struct ap_diag *diag);
 
