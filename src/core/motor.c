@@ -4,6 +4,7 @@
 #include "motor.h"
 #include "inifile.h"
 #include "model.h"
+#include "text.h"
 
 #include <ctype.h>
 #include <dirent.h>
@@ -56,6 +57,7 @@ static const struct field fields[] = {
 #define NFIELDS (sizeof fields / sizeof fields[0])
 #define NUNITS (sizeof units / sizeof units[0])
 #define NAME_BIT (1u << NFIELDS)
+_Static_assert(NFIELDS < sizeof ((struct ap_motor *)0)->line / sizeof(int), "a line for each key and the name");
 
 /* The keys field 'f' may be written as: "avg_thrust_lbf, avg_thrust_n or avg_thrust_kn". */
 static void valid_keys(char *buf, size_t size, const struct field *f)
@@ -77,7 +79,7 @@ static void valid_keys(char *buf, size_t size, const struct field *f)
 void ap_motor_init(struct ap_motor *m, const char *name)
 {
 	memset(m, 0, sizeof *m);
-	snprintf(m->name, sizeof m->name, "%s", name ? name : "");
+	ap_text_copy(m->name, sizeof m->name, name ? name : "");
 }
 
 /* Find the field and unit of 'key' ("base_suffix", the suffix in any case: avg_thrust_kN);
@@ -104,15 +106,34 @@ static int match_key(const char *key, const struct unit **unit)
 enum ap_status ap_motor_set_key(struct ap_motor *m, const char *key, const char *value,
                                 struct ap_diag *diag)
 {
+	return ap_motor_set_key_at(m, key, value, 0, diag);
+}
+
+/* " (first at line 7)" for a quantity first given at 'line', "" when lines are unknown. */
+static const char *first_at(char *buf, size_t size, int line)
+{
+	if (line > 0)
+		snprintf(buf, size, " (first at line %d)", line);
+	else
+		buf[0] = '\0';
+	return buf;
+}
+
+enum ap_status ap_motor_set_key_at(struct ap_motor *m, const char *key, const char *value, int line,
+                                   struct ap_diag *diag)
+{
 	const struct unit *unit = NULL;
+	char at[32];
 	double x;
 	int i;
 
 	if (strcmp(key, "name") == 0) {
 		if (m->set & NAME_BIT)
-			return ap_diag_set(diag, AP_EINVAL, "key 'name' given twice");
-		snprintf(m->name, sizeof m->name, "%s", value);
+			return ap_diag_set(diag, AP_EINVAL, "key 'name' given twice%s",
+			                   first_at(at, sizeof at, m->line[NFIELDS]));
+		ap_text_copy(m->name, sizeof m->name, value); /* a display name: cut at a character */
 		m->set |= NAME_BIT;
+		m->line[NFIELDS] = line;
 		return AP_OK;
 	}
 	i = match_key(key, &unit);
@@ -129,12 +150,14 @@ enum ap_status ap_motor_set_key(struct ap_motor *m, const char *key, const char 
 		                   key + strlen(fields[-2 - i].base) + 1, keys);
 	}
 	if (m->set & (1u << i))
-		return ap_diag_set(diag, AP_EINVAL, "motor quantity '%s' given twice", fields[i].base);
+		return ap_diag_set(diag, AP_EINVAL, "motor quantity '%s' given twice, as '%s'%s", fields[i].base, key,
+		                   first_at(at, sizeof at, m->line[i]));
 	if (ap_parse_double(value, &x) != 0 || x < 0 || (fields[i].required && x == 0))
 		return ap_diag_set(diag, AP_EINVAL, "key '%s': '%s' is not a %s number", key, value,
 		                   fields[i].required ? "positive" : "non-negative");
 	*(double *)((char *)m + fields[i].offset) = x * unit->to_si;
 	m->set |= 1u << i;
+	m->line[i] = line;
 	return AP_OK;
 }
 
@@ -155,6 +178,11 @@ enum ap_status ap_motor_check(const struct ap_motor *m, struct ap_diag *diag)
 	if (!(m->m_burnout < m->m_loaded))
 		return ap_diag_set(diag, AP_EINVAL, "motor '%s': burnout mass %g kg is not below the loaded mass %g kg",
 		                   m->name, m->m_burnout, m->m_loaded);
+	if (m->m_prop + m->m_burnout > m->m_loaded * (1 + AP_MOTOR_MASS_ROUNDING))
+		return ap_diag_set(diag, AP_EINVAL, "motor '%s': propellant %g kg plus burnout mass %g kg is %g kg, more "
+		                   "than the loaded mass %g kg (%g %% allowed for the catalog's rounding)", m->name,
+		                   m->m_prop, m->m_burnout, m->m_prop + m->m_burnout, m->m_loaded,
+		                   100 * AP_MOTOR_MASS_ROUNDING);
 	return AP_OK;
 }
 
@@ -186,11 +214,10 @@ double ap_motor_isp(const struct ap_motor *m)
 static enum ap_status motor_handler(void *user, const char *section, const char *key,
                                     const char *value, int line, struct ap_diag *diag)
 {
-	(void)line;
 	if (strcmp(section, "motor") != 0)
 		return ap_diag_set(diag, AP_EDATA, "key '%s' outside a [motor] section (found [%s])",
 		                   key, section);
-	return ap_motor_set_key(user, key, value, diag) == AP_OK ? AP_OK : AP_EDATA;
+	return ap_motor_set_key_at(user, key, value, line, diag) == AP_OK ? AP_OK : AP_EDATA;
 }
 
 enum ap_status ap_motor_load(struct ap_motor *m, const char *path, struct ap_diag *diag)
@@ -222,7 +249,9 @@ size_t ap_motor_catalog_names(const char *dir, char (*names)[64], size_t max)
 		return 0;
 	while ((e = readdir(d)) != NULL && n < max) {
 		len = strlen(e->d_name);
-		if (e->d_name[0] == '.' || len <= 4 || len - 4 >= 64 || strcmp(e->d_name + len - 4, ".ini") != 0)
+		/* a name that is not UTF-8 could not be printed in JSON or HTML: not a motor */
+		if (e->d_name[0] == '.' || len <= 4 || len - 4 >= 64 || strcmp(e->d_name + len - 4, ".ini") != 0 ||
+		    ap_text_utf8_prefix(e->d_name, len) != len)
 			continue;
 		snprintf(names[n], 64, "%.*s", (int)(len - 4), e->d_name);
 		n++;

@@ -22,6 +22,7 @@ struct ap_motor {
 	double diameter;      /* m */
 	double length;        /* m (0 when not given: unknown) */
 	unsigned set;         /* which keys were given (internal bookkeeping) */
+	int line[16];         /* the line each was given at, 0 if unknown (internal) */
 };
 
 /* Reset 'm' to an empty motor named 'name'. */
@@ -33,8 +34,18 @@ void ap_motor_init(struct ap_motor *m, const char *name);
 enum ap_status ap_motor_set_key(struct ap_motor *m, const char *key, const char *value,
                                 struct ap_diag *diag);
 
-/* Check that every required key was given and the masses are consistent
- * (propellant and burnout below loaded). */
+/* ap_motor_set_key for a key read at line 'line' of a file, so that a quantity given
+ * twice names the line of the first. */
+enum ap_status ap_motor_set_key_at(struct ap_motor *m, const char *key, const char *value, int line,
+                                   struct ap_diag *diag);
+
+/* Catalog masses are rounded (to a pound in the ATK catalog), so propellant plus burnout
+ * mass may exceed the loaded mass by this fraction of it before a motor is refused. */
+#define AP_MOTOR_MASS_ROUNDING 1e-3
+
+/* Check that every required key was given and the masses are consistent: propellant and
+ * burnout each below loaded, and propellant plus burnout at most the loaded mass (within
+ * AP_MOTOR_MASS_ROUNDING of it). */
 enum ap_status ap_motor_check(const struct ap_motor *m, struct ap_diag *diag);
 
 /* ap_motor_check, then fill what the catalog may leave out: a total impulse not given is
