@@ -129,8 +129,9 @@ int cli_data_dir(char *out, size_t size, const struct cli_common *c);
 int cli_model_load(struct cli_model *m, const struct cli_common *c);
 void cli_model_free(struct cli_model *m);
 
-/* A file named on the command line: a path (it has a '/' or exists) as it is, else a bare
- * name looked up as 'dir'/NAME[.ini] (vehicles, report definitions). */
+/* A file named on the command line: a path (it has a '/' or names something other than
+ * a folder) as it is, else a bare name looked up as 'dir'/NAME[.ini] (vehicles, report
+ * definitions). Whatever it names is checked when read (ap_text_read_file). */
 void cli_named_file(char *out, size_t size, const char *dir, const char *name);
 
 /* The folder that holds data/, reports/ and templates/ (build tree or installed). */
@@ -161,7 +162,8 @@ void cli_progress_end(struct cli_progress *p);
 /* Monotonic wall time in seconds. */
 double cli_now(void);
 
-/* "0.84 s", "2 min 5 s" */
+/* "840 ms", "2 min 5 s"; "unknown" for NaN, "more than 10 years" from 10 years (and inf)
+ * up: ap_text_duration. */
 void cli_format_duration(char *buf, size_t size, double seconds);
 
 struct cli_sweep_args {

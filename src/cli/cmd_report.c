@@ -113,8 +113,8 @@ static int verification_atmospheres(struct cli_model *m, struct ap_atmos *table,
 	if (m->atm.kind == AP_ATMOS_TABLE) {
 		out->table = &m->atm;
 	} else {
-		snprintf(path, sizeof path, "%s/atmosphere/%s.csv", m->data_dir, m->vehicle.atmosphere);
-		if (ap_atmos_load(table, path, &d) != AP_OK)
+		if (ap_vehicle_table_path(path, sizeof path, m->vehicle_path, m->data_dir, "atmosphere",
+		                          m->vehicle.atmosphere, &d) != AP_OK || ap_atmos_load(table, path, &d) != AP_OK)
 			goto fail;
 		out->table = table;
 	}

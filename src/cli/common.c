@@ -4,6 +4,7 @@
 
 #include "cli.h"
 #include "atomic.h"
+#include "text.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -249,8 +250,10 @@ int cli_data_dir(char *out, size_t size, const struct cli_common *c)
 void cli_named_file(char *out, size_t size, const char *dir, const char *name)
 {
 	size_t len = strlen(name);
+	struct stat st;
 
-	if (strchr(name, '/') || access(name, F_OK) == 0)
+	/* a folder of the same name in the working directory does not hide the data's file */
+	if (strchr(name, '/') || (stat(name, &st) == 0 && !S_ISDIR(st.st_mode)))
 		snprintf(out, size, "%s", name);
 	else
 		snprintf(out, size, "%s/%s%s", dir, name, len > 4 && strcmp(name + len - 4, ".ini") == 0 ? "" : ".ini");
@@ -273,15 +276,18 @@ int cli_model_load(struct cli_model *m, const struct cli_common *c)
 		if (ap_atmos_load_us1976(&m->atm, m->data_dir, &d) != AP_OK)
 			goto fail;
 	} else {
-		snprintf(path, sizeof path, "%s/atmosphere/%s.csv", m->data_dir,
-		         c->atmosphere && strcmp(c->atmosphere, "paper") != 0 ? c->atmosphere : m->vehicle.atmosphere);
-		if (ap_atmos_load(&m->atm, path, &d) != AP_OK)
+		/* --atmosphere NAME is a bare name (checked when parsed); the vehicle's own may be a path */
+		if (ap_vehicle_table_path(path, sizeof path, m->vehicle_path, m->data_dir, "atmosphere",
+		                          c->atmosphere && strcmp(c->atmosphere, "paper") != 0 ? c->atmosphere
+		                                                                               : m->vehicle.atmosphere,
+		                          &d) != AP_OK ||
+		    ap_atmos_load(&m->atm, path, &d) != AP_OK)
 			goto fail;
 	}
 	if (ap_atmos_set_log_density(&m->atm, c->log_density, &d) != AP_OK)
 		goto fail;
-	snprintf(path, sizeof path, "%s/aero/%s.csv", m->data_dir, m->vehicle.aero);
-	if (ap_aero_load(&m->aero, path, &d) != AP_OK)
+	if (ap_vehicle_table_path(path, sizeof path, m->vehicle_path, m->data_dir, "aero", m->vehicle.aero, &d) != AP_OK ||
+	    ap_aero_load(&m->aero, path, &d) != AP_OK)
 		goto fail;
 	if (!isnan(c->payload) && ap_vehicle_set_payload(&m->vehicle, c->payload, &d) != AP_OK)
 		goto fail;
@@ -464,14 +470,7 @@ double cli_now(void)
 
 void cli_format_duration(char *buf, size_t size, double s)
 {
-	if (s < 1)
-		snprintf(buf, size, "%.0f ms", s * 1000);
-	else if (s < 60)
-		snprintf(buf, size, "%.1f s", s);
-	else if (s < 3600)
-		snprintf(buf, size, "%d min %d s", (int)(s / 60), (int)fmod(s, 60));
-	else
-		snprintf(buf, size, "%d h %d min", (int)(s / 3600), (int)fmod(s / 60, 60));
+	ap_text_duration(buf, size, s);
 }
 
 void cli_progress_init(struct cli_progress *p, int quiet)

@@ -3,6 +3,7 @@
 
 #include "vehicle.h"
 #include "inifile.h"
+#include "text.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -32,48 +33,83 @@ struct load_ctx {
 	struct ap_motor inline_motor[MAX_INLINE_MOTORS];
 	char inline_id[MAX_INLINE_MOTORS][64];
 	size_t ninline;
-	int have_payload;
+	int have_payload;       /* the line of payload_*, 0 until given */
+	int ref_line;           /* the line of reference_diameter_*, 0 until given */
 	double ref_diameter;    /* m, 0 = from the motors */
 };
 
-/* "stage 3" -> 3; returns 0 when 'section' is not a stage section. */
+/* "stage 3" -> 3; returns 0 when 'section' is not a stage section, -1 when it is one not
+ * written as "stage N" (one space, N from 1 with no sign or leading zero), so that no two
+ * spellings ("stage 1", "stage 01") can name one stage. */
 static long stage_number(const char *section)
 {
+	char canon[32];
 	char *end;
 	long n;
 
 	if (strncmp(section, "stage", 5) != 0 || !isspace((unsigned char)section[5]))
 		return 0;
 	n = strtol(section + 6, &end, 10);
-	while (isspace((unsigned char)*end))
-		end++;
-	return *end == '\0' ? (n > 0 ? n : -1) : -1;
+	snprintf(canon, sizeof canon, "stage %ld", n);
+	return n > 0 && strcmp(canon, section) == 0 ? n : -1;
+}
+
+/* Check a table key's value ('atmosphere' or 'aero'): a bare name of the data folder's
+ * table, or a relative path below the vehicle file's folder (see vehicle.h). */
+static enum ap_status table_spec(char *out, size_t size, const char *key, const char *value,
+                                 struct ap_diag *diag)
+{
+	const char *p = value;
+
+	if (!value[0])
+		return ap_diag_set(diag, AP_EDATA, "%s: no table named", key);
+	if (strlen(value) >= size)
+		return ap_diag_set(diag, AP_EDATA, "%s: '%s' is longer than %zu bytes", key, value, size - 1);
+	if (value[0] == '/')
+		return ap_diag_set(diag, AP_EDATA, "%s: '%s' is an absolute path (expected a table's name in the data "
+		                   "folder's %s/ or a path relative to the vehicle file's folder)", key, value, key);
+	if (!strchr(value, '/') && value[0] == '.')
+		return ap_diag_set(diag, AP_EDATA, "%s: '%s' is not a table's name (a name may not start with '.')",
+		                   key, value);
+	for (p = value; *p; p = strchr(p, '/') ? strchr(p, '/') + 1 : p + strlen(p))
+		if (strncmp(p, "..", 2) == 0 && (p[2] == '/' || p[2] == '\0'))
+			return ap_diag_set(diag, AP_EDATA, "%s: '%s' leaves the vehicle file's folder ('..' is not allowed)",
+			                   key, value);
+	ap_text_copy(out, size, value);
+	return AP_OK;
 }
 
 static enum ap_status vehicle_key(struct load_ctx *c, const char *key, const char *value,
-                                  struct ap_diag *diag)
+                                  int line, struct ap_diag *diag)
 {
 	struct ap_vehicle *v = c->v;
 	double x;
 
 	if (strcmp(key, "name") == 0) {
-		snprintf(v->name, sizeof v->name, "%s", value);
+		ap_text_copy(v->name, sizeof v->name, value); /* a display name: cut at a character */
 	} else if (strcmp(key, "atmosphere") == 0) {
-		snprintf(v->atmosphere, sizeof v->atmosphere, "%s", value);
+		return table_spec(v->atmosphere, sizeof v->atmosphere, key, value, diag);
 	} else if (strcmp(key, "aero") == 0) {
-		snprintf(v->aero, sizeof v->aero, "%s", value);
+		return table_spec(v->aero, sizeof v->aero, key, value, diag);
 	} else if (strcasecmp(key, "payload_kg") == 0 || strcasecmp(key, "payload_lbm") == 0) {
 		if (strncmp(key, "payload_", 8) != 0)
 			return ap_diag_set(diag, AP_EDATA, "unknown key '%s' in [vehicle] (expected payload_kg or payload_lbm)",
 			                   key);
+		if (c->have_payload)
+			return ap_diag_set(diag, AP_EDATA, "the payload is given twice, as '%s' (first at line %d)", key,
+			                   c->have_payload);
 		if (ap_parse_double(value, &x) != 0 || !(x > 0))
 			return ap_diag_set(diag, AP_EDATA, "%s: '%s' is not a positive mass", key, value);
 		v->payload = tolower((unsigned char)key[8]) == 'k' ? x : x * AP_LBM_KG;
-		c->have_payload = 1;
+		c->have_payload = line;
 	} else if (strcasecmp(key, "reference_diameter_m") == 0 || strcasecmp(key, "reference_diameter_in") == 0) {
 		if (strncmp(key, "reference_diameter_", 19) != 0)
 			return ap_diag_set(diag, AP_EDATA, "unknown key '%s' in [vehicle] (expected reference_diameter_in or "
 			                   "reference_diameter_m)", key);
+		if (c->ref_line)
+			return ap_diag_set(diag, AP_EDATA, "the reference diameter is given twice, as '%s' (first at line %d)",
+			                   key, c->ref_line);
+		c->ref_line = line;
 		if (ap_parse_double(value, &x) != 0 || !(x > 0))
 			return ap_diag_set(diag, AP_EDATA, "%s: '%s' is not a positive length", key, value);
 		c->ref_diameter = tolower((unsigned char)key[19]) == 'm' ? x : x * AP_IN_M;
@@ -93,6 +129,9 @@ static enum ap_status stage_key(struct stage_spec *s, const char *key, const cha
                                 int line, struct ap_diag *diag)
 {
 	if (strcmp(key, "motor") == 0) {
+		if (strlen(value) >= sizeof s->motor)
+			return ap_diag_set(diag, AP_EDATA, "motor: '%s' is longer than the %zu bytes a motor's name may have",
+			                   value, sizeof s->motor - 1);
 		snprintf(s->motor, sizeof s->motor, "%s", value);
 		s->motor_line = line;
 		return AP_OK;
@@ -115,7 +154,7 @@ static enum ap_status stage_key(struct stage_spec *s, const char *key, const cha
 }
 
 static enum ap_status inline_motor_key(struct load_ctx *c, const char *id, const char *key,
-                                       const char *value, struct ap_diag *diag)
+                                       const char *value, int line, struct ap_diag *diag)
 {
 	size_t i;
 
@@ -129,7 +168,7 @@ static enum ap_status inline_motor_key(struct load_ctx *c, const char *id, const
 		ap_motor_init(&c->inline_motor[i], id);
 		c->ninline++;
 	}
-	return ap_motor_set_key(&c->inline_motor[i], key, value, diag) == AP_OK ? AP_OK : AP_EDATA;
+	return ap_motor_set_key_at(&c->inline_motor[i], key, value, line, diag) == AP_OK ? AP_OK : AP_EDATA;
 }
 
 static enum ap_status vehicle_handler(void *user, const char *section, const char *key,
@@ -139,10 +178,13 @@ static enum ap_status vehicle_handler(void *user, const char *section, const cha
 	long n;
 
 	if (strcmp(section, "vehicle") == 0)
-		return vehicle_key(c, key, value, diag);
+		return vehicle_key(c, key, value, line, diag);
 	if (strncmp(section, "motor ", 6) == 0 && section[6] != '\0')
-		return inline_motor_key(c, section + 6, key, value, diag);
+		return inline_motor_key(c, section + 6, key, value, line, diag);
 	n = stage_number(section);
+	if (n < 0)
+		return ap_diag_set(diag, AP_EDATA, "[%s]: write a stage section as [stage N], N a whole number from 1",
+		                   section);
 	if (n > AP_MAX_STAGES)
 		return ap_diag_set(diag, AP_EDATA, "[%s]: at most %d stages are supported", section, AP_MAX_STAGES);
 	if (n > 0) {
@@ -156,6 +198,23 @@ static enum ap_status vehicle_handler(void *user, const char *section, const cha
 	}
 	return ap_diag_set(diag, AP_EDATA,
 	                   "unknown section [%s] (expected [vehicle], [stage N] or [motor NAME])", section);
+}
+
+enum ap_status ap_vehicle_table_path(char *out, size_t size, const char *vehicle_path, const char *data_dir,
+                                     const char *folder, const char *spec, struct ap_diag *diag)
+{
+	const char *slash = strrchr(vehicle_path, '/');
+	int n;
+
+	if (!strchr(spec, '/'))
+		n = snprintf(out, size, "%s/%s/%s.csv", data_dir, folder, spec);
+	else if (slash)
+		n = snprintf(out, size, "%.*s/%s", (int)(slash - vehicle_path), vehicle_path, spec);
+	else
+		n = snprintf(out, size, "%s", spec);
+	if (n < 0 || (size_t)n >= size)
+		return ap_diag_set(diag, AP_EDATA, "%s: the path of table '%s' is too long", vehicle_path, spec);
+	return AP_OK;
 }
 
 /* Find motor 'id' among the file's inline motors, else load 'motor_dir'/id.ini. */

@@ -28,8 +28,9 @@ struct ap_stage {
 
 struct ap_vehicle {
 	char name[128];
-	char atmosphere[64]; /* atmosphere table name, data/atmosphere/<name>.csv */
-	char aero[64];       /* drag table name, data/aero/<name>.csv */
+	char atmosphere[64]; /* atmosphere table: a name (data/atmosphere/<name>.csv) or a
+	                        path relative to the vehicle file's folder (ap_vehicle_table_path) */
+	char aero[64];       /* drag table, the same way (data/aero/<name>.csv) */
 	double payload;      /* kg */
 	double ref_area;     /* m^2, drag reference area: the largest motor's cross-section
 	                        unless the file sets reference_diameter_* */
@@ -42,6 +43,16 @@ struct ap_vehicle {
  * Errors are AP_EDATA with "path:line: ...". */
 enum ap_status ap_vehicle_load(struct ap_vehicle *v, const char *path, const char *motor_dir,
                                struct ap_diag *diag);
+
+/* Where the table 'spec' (a vehicle's 'atmosphere' or 'aero' value, checked when loaded)
+ * is: a bare name (no '/') is 'data_dir'/'folder'/NAME.csv; a value with a '/' is a path
+ * relative to the folder of the vehicle file 'vehicle_path' ("./mars.csv",
+ * "tables/mars.csv"). A vehicle file may not name an absolute path or a path with a '..'
+ * component: it can read tables in its own folder and below it, or the data folder's.
+ * (Symbolic links are followed: the folder is its author's.) AP_EDATA if 'out' ('size'
+ * bytes) is too small. */
+enum ap_status ap_vehicle_table_path(char *out, size_t size, const char *vehicle_path, const char *data_dir,
+                                     const char *folder, const char *spec, struct ap_diag *diag);
 
 /* Set every stage's mass fraction from 'mr' ('n' values, n = v->nstages) and recompute
  * the masses. Each value must be finite, > 1 and at most the motor's maximum

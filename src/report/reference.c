@@ -3,6 +3,7 @@
 
 #include "reference.h"
 #include "inifile.h"
+#include "text.h"
 #include "figures.h"
 
 #include <math.h>
@@ -96,7 +97,7 @@ static enum ap_status ref_handler(void *user, const char *section, const char *k
 	if (strcmp(section, "reference") == 0) {
 		if (strcmp(key, "title") != 0)
 			return ap_diag_set(diag, AP_EDATA, "unknown key '%s' in [reference] (expected title)", key);
-		snprintf(r->title, sizeof r->title, "%s", value);
+		ap_text_copy(r->title, sizeof r->title, value);
 		return AP_OK;
 	}
 	if (strcmp(section, "conditions") == 0)
@@ -117,7 +118,7 @@ static enum ap_status ref_handler(void *user, const char *section, const char *k
 	}
 	row = &r->row[r->n - 1];
 	if (strcmp(key, "label") == 0) {
-		snprintf(row->label, sizeof row->label, "%s", value);
+		ap_text_copy(row->label, sizeof row->label, value);
 	} else if (strcmp(key, "paper") == 0 || strcmp(key, "value") == 0) {
 		if (ap_parse_double(value, &row->value) != 0 || strlen(value) >= sizeof row->text)
 			return ap_diag_set(diag, AP_EDATA, "%s: '%s' is not a finite number", key, value);
