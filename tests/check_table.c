@@ -7,6 +7,7 @@
 #include "table.h"
 #include "atmos.h"
 #include "testutil.h"
+#include "text.h"
 
 static struct ap_table make3(void)
 {
@@ -159,6 +160,100 @@ START_TEST(test_csv_errors)
 }
 END_TEST
 
+/* --- text inputs (text.h): bounded regular files, UTF-8, cuts at characters, durations */
+
+START_TEST(test_text_read_refuses_non_files)
+{
+	struct ap_diag d;
+	char *data;
+	size_t len;
+
+	ck_assert_int_eq(ap_text_read_file("/dev/zero", AP_TEXT_MAX_FILE, &data, &len, &d), AP_EDATA);
+	ck_assert_ptr_null(data);
+	ck_assert_str_eq(d.msg, "/dev/zero: not a regular file (a character device)");
+	ck_assert_int_eq(ap_text_read_file(tu_path("tests/fixtures"), AP_TEXT_MAX_FILE, &data, &len, &d), AP_EDATA);
+	ck_assert_msg(strstr(d.msg, "fixtures: not a regular file (a folder)"), "%s", d.msg);
+	/* const-cd.csv is 75 bytes (wc -c): a limit of 74 refuses it, 75 reads it whole */
+	ck_assert_int_eq(ap_text_read_file(tu_path("tests/fixtures/const-cd.csv"), 74, &data, &len, &d), AP_EDATA);
+	ck_assert_msg(strstr(d.msg, "const-cd.csv: 75 bytes is more than an input file may hold (74 bytes)"), "%s", d.msg);
+	ck_assert_int_eq(ap_text_read_file(tu_path("tests/fixtures/const-cd.csv"), 75, &data, &len, &d), AP_OK);
+	ck_assert_uint_eq(len, 75);
+	ck_assert_int_eq(data[len], '\0');
+	ck_assert(strncmp(data, "# a test fixture", 16) == 0);
+	free(data);
+}
+END_TEST
+
+START_TEST(test_text_utf8)
+{
+	/* U+00E9, U+20AC, U+1F680 and U+10FFFF are fine; each broken form is named */
+	struct ap_diag d;
+	static const char good[] = "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x9a\x80 \xf4\x8f\xbf\xbf\n\tx\r\n";
+
+	ck_assert_int_eq(ap_text_check("f", good, sizeof good - 1, &d), AP_OK);
+	ck_assert_int_eq(ap_text_check("f", "ok\nab\xff", 6, &d), AP_EDATA);
+	ck_assert_str_eq(d.msg, "f:2: invalid UTF-8: byte 0xff in column 3");
+	ck_assert_int_eq(ap_text_check("f", "\xc3", 1, &d), AP_EDATA);             /* cut short */
+	ck_assert_int_eq(ap_text_check("f", "\xc0\xaf", 2, &d), AP_EDATA);         /* overlong '/' */
+	ck_assert_int_eq(ap_text_check("f", "\xe0\x80\xaf", 3, &d), AP_EDATA);     /* overlong '/' */
+	ck_assert_int_eq(ap_text_check("f", "\xed\xa0\x80", 3, &d), AP_EDATA);     /* surrogate U+D800 */
+	ck_assert_int_eq(ap_text_check("f", "\xf4\x90\x80\x80", 4, &d), AP_EDATA); /* U+110000 */
+	ck_assert_int_eq(ap_text_check("f", "a\0b", 3, &d), AP_EDATA);
+	ck_assert_str_eq(d.msg, "f:1: NUL byte in column 2 (this is not a text file)");
+	ck_assert_int_eq(ap_text_check("f", "\n\n\x1b[1m", 5, &d), AP_EDATA);
+	ck_assert_str_eq(d.msg, "f:3: control character 0x1b in column 1");
+	ck_assert_uint_eq(ap_text_utf8_prefix("ab\xc3\xa9\xc3", 5), 4);
+}
+END_TEST
+
+START_TEST(test_text_copy_cuts_at_characters)
+{
+	char buf[6];
+
+	/* "ab" + U+20AC (3 bytes) + U+00E9 (2 bytes) = 7 bytes; 5 fit: the 2-byte one goes whole */
+	ck_assert_uint_eq(ap_text_copy(buf, sizeof buf, "ab\xe2\x82\xac\xc3\xa9"), 7);
+	ck_assert_str_eq(buf, "ab\xe2\x82\xac");
+	/* 4 fit: the 3-byte character would be cut, so it goes whole */
+	ck_assert_uint_eq(ap_text_copy(buf, 5, "ab\xe2\x82\xac"), 5);
+	ck_assert_str_eq(buf, "ab");
+	ck_assert_uint_eq(ap_text_copy(buf, sizeof buf, "plain"), 5);
+	ck_assert_str_eq(buf, "plain");
+	ck_assert_uint_eq(ap_text_copy(buf, 1, "x"), 1);
+	ck_assert_str_eq(buf, "");
+}
+END_TEST
+
+START_TEST(test_text_duration)
+{
+	char buf[64];
+
+	ap_text_duration(buf, sizeof buf, NAN);
+	ck_assert_str_eq(buf, "unknown");
+	ap_text_duration(buf, sizeof buf, INFINITY);
+	ck_assert_str_eq(buf, "more than 10 years");
+	ap_text_duration(buf, sizeof buf, 1e300);
+	ck_assert_str_eq(buf, "more than 10 years");
+	ap_text_duration(buf, sizeof buf, 3.2e8); /* 10.1 years */
+	ck_assert_str_eq(buf, "more than 10 years");
+	ap_text_duration(buf, sizeof buf, -INFINITY);
+	ck_assert_str_eq(buf, "0 ms");
+	ap_text_duration(buf, sizeof buf, 0.84);
+	ck_assert_str_eq(buf, "840 ms");
+	ap_text_duration(buf, sizeof buf, 125);
+	ck_assert_str_eq(buf, "2 min 5 s");
+	ap_text_duration(buf, sizeof buf, 3.1e8); /* 86111 h 6 min 40 s: below 10 years */
+	ck_assert_str_eq(buf, "86111 h 6 min");
+}
+END_TEST
+
+START_TEST(test_csv_text_errors)
+{
+	expect_load_error("tests/fixtures/bad-utf8.csv", "bad-utf8.csv:2:", "invalid UTF-8: byte 0xb3 in column 28");
+	expect_load_error("tests/fixtures/nul.csv", "nul.csv:3:", "NUL byte in column 6");
+	expect_load_error("tests/fixtures", "fixtures:", "not a regular file (a folder)");
+}
+END_TEST
+
 static Suite *table_suite(void)
 {
 	Suite *s = suite_create("table");
@@ -171,6 +266,11 @@ static Suite *table_suite(void)
 	tcase_add_test(limits, test_clamping);
 	tcase_add_test(limits, test_rejects_non_increasing);
 	tcase_add_test(limits, test_csv_errors);
+	tcase_add_test(limits, test_csv_text_errors);
+	tcase_add_test(limits, test_text_read_refuses_non_files);
+	tcase_add_test(limits, test_text_utf8);
+	tcase_add_test(limits, test_text_copy_cuts_at_characters);
+	tcase_add_test(limits, test_text_duration);
 	suite_add_tcase(s, core);
 	suite_add_tcase(s, limits);
 	return s;

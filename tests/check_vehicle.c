@@ -250,6 +250,100 @@ START_TEST(test_file_errors)
 }
 END_TEST
 
+/* A motor with every required key, in kg, from 'loaded', 'prop' and 'burnout'. */
+static enum ap_status motor_with(struct ap_motor *m, const char *loaded, const char *prop, const char *burnout,
+                                 struct ap_diag *d)
+{
+	ap_motor_init(m, "test");
+	ck_assert_int_eq(ap_motor_set_key(m, "burn_time_s", "10", d), AP_OK);
+	ck_assert_int_eq(ap_motor_set_key(m, "avg_thrust_n", "1000", d), AP_OK);
+	ck_assert_int_eq(ap_motor_set_key(m, "diameter_m", "1", d), AP_OK);
+	ck_assert_int_eq(ap_motor_set_key(m, "loaded_kg", loaded, d), AP_OK);
+	ck_assert_int_eq(ap_motor_set_key(m, "propellant_kg", prop, d), AP_OK);
+	ck_assert_int_eq(ap_motor_set_key(m, "burnout_kg", burnout, d), AP_OK);
+	return ap_motor_check(m, d);
+}
+
+START_TEST(test_motor_mass_sum)
+{
+	struct ap_motor m;
+	struct ap_diag d;
+
+	/* 80 + 30 = 110 kg > 100 kg */
+	ck_assert_int_eq(motor_with(&m, "100", "80", "30", &d), AP_EINVAL);
+	ck_assert_msg(strstr(d.msg, "motor 'test': propellant 80 kg plus burnout mass 30 kg is 110 kg, more than the "
+	                     "loaded mass 100 kg"), "%s", d.msg);
+	/* the allowance is 0.1 % of the loaded mass (100.1 kg): 100.09 kg passes, 100.2 kg does not */
+	ck_assert_int_eq(motor_with(&m, "100", "80", "20.09", &d), AP_OK);
+	ck_assert_int_eq(motor_with(&m, "100", "80", "20.2", &d), AP_EINVAL);
+	ck_assert_int_eq(motor_with(&m, "100", "80", "20", &d), AP_OK);
+}
+END_TEST
+
+START_TEST(test_motor_quantity_twice_names_lines)
+{
+	struct ap_motor m;
+	struct ap_diag d;
+
+	ap_motor_init(&m, "x");
+	ck_assert_int_eq(ap_motor_set_key_at(&m, "avg_thrust_lbf", "1", 7, &d), AP_OK);
+	ck_assert_int_eq(ap_motor_set_key_at(&m, "avg_thrust_n", "1", 9, &d), AP_EINVAL);
+	ck_assert_str_eq(d.msg, "motor quantity 'avg_thrust' given twice, as 'avg_thrust_n' (first at line 7)");
+	ck_assert_int_eq(ap_motor_set_key_at(&m, "name", "a", 3, &d), AP_OK);
+	ck_assert_int_eq(ap_motor_set_key_at(&m, "name", "b", 4, &d), AP_EINVAL);
+	ck_assert_str_eq(d.msg, "key 'name' given twice (first at line 3)");
+}
+END_TEST
+
+START_TEST(test_repeats_and_text_errors)
+{
+	expect_error("tests/fixtures/dup-key.ini", "dup-key.ini:6:", "key 'payload_kg' given twice in [vehicle] (first at line 4)");
+	expect_error("tests/fixtures/dup-section.ini", "dup-section.ini:9:", "section [stage 1] given twice (first at line 6)");
+	expect_error("tests/fixtures/dup-units.ini", "dup-units.ini:5:", "the payload is given twice, as 'payload_lbm' (first at line 4)");
+	expect_error("tests/fixtures/dup-motor-key.ini", "dup-motor-key.ini:14:", "key 'burn_time_S' given twice in [motor m]");
+	expect_error("tests/fixtures/indented.ini", "indented.ini:5:", "indented line");
+	expect_error("tests/fixtures/long-line.ini", "long-line.ini:3:", "line of 300 bytes is longer than the 198");
+	expect_error("tests/fixtures/bad-utf8.ini", "bad-utf8.ini:3:", "invalid UTF-8: byte 0xe9 in column 11");
+	expect_error("tests/fixtures/heavy-motor.ini", "heavy-motor.ini:6:", "propellant 80 kg plus burnout mass 30 kg is 110 kg");
+	expect_error("tests/fixtures/atmos-escape.ini", "atmos-escape.ini:4:", "leaves the vehicle file's folder");
+	expect_error("tests/fixtures/atmos-absolute.ini", "atmos-absolute.ini:4:", "is an absolute path");
+	expect_error("tests/fixtures/aero-escape.ini", "aero-escape.ini:4:", "leaves the vehicle file's folder");
+	expect_error("tests/fixtures", "fixtures:", "not a regular file (a folder)");
+}
+END_TEST
+
+START_TEST(test_names_cut_at_characters)
+{
+	struct ap_vehicle v;
+
+	/* 126 letters and two 3-byte arrows: the first arrow would end at byte 129 > 127 */
+	load(&v, "tests/fixtures/long-name.ini");
+	ck_assert_uint_eq(strlen(v.name), 126);
+	ck_assert(v.name[125] == 'n');
+	load(&v, "tests/fixtures/rounded-motor.ini"); /* 80 + 20.05 kg within 0.1 % of 100 kg */
+	tu_assert_rel(v.stage[0].motor.m_burnout, 20.05, 0);
+}
+END_TEST
+
+START_TEST(test_table_paths)
+{
+	struct ap_vehicle v;
+	struct ap_diag d;
+	char path[256];
+
+	load(&v, "tests/fixtures/local-tables.ini");
+	ck_assert_str_eq(v.atmosphere, "./const-atmos.csv");
+	ck_assert_int_eq(ap_vehicle_table_path(path, sizeof path, "dir/v.ini", "DATA", "atmosphere", v.atmosphere, &d),
+	                 AP_OK);
+	ck_assert_str_eq(path, "dir/./const-atmos.csv");
+	ck_assert_int_eq(ap_vehicle_table_path(path, sizeof path, "v.ini", "DATA", "atmosphere", "t/x.csv", &d), AP_OK);
+	ck_assert_str_eq(path, "t/x.csv");
+	ck_assert_int_eq(ap_vehicle_table_path(path, sizeof path, "dir/v.ini", "DATA", "aero", "v2", &d), AP_OK);
+	ck_assert_str_eq(path, "DATA/aero/v2.csv");
+	ck_assert_int_eq(ap_vehicle_table_path(path, 8, "dir/v.ini", "DATA", "aero", "v2", &d), AP_EDATA);
+}
+END_TEST
+
 static Suite *vehicle_suite(void)
 {
 	Suite *s = suite_create("vehicle");
@@ -265,6 +359,11 @@ static Suite *vehicle_suite(void)
 	tcase_add_test(core, test_motor_names);
 	tcase_add_test(limits, test_set_mr_errors);
 	tcase_add_test(limits, test_file_errors);
+	tcase_add_test(limits, test_motor_mass_sum);
+	tcase_add_test(limits, test_motor_quantity_twice_names_lines);
+	tcase_add_test(limits, test_repeats_and_text_errors);
+	tcase_add_test(limits, test_names_cut_at_characters);
+	tcase_add_test(limits, test_table_paths);
 	suite_add_tcase(s, core);
 	suite_add_tcase(s, limits);
 	return s;
