@@ -217,8 +217,11 @@ line=$(grep -n '^avg_thrust_lbf' "$SCRATCH/data/motors/orion-38.ini" | cut -d: -
 bad "catalog motor quantity in two units" "motor quantity 'avg_thrust' given twice, as 'avg_thrust_kN' (first at line $line)" \
 	"$APOGEE" fly --csv "$K" --data-dir "$SCRATCH/data"
 rm "$SCRATCH/data/motors/orion-38.ini"
+# a catalog file whose name is not UTF-8 is no motor: it is not listed among the known ones
+cp "$top_srcdir/data/motors/orion-38.ini" "$SCRATCH/data/motors/orion-$(printf '\377').ini"
 bad "no catalog motor" "no motor 'orion-38': $SCRATCH/data/motors/orion-38.ini does not exist" \
 	"$APOGEE" motors --data-dir "$SCRATCH/data"
+grep -q "$(printf '\377')" "$SCRATCH/err" && fail "a motor file name that is not UTF-8 was listed"
 
 # --- output that cannot be written: status 1, and nothing lost
 if [ -w /dev/full ]; then

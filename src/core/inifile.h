@@ -12,7 +12,12 @@ typedef enum ap_status (*ap_ini_handler)(void *user, const char *section, const 
 
 /* Parse 'path'. Returns AP_OK, the handler's status, or AP_EDATA for a file that cannot
  * be opened or a line that is neither "key = value", "[section]" nor a comment.
- * Every message carries "path:line: ". */
+ * The file must be a regular file of at most AP_TEXT_MAX_FILE bytes of UTF-8 text (see
+ * text.h). What inih would take silently is AP_EDATA too: a section or a key given twice
+ * in one section (keys compared without case; both lines named), an indented line after
+ * a key (inih's continuation line), a line longer than inih's buffer (198 bytes in
+ * Debian's build) and a section name longer than 49 bytes (inih would cut it).
+ * Every message carries "path:line: " (or "path: " for the file as a whole). */
 enum ap_status ap_ini_parse(const char *path, ap_ini_handler handler, void *user,
                             struct ap_diag *diag);
 
