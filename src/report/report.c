@@ -5,6 +5,7 @@
 #include <config.h>
 
 #include "report.h"
+#include "atomic.h"
 #include "export.h"
 #include "figures.h"
 #include "report_html.h"
@@ -189,11 +190,14 @@ static enum ap_status move_into_place(const char *tmp, const char *dir, struct a
 	return AP_OK; /* the folder is new: nothing to clean up */
 }
 
+/* A temporary folder beside 'dir' named .NAME.tmp-PID-XXXXXX, after removing the ones a
+ * killed run left (their PID is gone). It gets the mode of the report it replaces. */
 static enum ap_status make_tmp(const char *dir, char *tmp, size_t size, struct ap_diag *diag)
 {
-	char parent[4096];
+	char parent[4096], prefix[4096];
 	const char *slash = strrchr(dir, '/');
 	const char *base = slash ? slash + 1 : dir;
+	struct stat old;
 	enum ap_status st;
 
 	if (!*base || strcmp(base, ".") == 0 || strcmp(base, "..") == 0)
@@ -203,14 +207,16 @@ static enum ap_status make_tmp(const char *dir, char *tmp, size_t size, struct a
 		snprintf(parent, sizeof parent, "/");
 	if ((st = ap_report_mkdir_p(parent, diag)) != AP_OK)
 		return st;
-	snprintf(tmp, size, "%s/.%s.tmp-XXXXXX", parent, base);
+	snprintf(prefix, sizeof prefix, ".%s", base);
+	ap_atomic_remove_stale(parent, prefix);
+	snprintf(tmp, size, "%s/.%s.tmp-%ld-XXXXXX", parent, base, (long)getpid());
 	if (!mkdtemp(tmp)) {
 		int err = errno;
 
 		tmp[0] = '\0';
 		return ap_diag_set(diag, AP_EIO, "%s: cannot create a folder there: %s", parent, strerror(err));
 	}
-	chmod(tmp, 0755);
+	chmod(tmp, stat(dir, &old) == 0 && S_ISDIR(old.st_mode) ? old.st_mode & 07777 : 0755);
 	return AP_OK;
 }
 
@@ -264,7 +270,7 @@ enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_repo
                                size_t isize, struct ap_diag *diag)
 {
 	struct ap_figure *fig = calloc(AP_FIGURES_MAX, sizeof *fig);
-	char tmp[4200] = "";
+	char tmp[4200] = "", target[4096];
 	size_t nfig = 0, i;
 	enum ap_status st;
 
@@ -275,13 +281,15 @@ enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_repo
 		st = AP_ENOMEM;
 		goto out;
 	}
-	if ((st = make_tmp(o->out_dir, tmp, sizeof tmp, diag)) != AP_OK)
+	/* -o through a symbolic link replaces the folder it leads to; the link stays */
+	if ((st = ap_atomic_resolve(o->out_dir, target, sizeof target, diag)) != AP_OK ||
+	    (st = make_tmp(target, tmp, sizeof tmp, diag)) != AP_OK)
 		goto out;
 	st = write_all(c, o, tmp, fig, nfig, diag);
 	if (st == AP_OK && cancelled(o))
-		st = ap_diag_set(diag, AP_EIO, "interrupted: %s left as it was", o->out_dir);
+		st = ap_diag_set(diag, AP_ECANCEL, "interrupted: %s left as it was", o->out_dir);
 	if (st == AP_OK)
-		st = move_into_place(tmp, o->out_dir, diag);
+		st = move_into_place(tmp, target, diag);
 	if (st == AP_OK)
 		snprintf(index, isize, "%s/index.html", o->out_dir);
 out:

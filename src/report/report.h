@@ -24,7 +24,10 @@ struct ap_report_opts {
 };
 
 /* Write the report of 'c'. On success 'index' (size 'isize') holds the path of the new
- * index.html. On failure nothing replaces the previous report; AP_EIO names the file. */
+ * index.html. On failure nothing replaces the previous report; AP_EIO names the file,
+ * AP_ECANCEL says '*cancel' was set. An 'out_dir' that is a symbolic link is followed:
+ * the folder it leads to is replaced and the link stays. The temporary folder beside it
+ * is .NAME.tmp-PID-XXXXXX; those of runs that were killed are removed first. */
 enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_report_opts *o, char *index,
                                size_t isize, struct ap_diag *diag);
 
