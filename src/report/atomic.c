@@ -197,7 +197,7 @@ enum ap_status ap_atomic_open(struct ap_atomic_file *a, const char *path, struct
 		return open_direct(a, fd, diag);
 	exists = stat(a->path, &st) == 0;
 	if (!exists && errno != ENOENT)
-		return ap_diag_set(diag, AP_EIO, "%s: %s", path, strerror(errno));
+		return ap_diag_set(diag, AP_EIO, "%s: cannot create: %s", path, strerror(errno));
 	if (exists && S_ISDIR(st.st_mode))
 		return ap_diag_set(diag, AP_EIO, "%s: is a folder", path);
 	if (exists && !S_ISREG(st.st_mode))
@@ -214,7 +214,7 @@ enum ap_status ap_atomic_open(struct ap_atomic_file *a, const char *path, struct
 	if (fd < 0) {
 		err = errno;
 		a->tmp[0] = '\0';
-		return ap_diag_set(diag, AP_EIO, "%s: cannot create a file beside it: %s", path, strerror(err));
+		return ap_diag_set(diag, AP_EIO, "%s: cannot create: %s", path, strerror(err));
 	}
 	copy_attributes(fd, exists ? &st : NULL);
 	a->copy_in = exists && st.st_nlink > 1;
