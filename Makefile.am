@@ -121,6 +121,7 @@ SHELL_TESTS = \
 	tests/cli-commands.sh \
 	tests/cli-errors.sh \
 	tests/cli-options.sh \
+	tests/cli-outputs.sh \
 	tests/report.sh \
 	tests/report-methods.sh \
 	tests/report-layout.sh \

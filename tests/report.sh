@@ -92,21 +92,25 @@ for delay in 0.2 0.6 0.9 1.1; do
 	wait "$pid" 2>/dev/null
 	diff -r "$SCRATCH/first" "$OUT" >/dev/null || fail "a run killed after $delay s changed the report"
 done
-rm -rf "$SCRATCH"/.paper.tmp-* # what SIGKILL leaves: a hidden temporary folder, never the report
+# what SIGKILL may leave (once the studies are done): hidden temporary folders named with
+# the dead process's PID, never the report; the next run of this target removes them
+ls -a "$SCRATCH" | grep '\.tmp-' | grep -qv '^\.paper\.tmp-[0-9]*-......$' &&
+	fail "SIGKILL left a temporary folder without its PID: $(ls -a "$SCRATCH" | grep '\.tmp-')"
 
-# SIGTERM: the run stops, says so, and cleans up after itself
+# SIGTERM 0.3 s in (the handlers are installed before anything else): the run stops, says
+# so, ends by the signal (143), cleans up after itself and the killed runs' folders
 "$APOGEE" report -o "$OUT" --quiet >/dev/null 2>"$SCRATCH/err" &
 pid=$!
 sleep 0.3
 kill -TERM "$pid"
 wait "$pid"
 status=$?
-[ "$status" -eq 1 ] || [ "$status" -eq 0 ] || fail "SIGTERM: exit status $status"
-if [ "$status" -eq 1 ]; then
-	grep -q "interrupted" "$SCRATCH/err" || fail "SIGTERM: no message: $(cat "$SCRATCH/err")"
-	diff -r "$SCRATCH/first" "$OUT" >/dev/null || fail "an interrupted run changed the report"
-fi
-ls -a "$SCRATCH" | grep -q '\.tmp-' && fail "SIGTERM left a temporary folder"
+[ "$status" -eq 143 ] || fail "SIGTERM: exit status $status, expected 143"
+grep -q "interrupted: .* left as it was" "$SCRATCH/err" || fail "SIGTERM: no message: $(cat "$SCRATCH/err")"
+diff -r "$SCRATCH/first" "$OUT" >/dev/null || fail "an interrupted run changed the report"
+ls -a "$SCRATCH" | grep -q "\.tmp-$pid-" && fail "SIGTERM left its temporary folder"
+expect 0 "" "$APOGEE" report "$FIX/small-report.ini" -o "$OUT" --quiet
+ls -a "$SCRATCH" | grep -q '\.tmp-' && fail "the next run left the killed runs' folders: $(ls -a "$SCRATCH" | grep '\.tmp-')"
 
 # an unwritable destination: status 1, a message, the previous contents intact
 touch "$SCRATCH/a-file"

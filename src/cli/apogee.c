@@ -42,6 +42,7 @@ int main(int argc, char **argv)
 {
 	size_t i;
 
+	cli_signals_install(); /* first: a signal in the first milliseconds is handled too */
 	if (argc < 2) {
 		fputs("apogee: missing command (motors, fly, sweep, converge, interactive, report)\n", stderr);
 		return usage(EXIT_USAGE);
@@ -55,7 +56,7 @@ int main(int argc, char **argv)
 	for (i = 0; i < NCOMMANDS; i++)
 		if (strcmp(argv[1], commands[i].name) == 0) {
 			cli_command = commands[i].name;
-			return commands[i].run(argc - 1, argv + 1);
+			return cli_signals_exit(commands[i].run(argc - 1, argv + 1));
 		}
 	fprintf(stderr, "apogee: unknown command '%s' (expected motors, fly, sweep, converge, interactive or report)\n",
 	        argv[1]);

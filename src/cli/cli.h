@@ -5,6 +5,7 @@
 #define AP_CLI_H
 
 #include <getopt.h>
+#include <signal.h>
 #include <stdio.h>
 
 #include "atmos.h"
@@ -140,13 +141,33 @@ const char *cli_share_dir(void);
 void cli_print_flight(FILE *f, const char *title, const struct ap_vehicle *v,
                       const struct ap_flight_opts *o, const struct ap_flight_result *r);
 
-/* Write 'fn' output into 'path' atomically; prints the error and returns EXIT_FAIL if the
- * file cannot be written (the previous file, if any, stays). */
+/* Write 'fn' output into 'path' atomically (atomic.h: links followed, mode and owner
+ * kept, hard links kept, devices, FIFOs and "-" written directly); prints the error and
+ * returns EXIT_FAIL if the file cannot be written (the previous file, if any, stays).
+ * A signal while it writes removes the temporary file and stops the program. */
 typedef void (*cli_writer)(FILE *f, const void *arg);
 int cli_write_file(const char *path, cli_writer fn, const void *arg);
 
 /* Flush stdout and report a write error (e.g. /dev/full): EXIT_FAIL, else 'status'. */
 int cli_finish_stdout(int status);
+
+/* Signals. SIGINT, SIGTERM and SIGHUP either stop the program at once (removing the
+ * temporary file cli_write_file is writing) or, while the running code checks the flag
+ * (cli_signals_poll(1): flights, studies, the report), set 'cli_cancel' to the signal's
+ * number so that the work stops, cleans up, and the program ends by that signal (exit
+ * status 128 + N: 130 for SIGINT, 143 for SIGTERM). A second signal always stops at once.
+ * Signals ignored when the program started (a background job of a script) stay ignored. */
+extern volatile sig_atomic_t cli_cancel;
+
+/* Install the handlers; main calls it before anything else. */
+void cli_signals_install(void);
+
+/* 'on': the code about to run checks 'cli_cancel' (give it opts.cancel = &cli_cancel).
+ * Off: signals stop the program at once; if one came meanwhile, say so and stop now. */
+void cli_signals_poll(int on);
+
+/* What main returns: 'status', unless a signal asked to stop: then end by that signal. */
+int cli_signals_exit(int status);
 
 /* A progress bar on stderr when it is a terminal (ap_progress_fn compatible). */
 struct cli_progress {

@@ -82,6 +82,7 @@ int cmd_converge(int argc, char **argv)
 	struct ap_diag d;
 	const char *csv = NULL;
 	size_t n = 0, i;
+	enum ap_status cs;
 	int opt, json = 0, st, k, have_list = 0;
 
 	cli_common_init(&c);
@@ -127,7 +128,10 @@ int cmd_converge(int argc, char **argv)
 	}
 	if ((st = cli_model_load(&m, &c)) != EXIT_OK)
 		return st;
-	if (ap_converge_run(&m.vehicle, &m.atm, &m.aero, &c.opts, dts, n, pts, &d) != AP_OK) {
+	cli_signals_poll(1);
+	cs = ap_converge_run(&m.vehicle, &m.atm, &m.aero, &c.opts, dts, n, pts, &d);
+	cli_signals_poll(0); /* after a signal: "interrupted", and the program ends by it */
+	if (cs != AP_OK) {
 		cli_error("%s", d.msg);
 		st = EXIT_FAIL;
 	} else {

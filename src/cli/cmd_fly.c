@@ -45,6 +45,7 @@ int cmd_fly(int argc, char **argv)
 	struct ap_diag d;
 	const char *csv = NULL;
 	double sample = 0.1;
+	enum ap_status fs;
 	int opt, json = 0, st, handled;
 
 	cli_common_init(&c);
@@ -72,7 +73,10 @@ int cmd_fly(int argc, char **argv)
 		return st;
 	c.opts.trace_interval = sample;
 	ap_trace_init(&trace);
-	if (ap_flight_run(&m.vehicle, &m.atm, &m.aero, &c.opts, &r, csv ? &trace : NULL, &d) != AP_OK) {
+	cli_signals_poll(1);
+	fs = ap_flight_run(&m.vehicle, &m.atm, &m.aero, &c.opts, &r, csv ? &trace : NULL, &d);
+	cli_signals_poll(0); /* after a signal: "interrupted", and the program ends by it */
+	if (fs != AP_OK) {
 		cli_error("%s", d.msg);
 		st = EXIT_FAIL;
 		goto out;

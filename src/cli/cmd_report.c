@@ -9,18 +9,9 @@
 #include <dirent.h>
 #include <limits.h>
 #include <math.h>
-#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
-
-static volatile sig_atomic_t interrupted;
-
-static void on_signal(int sig)
-{
-	(void)sig;
-	interrupted = 1;
-}
 
 static int usage(void)
 {
@@ -294,6 +285,13 @@ static void print_written(const char *out, double seconds)
 	fprintf(stderr, "apogee: wrote %s/ (%s) in %s\n", dir, top, when);
 }
 
+/* A signal stopped the run: say so (main then ends the program by the signal). */
+static int interrupted(const char *out)
+{
+	cli_error("interrupted: %s left as it was", out);
+	return EXIT_FAIL;
+}
+
 static int run(const struct run_args *a)
 {
 	static struct ap_campaign camp;
@@ -309,6 +307,9 @@ static int run(const struct run_args *a)
 	char path[4300], reports[4200], out[4300], tdir[4300], cmd[8192], software[64], index[4400], vehicle[8400];
 	int st;
 
+	/* the studies and the writer check the flag: a signal stops them, the temporary folder
+	 * is removed, the previous report stays, and main ends the program by the signal */
+	cli_signals_poll(1);
 	snprintf(reports, sizeof reports, "%s/reports", cli_share_dir());
 	cli_named_file(path, sizeof path, reports, a->def_arg ? a->def_arg : "paper");
 	if (ap_campaign_def_load(&def, path, &d) != AP_OK) {
@@ -316,6 +317,10 @@ static int run(const struct run_args *a)
 		return EXIT_USAGE;
 	}
 	apply_overrides(a, &def);
+	def.opts.cancel = &cli_cancel;
+	snprintf(out, sizeof out, "%s", a->out ? a->out : "");
+	if (!a->out)
+		snprintf(out, sizeof out, "reports/out/%s", def.name);
 	cli_common_init(&c);
 	vehicle_path(vehicle, sizeof vehicle, a, &def);
 	c.vehicle = vehicle;
@@ -331,28 +336,25 @@ static int run(const struct run_args *a)
 	if (def.verify && (st = verification_atmospheres(&m, &vtable, &vus, &atms)) != EXIT_OK)
 		goto out;
 	cli_progress_init(&prog, a->quiet);
-	signal(SIGINT, on_signal);
-	signal(SIGTERM, on_signal);
 	if (ap_campaign_run(&camp, &def, &m.vehicle, &m.atm, &m.aero, a->threads, cli_progress_cb, &prog, &d) != AP_OK) {
 		cli_progress_end(&prog);
-		cli_error("%s: %s", def.path, d.msg);
-		st = EXIT_USAGE;
+		st = cli_cancel ? interrupted(out) : (cli_error("%s: %s", def.path, d.msg), EXIT_USAGE);
 		goto out;
 	}
 	cli_progress_end(&prog);
 	if (def.verify && ap_campaign_verify(&camp, &def, &atms, &m.atm, &m.aero, &d) != AP_OK) {
-		cli_error("%s: verification: %s", def.path, d.msg);
-		st = EXIT_FAIL;
+		st = cli_cancel ? interrupted(out) : (cli_error("%s: verification: %s", def.path, d.msg), EXIT_FAIL);
 		goto out;
 	}
-	snprintf(out, sizeof out, "%s", a->out ? a->out : "");
-	if (!a->out)
-		snprintf(out, sizeof out, "reports/out/%s", def.name);
+	if (cli_cancel) { /* a signal after the studies' last check */
+		st = interrupted(out);
+		goto out;
+	}
 	snprintf(tdir, sizeof tdir, "%s/templates", cli_share_dir());
 	snprintf(software, sizeof software, "apogee %s", PACKAGE_VERSION);
 	command_text(cmd, sizeof cmd, a);
 	o = (struct ap_report_opts){ out, tdir, a->pdf, a->svg, a->self_contained, 2.0, software, cmd, &def,
-	                             def.reference[0] ? &ref : NULL, &interrupted };
+	                             def.reference[0] ? &ref : NULL, &cli_cancel };
 	if (ap_report_write(&camp, &o, index, sizeof index, &d) != AP_OK) {
 		cli_error("%s", d.msg);
 		st = EXIT_FAIL;

@@ -110,10 +110,14 @@ int cli_run_sweep(struct cli_model *m, const struct cli_common *c, const struct 
 	struct ap_sweep s;
 	struct ap_diag d;
 	size_t total = ap_sweep_count(ranges, m->vehicle.nstages);
-	double estimate = cli_sweep_estimate(m, c, ranges, a->threads);
+	enum ap_status ss;
+	double estimate;
 	char buf[64];
 	int st;
 
+	cli_signals_poll(1); /* the flights check c->opts.cancel */
+	estimate = cli_sweep_estimate(m, c, ranges, a->threads);
+	cli_signals_poll(0);
 	if (a->preamble) {
 		cli_format_duration(buf, sizeof buf, estimate);
 		fprintf(stderr, "Number of flights: %zu\nEstimated run time: %s (%u thread%s)\n", total,
@@ -122,13 +126,14 @@ int cli_run_sweep(struct cli_model *m, const struct cli_common *c, const struct 
 	if (!confirm(estimate, a->assume_yes))
 		return EXIT_USAGE;
 	cli_progress_init(&prog, !a->progress);
-	if (ap_sweep_run(&m->vehicle, &m->atm, &m->aero, &c->opts, ranges, a->threads, cli_progress_cb, &prog,
-	                 &s, &d) != AP_OK) {
-		cli_progress_end(&prog);
+	cli_signals_poll(1);
+	ss = ap_sweep_run(&m->vehicle, &m->atm, &m->aero, &c->opts, ranges, a->threads, cli_progress_cb, &prog, &s, &d);
+	cli_progress_end(&prog);
+	cli_signals_poll(0); /* after a signal: "interrupted", and the program ends by it */
+	if (ss != AP_OK) {
 		cli_error("%s", d.msg);
 		return EXIT_FAIL;
 	}
-	cli_progress_end(&prog);
 	if (a->timing) {
 		cli_format_duration(buf, sizeof buf, cli_now() - prog.t_start);
 		fprintf(stderr, "Execution time: %s\n", buf);

@@ -8,6 +8,7 @@
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -111,6 +112,7 @@ void cli_common_init(struct cli_common *c)
 	memset(c, 0, sizeof *c);
 	c->payload = NAN;
 	ap_flight_opts_default(&c->opts);
+	c->opts.cancel = &cli_cancel;
 }
 
 int cli_common_option(struct cli_common *c, int opt, const char *arg)
@@ -422,21 +424,114 @@ void cli_print_flight(FILE *f, const char *title, const struct ap_vehicle *v,
 		        o->gravity == AP_GRAVITY_UNIFORM ? ", uniform gravity" : "");
 }
 
+/* --- signals ------------------------------------------------------------------------ */
+
+static const int stop_signals[] = { SIGINT, SIGTERM, SIGHUP };
+volatile sig_atomic_t cli_cancel;
+static volatile sig_atomic_t polling;     /* the running code checks cli_cancel */
+static volatile sig_atomic_t guard_armed; /* guard_path is a temporary file to remove */
+static char guard_path[4096];
+
+/* End the process by 'sig' (so a calling shell sees it, and stops its loop too), after
+ * removing the guarded temporary file. Async-signal-safe. */
+static void die_by(int sig)
+{
+	struct sigaction sa;
+	sigset_t set;
+
+	if (guard_armed)
+		unlink(guard_path);
+	sa.sa_handler = SIG_DFL;
+	sa.sa_flags = 0;
+	sigemptyset(&sa.sa_mask);
+	sigaction(sig, &sa, NULL);
+	sigemptyset(&set);
+	sigaddset(&set, sig);
+	sigprocmask(SIG_UNBLOCK, &set, NULL);
+	raise(sig);
+	_exit(128 + sig);
+}
+
+static void on_signal(int sig)
+{
+	if (!polling || cli_cancel)
+		die_by(sig); /* nothing checks the flag now, or a second signal: stop at once */
+	cli_cancel = sig;
+}
+
+void cli_signals_install(void)
+{
+	struct sigaction sa, old;
+	size_t i;
+
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = on_signal;
+	sigemptyset(&sa.sa_mask);
+	for (i = 0; i < sizeof stop_signals / sizeof stop_signals[0]; i++)
+		sigaddset(&sa.sa_mask, stop_signals[i]);
+	for (i = 0; i < sizeof stop_signals / sizeof stop_signals[0]; i++)
+		if (sigaction(stop_signals[i], NULL, &old) == 0 && old.sa_handler != SIG_IGN)
+			sigaction(stop_signals[i], &sa, NULL);
+}
+
+void cli_signals_poll(int on)
+{
+	polling = on;
+	if (!on && cli_cancel) {
+		fputs("apogee: interrupted\n", stderr);
+		die_by(cli_cancel);
+	}
+}
+
+int cli_signals_exit(int status)
+{
+	if (cli_cancel)
+		die_by(cli_cancel);
+	return status;
+}
+
+/* Block (or with 'old', restore) the stop signals around a step that must not be cut. */
+static void block_signals(sigset_t *old)
+{
+	sigset_t set;
+	size_t i;
+
+	sigemptyset(&set);
+	for (i = 0; i < sizeof stop_signals / sizeof stop_signals[0]; i++)
+		sigaddset(&set, stop_signals[i]);
+	sigprocmask(SIG_BLOCK, &set, old);
+}
+
 int cli_write_file(const char *path, cli_writer fn, const void *arg)
 {
 	struct ap_atomic_file a;
 	struct ap_diag d;
+	sigset_t old;
+	int was_polling = polling, st = EXIT_OK;
 
+	cli_signals_poll(0); /* a signal while writing removes the temporary file and stops */
+	block_signals(&old);
 	if (ap_atomic_open(&a, path, &d) != AP_OK) {
+		sigprocmask(SIG_SETMASK, &old, NULL);
 		cli_error("%s", d.msg);
 		return EXIT_FAIL;
 	}
+	if (a.tmp[0]) {
+		snprintf(guard_path, sizeof guard_path, "%s", a.tmp);
+		guard_armed = 1;
+	}
+	sigprocmask(SIG_SETMASK, &old, NULL);
 	fn(a.f, arg);
-	if (ap_atomic_commit(&a, &d) != AP_OK) {
+	/* the rename, or the copy into a hard-linked file, is not cut short */
+	block_signals(&old);
+	if (ap_atomic_commit(&a, &d) != AP_OK)
+		st = EXIT_FAIL;
+	guard_armed = 0;
+	sigprocmask(SIG_SETMASK, &old, NULL);
+	if (st != EXIT_OK)
 		cli_error("%s", d.msg);
-		return EXIT_FAIL;
-	}
-	return EXIT_OK;
+	polling = was_polling;
+	return st;
 }
 
 int cli_finish_stdout(int status)
