@@ -145,11 +145,12 @@ static enum ap_status write_figures(const struct ap_figure *fig, size_t nfig, co
 		snprintf(path, sizeof path, "%s/figures/%s.png", tmp, fig[i].id);
 		if ((st = ap_figure_write_png(&fig[i], path, o->png_scale, &meta, diag)) != AP_OK)
 			return st;
+		/* a figure's three files take up to half a second: check between them too */
 		snprintf(path, sizeof path, "%s/figures/%s.pdf", tmp, fig[i].id);
-		if (o->pdf && (st = ap_figure_write_pdf(&fig[i], path, &meta, diag)) != AP_OK)
+		if (o->pdf && !cancelled(o) && (st = ap_figure_write_pdf(&fig[i], path, &meta, diag)) != AP_OK)
 			return st;
 		snprintf(path, sizeof path, "%s/figures/%s.svg", tmp, fig[i].id);
-		if (o->svg && (st = ap_figure_write_svg(&fig[i], path, &meta, diag)) != AP_OK)
+		if (o->svg && !cancelled(o) && (st = ap_figure_write_svg(&fig[i], path, &meta, diag)) != AP_OK)
 			return st;
 	}
 	return AP_OK;
