@@ -175,4 +175,39 @@ prompt "sweep, SIGINT 0.3 s in" 130 SIGINT 0.3 $APOGEE sweep --mr1 half:max:0.5 
 prompt "converge, SIGINT 0.3 s in" 130 SIGINT 0.3 $APOGEE converge --dt 0.0002,0.0001
 prompt "fly, SIGTERM 0.3 s in" 143 SIGTERM 0.3 $APOGEE fly --dt 0.0001
 
+# a second signal stops at once, whatever the running code checks: a sweep of 4484
+# flights (about 30 s), SIGINT at 0.3 s and again at 0.6 s; and a SIGINT ignored when the
+# program starts (a script's background job) stays ignored, SIGTERM still works
+python3 - $APOGEE <<'PY' || fail "a second SIGINT, or an ignored SIGINT"
+import signal, subprocess, sys, time
+def start(ignore_int):
+    def pre():
+        signal.signal(signal.SIGINT, signal.SIG_IGN if ignore_int else signal.SIG_DFL)
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    return subprocess.Popen([sys.argv[1], "sweep", "--mr1", "half:max:0.1", "--mr2", "half:max:0.1",
+                             "--quiet", "--yes", "--threads", "1"], stdout=subprocess.DEVNULL, preexec_fn=pre)
+ok = True
+p = start(False)
+time.sleep(0.3); p.send_signal(signal.SIGINT)
+time.sleep(0.3); t0 = time.monotonic(); p.send_signal(signal.SIGINT)
+try:
+    rc = p.wait(timeout=10)
+except subprocess.TimeoutExpired:
+    p.kill(); rc = p.wait()
+print("sweep, SIGINT twice: status %d, exit %.3f s after the second" % (128 - rc if rc < 0 else rc, time.monotonic() - t0))
+ok &= rc == -signal.SIGINT and time.monotonic() - t0 < 2
+p = start(True)
+time.sleep(0.3); p.send_signal(signal.SIGINT); time.sleep(0.5)
+ok &= p.poll() is None
+p.send_signal(signal.SIGTERM)
+time.sleep(0.3); p.send_signal(signal.SIGTERM)  # (once the studies check the flag, the first stops it)
+try:
+    rc = p.wait(timeout=10)
+except subprocess.TimeoutExpired:
+    p.kill(); rc = p.wait()
+print("sweep, SIGINT ignored at start: still running after SIGINT, then status %d on SIGTERM" % (128 - rc if rc < 0 else rc))
+ok &= rc == -signal.SIGTERM
+sys.exit(0 if ok else 1)
+PY
+
 finish
