@@ -5,6 +5,7 @@
 #include <config.h>
 
 #include "report.h"
+#include "atomic.h"
 #include "export.h"
 #include "figures.h"
 #include "report_html.h"
@@ -147,13 +148,15 @@ static enum ap_status write_figures(const struct ap_figure *fig, size_t nfig, co
 		/* the phone-sized variant the page offers below 40rem: one panel a row, the same type
 		 * size at 360 pt */
 		snprintf(path, sizeof path, "%s/figures/%s-narrow.png", tmp, fig[i].id);
-		if ((st = ap_figure_write_png_variant(&fig[i], path, o->png_scale, AP_PNG_NARROW, &meta, diag)) != AP_OK)
+		if (!cancelled(o) &&
+		    (st = ap_figure_write_png_variant(&fig[i], path, o->png_scale, AP_PNG_NARROW, &meta, diag)) != AP_OK)
 			return st;
+		/* a figure's three files take up to half a second: check between them too */
 		snprintf(path, sizeof path, "%s/figures/%s.pdf", tmp, fig[i].id);
-		if (o->pdf && (st = ap_figure_write_pdf(&fig[i], path, &meta, diag)) != AP_OK)
+		if (o->pdf && !cancelled(o) && (st = ap_figure_write_pdf(&fig[i], path, &meta, diag)) != AP_OK)
 			return st;
 		snprintf(path, sizeof path, "%s/figures/%s.svg", tmp, fig[i].id);
-		if (o->svg && (st = ap_figure_write_svg(&fig[i], path, &meta, diag)) != AP_OK)
+		if (o->svg && !cancelled(o) && (st = ap_figure_write_svg(&fig[i], path, &meta, diag)) != AP_OK)
 			return st;
 	}
 	return AP_OK;
@@ -194,11 +197,14 @@ static enum ap_status move_into_place(const char *tmp, const char *dir, struct a
 	return AP_OK; /* the folder is new: nothing to clean up */
 }
 
+/* A temporary folder beside 'dir' named .NAME.tmp-PID-XXXXXX, after removing the ones a
+ * killed run left (their PID is gone). It gets the mode of the report it replaces. */
 static enum ap_status make_tmp(const char *dir, char *tmp, size_t size, struct ap_diag *diag)
 {
-	char parent[4096];
+	char parent[4096], prefix[4096];
 	const char *slash = strrchr(dir, '/');
 	const char *base = slash ? slash + 1 : dir;
+	struct stat old;
 	enum ap_status st;
 
 	if (!*base || strcmp(base, ".") == 0 || strcmp(base, "..") == 0)
@@ -208,14 +214,16 @@ static enum ap_status make_tmp(const char *dir, char *tmp, size_t size, struct a
 		snprintf(parent, sizeof parent, "/");
 	if ((st = ap_report_mkdir_p(parent, diag)) != AP_OK)
 		return st;
-	snprintf(tmp, size, "%s/.%s.tmp-XXXXXX", parent, base);
+	snprintf(prefix, sizeof prefix, ".%s", base);
+	ap_atomic_remove_stale(parent, prefix);
+	snprintf(tmp, size, "%s/.%s.tmp-%ld-XXXXXX", parent, base, (long)getpid());
 	if (!mkdtemp(tmp)) {
 		int err = errno;
 
 		tmp[0] = '\0';
 		return ap_diag_set(diag, AP_EIO, "%s: cannot create a folder there: %s", parent, strerror(err));
 	}
-	chmod(tmp, 0755);
+	chmod(tmp, stat(dir, &old) == 0 && S_ISDIR(old.st_mode) ? old.st_mode & 07777 : 0755);
 	return AP_OK;
 }
 
@@ -269,7 +277,7 @@ enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_repo
                                size_t isize, struct ap_diag *diag)
 {
 	struct ap_figure *fig = calloc(AP_FIGURES_MAX, sizeof *fig);
-	char tmp[4200] = "";
+	char tmp[4200] = "", target[4096];
 	size_t nfig = 0, i;
 	enum ap_status st;
 
@@ -280,13 +288,15 @@ enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_repo
 		st = AP_ENOMEM;
 		goto out;
 	}
-	if ((st = make_tmp(o->out_dir, tmp, sizeof tmp, diag)) != AP_OK)
+	/* -o through a symbolic link replaces the folder it leads to; the link stays */
+	if ((st = ap_atomic_resolve(o->out_dir, target, sizeof target, diag)) != AP_OK ||
+	    (st = make_tmp(target, tmp, sizeof tmp, diag)) != AP_OK)
 		goto out;
 	st = write_all(c, o, tmp, fig, nfig, diag);
 	if (st == AP_OK && cancelled(o))
-		st = ap_diag_set(diag, AP_EIO, "interrupted: %s left as it was", o->out_dir);
+		st = ap_diag_set(diag, AP_ECANCEL, "interrupted: %s left as it was", o->out_dir);
 	if (st == AP_OK)
-		st = move_into_place(tmp, o->out_dir, diag);
+		st = move_into_place(tmp, target, diag);
 	if (st == AP_OK)
 		snprintf(index, isize, "%s/index.html", o->out_dir);
 out:
