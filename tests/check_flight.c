@@ -11,6 +11,10 @@
  *   r_a = r_b / (1 - r_b v_b^2 / (2 mu)),  mu = g0 Re^2. */
 #include <config.h>
 
+#include <pthread.h>
+#include <string.h>
+#include <time.h>
+
 #include "flight.h"
 #include "testutil.h"
 
@@ -365,6 +369,147 @@ START_TEST(test_not_reached)
 }
 END_TEST
 
+/* A flight gets a step budget: the paper's flight needs 119,828 Euler steps (the
+ * paper's own count), so a budget of 100,000 stops it by name and one of 119,828 lets it
+ * land; a step of 10^-7 s would take 1.2 x 10^10 steps and is estimated so up front. */
+START_TEST(test_step_budget)
+{
+	struct tu_model m;
+	struct ap_flight_result r;
+	struct ap_flight_opts o;
+	struct ap_diag d;
+	double steps;
+
+	tu_model_load(&m, "data/vehicles/pegasus-xl.ini");
+	ap_flight_opts_default(&o);
+	ck_assert(o.max_steps == AP_FLIGHT_MAX_STEPS && AP_FLIGHT_MAX_STEPS > 100 * 119828ULL);
+	o.max_steps = 100000;
+	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_ESIM);
+	ck_assert_msg(strstr(d.msg, "budget of 100000 steps (--max-steps)") != NULL, "%s", d.msg);
+	o.max_steps = 119829;
+	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);
+	ck_assert(r.steps == 119828 && r.end == AP_END_IMPACT);
+	/* the same budget for rk4 and dopri5 (through run_phase) */
+	o.method = AP_METHOD_RK4;
+	o.max_steps = 1000;
+	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_ESIM);
+	o.method = AP_METHOD_DOPRI5;
+	o.max_steps = 10;
+	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_ESIM);
+	ck_assert_msg(strstr(d.msg, "--max-steps") != NULL, "%s", d.msg);
+	/* the estimate: within 1 % of the steps at dt 0.01 s, and 1.2e10 at 1e-7 s */
+	ap_flight_opts_default(&o);
+	ck_assert_int_eq(ap_flight_estimate(&m.v, &m.atm, &m.aero, &o, &steps, NULL, &d), AP_OK);
+	tu_assert_rel(steps, 119828, 1e-2);
+	o.dt = 1e-7;
+	ck_assert_int_eq(ap_flight_estimate(&m.v, &m.atm, &m.aero, &o, &steps, NULL, &d), AP_OK);
+	tu_assert_rel(steps, 1.19828e10, 1e-2);
+	tu_model_free(&m);
+}
+END_TEST
+
+/* Bad numbers that used to fly: a step longer than the flight, a tolerance below what
+ * double precision resolves, a trace interval of 1e-300 s, a trace beyond its cap. */
+START_TEST(test_flight_limits)
+{
+	struct tu_model m;
+	struct ap_flight_result r;
+	struct ap_flight_opts o;
+	struct ap_trace t;
+	struct ap_diag d;
+
+	tu_model_load(&m, "data/vehicles/pegasus-xl.ini");
+	ap_trace_init(&t);
+	ap_flight_opts_default(&o);
+	o.dt = 1e300;
+	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_EINVAL);
+	ck_assert_msg(strstr(d.msg, "longer than the flight may last") != NULL, "%s", d.msg);
+	o.dt = 1e5; /* shorter than the 10^6 s cap, longer than the flight it makes */
+	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_EINVAL);
+	ck_assert_msg(strstr(d.msg, "longer than the whole flight") != NULL, "%s", d.msg);
+	o.dt = 0.5;
+	o.t_max = 0.1;
+	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_EINVAL);
+	ap_flight_opts_default(&o);
+	o.method = AP_METHOD_DOPRI5;
+	o.rtol = 1e-300;
+	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_EINVAL);
+	ck_assert_msg(strstr(d.msg, "below 1e-14") != NULL, "%s", d.msg);
+	o.rtol = AP_FLIGHT_RTOL_MIN; /* the tightest still flies, in a few hundred steps */
+	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);
+	ck_assert(r.steps < 10000);
+	ap_flight_opts_default(&o);
+	o.trace_interval = 1e-300;
+	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, &t, &d), AP_EINVAL);
+	/* 1e-4 s over a 1,290 s flight is 1.29e7 samples: refused at the cap, not grown */
+	o.trace_interval = AP_TRACE_INTERVAL_MIN;
+	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, &t, &d), AP_EINVAL);
+	ck_assert_msg(strstr(d.msg, "more than 4000000 samples") != NULL, "%s", d.msg);
+	ck_assert_uint_le(t.n, AP_TRACE_MAX_POINTS);
+	ap_trace_free(&t);
+	tu_model_free(&m);
+}
+END_TEST
+
+/* The cancel flag inside one long flight (dt 1e-6 s: 1.2 x 10^9 steps, a minute of
+ * Euler): set by a timer thread 50 ms in, the flight returns AP_ECANCEL within 100 ms. */
+static volatile sig_atomic_t cancel_flag;
+static double cancel_set_at;
+
+static double mono_now(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void *cancel_later(void *arg)
+{
+	struct timespec ts = { 0, 50 * 1000 * 1000 };
+
+	(void)arg;
+	nanosleep(&ts, NULL);
+	cancel_set_at = mono_now();
+	cancel_flag = 1;
+	return NULL;
+}
+
+START_TEST(test_flight_cancel)
+{
+	enum ap_method methods[] = { AP_METHOD_EULER, AP_METHOD_RK4 };
+	struct tu_model m;
+	struct ap_flight_result r;
+	struct ap_flight_opts o;
+	struct ap_trace t;
+	struct ap_diag d;
+	pthread_t tid;
+	double took;
+	size_t i;
+
+	tu_model_load(&m, "data/vehicles/pegasus-xl.ini");
+	ap_trace_init(&t);
+	for (i = 0; i < 3; i++) {
+		ap_flight_opts_default(&o);
+		o.method = methods[i % 2];
+		o.dt = 1e-6;
+		o.max_steps = 10000000000ULL;
+		o.trace_interval = 0.1;
+		o.cancel = &cancel_flag;
+		cancel_flag = 0;
+		ck_assert_int_eq(pthread_create(&tid, NULL, cancel_later, NULL), 0);
+		/* the third run: Euler with a trace, through the general loop */
+		ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, i == 2 ? &t : NULL, &d), AP_ECANCEL);
+		took = mono_now() - cancel_set_at;
+		pthread_join(tid, NULL);
+		ck_assert_msg(took < 0.1, "%s took %.3f s to stop", ap_method_name(o.method), took);
+		ck_assert_msg(strstr(d.msg, "cancelled at t = ") != NULL, "%s", d.msg);
+	}
+	ap_trace_free(&t);
+	tu_model_free(&m);
+}
+END_TEST
+
 static Suite *flight_suite(void)
 {
 	Suite *s = suite_create("flight");
@@ -379,6 +524,9 @@ static Suite *flight_suite(void)
 	tcase_add_test(core, test_design_loads);
 	tcase_add_test(limits, test_not_reached);
 	tcase_add_test(limits, test_end_conditions);
+	tcase_add_test(limits, test_step_budget);
+	tcase_add_test(limits, test_flight_limits);
+	tcase_add_test(limits, test_flight_cancel);
 	suite_add_tcase(s, core);
 	suite_add_tcase(s, limits);
 	return s;

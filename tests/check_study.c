@@ -3,7 +3,10 @@
  * and the study each method flies from them. */
 #include <config.h>
 
+#include <pthread.h>
+#include <stdint.h>
 #include <string.h>
+#include <time.h>
 
 #include "campaign.h"
 #include "study.h"
@@ -156,6 +159,176 @@ START_TEST(test_threads_agree)
 }
 END_TEST
 
+/* Three stages of 2,642,246 + 1 points each: 2642247^3 = 2^64 + 26 wraps a size_t to
+ * 26 (the old count flew 26 flights); 10^7 points in each of three stages is 10^21,
+ * beyond any size_t. Both are refused by name, and the unchecked count saturates. */
+START_TEST(test_sweep_count_overflow)
+{
+	struct ap_range r[3];
+	struct ap_sweep s;
+	struct ap_flight_opts o;
+	struct ap_diag d;
+	size_t total, i;
+
+	for (i = 0; i < 3; i++)
+		r[i] = (struct ap_range){ 1.5, 1.5 + 2642246.0, 1.0 }; /* 2642247 points */
+	ck_assert_uint_eq(ap_range_count(&r[0]), 2642247);
+	ck_assert(ap_sweep_count(r, 3) == SIZE_MAX);
+	ck_assert_int_eq(ap_sweep_count_checked(r, 3, &total, &d), AP_EINVAL);
+	ck_assert_msg(strstr(d.msg, "more than the 1e+12 a sweep may fly") != NULL, "%s", d.msg);
+	ap_flight_opts_default(&o);
+	ck_assert_int_eq(ap_sweep_run(&model.v, &model.atm, &model.aero, &o, r, 1, NULL, NULL, &s, &d), AP_EINVAL);
+	ck_assert(s.point == NULL && s.n == 0);
+	for (i = 0; i < 3; i++)
+		r[i] = (struct ap_range){ 1.5, 1.5 + 1e7 - 1, 1.0 }; /* 10^7 points */
+	ck_assert_int_eq(ap_sweep_count_checked(r, 3, &total, &d), AP_EINVAL);
+	ck_assert_msg(strstr(d.msg, "1e+21 flights") != NULL, "%s", d.msg);
+	/* 10^12 itself is allowed (counted, not flown) */
+	r[2] = (struct ap_range){ 1.5, 1.5, 1.0 };
+	r[1] = (struct ap_range){ 1.5, 1.5 + 1e5 - 1, 1.0 };
+	ck_assert_int_eq(ap_sweep_count_checked(r, 3, &total, &d), AP_OK);
+	ck_assert(total == 1000000000000ULL);
+}
+END_TEST
+
+/* The streamed points arrive in grid order, once each, with the same values as the kept
+ * ones, with 1 thread and with more threads than flights; the best and worst copies
+ * match the kept points. */
+struct order_check {
+	size_t next;
+	const struct ap_sweep *kept;
+	int bad;
+};
+
+static int check_order(void *user, size_t index, const struct ap_sweep_point *p)
+{
+	struct order_check *c = user;
+
+	if (index != c->next++ || p->apogee != c->kept->point[index].apogee ||
+	    p->mr_overall != c->kept->point[index].mr_overall)
+		c->bad = 1;
+	return 0;
+}
+
+static int fail_at_3(void *user, size_t index, const struct ap_sweep_point *p)
+{
+	(void)user, (void)p;
+	return index == 3;
+}
+
+START_TEST(test_sweep_stream_order)
+{
+	static const char *const grid[3] = { "half:max:2", "half:max:2", NULL };
+	struct ap_range r[3];
+	struct ap_flight_opts o;
+	struct ap_sweep kept, streamed;
+	struct ap_diag d;
+	unsigned threads[] = { 1, 3, 64 };
+	size_t i, t;
+
+	for (i = 0; i < 3; i++)
+		ck_assert_int_eq(ap_range_parse(&r[i], grid[i] ? grid[i] : "max", model.v.stage[i].mr_max, i + 1, &d),
+		                 AP_OK);
+	ap_flight_opts_default(&o);
+	o.dt = 0.05; /* cheap: the order is the point, not the figures */
+	ck_assert_int_eq(ap_sweep_run(&model.v, &model.atm, &model.aero, &o, r, 1, NULL, NULL, &kept, &d), AP_OK);
+	for (t = 0; t < 3; t++) {
+		struct order_check c = { 0, &kept, 0 };
+
+		ck_assert_int_eq(ap_sweep_stream(&model.v, &model.atm, &model.aero, &o, r, threads[t], 0, check_order, &c,
+		                                 NULL, NULL, &streamed, &d), AP_OK);
+		ck_assert(streamed.point == NULL);
+		ck_assert_uint_eq(c.next, kept.n);
+		ck_assert_int_eq(c.bad, 0);
+		ck_assert_uint_eq(streamed.best, kept.best);
+		ck_assert_uint_eq(streamed.worst, kept.worst);
+		ck_assert(streamed.best_point.apogee == kept.point[kept.best].apogee);
+		ck_assert(streamed.worst_point.apogee == kept.point[kept.worst].apogee);
+		ck_assert(streamed.best_result.apogee == kept.best_result.apogee);
+		ap_sweep_free(&streamed);
+	}
+	/* a failing output stops the sweep with AP_EIO */
+	ck_assert_int_eq(ap_sweep_stream(&model.v, &model.atm, &model.aero, &o, r, 2, 0, fail_at_3, NULL, NULL, NULL,
+	                                 &streamed, &d), AP_EIO);
+	ck_assert_msg(strstr(d.msg, "flight 4") != NULL, "%s", d.msg);
+	ap_sweep_free(&kept);
+}
+END_TEST
+
+/* More threads than the old cap of 16 (and than flights) fly the same sweep. */
+START_TEST(test_sweep_many_threads)
+{
+	static const char *const grid[3] = { "half:max:2", NULL, NULL };
+	struct ap_sweep one, many;
+
+	sweep(grid, &one, 1);
+	sweep(grid, &many, 1024);
+	ck_assert_uint_eq(one.n, many.n);
+	ck_assert(one.point[one.best].apogee == many.point[many.best].apogee);
+	ap_sweep_free(&one);
+	ap_sweep_free(&many);
+}
+END_TEST
+
+/* A cancel flag already set stops every study before its first flight; set from a timer
+ * thread during a sweep, the sweep returns AP_ECANCEL within 100 ms of it. */
+static volatile sig_atomic_t cancel_flag;
+
+static double mono_now(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double cancel_set_at;
+
+static void *cancel_later(void *arg)
+{
+	struct timespec ts = { 0, 200 * 1000 * 1000 };
+
+	(void)arg;
+	nanosleep(&ts, NULL);
+	cancel_set_at = mono_now();
+	cancel_flag = 1;
+	return NULL;
+}
+
+START_TEST(test_study_cancel)
+{
+	static const char *const grid[3] = { "half:max:0.1", "half:max:0.1", NULL };
+	struct ap_range r[3];
+	struct ap_flight_opts o;
+	struct ap_sweep s;
+	struct ap_converge_point pts[2];
+	struct ap_flight_result fr;
+	double dts[2] = { 0.01, 0.005 }, took;
+	struct ap_diag d;
+	pthread_t tid;
+	size_t i;
+
+	for (i = 0; i < 3; i++)
+		ck_assert_int_eq(ap_range_parse(&r[i], grid[i] ? grid[i] : "max", model.v.stage[i].mr_max, i + 1, &d),
+		                 AP_OK);
+	ap_flight_opts_default(&o);
+	o.cancel = &cancel_flag;
+	cancel_flag = 1;
+	ck_assert_int_eq(ap_flight_run(&model.v, &model.atm, &model.aero, &o, &fr, NULL, &d), AP_ECANCEL);
+	ck_assert_int_eq(ap_converge_run(&model.v, &model.atm, &model.aero, &o, dts, 2, pts, &d), AP_ECANCEL);
+	ck_assert_int_eq(ap_sweep_run(&model.v, &model.atm, &model.aero, &o, r, 2, NULL, NULL, &s, &d), AP_ECANCEL);
+	ck_assert(s.point == NULL);
+	/* 75 x 58 flights of some 3 ms: minutes; cancelled 200 ms in */
+	cancel_flag = 0;
+	ck_assert_int_eq(pthread_create(&tid, NULL, cancel_later, NULL), 0);
+	ck_assert_int_eq(ap_sweep_run(&model.v, &model.atm, &model.aero, &o, r, 2, NULL, NULL, &s, &d), AP_ECANCEL);
+	took = mono_now() - cancel_set_at;
+	pthread_join(tid, NULL);
+	ck_assert_msg(took < 0.1, "the sweep took %.3f s to stop", took);
+	ck_assert_msg(strstr(d.msg, "cancelled") != NULL, "%s", d.msg);
+}
+END_TEST
+
 /* [convergence] holds a list for each kind of study: dt_s and rtol. */
 START_TEST(test_campaign_lists)
 {
@@ -221,6 +394,10 @@ static Suite *study_suite(void)
 	tcase_add_test(paper, test_threads_agree);
 	tcase_add_test(core, test_campaign_lists);
 	tcase_add_test(paper, test_campaign_convergence);
+	tcase_add_test(paper, test_sweep_count_overflow);
+	tcase_add_test(paper, test_sweep_stream_order);
+	tcase_add_test(paper, test_sweep_many_threads);
+	tcase_add_test(paper, test_study_cancel);
 	suite_add_tcase(s, core);
 	suite_add_tcase(s, limits);
 	suite_add_tcase(s, paper);

@@ -21,6 +21,7 @@ enum {
 	OPT_VEHICLE = 256, OPT_DATA_DIR, OPT_PAYLOAD, OPT_MR, OPT_DT, OPT_T_MAX, OPT_NO_DRAG,
 	OPT_GRAVITY, OPT_JSON, OPT_CSV, OPT_QUIET, OPT_YES, OPT_THREADS, OPT_SAMPLE,
 	OPT_HELP, OPT_METHOD, OPT_RTOL, OPT_ATOL, OPT_ATMOSPHERE, OPT_DENSITY_INTERP,
+	OPT_MAX_STEPS, OPT_ASSUME_YES,
 	OPT_MR_N /* OPT_MR_N + k is --mr<k+1> (sweep) */
 };
 
@@ -38,9 +39,10 @@ enum {
 	{ "atol", required_argument, NULL, OPT_ATOL }, \
 	{ "atmosphere", required_argument, NULL, OPT_ATMOSPHERE }, \
 	{ "density-interp", required_argument, NULL, OPT_DENSITY_INTERP }, \
+	{ "max-steps", required_argument, NULL, OPT_MAX_STEPS }, \
 	{ "help", no_argument, NULL, OPT_HELP }
 
-#define CLI_NCOMMON_OPTS 13
+#define CLI_NCOMMON_OPTS 14
 
 /* The help text for CLI_COMMON_LONGOPTS, in parts a command may pick from when it takes
  * an option with another meaning (converge's --dt LIST and --rtol LIST). */
@@ -69,6 +71,9 @@ enum {
 	"      --atmosphere A    paper (the vehicle's table, default), us1976 (the U.S.\n" \
 	"                        Standard Atmosphere 1976, 0-1000 km) or a table's name\n" \
 	"      --density-interp I  linear (default) or log: interpolate log(density) in a table\n"
+#define CLI_HELP_MAX_STEPS \
+	"      --max-steps N     fail a flight that takes more than N steps (default 1e8;\n" \
+	"                        the paper's flight takes 119,828)\n"
 #define CLI_HELP_HELP \
 	"      --help            show this help and exit\n"
 extern const char cli_common_help[];
@@ -113,8 +118,13 @@ int cli_getopt(int argc, char **argv, const char *shortopts, const struct option
 /* Parse a finite number for option 'name'; prints the error and returns -1 if bad. */
 int cli_number(const char *name, const char *arg, double *out);
 
-/* Parse --threads: a whole number from 1 to 16; prints the error and returns -1 if bad. */
+/* Parse --threads: a whole number from 1 to AP_SWEEP_MAX_THREADS (1024); prints the error
+ * and returns -1 if bad. */
 int cli_threads(const char *arg, unsigned *out);
+
+/* Parse --sample: seconds, 0 < S, at least AP_TRACE_INTERVAL_MIN; prints the error and
+ * returns -1 if bad. */
+int cli_sample(const char *arg, double *out);
 
 /* Parse a comma-separated list of at most 'max' finite numbers; returns the count or
  * -1 after printing the error. */
@@ -174,6 +184,17 @@ struct cli_sweep_args {
 	const char *csv;    /* write every flight to this file, or NULL */
 };
 
+/* Long runs ask first: 1 to go on; 0 (after the message) when 'estimate' (s) is above
+ * three minutes, 'assume_yes' is 0 and the user does not confirm (or there is no
+ * terminal to ask). 'what' names the run ("sweep", "flight"). */
+int cli_confirm(double estimate, int assume_yes, const char *what);
+
+/* Estimate one flight of 'v' with 'o' from a coarse pilot flight (ap_flight_estimate):
+ * its wall time in '*seconds'. A flight that would exceed its step budget, or whose
+ * pilot fails, is an error (printed): EXIT_USAGE or EXIT_FAIL; else EXIT_OK. */
+int cli_flight_estimate(const struct cli_model *m, const struct ap_vehicle *v, const struct ap_flight_opts *o,
+                        double *seconds);
+
 /* Estimated wall time of a sweep over 'ranges' (one flight of it is timed); NAN if that
  * flight fails. */
 double cli_sweep_estimate(struct cli_model *m, const struct cli_common *c,
@@ -184,7 +205,7 @@ double cli_sweep_estimate(struct cli_model *m, const struct cli_common *c,
 int cli_run_sweep(struct cli_model *m, const struct cli_common *c, const struct ap_range *ranges,
                   const struct cli_sweep_args *a);
 
-/* The number of processors to use by default (1..16). */
+/* The number of processors to use by default (1..AP_SWEEP_MAX_THREADS). */
 unsigned cli_default_threads(void);
 
 /* The command entry points. */

@@ -27,9 +27,10 @@ static int usage(void)
 	       "                    (default: the vehicle's)\n"
 	       "  --json            print {\"points\": [{\"dt_s\" (or \"rtol\"), \"apogee_m\",\n"
 	       "                    \"t_apogee_s\", \"steps\", \"rhs_evals\"}]}\n"
-	       "  --csv FILE        also write the points to FILE\n\n%s",
+	       "  --csv FILE        also write the points to FILE\n"
+	       "  --yes             run a study estimated to take over three minutes without asking\n\n%s",
 	       CLI_HELP_HEAD CLI_HELP_VEHICLE CLI_HELP_T_MAX CLI_HELP_MODEL CLI_HELP_METHOD CLI_HELP_ATMOSPHERE
-	       CLI_HELP_HELP);
+	       CLI_HELP_MAX_STEPS CLI_HELP_HELP);
 	return cli_finish_stdout(EXIT_OK);
 }
 
@@ -54,6 +55,28 @@ static void print_table(const struct ap_converge_point *p, size_t n)
 	}
 }
 
+/* Estimate every flight of the study before flying any: one beyond its step budget is an
+ * error at once, and a study over three minutes asks (or needs --yes). */
+static int estimate(const struct cli_model *m, const struct ap_flight_opts *opts, const double *dts, size_t n,
+                    int yes)
+{
+	struct ap_flight_opts o = *opts;
+	double total = 0, one;
+	size_t i;
+	int st;
+
+	for (i = 0; i < n; i++) {
+		if (o.method == AP_METHOD_DOPRI5)
+			o.rtol = dts[i], o.atol = dts[i] * 1e-3;
+		else
+			o.dt = dts[i];
+		if ((st = cli_flight_estimate(m, &m->vehicle, &o, &one)) != EXIT_OK)
+			return st;
+		total += one;
+	}
+	return cli_confirm(total, yes, "convergence study") ? EXIT_OK : EXIT_USAGE;
+}
+
 struct csv_arg {
 	const struct ap_converge_point *p;
 	size_t n;
@@ -73,6 +96,7 @@ int cmd_converge(int argc, char **argv)
 		{ "mr", required_argument, NULL, OPT_MR },
 		{ "json", no_argument, NULL, OPT_JSON },
 		{ "csv", required_argument, NULL, OPT_CSV },
+		{ "yes", no_argument, NULL, OPT_YES },
 		{ NULL, 0, NULL, 0 }
 	};
 	struct ap_converge_point pts[MAX_DTS];
@@ -82,7 +106,7 @@ int cmd_converge(int argc, char **argv)
 	struct ap_diag d;
 	const char *csv = NULL;
 	size_t n = 0, i;
-	int opt, json = 0, st, k, have_list = 0;
+	int opt, json = 0, st, k, have_list = 0, yes = 0;
 
 	cli_common_init(&c);
 	while ((opt = cli_getopt(argc, argv, "", longopts)) != -1) {
@@ -101,10 +125,15 @@ int cmd_converge(int argc, char **argv)
 				if (!(dts[i] > 0) || (opt == OPT_RTOL && dts[i] >= 1))
 					return cli_usage_error("%s: %g must be positive%s", name, dts[i],
 					                       opt == OPT_RTOL ? " and below 1" : " (a time step in s)");
+				else if (opt == OPT_RTOL && dts[i] < AP_FLIGHT_RTOL_MIN)
+					return cli_usage_error("--rtol: %g is below %g, the tightest double precision can "
+					                       "deliver", dts[i], AP_FLIGHT_RTOL_MIN);
 		} else if (opt == OPT_ATOL) {
 			return cli_usage_error("converge: --atol is not an option here: each rtol is flown with atol = rtol x 1e-3");
 		} else if (opt == OPT_JSON) {
 			json = 1;
+		} else if (opt == OPT_YES) {
+			yes = 1;
 		} else if (opt == OPT_CSV) {
 			csv = optarg;
 		} else if (cli_common_option(&c, opt, optarg) != 1) {
@@ -127,6 +156,10 @@ int cmd_converge(int argc, char **argv)
 	}
 	if ((st = cli_model_load(&m, &c)) != EXIT_OK)
 		return st;
+	if ((st = estimate(&m, &c.opts, dts, n, yes)) != EXIT_OK) {
+		cli_model_free(&m);
+		return st;
+	}
 	if (ap_converge_run(&m.vehicle, &m.atm, &m.aero, &c.opts, dts, n, pts, &d) != AP_OK) {
 		cli_error("%s", d.msg);
 		st = EXIT_FAIL;

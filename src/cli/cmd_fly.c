@@ -18,7 +18,9 @@ static int usage(void)
 	       "  --json            print one JSON object (SI units) instead of the summary;\n"
 	       "                    events the flight did not reach are null\n"
 	       "  --csv FILE        also write the trace (t, h, v, a, Mach, mass, stage) to FILE\n"
-	       "  --sample S        trace sampling interval in seconds (default 0.1)\n\n%s",
+	       "  --sample S        trace sampling interval in seconds (default 0.1, at least\n"
+	       "                    1e-4; a trace of more than 4 million samples is refused)\n"
+	       "  --yes             fly a flight estimated to take over three minutes without asking\n\n%s",
 	       cli_common_help);
 	return cli_finish_stdout(EXIT_OK);
 }
@@ -36,6 +38,7 @@ int cmd_fly(int argc, char **argv)
 		{ "json", no_argument, NULL, OPT_JSON },
 		{ "csv", required_argument, NULL, OPT_CSV },
 		{ "sample", required_argument, NULL, OPT_SAMPLE },
+		{ "yes", no_argument, NULL, OPT_YES },
 		{ NULL, 0, NULL, 0 }
 	};
 	struct cli_common c;
@@ -44,8 +47,8 @@ int cmd_fly(int argc, char **argv)
 	struct ap_trace trace;
 	struct ap_diag d;
 	const char *csv = NULL;
-	double sample = 0.1;
-	int opt, json = 0, st, handled;
+	double sample = 0.1, estimate;
+	int opt, json = 0, st, handled, yes = 0;
 
 	cli_common_init(&c);
 	while ((opt = cli_getopt(argc, argv, "", longopts)) != -1) {
@@ -58,10 +61,10 @@ int cmd_fly(int argc, char **argv)
 		} else if (opt == OPT_CSV) {
 			csv = optarg;
 		} else if (opt == OPT_SAMPLE) {
-			if (cli_number("--sample", optarg, &sample) != 0)
+			if (cli_sample(optarg, &sample) != 0)
 				return EXIT_USAGE;
-			if (!(sample > 0))
-				return cli_usage_error("--sample: %s s must be positive", optarg);
+		} else if (opt == OPT_YES) {
+			yes = 1;
 		} else if ((handled = cli_common_option(&c, opt, optarg)) != 1) {
 			return EXIT_USAGE;
 		}
@@ -72,6 +75,12 @@ int cmd_fly(int argc, char **argv)
 		return st;
 	c.opts.trace_interval = sample;
 	ap_trace_init(&trace);
+	if ((st = cli_flight_estimate(&m, &m.vehicle, &c.opts, &estimate)) != EXIT_OK)
+		goto out;
+	if (!cli_confirm(estimate, yes, "flight")) {
+		st = EXIT_USAGE;
+		goto out;
+	}
 	if (ap_flight_run(&m.vehicle, &m.atm, &m.aero, &c.opts, &r, csv ? &trace : NULL, &d) != AP_OK) {
 		cli_error("%s", d.msg);
 		st = EXIT_FAIL;

@@ -3,6 +3,7 @@
 #include <config.h>
 
 #include "cli.h"
+#include "atomic.h"
 #include "export.h"
 
 #include <math.h>
@@ -38,56 +39,92 @@ static int usage(void)
 	return cli_finish_stdout(EXIT_OK);
 }
 
-static int confirm(double estimate, int assume_yes)
+int cli_confirm(double estimate, int assume_yes, const char *what)
 {
 	char buf[64], when[64];
 
-	if (estimate <= CONFIRM_SECONDS || assume_yes)
+	if (!(estimate > CONFIRM_SECONDS) || assume_yes)
 		return 1;
 	cli_format_duration(when, sizeof when, estimate);
 	if (!isatty(STDIN_FILENO) || !isatty(STDERR_FILENO)) {
-		cli_usage_error("this sweep is estimated to take %s; add --yes to run it without a terminal", when);
+		cli_usage_error("this %s is estimated to take %s; add --yes to run it without a terminal", what, when);
 		return 0;
 	}
-	fprintf(stderr, "This sweep is estimated to take %s. Start it? [y/N]: ", when);
+	fprintf(stderr, "This %s is estimated to take %s. Start it? [y/N]: ", what, when);
 	if (!fgets(buf, sizeof buf, stdin) || (buf[0] != 'y' && buf[0] != 'Y')) {
-		fputs("apogee: sweep not started\n", stderr);
+		fprintf(stderr, "apogee: %s not started\n", what);
 		return 0;
 	}
 	return 1;
 }
 
-/* Time one flight of the grid's first point to estimate the whole sweep. */
+int cli_flight_estimate(const struct cli_model *m, const struct ap_vehicle *v, const struct ap_flight_opts *o,
+                        double *seconds)
+{
+	unsigned long long pilot, budget = o->max_steps ? o->max_steps : AP_FLIGHT_MAX_STEPS;
+	double steps, t0 = cli_now();
+	struct ap_diag d;
+
+	enum ap_status st;
+
+	if ((st = ap_flight_estimate(v, &m->atm, &m->aero, o, &steps, &pilot, &d)) != AP_OK) {
+		cli_error("%s", d.msg);
+		return st == AP_EINVAL ? EXIT_USAGE : EXIT_FAIL;
+	}
+	if (steps >= (double)budget) {
+		cli_error("this flight would take about %.3g steps, more than its budget of %llu (--max-steps); take a "
+		          "longer step%s or raise --max-steps", steps, budget,
+		          o->method == AP_METHOD_DOPRI5 ? " (a larger --rtol)" : " (--dt)");
+		return EXIT_USAGE;
+	}
+	*seconds = (cli_now() - t0) / (double)(pilot ? pilot : 1) * steps;
+	return EXIT_OK;
+}
+
+/* Estimate the whole sweep from one flight of the grid's first point. */
 double cli_sweep_estimate(struct cli_model *m, const struct cli_common *c,
                           const struct ap_range *ranges, unsigned threads)
 {
 	size_t total = ap_sweep_count(ranges, m->vehicle.nstages);
 	struct ap_vehicle v = m->vehicle;
-	struct ap_flight_result r;
-	double mr[AP_MAX_STAGES], t0;
+	double mr[AP_MAX_STAGES], one;
 	size_t i;
 
 	for (i = 0; i < v.nstages; i++)
 		mr[i] = ranges[i].min;
 	if (ap_vehicle_set_mr(&v, mr, v.nstages, NULL) != AP_OK)
 		return NAN;
-	t0 = cli_now();
-	if (ap_flight_run(&v, &m->atm, &m->aero, &c->opts, &r, NULL, NULL) != AP_OK)
+	if (cli_flight_estimate(m, &v, &c->opts, &one) != EXIT_OK)
 		return NAN;
-	return (cli_now() - t0) * (double)total / (double)(threads < total ? threads : total);
+	return one * (double)total / (double)(threads < total ? threads : total);
 }
 
-static void write_sweep_csv(FILE *f, const void *arg)
-{
-	const struct ap_sweep *s = arg;
+/* Where a streamed sweep's points go: the CSV file and the JSON on stdout. */
+struct sink {
+	FILE *csv;
+	struct ap_json *json;
+	size_t nstages;
+};
 
-	ap_export_sweep_csv(f, s, s->best_vehicle.nstages);
+static int sink_point(void *user, size_t index, const struct ap_sweep_point *p)
+{
+	struct sink *k = user;
+
+	(void)index;
+	if (k->csv) {
+		ap_export_sweep_csv_row(k->csv, p, k->nstages);
+		if (ferror(k->csv))
+			return -1;
+	}
+	if (k->json)
+		ap_export_sweep_point_json(k->json, p, k->nstages);
+	return 0;
 }
 
 static void print_summary(const struct ap_sweep *s, const struct ap_range *ranges,
                           const struct ap_flight_opts *o)
 {
-	const struct ap_sweep_point *lo = &s->point[s->worst], *hi = &s->point[s->best];
+	const struct ap_sweep_point *lo = &s->worst_point, *hi = &s->best_point;
 	size_t i, n = s->best_vehicle.nstages;
 
 	printf("Simulation Data:\n Stage mass fractions: ");
@@ -107,24 +144,47 @@ int cli_run_sweep(struct cli_model *m, const struct cli_common *c, const struct 
                   const struct cli_sweep_args *a)
 {
 	struct cli_progress prog;
+	struct ap_atomic_file csv;
+	struct ap_json json;
+	struct sink k = { NULL, NULL, m->vehicle.nstages };
 	struct ap_sweep s;
 	struct ap_diag d;
-	size_t total = ap_sweep_count(ranges, m->vehicle.nstages);
-	double estimate = cli_sweep_estimate(m, c, ranges, a->threads);
+	size_t total;
+	double estimate;
 	char buf[64];
-	int st;
 
+	if (ap_sweep_count_checked(ranges, m->vehicle.nstages, &total, &d) != AP_OK)
+		return cli_usage_error("%s", d.msg);
+	estimate = cli_sweep_estimate(m, c, ranges, a->threads);
+	if (isnan(estimate))
+		return EXIT_USAGE; /* the flight's estimate said why */
 	if (a->preamble) {
 		cli_format_duration(buf, sizeof buf, estimate);
-		fprintf(stderr, "Number of flights: %zu\nEstimated run time: %s (%u thread%s)\n", total,
-		        isnan(estimate) ? "unknown" : buf, a->threads, a->threads == 1 ? "" : "s");
+		fprintf(stderr, "Number of flights: %zu\nEstimated run time: %s (%u thread%s)\n", total, buf, a->threads,
+		        a->threads == 1 ? "" : "s");
 	}
-	if (!confirm(estimate, a->assume_yes))
+	if (!cli_confirm(estimate, a->assume_yes, "sweep"))
 		return EXIT_USAGE;
+	if (a->csv) {
+		if (ap_atomic_open(&csv, a->csv, &d) != AP_OK) {
+			cli_error("%s", d.msg);
+			return EXIT_FAIL;
+		}
+		k.csv = csv.f;
+		ap_export_sweep_csv_header(csv.f, k.nstages);
+	}
+	if (a->json) { /* streamed: the flights first, the best flight and the range after */
+		ap_json_init(&json, stdout);
+		ap_json_object(&json, NULL);
+		ap_json_array(&json, "flights");
+		k.json = &json;
+	}
 	cli_progress_init(&prog, !a->progress);
-	if (ap_sweep_run(&m->vehicle, &m->atm, &m->aero, &c->opts, ranges, a->threads, cli_progress_cb, &prog,
-	                 &s, &d) != AP_OK) {
+	if (ap_sweep_stream(&m->vehicle, &m->atm, &m->aero, &c->opts, ranges, a->threads, 0, sink_point, &k,
+	                    cli_progress_cb, &prog, &s, &d) != AP_OK) {
 		cli_progress_end(&prog);
+		if (a->csv)
+			ap_atomic_abort(&csv);
 		cli_error("%s", d.msg);
 		return EXIT_FAIL;
 	}
@@ -133,22 +193,24 @@ int cli_run_sweep(struct cli_model *m, const struct cli_common *c, const struct 
 		cli_format_duration(buf, sizeof buf, cli_now() - prog.t_start);
 		fprintf(stderr, "Execution time: %s\n", buf);
 	}
-	st = a->csv ? cli_write_file(a->csv, write_sweep_csv, &s) : EXIT_OK;
-	if (st == EXIT_OK) {
-		if (a->json)
-			ap_export_sweep_json(stdout, &s, &c->opts);
-		else
-			print_summary(&s, ranges, &c->opts);
+	if (a->csv && ap_atomic_commit(&csv, &d) != AP_OK) {
+		cli_error("%s", d.msg);
+		ap_sweep_free(&s);
+		return EXIT_FAIL;
 	}
+	if (a->json)
+		ap_export_sweep_json_tail(&json, &s, &c->opts);
+	else
+		print_summary(&s, ranges, &c->opts);
 	ap_sweep_free(&s);
-	return st;
+	return EXIT_OK;
 }
 
 unsigned cli_default_threads(void)
 {
 	long n = sysconf(_SC_NPROCESSORS_ONLN);
 
-	return n < 1 ? 1 : n > 16 ? 16 : (unsigned)n;
+	return n < 1 ? 1 : n > AP_SWEEP_MAX_THREADS ? AP_SWEEP_MAX_THREADS : (unsigned)n;
 }
 
 int cmd_sweep(int argc, char **argv)

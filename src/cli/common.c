@@ -18,7 +18,7 @@
 const char *cli_command = NULL;
 
 const char cli_common_help[] = CLI_HELP_HEAD CLI_HELP_VEHICLE CLI_HELP_DT CLI_HELP_T_MAX CLI_HELP_MODEL
-	CLI_HELP_METHOD CLI_HELP_TOL CLI_HELP_ATMOSPHERE CLI_HELP_HELP;
+	CLI_HELP_METHOD CLI_HELP_TOL CLI_HELP_ATMOSPHERE CLI_HELP_MAX_STEPS CLI_HELP_HELP;
 
 void cli_error(const char *fmt, ...)
 {
@@ -86,11 +86,29 @@ int cli_threads(const char *arg, unsigned *out)
 
 	if (cli_number("--threads", arg, &x) != 0)
 		return -1;
-	if (!(x >= 1 && x <= 16 && x == floor(x))) {
-		cli_usage_error("--threads: '%s' is not a whole number from 1 to 16", arg);
+	if (!(x >= 1 && x <= AP_SWEEP_MAX_THREADS && x == floor(x))) {
+		cli_usage_error("--threads: '%s' is not a whole number from 1 to %d", arg, AP_SWEEP_MAX_THREADS);
 		return -1;
 	}
 	*out = (unsigned)x;
+	return 0;
+}
+
+int cli_sample(const char *arg, double *out)
+{
+	double x;
+
+	if (cli_number("--sample", arg, &x) != 0)
+		return -1;
+	if (!(x > 0)) {
+		cli_usage_error("--sample: %s s must be positive", arg);
+		return -1;
+	}
+	if (!(x >= AP_TRACE_INTERVAL_MIN)) {
+		cli_usage_error("--sample: %s s is below the shortest interval, %g s", arg, AP_TRACE_INTERVAL_MIN);
+		return -1;
+	}
+	*out = x;
 	return 0;
 }
 
@@ -155,6 +173,15 @@ int cli_common_option(struct cli_common *c, int opt, const char *arg)
 			return -1;
 		}
 		return 1;
+	case OPT_MAX_STEPS:
+		if (cli_number("--max-steps", arg, &x) != 0)
+			return -1;
+		if (!(x >= 1 && x <= 1e15 && x == floor(x))) {
+			cli_usage_error("--max-steps: '%s' is not a whole number from 1 to 1e15", arg);
+			return -1;
+		}
+		c->opts.max_steps = (unsigned long long)x;
+		return 1;
 	case OPT_RTOL:
 	case OPT_ATOL:
 		if (cli_number(opt == OPT_RTOL ? "--rtol" : "--atol", arg, &x) != 0)
@@ -162,6 +189,11 @@ int cli_common_option(struct cli_common *c, int opt, const char *arg)
 		if (!(x > 0) || (opt == OPT_RTOL && x >= 1)) {
 			cli_usage_error("%s: %s must be positive%s", opt == OPT_RTOL ? "--rtol" : "--atol", arg,
 			                opt == OPT_RTOL ? " and below 1" : "");
+			return -1;
+		}
+		if (opt == OPT_RTOL && x < AP_FLIGHT_RTOL_MIN) {
+			cli_usage_error("--rtol: %s is below %g, the tightest double precision can deliver", arg,
+			                AP_FLIGHT_RTOL_MIN);
 			return -1;
 		}
 		*(opt == OPT_RTOL ? &c->opts.rtol : &c->opts.atol) = x;

@@ -33,6 +33,7 @@ void ap_flight_opts_default(struct ap_flight_opts *o)
 	o->gravity = AP_GRAVITY_INVERSE_SQUARE;
 	o->trace_interval = 0.0;
 	o->cancel = NULL;
+	o->max_steps = AP_FLIGHT_MAX_STEPS;
 }
 
 enum ap_status ap_flight_opts_check(const struct ap_flight_opts *o, struct ap_diag *diag)
@@ -44,11 +45,18 @@ enum ap_status ap_flight_opts_check(const struct ap_flight_opts *o, struct ap_di
 	if (!isfinite(o->rtol) || !(o->rtol > 0) || !isfinite(o->atol) || !(o->atol > 0))
 		return ap_diag_set(diag, AP_EINVAL, "tolerances rtol %g and atol %g must be positive numbers", o->rtol,
 		                   o->atol);
+	if (o->method == AP_METHOD_DOPRI5 && o->rtol < AP_FLIGHT_RTOL_MIN)
+		return ap_diag_set(diag, AP_EINVAL, "relative tolerance %g is below %g, the tightest double precision "
+		                   "can deliver", o->rtol, AP_FLIGHT_RTOL_MIN);
 	if (isnan(o->t_max) || !(o->t_max > 0))
 		return ap_diag_set(diag, AP_EINVAL, "t_max %g s must be a positive number", o->t_max);
-	if (!isfinite(o->trace_interval) || o->trace_interval < 0)
-		return ap_diag_set(diag, AP_EINVAL, "trace interval %g s must be zero or positive",
-		                   o->trace_interval);
+	if (o->method != AP_METHOD_DOPRI5 && o->dt > fmin(o->t_max, AP_FLIGHT_T_CAP))
+		return ap_diag_set(diag, AP_EINVAL, "time step %g s is longer than the flight may last (%g s)", o->dt,
+		                   fmin(o->t_max, AP_FLIGHT_T_CAP));
+	if (!isfinite(o->trace_interval) || o->trace_interval < 0 ||
+	    (o->trace_interval > 0 && o->trace_interval < AP_TRACE_INTERVAL_MIN))
+		return ap_diag_set(diag, AP_EINVAL, "trace interval %g s must be 0 or at least %g s",
+		                   o->trace_interval, AP_TRACE_INTERVAL_MIN);
 	if (o->gravity != AP_GRAVITY_INVERSE_SQUARE && o->gravity != AP_GRAVITY_UNIFORM)
 		return ap_diag_set(diag, AP_EINVAL, "unknown gravity model");
 	return AP_OK;
@@ -97,14 +105,17 @@ void ap_trace_free(struct ap_trace *t)
 	memset(t, 0, sizeof *t);
 }
 
+/* Returns -2 out of memory, -3 at AP_TRACE_MAX_POINTS (RC_NOMEM, RC_TRACE_FULL below). */
 static int trace_push(struct ap_trace *t, const struct ap_trace_point *pt)
 {
+	if (t->n >= AP_TRACE_MAX_POINTS)
+		return -3;
 	if (t->n == t->cap) {
 		size_t cap = t->cap ? 2 * t->cap : 4096;
 		struct ap_trace_point *p = realloc(t->p, cap * sizeof *p);
 
 		if (!p)
-			return -1;
+			return -2;
 		t->p = p;
 		t->cap = cap;
 	}
@@ -388,7 +399,29 @@ struct drive {
 	double apogee, t_apogee;  /* the highest altitude at the last apogee; NAN before one */
 	int karman;               /* 0 below 100 km so far, 1 above, 2 came back below */
 	int airborne;
+	unsigned long long budget;  /* the step budget (opts->max_steps or the default) */
+	unsigned long long poll_at; /* the step count at which to look at the cancel flag and
+	                               the budget next */
 };
+
+/* The flight's return codes below 0 (run_phase, run_phase_euler). */
+enum { RC_NONFINITE = -1, RC_NOMEM = -2, RC_TRACE_FULL = -3, RC_BUDGET = -4, RC_CANCEL = -5 };
+
+/* Steps between looks at the cancel flag: some 4096 x 20 ns of Euler, far below the
+ * 100 ms a cancel may take, and rare enough to cost nothing measurable per step. */
+#define POLL_STEPS 4096
+
+/* At 'steps' steps: RC_CANCEL if the cancel flag is set, RC_BUDGET if the budget is
+ * spent, else 0 with the next poll_at set. Kept out of line: the loops only compare. */
+static __attribute__((noinline)) int poll(struct drive *d, unsigned long long steps)
+{
+	if (d->o->cancel && *d->o->cancel)
+		return RC_CANCEL;
+	if (steps >= d->budget)
+		return RC_BUDGET;
+	d->poll_at = steps + POLL_STEPS < d->budget ? steps + POLL_STEPS : d->budget;
+	return 0;
+}
 
 /* Quantity 'which' at (t, hv) in phase 'p'; its altitude in '*h'. */
 static double quantity(struct drive *d, int which, const struct phase *p, double t, const double *hv, double *h)
@@ -871,8 +904,10 @@ static int trace_step(struct drive *d, size_t stage, double t_until, int last)
 	if (!d->trace)
 		return 0;
 	while (d->trace_next <= t_until) {
-		if (trace_at(d, s, d->trace_next, stage) != 0)
-			return -1;
+		int rc = trace_at(d, s, d->trace_next, stage);
+
+		if (rc != 0)
+			return rc;
 		d->trace_next = (double)++d->trace_k * d->trace_dt;
 	}
 	if (last && (d->trace->n == 0 || d->trace->p[d->trace->n - 1].t < t_until))
@@ -944,7 +979,7 @@ static int run_phase_euler(struct drive *d, size_t i, double *t, double *y, doub
 	double tp = *t, hp = y[Y_H], vp = y[Y_V];          /* the previous step's start */
 	double t0 = *t, h0 = y[Y_H];                         /* the current step's start */
 	double last[NX], best[NX], tbest[NX], hbest[NX], v0, h_max, t_h_max;
-	unsigned long long k = 0;
+	unsigned long long k = 0, k_poll = d->poll_at > d->r->steps ? d->poll_at - d->r->steps : 0;
 	int n, rc = 0, karman = d->karman, airborne = d->airborne, down = d->side == SIDE_DOWN;
 	size_t ia_end = d->ia_end, ic_end = d->ic_end;
 	struct aux xx = *x;
@@ -969,8 +1004,13 @@ static int run_phase_euler(struct drive *d, size_t i, double *t, double *y, doub
 		rhs(&md, p, t1, yy, ff, &xx);
 		k++;
 		if (!isfinite(yy[Y_H])) { /* h takes in v, so a non-finite v shows here too */
-			rc = -1;
+			rc = RC_NONFINITE;
 			break;
+		}
+		if (k >= k_poll) {
+			if ((rc = poll(d, d->r->steps + k)) != 0)
+				break;
+			k_poll = d->poll_at - d->r->steps;
 		}
 		s[X_MACH] = xx.mach;
 		s[X_Q] = xx.q;
@@ -1019,7 +1059,7 @@ static int run_phase_euler(struct drive *d, size_t i, double *t, double *y, doub
 	memcpy(y, yy, sizeof yy);
 	memcpy(f, ff, sizeof ff);
 	*x = xx;
-	if (rc == 0 || d->r->end != AP_END_IMPACT)
+	if (rc != 1 || d->r->end != AP_END_IMPACT)
 		*t = t0;
 	if (rc == 0 && *t >= t_stop) {
 		d->r->end = stop_reason(d->o);
@@ -1037,22 +1077,26 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 	unsigned long long k = 0;
 	double h = d->o->method == AP_METHOD_DOPRI5 ? dopri5_initial_step(&d->md, p, *t, y, f, d->o) : d->o->dt;
 
+	int rc;
+
 	sample_all(d, *t, y, x, 1);
 	while (*t < t_lim) {
 		if (take_step(d, p, t, y, f, x, &h, t_lim, t_base, &k) != 0)
-			return -1;
+			return RC_NONFINITE;
 		d->r->steps++;
 		if (step_events(d, y, x))
-			return trace_step(d, i, d->r->t_end, 1) != 0 ? -2 : 1;
-		if (trace_step(d, i, *t, 0) != 0)
-			return -2;
+			return (rc = trace_step(d, i, d->r->t_end, 1)) != 0 ? rc : 1;
+		if ((rc = trace_step(d, i, *t, 0)) != 0)
+			return rc;
 		d->cur ^= 1;
 		if (ended_aloft(d, i, d->airborne, y[Y_H], y[Y_V]))
-			return trace_step(d, i, *t, 1) != 0 ? -2 : 1;
+			return (rc = trace_step(d, i, *t, 1)) != 0 ? rc : 1;
+		if (d->r->steps + d->r->rejected >= d->poll_at && (rc = poll(d, d->r->steps + d->r->rejected)) != 0)
+			return rc;
 	}
 	if (*t >= t_stop) {
 		d->r->end = stop_reason(d->o);
-		return trace_step(d, i, *t, 1) != 0 ? -2 : 1;
+		return (rc = trace_step(d, i, *t, 1)) != 0 ? rc : 1;
 	}
 	return 0;
 }
@@ -1124,6 +1168,24 @@ static void burnout(struct drive *d, size_t i, double t, const double *y, const 
 	d->r->budget[i].achieved = y[Y_V] - y_ign[Y_V];
 }
 
+/* The status and message of a flight that stopped with 'rc' (< 0) at 't'. */
+static enum ap_status flight_error(const struct drive *d, int rc, double t, struct ap_diag *diag)
+{
+	switch (rc) {
+	case RC_NOMEM:
+		return ap_diag_set(diag, AP_ENOMEM, "out of memory growing the flight trace");
+	case RC_TRACE_FULL:
+		return ap_diag_set(diag, AP_EINVAL, "the flight trace would hold more than %d samples (at t = %g s); "
+		                   "sample less often", AP_TRACE_MAX_POINTS, t);
+	case RC_BUDGET:
+		return ap_diag_set(diag, AP_ESIM, "the flight used its budget of %llu steps (--max-steps) at t = %g s "
+		                   "without ending; take a longer step or raise --max-steps", d->budget, t);
+	case RC_CANCEL:
+		return ap_diag_set(diag, AP_ECANCEL, "cancelled at t = %g s", t);
+	}
+	return ap_diag_set(diag, AP_ESIM, "the state stopped being finite at t = %g s", t);
+}
+
 enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *atm,
                              const struct ap_aero *aero, const struct ap_flight_opts *opts,
                              struct ap_flight_result *r, struct ap_trace *trace,
@@ -1142,6 +1204,8 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 		return st;
 	if (v->nstages < 1 || v->nstages > AP_MAX_STAGES)
 		return ap_diag_set(diag, AP_EINVAL, "a vehicle needs 1 to %d stages", AP_MAX_STAGES);
+	if (opts->cancel && *opts->cancel)
+		return ap_diag_set(diag, AP_ECANCEL, "cancelled");
 	build_phases(v, ph);
 	result_init(r, v->nstages);
 	memset(&d, 0, sizeof d);
@@ -1149,6 +1213,8 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 	                       opts->gravity == AP_GRAVITY_UNIFORM, 1, 0, 0, 0 };
 	d.ph = ph, d.n = v->nstages, d.o = opts, d.r = r, d.trace = trace;
 	d.t_stop = t_stop;
+	d.budget = opts->max_steps ? opts->max_steps : AP_FLIGHT_MAX_STEPS;
+	d.poll_at = POLL_STEPS < d.budget ? POLL_STEPS : d.budget;
 	d.apogee = d.t_apogee = NAN;
 	for (i = 0; i < NX; i++) {
 		d.tr[i] = (struct tracker){ -INFINITY, NAN, NAN, 0, 0 };
@@ -1164,8 +1230,8 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 	if (trace) { /* the first sample, at t = 0 */
 		d.sg[1] = (struct seg){ 0, 0, { 0, 0 }, { 0, 0 }, { f[0], f[1] }, { f[0], f[1] }, { { 0 } }, { 0 }, { 0 },
 		                        0, AP_METHOD_EULER, &ph[0] };
-		if (trace_at(&d, &d.sg[1], 0, 0) != 0)
-			return ap_diag_set(diag, AP_ENOMEM, "out of memory growing the flight trace");
+		if ((rc = trace_at(&d, &d.sg[1], 0, 0)) != 0)
+			return flight_error(&d, rc, 0, diag);
 		d.trace_next = d.trace_dt, d.trace_k = 1;
 	}
 	for (i = 0; i <= v->nstages && rc == 0; i++) {
@@ -1179,12 +1245,54 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 			rhs(&d.md, &ph[i + 1], t, y, f, &x);
 		}
 	}
-	if (rc == -1)
-		return ap_diag_set(diag, AP_ESIM, "the state stopped being finite at t = %g s", t);
-	if (rc == -2)
-		return ap_diag_set(diag, AP_ENOMEM, "out of memory growing the flight trace");
+	if (rc < 0)
+		return flight_error(&d, rc, t, diag);
 	if (r->end != AP_END_IMPACT)
 		r->t_end = t;
 	result_finish(&d);
+	if (opts->method != AP_METHOD_DOPRI5 && opts->dt > r->t_end)
+		return ap_diag_set(diag, AP_EINVAL, "time step %g s is longer than the whole flight (%g s): no step "
+		                   "of it is resolved", opts->dt, r->t_end);
+	return AP_OK;
+}
+
+/* A pilot flight's own budget: a few tens of milliseconds of flying. */
+#define PILOT_STEPS 2000000ULL
+
+enum ap_status ap_flight_estimate(const struct ap_vehicle *v, const struct ap_atmos *atm,
+                                  const struct ap_aero *aero, const struct ap_flight_opts *opts,
+                                  double *steps, unsigned long long *pilot_steps, struct ap_diag *diag)
+{
+	struct ap_flight_opts o = *opts;
+	struct ap_flight_result r;
+	enum ap_status st;
+	double ratio;
+	int tries;
+
+	if ((st = ap_flight_opts_check(opts, diag)) != AP_OK)
+		return st;
+	o.max_steps = PILOT_STEPS;
+	o.trace_interval = 0;
+	if (o.method == AP_METHOD_DOPRI5) {
+		o.rtol = fmax(o.rtol, 1e-6);
+		o.atol = fmax(o.atol, o.atol * o.rtol / opts->rtol);
+		ratio = pow(o.rtol / opts->rtol, 0.2);
+		st = ap_flight_run(v, atm, aero, &o, &r, NULL, diag);
+	} else {
+		/* the paper's step, or coarser by 100 each time the pilot runs out of steps (a
+		 * flight to AP_FLIGHT_T_CAP takes 10^8 steps of 0.01 s, 10^6 of 1 s) */
+		o.dt = fmax(o.dt, fmin(0.01, fmin(o.t_max, AP_FLIGHT_T_CAP) / 100));
+		for (tries = 0; tries < 4; tries++, o.dt = fmin(o.dt * 100, fmin(o.t_max, AP_FLIGHT_T_CAP) / 100)) {
+			st = ap_flight_run(v, atm, aero, &o, &r, NULL, diag);
+			if (st != AP_ESIM || r.steps < PILOT_STEPS)
+				break;
+		}
+		ratio = o.dt / opts->dt;
+	}
+	if (st != AP_OK)
+		return st;
+	*steps = (double)(r.steps + r.rejected) * ratio;
+	if (pilot_steps)
+		*pilot_steps = r.steps + r.rejected;
 	return AP_OK;
 }

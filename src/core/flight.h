@@ -17,6 +17,23 @@
  * so a vehicle on a very long ellipse cannot run forever. */
 #define AP_FLIGHT_T_CAP 1.0e6 /* s */
 
+/* The default step budget of one flight (ap_flight_opts.max_steps 0). The paper's flight
+ * takes 119,828 Euler steps at dt 0.01 s and about 1.2 million at 0.001 s; a budget of
+ * 10^8 is dt 1e-5 s on it, a few seconds of Euler, so no sensible run reaches it. */
+#define AP_FLIGHT_MAX_STEPS 100000000ULL
+
+/* The tightest relative tolerance dopri5 accepts. Double precision resolves about
+ * 2.2e-16 of a value, and the error estimate is a difference of seven stages each
+ * rounded at that level, so below some 50 epsilons the controller chases rounding noise
+ * and shrinks the step without end; 1e-14 (45 epsilons) is the last decade it can
+ * deliver. */
+#define AP_FLIGHT_RTOL_MIN 1e-14
+
+/* The shortest trace interval (s) and the most samples a trace may hold (56 bytes each:
+ * 224 MB, some 400 MB of CSV): a trace larger than that is refused, not grown. */
+#define AP_TRACE_INTERVAL_MIN 1e-4
+#define AP_TRACE_MAX_POINTS 4000000
+
 enum ap_gravity {
 	AP_GRAVITY_INVERSE_SQUARE, /* g0 (Re / (Re + h))^2, the paper's model */
 	AP_GRAVITY_UNIFORM         /* g0 at every altitude (for closed-form checks) */
@@ -47,6 +64,8 @@ struct ap_flight_opts {
 	                           method, 0.1 s for dopri5); used with a trace */
 	volatile sig_atomic_t *cancel; /* set (by a signal handler) to stop the flight and any
 	                                  study flying it with AP_ECANCEL; NULL: never */
+	unsigned long long max_steps;  /* step budget (accepted plus rejected steps); more is
+	                                  AP_ESIM naming it; 0: AP_FLIGHT_MAX_STEPS */
 };
 
 /* A stage's delta-v budget: ideal (Tsiolkovsky, v_e ln(m_ignition / m_burnout) with
@@ -127,18 +146,30 @@ struct ap_trace {
  * inverse-square; dopri5 tolerances rtol 1e-9, atol 1e-6. */
 void ap_flight_opts_default(struct ap_flight_opts *o);
 
-/* Check 'o' (dt and t_max finite/positive, trace_interval >= 0); AP_EINVAL names the bad
- * value. ap_flight_run checks too; this lets a caller validate before a long study. */
+/* Check 'o' (dt and t_max finite/positive, dt no longer than the flight may last, rtol
+ * >= AP_FLIGHT_RTOL_MIN, trace_interval 0 or >= AP_TRACE_INTERVAL_MIN); AP_EINVAL names
+ * the bad value. ap_flight_run checks too; this lets a caller validate before a long study. */
 enum ap_status ap_flight_opts_check(const struct ap_flight_opts *o, struct ap_diag *diag);
 
 /* Fly 'v' through 'atm' with drag table 'aero' and fill 'r'. 'trace' may be NULL (no
  * trace is kept, nothing is allocated); otherwise it is emptied and filled with a sample
- * every opts->trace_interval. Returns AP_EINVAL for bad options, AP_ENOMEM if the trace
- * cannot grow, AP_ESIM if the state stops being finite. */
+ * every opts->trace_interval. Returns AP_EINVAL for bad options (also a fixed step longer
+ * than the whole flight, and a trace beyond AP_TRACE_MAX_POINTS), AP_ENOMEM if the trace
+ * cannot grow, AP_ESIM if the state stops being finite or the flight needs more than its
+ * step budget, AP_ECANCEL soon (every few thousand steps) after *opts->cancel is set. */
 enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *atm,
                              const struct ap_aero *aero, const struct ap_flight_opts *opts,
                              struct ap_flight_result *r, struct ap_trace *trace,
                              struct ap_diag *diag);
+
+/* The steps a flight with 'opts' is expected to take, from a pilot flight at a coarse
+ * step (dt 0.01 s for euler and rk4, rtol 1e-6 for dopri5, or 'opts' own when coarser):
+ * its steps scaled by the step ratio (fixed steps) or by the tolerance ratio to the
+ * power 1/5 (dopri5). '*pilot_steps' (may be NULL) receives the pilot's steps, so a
+ * caller that times this call can tell the time per step. */
+enum ap_status ap_flight_estimate(const struct ap_vehicle *v, const struct ap_atmos *atm,
+                                  const struct ap_aero *aero, const struct ap_flight_opts *opts,
+                                  double *steps, unsigned long long *pilot_steps, struct ap_diag *diag);
 
 /* Name of an end reason, for messages ("impact", "t_max", ...). */
 const char *ap_flight_end_name(enum ap_end end);

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -96,6 +97,8 @@ size_t ap_range_count(const struct ap_range *r)
 
 	if (!(r->max > r->min))
 		return 1;
+	if (!(span < 1e15)) /* not from ap_range_parse; a count no sweep accepts */
+		return SIZE_MAX / 2;
 	k = (size_t)floor(span + RANGE_EPS); /* full steps that stay within MAX */
 	return fabs(span - (double)k) <= RANGE_EPS ? k + 1 : k + 2;
 }
@@ -112,8 +115,24 @@ size_t ap_sweep_count(const struct ap_range *ranges, size_t nstages)
 	size_t i, total = 1;
 
 	for (i = 0; i < nstages; i++)
-		total *= ap_range_count(&ranges[i]);
+		if (__builtin_mul_overflow(total, ap_range_count(&ranges[i]), &total))
+			return SIZE_MAX;
 	return total;
+}
+
+enum ap_status ap_sweep_count_checked(const struct ap_range *ranges, size_t nstages, size_t *total,
+                                      struct ap_diag *diag)
+{
+	double product = 1;
+	size_t i;
+
+	*total = ap_sweep_count(ranges, nstages);
+	if (*total != SIZE_MAX && *total <= AP_SWEEP_MAX_FLIGHTS)
+		return AP_OK;
+	for (i = 0; i < nstages; i++) /* for the message only: a double does not wrap */
+		product *= (double)ap_range_count(&ranges[i]);
+	return ap_diag_set(diag, AP_EINVAL, "the grid has %.4g flights, more than the %.0e a sweep may fly", product,
+	                   (double)AP_SWEEP_MAX_FLIGHTS);
 }
 
 /* Stage mass fractions of grid point 'index' (the last stage varies fastest). */
@@ -129,29 +148,100 @@ static void grid_point(const struct ap_range *ranges, size_t nstages, size_t ind
 	}
 }
 
+/* Points finished out of order wait in a ring of this many slots until every point
+ * before them is done; a flight never starts more than this far ahead of the first
+ * unfinished one, so memory is bounded (152 bytes a slot) whatever the grid's size. */
+#define WINDOW 4096
+
 struct sweep_job {
 	const struct ap_vehicle *v;
 	const struct ap_atmos *atm;
 	const struct ap_aero *aero;
 	const struct ap_flight_opts *opts;
 	const struct ap_range *ranges;
-	struct ap_sweep_point *point;
+	struct ap_sweep *out;      /* best, worst and (when kept) the points */
+	ap_sweep_point_fn fn;
+	void *fn_user;
 	size_t total;
 	atomic_size_t next, done;
 	atomic_int failed;
+	enum ap_status status;     /* the first failure's */
 	struct ap_diag diag;       /* the first failure */
-	pthread_mutex_t lock;
+	pthread_mutex_t lock;      /* guards everything below, 'status' and 'diag' */
+	pthread_cond_t moved;      /* 'emitted' moved on, or a failure */
+	struct ap_sweep_point ring[WINDOW];
+	unsigned char ready[WINDOW];
+	size_t emitted;            /* points handed on so far, in grid order */
 	ap_progress_fn progress;   /* called from the caller's thread only */
 	void *user;
 };
 
-static void job_fail(struct sweep_job *j, const struct ap_diag *d)
+/* Record the first failure and wake every waiting worker; called with the lock held. */
+static void job_fail_locked(struct sweep_job *j, enum ap_status st, const struct ap_diag *d)
+{
+	if (!atomic_load(&j->failed)) {
+		j->status = st;
+		j->diag = *d;
+	}
+	atomic_store(&j->failed, 1);
+	pthread_cond_broadcast(&j->moved);
+}
+
+static void job_fail(struct sweep_job *j, enum ap_status st, const struct ap_diag *d)
 {
 	pthread_mutex_lock(&j->lock);
-	if (!atomic_load(&j->failed))
-		j->diag = *d;
-	atomic_store(&j->failed, 1);
+	job_fail_locked(j, st, d);
 	pthread_mutex_unlock(&j->lock);
+}
+
+/* One point in grid order: best and worst (an escaping flight, NAN apogee, counts as the
+ * highest; the first of equals wins, as a scan in grid order would find), the kept copy,
+ * the caller's function. Called with the lock held. */
+static void emit(struct sweep_job *j, size_t i, const struct ap_sweep_point *p)
+{
+	struct ap_sweep *s = j->out;
+	struct ap_diag d;
+
+	if (i == 0 || (!isnan(s->best_point.apogee) && (isnan(p->apogee) || p->apogee > s->best_point.apogee)))
+		s->best = i, s->best_point = *p;
+	if (i == 0 || (!isnan(p->apogee) && (isnan(s->worst_point.apogee) || p->apogee < s->worst_point.apogee)))
+		s->worst = i, s->worst_point = *p;
+	if (s->point)
+		s->point[i] = *p;
+	if (j->fn && j->fn(j->fn_user, i, p) != 0) {
+		ap_diag_set(&d, AP_EIO, "writing the sweep's flight %zu failed", i + 1);
+		job_fail_locked(j, AP_EIO, &d);
+	}
+}
+
+/* Put finished point 'i' in the window and hand on every point now in order. */
+static void finish_point(struct sweep_job *j, size_t i, const struct ap_sweep_point *p)
+{
+	pthread_mutex_lock(&j->lock);
+	j->ring[i % WINDOW] = *p;
+	j->ready[i % WINDOW] = 1;
+	while (j->emitted < j->total && j->ready[j->emitted % WINDOW] && !atomic_load(&j->failed)) {
+		size_t k = j->emitted % WINDOW;
+
+		j->ready[k] = 0;
+		emit(j, j->emitted, &j->ring[k]);
+		j->emitted++;
+	}
+	pthread_cond_broadcast(&j->moved);
+	pthread_mutex_unlock(&j->lock);
+}
+
+/* Wait until point 'i' fits in the window; 0 when it does, -1 after a failure. */
+static int wait_window(struct sweep_job *j, size_t i)
+{
+	int ok;
+
+	pthread_mutex_lock(&j->lock);
+	while (i >= j->emitted + WINDOW && !atomic_load(&j->failed))
+		pthread_cond_wait(&j->moved, &j->lock);
+	ok = !atomic_load(&j->failed);
+	pthread_mutex_unlock(&j->lock);
+	return ok ? 0 : -1;
 }
 
 /* Fly grid points until none are left; 'report' marks the caller's thread. */
@@ -159,21 +249,30 @@ static void sweep_work(struct sweep_job *j, int report)
 {
 	struct ap_vehicle v = *j->v;
 	struct ap_flight_result r;
+	struct ap_sweep_point p;
 	struct ap_diag d;
+	enum ap_status st;
 	size_t i;
 
 	while (!atomic_load(&j->failed) && (i = atomic_fetch_add(&j->next, 1)) < j->total) {
-		struct ap_sweep_point *p = &j->point[i];
-
-		grid_point(j->ranges, v.nstages, i, p->mr);
-		if (ap_vehicle_set_mr(&v, p->mr, v.nstages, &d) != AP_OK ||
-		    ap_flight_run(&v, j->atm, j->aero, j->opts, &r, NULL, &d) != AP_OK) {
-			job_fail(j, &d);
+		if (wait_window(j, i) != 0)
+			return;
+		if (j->opts->cancel && *j->opts->cancel) {
+			job_fail(j, ap_diag_set(&d, AP_ECANCEL, "cancelled after %zu of %zu flights",
+			                        atomic_load(&j->done), j->total), &d);
 			return;
 		}
-		p->mr_overall = ap_vehicle_mr_overall(&v);
-		p->apogee = r.apogee;
-		p->t_apogee = r.t_apogee;
+		memset(&p, 0, sizeof p);
+		grid_point(j->ranges, v.nstages, i, p.mr);
+		if ((st = ap_vehicle_set_mr(&v, p.mr, v.nstages, &d)) != AP_OK ||
+		    (st = ap_flight_run(&v, j->atm, j->aero, j->opts, &r, NULL, &d)) != AP_OK) {
+			job_fail(j, st == AP_ECANCEL ? AP_ECANCEL : AP_ESIM, &d);
+			return;
+		}
+		p.mr_overall = ap_vehicle_mr_overall(&v);
+		p.apogee = r.apogee;
+		p.t_apogee = r.t_apogee;
+		finish_point(j, i, &p);
 		atomic_fetch_add(&j->done, 1);
 		if (report && j->progress)
 			j->progress(j->user, atomic_load(&j->done), j->total);
@@ -186,38 +285,77 @@ static void *sweep_thread(void *arg)
 	return NULL;
 }
 
-/* Highest and lowest apogee; an escaping flight (NAN apogee) counts as the highest. */
-static void sweep_extremes(struct ap_sweep *s)
-{
-	size_t i;
-
-	s->best = s->worst = 0;
-	for (i = 1; i < s->n; i++) {
-		double a = s->point[i].apogee, b = s->point[s->best].apogee;
-
-		if (!isnan(b) && (isnan(a) || a > b))
-			s->best = i;
-		if (!isnan(a) && (isnan(s->point[s->worst].apogee) || a < s->point[s->worst].apogee))
-			s->worst = i;
-	}
-}
-
 static enum ap_status sweep_threads(struct sweep_job *j, unsigned threads)
 {
-	pthread_t tid[16];
+	pthread_t *tid;
 	unsigned i, started = 0;
 
-	if (threads > 16)
-		threads = 16;
-	for (i = 1; i < threads; i++)
+	if (threads > AP_SWEEP_MAX_THREADS)
+		threads = AP_SWEEP_MAX_THREADS;
+	if ((size_t)threads > j->total)
+		threads = (unsigned)j->total; /* the rest would only wait */
+	tid = threads > 1 ? calloc(threads - 1, sizeof *tid) : NULL;
+	for (i = 1; tid && i < threads; i++)
 		if (pthread_create(&tid[started], NULL, sweep_thread, j) == 0)
 			started++;
 	sweep_work(j, 1);
 	for (i = 0; i < started; i++)
 		pthread_join(tid[i], NULL);
+	free(tid);
 	if (j->progress)
 		j->progress(j->user, atomic_load(&j->done), j->total);
-	return atomic_load(&j->failed) ? AP_ESIM : AP_OK;
+	return atomic_load(&j->failed) ? j->status : AP_OK;
+}
+
+enum ap_status ap_sweep_stream(const struct ap_vehicle *v, const struct ap_atmos *atm,
+                               const struct ap_aero *aero, const struct ap_flight_opts *opts,
+                               const struct ap_range *ranges, unsigned threads, int keep,
+                               ap_sweep_point_fn fn, void *fn_user, ap_progress_fn progress, void *user,
+                               struct ap_sweep *out, struct ap_diag *diag)
+{
+	struct sweep_job *j;
+	enum ap_status st;
+	size_t total, bytes;
+
+	memset(out, 0, sizeof *out);
+	if ((st = ap_flight_opts_check(opts, diag)) != AP_OK ||
+	    (st = ap_sweep_count_checked(ranges, v->nstages, &total, diag)) != AP_OK)
+		return st;
+	if (keep && (__builtin_mul_overflow(total, sizeof *out->point, &bytes) ||
+	             !(out->point = malloc(bytes ? bytes : 1))))
+		return ap_diag_set(diag, AP_ENOMEM, "out of memory for %zu sweep points", total);
+	if (!(j = calloc(1, sizeof *j))) {
+		ap_sweep_free(out);
+		return ap_diag_set(diag, AP_ENOMEM, "out of memory for a sweep");
+	}
+	j->v = v, j->atm = atm, j->aero = aero, j->opts = opts, j->ranges = ranges, j->out = out;
+	j->fn = fn, j->fn_user = fn_user, j->total = total;
+	j->progress = progress, j->user = user;
+	pthread_mutex_init(&j->lock, NULL);
+	pthread_cond_init(&j->moved, NULL);
+	atomic_init(&j->next, 0);
+	atomic_init(&j->done, 0);
+	atomic_init(&j->failed, 0);
+	st = sweep_threads(j, threads ? threads : 1);
+	pthread_cond_destroy(&j->moved);
+	pthread_mutex_destroy(&j->lock);
+	if (st != AP_OK)
+		ap_diag_set(diag, st, "%s", j->diag.msg);
+	free(j);
+	if (st != AP_OK) {
+		ap_sweep_free(out);
+		return st;
+	}
+	out->n = total;
+	/* The best flight is flown once more for its full result: cheaper than keeping every
+	 * flight's result, and the integration is deterministic. */
+	out->best_vehicle = *v;
+	st = ap_vehicle_set_mr(&out->best_vehicle, out->best_point.mr, v->nstages, diag);
+	if (st == AP_OK)
+		st = ap_flight_run(&out->best_vehicle, atm, aero, opts, &out->best_result, NULL, diag);
+	if (st != AP_OK)
+		ap_sweep_free(out);
+	return st;
 }
 
 enum ap_status ap_sweep_run(const struct ap_vehicle *v, const struct ap_atmos *atm,
@@ -226,41 +364,7 @@ enum ap_status ap_sweep_run(const struct ap_vehicle *v, const struct ap_atmos *a
                             ap_progress_fn progress, void *user, struct ap_sweep *out,
                             struct ap_diag *diag)
 {
-	struct sweep_job j;
-	enum ap_status st;
-
-	memset(out, 0, sizeof *out);
-	if ((st = ap_flight_opts_check(opts, diag)) != AP_OK)
-		return st;
-	memset(&j, 0, sizeof j);
-	j.v = v, j.atm = atm, j.aero = aero, j.opts = opts, j.ranges = ranges;
-	j.total = ap_sweep_count(ranges, v->nstages);
-	j.progress = progress, j.user = user;
-	j.point = calloc(j.total, sizeof *j.point);
-	if (!j.point)
-		return ap_diag_set(diag, AP_ENOMEM, "out of memory for %zu sweep points", j.total);
-	pthread_mutex_init(&j.lock, NULL);
-	atomic_init(&j.next, 0);
-	atomic_init(&j.done, 0);
-	atomic_init(&j.failed, 0);
-	st = sweep_threads(&j, threads ? threads : 1);
-	pthread_mutex_destroy(&j.lock);
-	if (st != AP_OK) {
-		free(j.point);
-		return ap_diag_set(diag, st, "%s", j.diag.msg);
-	}
-	out->n = j.total;
-	out->point = j.point;
-	sweep_extremes(out);
-	/* The best flight is flown once more for its full result: cheaper than keeping every
-	 * flight's result, and the integration is deterministic. */
-	out->best_vehicle = *v;
-	st = ap_vehicle_set_mr(&out->best_vehicle, out->point[out->best].mr, v->nstages, diag);
-	if (st == AP_OK)
-		st = ap_flight_run(&out->best_vehicle, atm, aero, opts, &out->best_result, NULL, diag);
-	if (st != AP_OK)
-		ap_sweep_free(out);
-	return st;
+	return ap_sweep_stream(v, atm, aero, opts, ranges, threads, 1, NULL, NULL, progress, user, out, diag);
 }
 
 void ap_sweep_free(struct ap_sweep *s)
@@ -288,6 +392,8 @@ enum ap_status ap_converge_run(const struct ap_vehicle *v, const struct ap_atmos
 		} else {
 			o.dt = dts[i];
 		}
+		if (o.cancel && *o.cancel)
+			return ap_diag_set(diag, AP_ECANCEL, "cancelled after %zu of %zu flights", i, n);
 		if ((st = ap_flight_run(v, atm, aero, &o, &r, NULL, diag)) != AP_OK)
 			return st;
 		out[i].dt = o.method == AP_METHOD_DOPRI5 ? NAN : dts[i];

@@ -32,11 +32,20 @@ struct ap_sweep_point {
 	double t_apogee;  /* s */
 };
 
+/* The most flights a sweep (or a definition's grid) may hold: 10^12, years of flying,
+ * far below where a count in size_t or a byte size in it could wrap. */
+#define AP_SWEEP_MAX_FLIGHTS 1000000000000ULL
+
+/* The most threads a sweep starts (more than its flights is fine: the rest stay idle). */
+#define AP_SWEEP_MAX_THREADS 1024
+
 struct ap_sweep {
 	size_t n;                     /* flights flown */
-	struct ap_sweep_point *point; /* n points, grid order (stage 1 slowest); owned */
+	struct ap_sweep_point *point; /* n points, grid order (stage 1 slowest); owned; NULL
+	                                 when the sweep streamed its points (ap_sweep_stream) */
 	size_t best;                  /* index of the highest apogee */
 	size_t worst;                 /* index of the lowest apogee */
+	struct ap_sweep_point best_point, worst_point; /* copies of those two points */
 	struct ap_flight_result best_result;
 	struct ap_vehicle best_vehicle; /* the vehicle of the best flight, masses set */
 };
@@ -44,12 +53,32 @@ struct ap_sweep {
 /* Called after each flight with the count done and the total; may be NULL. */
 typedef void (*ap_progress_fn)(void *user, size_t done, size_t total);
 
-/* Total flights in the grid of 'ranges' (one per stage of 'v'). */
+/* Total flights in the grid of 'ranges' (one per stage of 'v'); SIZE_MAX when the
+ * product overflows. */
 size_t ap_sweep_count(const struct ap_range *ranges, size_t nstages);
+
+/* The same, checked: AP_EINVAL naming the count when it exceeds AP_SWEEP_MAX_FLIGHTS
+ * (or overflows). */
+enum ap_status ap_sweep_count_checked(const struct ap_range *ranges, size_t nstages, size_t *total,
+                                      struct ap_diag *diag);
+
+/* Called with each flight's point in grid order ('index' 0, 1, 2 ...), from whichever
+ * thread completes the order; a nonzero return stops the sweep with AP_EIO (the
+ * function's own message goes in its 'user' data). */
+typedef int (*ap_sweep_point_fn)(void *user, size_t index, const struct ap_sweep_point *p);
+
+/* Like ap_sweep_run, but the points are handed to 'fn' (may be NULL) in grid order as
+ * they finish, through a reorder window of a few thousand points, and kept in out->point
+ * only if 'keep' is nonzero: memory stays bounded whatever the grid's size. */
+enum ap_status ap_sweep_stream(const struct ap_vehicle *v, const struct ap_atmos *atm,
+                               const struct ap_aero *aero, const struct ap_flight_opts *opts,
+                               const struct ap_range *ranges, unsigned threads, int keep,
+                               ap_sweep_point_fn fn, void *fn_user, ap_progress_fn progress, void *user,
+                               struct ap_sweep *out, struct ap_diag *diag);
 
 /* Fly every combination of 'ranges' (v->nstages of them) with 'opts' and fill 'out';
  * 'v' is not modified. 'threads' (>= 1) flights run at once. Free 'out' with
- * ap_sweep_free. */
+ * ap_sweep_free. AP_ECANCEL soon after *opts->cancel is set. */
 enum ap_status ap_sweep_run(const struct ap_vehicle *v, const struct ap_atmos *atm,
                             const struct ap_aero *aero, const struct ap_flight_opts *opts,
                             const struct ap_range *ranges, unsigned threads,

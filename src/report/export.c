@@ -216,31 +216,38 @@ void ap_export_flight_json(FILE *f, const struct ap_vehicle *v, const struct ap_
 	ap_json_end(&j, '}');
 }
 
+void ap_export_sweep_point_json(struct ap_json *j, const struct ap_sweep_point *p, size_t nstages)
+{
+	ap_json_object(j, NULL);
+	number_array(j, "stage_mr", p->mr, nstages);
+	ap_json_number(j, "mr_overall", p->mr_overall);
+	ap_json_number(j, "apogee_m", p->apogee);
+	ap_json_number(j, "t_apogee_s", p->t_apogee);
+	ap_json_end(j, '}');
+}
+
+void ap_export_sweep_json_tail(struct ap_json *j, const struct ap_sweep *s, const struct ap_flight_opts *o)
+{
+	ap_json_end(j, ']');
+	ap_json_object(j, "best");
+	ap_export_flight_members(j, &s->best_vehicle, o, &s->best_result);
+	ap_json_end(j, '}');
+	ap_json_number(j, "apogee_min_m", s->worst_point.apogee);
+	ap_json_number(j, "apogee_max_m", s->best_point.apogee);
+	ap_json_end(j, '}');
+}
+
 void ap_export_sweep_json(FILE *f, const struct ap_sweep *s, const struct ap_flight_opts *o)
 {
 	struct ap_json j;
-	size_t i, n = s->best_vehicle.nstages;
+	size_t i;
 
 	ap_json_init(&j, f);
 	ap_json_object(&j, NULL);
 	ap_json_array(&j, "flights");
-	for (i = 0; i < s->n; i++) {
-		const struct ap_sweep_point *p = &s->point[i];
-
-		ap_json_object(&j, NULL);
-		number_array(&j, "stage_mr", p->mr, n);
-		ap_json_number(&j, "mr_overall", p->mr_overall);
-		ap_json_number(&j, "apogee_m", p->apogee);
-		ap_json_number(&j, "t_apogee_s", p->t_apogee);
-		ap_json_end(&j, '}');
-	}
-	ap_json_end(&j, ']');
-	ap_json_object(&j, "best");
-	ap_export_flight_members(&j, &s->best_vehicle, o, &s->best_result);
-	ap_json_end(&j, '}');
-	ap_json_number(&j, "apogee_min_m", s->point[s->worst].apogee);
-	ap_json_number(&j, "apogee_max_m", s->point[s->best].apogee);
-	ap_json_end(&j, '}');
+	for (i = 0; s->point && i < s->n; i++)
+		ap_export_sweep_point_json(&j, &s->point[i], s->best_vehicle.nstages);
+	ap_export_sweep_json_tail(&j, s, o);
 }
 
 void ap_export_converge_points(struct ap_json *j, const char *key, const struct ap_converge_point *p, size_t n)
@@ -303,20 +310,33 @@ void ap_export_trace_csv(FILE *f, const struct ap_trace *t)
 	}
 }
 
-void ap_export_sweep_csv(FILE *f, const struct ap_sweep *s, size_t nstages)
+void ap_export_sweep_csv_header(FILE *f, size_t nstages)
 {
-	size_t i, k;
+	size_t k;
 
 	for (k = 0; k < nstages; k++)
 		fprintf(f, "stage %zu mass fraction (1),", k + 1);
 	fputs("overall mass fraction (1),apogee (m),apogee time (s)\n", f);
-	for (i = 0; i < s->n; i++) {
-		for (k = 0; k < nstages; k++)
-			csv_number(f, s->point[i].mr[k], ',');
-		csv_number(f, s->point[i].mr_overall, ',');
-		csv_number(f, s->point[i].apogee, ',');
-		csv_number(f, s->point[i].t_apogee, '\n');
-	}
+}
+
+void ap_export_sweep_csv_row(FILE *f, const struct ap_sweep_point *p, size_t nstages)
+{
+	size_t k;
+
+	for (k = 0; k < nstages; k++)
+		csv_number(f, p->mr[k], ',');
+	csv_number(f, p->mr_overall, ',');
+	csv_number(f, p->apogee, ',');
+	csv_number(f, p->t_apogee, '\n');
+}
+
+void ap_export_sweep_csv(FILE *f, const struct ap_sweep *s, size_t nstages)
+{
+	size_t i;
+
+	ap_export_sweep_csv_header(f, nstages);
+	for (i = 0; s->point && i < s->n; i++)
+		ap_export_sweep_csv_row(f, &s->point[i], nstages);
 }
 
 void ap_export_converge_csv(FILE *f, const struct ap_converge_point *p, size_t n)

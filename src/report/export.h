@@ -42,6 +42,11 @@ void ap_export_flight_json(FILE *f, const struct ap_vehicle *v, const struct ap_
 
 /* A sweep: {"flights": [...], "best": {...}, "apogee_min_m": .., "apogee_max_m": ..}. */
 void ap_export_sweep_json(FILE *f, const struct ap_sweep *s, const struct ap_flight_opts *o);
+/* The same streamed (a sweep that keeps no points): after ap_json_init, ap_json_object(j,
+ * NULL) and ap_json_array(j, "flights"), one ap_export_sweep_point_json per flight in
+ * order, then ap_export_sweep_json_tail closes the array and adds the rest. */
+void ap_export_sweep_point_json(struct ap_json *j, const struct ap_sweep_point *p, size_t nstages);
+void ap_export_sweep_json_tail(struct ap_json *j, const struct ap_sweep *s, const struct ap_flight_opts *o);
 
 /* The convergence points as a JSON array named 'key'. */
 void ap_export_converge_points(struct ap_json *j, const char *key, const struct ap_converge_point *p, size_t n);
@@ -52,6 +57,9 @@ void ap_export_converge_json(FILE *f, const struct ap_converge_point *p, size_t 
 /* CSV tables with a "name (unit)" header row. */
 void ap_export_trace_csv(FILE *f, const struct ap_trace *t);
 void ap_export_sweep_csv(FILE *f, const struct ap_sweep *s, size_t nstages);
+/* The same streamed: the header, then one row per flight in order. */
+void ap_export_sweep_csv_header(FILE *f, size_t nstages);
+void ap_export_sweep_csv_row(FILE *f, const struct ap_sweep_point *p, size_t nstages);
 void ap_export_converge_csv(FILE *f, const struct ap_converge_point *p, size_t n);
 
 #endif
