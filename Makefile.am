@@ -121,6 +121,7 @@ SHELL_TESTS = \
 	tests/cli-commands.sh \
 	tests/cli-errors.sh \
 	tests/cli-options.sh \
+	tests/cli-limits.sh \
 	tests/report.sh \
 	tests/report-methods.sh \
 	tests/report-layout.sh \
@@ -136,12 +137,12 @@ EXTRA_DIST += $(SHELL_TESTS) tests/lib.sh tests/report-layout.js tests/fixtures
 EXTRA_PROGRAMS = bench/bench_flight
 bench_bench_flight_SOURCES = bench/bench_flight.c
 bench_bench_flight_LDADD = src/report/libapreport.la src/core/libapcore.la
-bench_bench_flight_CPPFLAGS = $(AM_CPPFLAGS) -DAP_SRCDIR='"$(abs_top_srcdir)"'
+bench_bench_flight_CPPFLAGS = $(AM_CPPFLAGS) -DAP_SRCDIR='"$(abs_top_srcdir)"' -DAP_BUILDDIR='"$(abs_top_builddir)"'
 CLEANFILES = $(EXTRA_PROGRAMS)
 clean-local:
 	rm -rf bench/report-out tests/*.tmp
 
-bench: bench/bench_flight$(EXEEXT)
+bench: bench/bench_flight$(EXEEXT) src/apogee$(EXEEXT)
 	bench/bench_flight$(EXEEXT)
 
 # The main job: the paper's report, without a display (reports/out/paper/index.html).

@@ -6,6 +6,8 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -120,6 +122,41 @@ static void bench_report(const char *src, const struct ap_vehicle *v, const stru
 	ap_campaign_free(&camp);
 }
 
+/* `apogee sweep` over 10^7 flights (1000 x 100 x 100 points), run as a child so its peak
+ * RSS is its own (wait4's ru_maxrss): the streamed sweep keeps a bounded window, not a
+ * point per flight (the old code held 152 bytes a flight, 1.5 GB here). The flights are
+ * cut to two Euler steps (--t-max 0.02) so that 10^7 of them take seconds, not the
+ * 7 hours the full flights would: the memory does not depend on a flight's length. */
+static void bench_sweep_rss(void)
+{
+	const char *build = getenv("top_builddir") ? getenv("top_builddir") : AP_BUILDDIR;
+	char exe[4096];
+	struct rusage ru;
+	double t0 = now();
+	int status;
+	pid_t pid;
+
+	snprintf(exe, sizeof exe, "%s/src/apogee", build);
+	fflush(stdout);
+	if ((pid = fork()) < 0) {
+		perror("bench: fork");
+		return;
+	}
+	if (pid == 0) {
+		if (!freopen("/dev/null", "w", stdout))
+			_exit(127);
+		execl(exe, exe, "sweep", "--yes", "--quiet", "--t-max", "0.02", "--mr1", "2:11.99:0.01", "--mr2",
+		      "2:2.99:0.01", "--mr3", "2:2.99:0.01", "--json", (char *)NULL);
+		_exit(127);
+	}
+	if (wait4(pid, &status, 0, &ru) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+		printf("sweep of 10^7 flights: %s failed (status %d)\n", exe, status);
+		return;
+	}
+	printf("sweep of 10^7 flights (t_max 0.02 s, --json to /dev/null): peak RSS %.1f MB (target < 20 MB), %.1f s\n",
+	       (double)ru.ru_maxrss / 1024, now() - t0);
+}
+
 int main(void)
 {
 	const char *src = getenv("top_srcdir") ? getenv("top_srcdir") : AP_SRCDIR;
@@ -174,6 +211,7 @@ int main(void)
 	}
 	bench_methods(&v, &atm, &aero);
 	bench_report(src, &v, &atm, &aero, (unsigned)(ncpu > 1 ? ncpu : 1));
+	bench_sweep_rss();
 	ap_atmos_free(&atm);
 	ap_aero_free(&aero);
 	return 0;

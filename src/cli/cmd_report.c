@@ -37,6 +37,8 @@ static int usage(void)
 	       "      --data-dir DIR    data folder (motors/, vehicles/, atmosphere/, aero/, reference/)\n"
 	       "      --threads N       flights flown at once (default: the number of processors)\n"
 	       "      --quiet           no progress bar or summary on stderr\n"
+	       "      --yes             run a report estimated to take over three minutes (a large\n"
+	       "                        [grid]) without asking\n"
 	       "      --help            show this help and exit\n\n"
 	       "Overrides of the definition's [report] keys (every study uses them):\n"
 	       "      --vehicle FILE    vehicle (a path, or a name in the data folder's vehicles/)\n"
@@ -50,7 +52,8 @@ static int usage(void)
 	       "      --no-drag         switch drag off (drag = off)\n"
 	       "      --gravity MODEL   inverse-square or uniform (gravity)\n"
 	       "      --atmosphere A    paper (the vehicle's table), us1976 or a table's name (atmosphere)\n"
-	       "      --density-interp I  linear or log (density_interp)\n");
+	       "      --density-interp I  linear or log (density_interp)\n"
+	       "      --max-steps N     fail a flight that takes more than N steps (default 1e8)\n");
 	return cli_finish_stdout(EXIT_OK);
 }
 
@@ -79,7 +82,7 @@ static int parse_formats(const char *arg, int *pdf, int *svg)
 
 struct run_args {
 	const char *def_arg, *out, *formats, *data_dir;
-	int pdf, svg, self_contained, quiet;
+	int pdf, svg, self_contained, quiet, assume_yes;
 	unsigned threads;
 	struct cli_common over;          /* the overrides, parsed and checked */
 	unsigned given;                  /* bit (opt - OPT_VEHICLE): that option was given */
@@ -160,6 +163,28 @@ static void apply_overrides(const struct run_args *a, struct ap_campaign_def *de
 		snprintf(def->atmosphere, sizeof def->atmosphere, "%s", o->atmosphere);
 	if (GIVEN(a, OPT_DENSITY_INTERP))
 		def->log_density = o->log_density;
+	if (GIVEN(a, OPT_MAX_STEPS))
+		def->opts.max_steps = o->opts.max_steps;
+}
+
+/* The definition's sweeps counted (a grid beyond a sweep's limit is an error) and timed
+ * as `sweep` times them, asking over three minutes as `sweep` does (or --yes). */
+static int estimate(const struct run_args *a, const struct ap_campaign_def *def, const struct cli_model *m)
+{
+	struct ap_vehicle first;
+	struct ap_diag d;
+	size_t flights;
+	double one;
+	int st;
+
+	if (ap_campaign_count(def, &m->vehicle, &flights, &first, &d) != AP_OK) {
+		cli_error("%s: %s", def->path, d.msg);
+		return EXIT_USAGE;
+	}
+	if ((st = cli_flight_estimate(m, &first, &def->opts, &one)) != EXIT_OK)
+		return st;
+	one *= (double)(flights + 1) / (double)(a->threads < flights + 1 ? a->threads : flights + 1);
+	return cli_confirm(one, a->assume_yes, "report") ? EXIT_OK : EXIT_USAGE;
 }
 
 /* The vehicle to load: an override as given; the definition's own relative to its folder. */
@@ -330,6 +355,8 @@ static int run(const struct run_args *a)
 		goto out;
 	if (def.verify && (st = verification_atmospheres(&m, &vtable, &vus, &atms)) != EXIT_OK)
 		goto out;
+	if ((st = estimate(a, &def, &m)) != EXIT_OK)
+		goto out;
 	cli_progress_init(&prog, a->quiet);
 	signal(SIGINT, on_signal);
 	signal(SIGTERM, on_signal);
@@ -406,6 +433,8 @@ int cmd_report(int argc, char **argv)
 		{ "gravity", required_argument, NULL, OPT_GRAVITY },
 		{ "atmosphere", required_argument, NULL, OPT_ATMOSPHERE },
 		{ "density-interp", required_argument, NULL, OPT_DENSITY_INTERP },
+		{ "max-steps", required_argument, NULL, OPT_MAX_STEPS },
+		{ "yes", no_argument, NULL, OPT_ASSUME_YES },
 		{ "help", no_argument, NULL, OPT_HELP },
 		{ NULL, 0, NULL, 0 }
 	};
@@ -432,13 +461,14 @@ int cmd_report(int argc, char **argv)
 		case OPT_YES: a.self_contained = 1; break;
 		case OPT_DATA_DIR: a.data_dir = optarg; break;
 		case OPT_QUIET: a.quiet = 1; break;
+		case OPT_ASSUME_YES: a.assume_yes = 1; break;
 		case OPT_THREADS:
 			if (cli_threads(optarg, &a.threads) != 0)
 				return EXIT_USAGE;
 			break;
 		case OPT_VEHICLE: case OPT_PAYLOAD: case OPT_MR: case OPT_METHOD: case OPT_DT: case OPT_T_MAX:
 		case OPT_RTOL: case OPT_ATOL: case OPT_NO_DRAG: case OPT_GRAVITY: case OPT_ATMOSPHERE:
-		case OPT_DENSITY_INTERP:
+		case OPT_DENSITY_INTERP: case OPT_MAX_STEPS:
 			for (lo = longopts; lo->val != opt; lo++)
 				;
 			if (override_option(&a, opt, lo->name, lo->has_arg ? optarg : NULL) != EXIT_OK)

@@ -77,7 +77,12 @@ static enum ap_status report_key(struct ap_campaign_def *d, const char *key, con
 	} else if (strcmp(key, "dt_s") == 0) {
 		return positive(key, value, &d->opts.dt, diag);
 	} else if (strcmp(key, "trace_interval_s") == 0) {
-		return positive(key, value, &d->opts.trace_interval, diag);
+		if (positive(key, value, &d->opts.trace_interval, diag) != AP_OK)
+			return AP_EDATA;
+		if (d->opts.trace_interval < AP_TRACE_INTERVAL_MIN)
+			return ap_diag_set(diag, AP_EDATA, "%s: %s s is below the shortest trace interval, %g s", key, value,
+			                   AP_TRACE_INTERVAL_MIN);
+		return AP_OK;
 	} else if (strcmp(key, "drag") == 0) {
 		if (strcmp(value, "on") != 0 && strcmp(value, "off") != 0)
 			return ap_diag_set(diag, AP_EDATA, "drag: '%s' (expected on or off)", value);
@@ -291,6 +296,56 @@ static enum ap_status run_convergence(struct ap_campaign *c, const double *v, si
 	return ap_flight_run(&c->vehicle, atm, aero, &o, &c->conv_ref, NULL, diag);
 }
 
+/* The flights of the grid and the stage sweeps of 'c' (ranges parsed): checked, as a
+ * sweep's count. */
+static enum ap_status sweep_flights(const struct ap_campaign *c, const struct ap_campaign_def *def, size_t *total,
+                                    struct ap_diag *diag)
+{
+	enum ap_status st;
+	size_t k, n;
+
+	*total = 0;
+	if (def->have_grid &&
+	    (st = ap_sweep_count_checked(c->grid_range, c->vehicle.nstages, total, diag)) != AP_OK) {
+		ap_diag_prefix(diag, "[grid]: ");
+		return st;
+	}
+	for (k = 0; def->stage_sweep[0] && k < c->vehicle.nstages; k++) {
+		if ((st = ap_sweep_count_checked(c->stage_range[k], c->vehicle.nstages, &n, diag)) != AP_OK)
+			return st;
+		*total += n; /* at most 17 x 10^12: no wrap */
+	}
+	return AP_OK;
+}
+
+enum ap_status ap_campaign_count(const struct ap_campaign_def *def, const struct ap_vehicle *v, size_t *flights,
+                                 struct ap_vehicle *first, struct ap_diag *diag)
+{
+	struct ap_campaign *c = calloc(1, sizeof *c); /* large; only the vehicle and ranges are used */
+	double mr[AP_MAX_STAGES];
+	enum ap_status st;
+	size_t i;
+
+	if (!c)
+		return ap_diag_set(diag, AP_ENOMEM, "out of memory");
+	c->vehicle = *v;
+	if ((st = apply_vehicle(c, def, diag)) != AP_OK ||
+	    (def->have_grid && (st = parse_ranges(c->grid_range, &c->vehicle, def->grid, "[grid]", diag)) != AP_OK) ||
+	    (def->stage_sweep[0] && (st = stage_ranges(c, def, diag)) != AP_OK) ||
+	    (st = sweep_flights(c, def, flights, diag)) != AP_OK)
+		goto out;
+	if (first) {
+		*first = c->vehicle;
+		for (i = 0; def->have_grid && i < c->vehicle.nstages; i++)
+			mr[i] = c->grid_range[i].min;
+		if (def->have_grid)
+			st = ap_vehicle_set_mr(first, mr, c->vehicle.nstages, diag);
+	}
+out:
+	free(c);
+	return st;
+}
+
 enum ap_status ap_campaign_run(struct ap_campaign *c, const struct ap_campaign_def *def,
                                const struct ap_vehicle *v, const struct ap_atmos *atm,
                                const struct ap_aero *aero, unsigned threads, ap_progress_fn progress,
@@ -299,7 +354,7 @@ enum ap_status ap_campaign_run(struct ap_campaign *c, const struct ap_campaign_d
 	struct progress_ctx pc = { progress, user, 0, 0 };
 	const double *conv;
 	enum ap_status st;
-	size_t k, nconv;
+	size_t nconv;
 
 	memset(c, 0, sizeof *c);
 	ap_trace_init(&c->trace);
@@ -314,9 +369,9 @@ enum ap_status ap_campaign_run(struct ap_campaign *c, const struct ap_campaign_d
 	if (def->stage_sweep[0] && (st = stage_ranges(c, def, diag)) != AP_OK)
 		return st;
 	conv_list(def, &c->opts, &conv, &nconv);
-	pc.total = 1 + nconv + (nconv > 0) + (def->have_grid ? ap_sweep_count(c->grid_range, c->vehicle.nstages) : 0);
-	for (k = 0; def->stage_sweep[0] && k < c->vehicle.nstages; k++)
-		pc.total += ap_sweep_count(c->stage_range[k], c->vehicle.nstages);
+	if ((st = sweep_flights(c, def, &pc.total, diag)) != AP_OK)
+		return st;
+	pc.total += 1 + nconv + (nconv > 0);
 	if ((st = ap_flight_run(&c->vehicle, atm, aero, &c->opts, &c->flight, &c->trace, diag)) != AP_OK)
 		return st;
 	pc.offset = 1;

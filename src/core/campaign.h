@@ -87,6 +87,13 @@ enum ap_status ap_campaign_verify(struct ap_campaign *c, const struct ap_campaig
                                   const struct ap_campaign_atmospheres *atms, const struct ap_atmos *atm,
                                   const struct ap_aero *aero, struct ap_diag *diag);
 
+/* The flights of the grid and the stage sweeps of 'def' on 'v' (as ap_campaign_run
+ * would fly them) into '*flights'; '*first' (may be NULL) receives the grid's first
+ * vehicle (the reference vehicle without a grid), to time one flight by. AP_EINVAL for a
+ * grid beyond AP_SWEEP_MAX_FLIGHTS, as a sweep. */
+enum ap_status ap_campaign_count(const struct ap_campaign_def *def, const struct ap_vehicle *v, size_t *flights,
+                                 struct ap_vehicle *first, struct ap_diag *diag);
+
 void ap_campaign_free(struct ap_campaign *c);
 
 #endif

@@ -1279,9 +1279,10 @@ enum ap_status ap_flight_estimate(const struct ap_vehicle *v, const struct ap_at
 		ratio = pow(o.rtol / opts->rtol, 0.2);
 		st = ap_flight_run(v, atm, aero, &o, &r, NULL, diag);
 	} else {
-		/* the paper's step, or coarser by 100 each time the pilot runs out of steps (a
-		 * flight to AP_FLIGHT_T_CAP takes 10^8 steps of 0.01 s, 10^6 of 1 s) */
-		o.dt = fmax(o.dt, fmin(0.01, fmin(o.t_max, AP_FLIGHT_T_CAP) / 100));
+		/* 0.1 s (ten times the paper's step: the paper's flight lasts 1,197 s instead of
+		 * 1,198 s, so its steps come out 0.1 % low), or coarser by 100 each time the pilot
+		 * runs out of steps (a flight to AP_FLIGHT_T_CAP takes 10^7 steps of 0.1 s) */
+		o.dt = fmax(o.dt, fmin(0.1, fmin(o.t_max, AP_FLIGHT_T_CAP) / 100));
 		for (tries = 0; tries < 4; tries++, o.dt = fmin(o.dt * 100, fmin(o.t_max, AP_FLIGHT_T_CAP) / 100)) {
 			st = ap_flight_run(v, atm, aero, &o, &r, NULL, diag);
 			if (st != AP_ESIM || r.steps < PILOT_STEPS)

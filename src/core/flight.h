@@ -163,7 +163,7 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
                              struct ap_diag *diag);
 
 /* The steps a flight with 'opts' is expected to take, from a pilot flight at a coarse
- * step (dt 0.01 s for euler and rk4, rtol 1e-6 for dopri5, or 'opts' own when coarser):
+ * step (dt 0.1 s for euler and rk4, rtol 1e-6 for dopri5, or 'opts' own when coarser):
  * its steps scaled by the step ratio (fixed steps) or by the tolerance ratio to the
  * power 1/5 (dopri5). '*pilot_steps' (may be NULL) receives the pilot's steps, so a
  * caller that times this call can tell the time per step. */
