@@ -126,7 +126,7 @@ static void bench_report(const char *src, const struct ap_vehicle *v, const stru
  * RSS is its own (wait4's ru_maxrss): the streamed sweep keeps a bounded window, not a
  * point per flight (the old code held 152 bytes a flight, 1.5 GB here). The flights are
  * cut to two Euler steps (--t-max 0.02) so that 10^7 of them take seconds, not the
- * 7 hours the full flights would: the memory does not depend on a flight's length. */
+ * hours the full flights would (10^7 x 2.8 ms): memory does not grow with a flight. */
 static void bench_sweep_rss(void)
 {
 	const char *build = getenv("top_builddir") ? getenv("top_builddir") : AP_BUILDDIR;
