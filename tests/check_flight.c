@@ -261,6 +261,7 @@ START_TEST(test_interior_mach_max)
 		              ap_method_name(methods[k]), r.mach_max_down, best);
 		/* ... at the 100 km knot: when the flight re-enters */
 		tu_assert_abs(r.t_mach_max_down, r.t_karman_down, 1e-6);
+		tu_assert_abs(r.h_mach_max_down, h_best, 1e-3); /* where the closed form peaks */
 		tu_assert_rel(r.apogee, H, tol[k]);
 	}
 	tu_model_free(&m);

@@ -102,8 +102,10 @@ struct ap_flight_result {
 	 * located inside steps too; NAN (time and altitude too) for a part never flown. */
 	double mach_max_up;     /* highest Mach number while climbing */
 	double t_mach_max_up;   /* s */
+	double h_mach_max_up;   /* m */
 	double mach_max_down;   /* highest Mach number while falling */
 	double t_mach_max_down; /* s */
+	double h_mach_max_down; /* m */
 	double q_max_ascent;    /* Pa */
 	double t_q_max_ascent;  /* s */
 	double h_q_max_ascent;  /* m */

@@ -186,6 +186,8 @@ void ap_export_flight_members(struct ap_json *j, const struct ap_vehicle *v,
 	ap_json_end(j, ']');
 	ap_json_number(j, "t_mach_max_ascent_s", r->t_mach_max_up);
 	ap_json_number(j, "t_mach_max_descent_s", r->t_mach_max_down);
+	ap_json_number(j, "h_mach_max_ascent_m", r->h_mach_max_up);
+	ap_json_number(j, "h_mach_max_descent_m", r->h_mach_max_down);
 	ap_json_number(j, "q_max_ascent_pa", r->q_max_ascent);
 	ap_json_number(j, "t_q_max_ascent_s", r->t_q_max_ascent);
 	ap_json_number(j, "h_q_max_ascent_m", r->h_q_max_ascent);

@@ -366,7 +366,7 @@ static int fig_mach_altitude(struct ap_figure *f, const struct ap_campaign *c, c
 	const struct ap_trace *tr = &c->trace;
 	double *col[NCOLS];
 	struct ap_chart *ch;
-	size_t i, k = 0, n = tr->n, ku, kd;
+	size_t i, k = 0, n = tr->n;
 	char down[160], down_alt[128];
 
 	ap_figure_init(f, "mach-altitude", 1, 1, FIG_W, FIG_H1);
@@ -395,21 +395,19 @@ static int fig_mach_altitude(struct ap_figure *f, const struct ap_campaign *c, c
 	snprintf(f->title, sizeof f->title, "Mach-altitude profile: altitude against Mach number (paper Fig. 4 (d))");
 	if (!n)
 		return 0;
-	ku = nearest_sample(tr, r->t_mach_max_up);
-	kd = nearest_sample(tr, r->t_mach_max_down);
 	down[0] = down_alt[0] = '\0';
 	if (!isnan(r->apogee) && k + 1 < n && r->mach_max_down > 0) {
 		snprintf(down, sizeof down, "; it coasts to its apogee of %.3f km and, falling, reaches Mach %.3f at "
-		         "%.3f km", r->apogee / 1000, r->mach_max_down, tr->p[kd].h / 1000);
+		         "%.3f km", r->apogee / 1000, r->mach_max_down, r->h_mach_max_down / 1000);
 		snprintf(down_alt, sizeof down_alt, "; on the descent it peaks at %.3f near %.3f km; the apogee is %.3f km",
-		         r->mach_max_down, tr->p[kd].h / 1000, r->apogee / 1000);
+		         r->mach_max_down, r->h_mach_max_down / 1000, r->apogee / 1000);
 	}
 	snprintf(f->caption, sizeof f->caption,
 	         "The ascent (blue)%s of the reference flight (%s). Climbing, the vehicle reaches Mach %.3f at %.3f km%s. "
 	         "The kinks are the atmosphere table's rows: the speed of sound follows its temperature.",
-	         down[0] ? " and the descent (vermillion)" : "", method, r->mach_max_up, tr->p[ku].h / 1000, down);
+	         down[0] ? " and the descent (vermillion)" : "", method, r->mach_max_up, r->h_mach_max_up / 1000, down);
 	snprintf(f->alt, sizeof f->alt, "Mach-altitude profile: on the ascent the Mach number peaks at %.3f near %.3f km%s.",
-	         r->mach_max_up, tr->p[ku].h / 1000, down_alt);
+	         r->mach_max_up, r->h_mach_max_up / 1000, down_alt);
 	return 0;
 }
 
