@@ -132,6 +132,99 @@ AM_TESTS_ENVIRONMENT = \
 	CK_DEFAULT_TIMEOUT=600; export CK_DEFAULT_TIMEOUT;
 EXTRA_DIST += $(SHELL_TESTS) tests/lib.sh tests/report-layout.js tests/fixtures
 
+
+# --- fuzzing (make fuzz): libFuzzer harnesses for every parser, built only when configure
+# found clang with -fsanitize=fuzzer. They compile the sources they need with FUZZ_CC and
+# ASan/UBSan themselves, not the libtool libraries (which CC, often gcc, builds). Each runs
+# for FUZZ_SECONDS (default 30) from a seed corpus of data/, reports/, templates/ and
+# tests/fixtures/; new inputs go to tests/fuzz/corpus/NAME/ in the build tree and a crash
+# to tests/fuzz/crash-NAME-*, which the harness can replay: tests/fuzz/fuzz_NAME FILE.
+FUZZ_NAMES = ini motor vehicle table range template report_def
+FUZZ_HARNESS_SRCS = tests/fuzz/fuzz.c tests/fuzz/fuzz.h \
+	tests/fuzz/fuzz_ini.c \
+	tests/fuzz/fuzz_motor.c \
+	tests/fuzz/fuzz_vehicle.c \
+	tests/fuzz/fuzz_table.c \
+	tests/fuzz/fuzz_range.c \
+	tests/fuzz/fuzz_template.c \
+	tests/fuzz/fuzz_report_def.c
+EXTRA_DIST += $(FUZZ_HARNESS_SRCS) tests/fuzz/seeds
+# what the harnesses link: the core's parsers and what they call, and the template engine
+FUZZ_LIB_SRCS = src/core/status.c src/core/table.c src/core/inifile.c src/core/motor.c \
+	src/core/vehicle.c src/core/atmos.c src/core/us1976.c src/core/flight.c src/core/study.c \
+	src/core/campaign.c src/report/template.c tests/fuzz/fuzz.c
+FUZZ_CFLAGS = -std=c11 -g -O1 -fno-omit-frame-pointer \
+	-fsanitize=address,undefined -fno-sanitize-recover=all $(DEFS) -I$(top_builddir) \
+	-I$(top_srcdir)/src/core -I$(top_srcdir)/src/report -I$(top_srcdir)/tests/fuzz \
+	$(INIH_CFLAGS) -DAP_SRCDIR='"$(abs_top_srcdir)"'
+# the harnesses themselves are held to the build's warnings (clang spells them the same)
+FUZZ_WARN = -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wformat=2 -Wvla
+FUZZ_LINK = $(FUZZ_CC) $(FUZZ_CFLAGS) $(FUZZ_WARN) -fsanitize=fuzzer
+FUZZ_LIBS = tests/fuzz/libfuzzcore.a $(INIH_LIBS) -lpthread -lm
+FUZZ_PROGS = tests/fuzz/fuzz_ini tests/fuzz/fuzz_motor tests/fuzz/fuzz_vehicle tests/fuzz/fuzz_table tests/fuzz/fuzz_range tests/fuzz/fuzz_template tests/fuzz/fuzz_report_def
+
+if HAVE_FUZZ
+tests/fuzz/libfuzzcore.a: $(FUZZ_LIB_SRCS) config.h
+	@$(MKDIR_P) tests/fuzz/obj
+	@rm -f $@ tests/fuzz/obj/*.o
+	@for s in $(FUZZ_LIB_SRCS); do \
+	  o=tests/fuzz/obj/`echo $$s | tr / _ | sed 's/\.c$$/.o/'`; \
+	  echo "  FUZZCC   $$s"; \
+	  $(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -c `test -f $$s || echo $(srcdir)/`$$s -o $$o || exit 1; \
+	done
+	$(AM_V_at)$(AR) rcs $@ tests/fuzz/obj/*.o
+tests/fuzz/fuzz_ini: tests/fuzz/fuzz_ini.c tests/fuzz/libfuzzcore.a
+	@echo "  FUZZLD   $@"
+	$(AM_V_at)$(FUZZ_LINK) `test -f tests/fuzz/fuzz_ini.c || echo $(srcdir)/`tests/fuzz/fuzz_ini.c $(FUZZ_LIBS) -o $@
+tests/fuzz/fuzz_motor: tests/fuzz/fuzz_motor.c tests/fuzz/libfuzzcore.a
+	@echo "  FUZZLD   $@"
+	$(AM_V_at)$(FUZZ_LINK) `test -f tests/fuzz/fuzz_motor.c || echo $(srcdir)/`tests/fuzz/fuzz_motor.c $(FUZZ_LIBS) -o $@
+tests/fuzz/fuzz_vehicle: tests/fuzz/fuzz_vehicle.c tests/fuzz/libfuzzcore.a
+	@echo "  FUZZLD   $@"
+	$(AM_V_at)$(FUZZ_LINK) `test -f tests/fuzz/fuzz_vehicle.c || echo $(srcdir)/`tests/fuzz/fuzz_vehicle.c $(FUZZ_LIBS) -o $@
+tests/fuzz/fuzz_table: tests/fuzz/fuzz_table.c tests/fuzz/libfuzzcore.a
+	@echo "  FUZZLD   $@"
+	$(AM_V_at)$(FUZZ_LINK) `test -f tests/fuzz/fuzz_table.c || echo $(srcdir)/`tests/fuzz/fuzz_table.c $(FUZZ_LIBS) -o $@
+tests/fuzz/fuzz_range: tests/fuzz/fuzz_range.c tests/fuzz/libfuzzcore.a
+	@echo "  FUZZLD   $@"
+	$(AM_V_at)$(FUZZ_LINK) `test -f tests/fuzz/fuzz_range.c || echo $(srcdir)/`tests/fuzz/fuzz_range.c $(FUZZ_LIBS) -o $@
+tests/fuzz/fuzz_template: tests/fuzz/fuzz_template.c tests/fuzz/libfuzzcore.a
+	@echo "  FUZZLD   $@"
+	$(AM_V_at)$(FUZZ_LINK) `test -f tests/fuzz/fuzz_template.c || echo $(srcdir)/`tests/fuzz/fuzz_template.c $(FUZZ_LIBS) -o $@
+tests/fuzz/fuzz_report_def: tests/fuzz/fuzz_report_def.c tests/fuzz/libfuzzcore.a
+	@echo "  FUZZLD   $@"
+	$(AM_V_at)$(FUZZ_LINK) `test -f tests/fuzz/fuzz_report_def.c || echo $(srcdir)/`tests/fuzz/fuzz_report_def.c $(FUZZ_LIBS) -o $@
+
+fuzz-build: $(FUZZ_PROGS)
+
+# One run per harness; the seed folders are read recursively and never written.
+fuzz: fuzz-build
+	@secs='$(FUZZ_SECONDS)'; secs=$${secs:-30}; \
+	for n in $(FUZZ_NAMES); do \
+	  case $$n in \
+	  ini) seeds="data reports tests/fixtures";; \
+	  motor) seeds="data/motors tests/fixtures";; \
+	  vehicle) seeds="data/vehicles tests/fixtures";; \
+	  table) seeds="data/atmosphere data/aero tests/fixtures";; \
+	  range) seeds="tests/fuzz/seeds/range";; \
+	  template) seeds="templates";; \
+	  report_def) seeds="reports tests/fixtures";; \
+	  esac; \
+	  dirs=; for s in $$seeds; do dirs="$$dirs $(srcdir)/$$s"; done; \
+	  $(MKDIR_P) tests/fuzz/corpus/$$n; \
+	  echo "fuzz: $$n for $$secs s"; \
+	  tests/fuzz/fuzz_$$n -max_total_time=$$secs -timeout=10 -rss_limit_mb=2048 \
+	    -artifact_prefix=tests/fuzz/crash-$$n- -print_final_stats=1 \
+	    tests/fuzz/corpus/$$n $$dirs 2>tests/fuzz/fuzz_$$n.log || \
+	    { tail -n 60 tests/fuzz/fuzz_$$n.log; echo "fuzz: $$n FAILED (log: tests/fuzz/fuzz_$$n.log)"; exit 1; }; \
+	  grep -E '^(stat::number_of_executed_units|stat::peak_rss_mb|#[0-9]+.*DONE)' tests/fuzz/fuzz_$$n.log || true; \
+	done
+else
+fuzz-build fuzz:
+	@echo "make fuzz: needs clang with -fsanitize=fuzzer (configure found none; set FUZZ_CC)" >&2; exit 1
+endif
+.PHONY: fuzz fuzz-build
+
 # --- benchmarks (never part of make check)
 EXTRA_PROGRAMS = bench/bench_flight
 bench_bench_flight_SOURCES = bench/bench_flight.c
@@ -140,6 +233,7 @@ bench_bench_flight_CPPFLAGS = $(AM_CPPFLAGS) -DAP_SRCDIR='"$(abs_top_srcdir)"'
 CLEANFILES = $(EXTRA_PROGRAMS)
 clean-local:
 	rm -rf bench/report-out tests/*.tmp
+	rm -rf tests/fuzz/obj tests/fuzz/corpus tests/fuzz/libfuzzcore.a tests/fuzz/fuzz_*.log $(FUZZ_PROGS)
 
 bench: bench/bench_flight$(EXEEXT)
 	bench/bench_flight$(EXEEXT)

@@ -30,6 +30,41 @@ WARN_CFLAGS="-Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wf
 AS_IF([test "x$enable_werror" = xyes], [WARN_CFLAGS="$WARN_CFLAGS -Werror"])
 AC_SUBST([WARN_CFLAGS])
 
+# --enable-sanitizers: AddressSanitizer and UndefinedBehaviorSanitizer on everything built,
+# stopping at the first report (CI runs make check so, in a separate build).
+AC_ARG_ENABLE([sanitizers],
+  [AS_HELP_STRING([--enable-sanitizers], [build with -fsanitize=address,undefined -fno-sanitize-recover=all])],
+  [], [enable_sanitizers=no])
+AS_IF([test "x$enable_sanitizers" = xyes], [
+  SANITIZE_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+  CFLAGS="$CFLAGS $SANITIZE_FLAGS"
+  LDFLAGS="$LDFLAGS $SANITIZE_FLAGS"
+  AC_MSG_CHECKING([whether $CC links with $SANITIZE_FLAGS])
+  AC_LINK_IFELSE([AC_LANG_PROGRAM([[]], [[]])],
+    [AC_MSG_RESULT([yes])],
+    [AC_MSG_RESULT([no]); AC_MSG_ERROR([--enable-sanitizers: $CC cannot build with $SANITIZE_FLAGS])])
+])
+
+# make fuzz: libFuzzer harnesses (tests/fuzz/) need clang with -fsanitize=fuzzer. They are
+# compiled by FUZZ_CC from the sources, whatever CC builds the rest.
+AC_ARG_VAR([FUZZ_CC], [clang with libFuzzer, for make fuzz (default: clang if it links -fsanitize=fuzzer)])
+AS_IF([test -z "$FUZZ_CC"], [AC_CHECK_PROGS([FUZZ_CC], [clang clang-14])])
+have_fuzz=no
+AS_IF([test -n "$FUZZ_CC"], [
+  AC_MSG_CHECKING([whether $FUZZ_CC builds libFuzzer harnesses with ASan and UBSan])
+  cat > conftest-fuzz.c <<_ACEOF
+#include <stddef.h>
+#include <stdint.h>
+int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n);
+int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n) { (void)d; (void)n; return 0; }
+_ACEOF
+  AS_IF([$FUZZ_CC -fsanitize=fuzzer,address,undefined conftest-fuzz.c -o conftest-fuzz$EXEEXT >&AS_MESSAGE_LOG_FD 2>&1],
+    [have_fuzz=yes])
+  rm -f conftest-fuzz.c conftest-fuzz$EXEEXT
+  AC_MSG_RESULT([$have_fuzz])
+])
+AM_CONDITIONAL([HAVE_FUZZ], [test "x$have_fuzz" = xyes])
+
 AC_SEARCH_LIBS([sqrt], [m])
 AC_SEARCH_LIBS([pthread_create], [pthread])
 
