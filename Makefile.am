@@ -197,9 +197,10 @@ tests/fuzz/fuzz_report_def: tests/fuzz/fuzz_report_def.c tests/fuzz/libfuzzcore.
 
 fuzz-build: $(FUZZ_PROGS)
 
-# One run per harness; the seed folders are read recursively and never written.
+# One run per harness (all run, then any failure fails the target); the seed folders are
+# read recursively and never written.
 fuzz: fuzz-build
-	@secs='$(FUZZ_SECONDS)'; secs=$${secs:-30}; \
+	@secs='$(FUZZ_SECONDS)'; secs=$${secs:-30}; failed=; \
 	for n in $(FUZZ_NAMES); do \
 	  case $$n in \
 	  ini) seeds="data reports tests/fixtures";; \
@@ -216,9 +217,10 @@ fuzz: fuzz-build
 	  tests/fuzz/fuzz_$$n -max_total_time=$$secs -timeout=10 -rss_limit_mb=2048 \
 	    -artifact_prefix=tests/fuzz/crash-$$n- -print_final_stats=1 \
 	    tests/fuzz/corpus/$$n $$dirs 2>tests/fuzz/fuzz_$$n.log || \
-	    { tail -n 60 tests/fuzz/fuzz_$$n.log; echo "fuzz: $$n FAILED (log: tests/fuzz/fuzz_$$n.log)"; exit 1; }; \
-	  grep -E '^(stat::number_of_executed_units|stat::peak_rss_mb|#[0-9]+.*DONE)' tests/fuzz/fuzz_$$n.log || true; \
-	done
+	    { tail -n 60 tests/fuzz/fuzz_$$n.log; echo "fuzz: $$n FAILED (log: tests/fuzz/fuzz_$$n.log)"; failed="$$failed $$n"; }; \
+	  grep -E '^(stat::number_of_executed_units|stat::peak_rss_mb)' tests/fuzz/fuzz_$$n.log || true; \
+	done; \
+	test -z "$$failed" || { echo "fuzz: FAILED:$$failed"; exit 1; }
 else
 fuzz-build fuzz:
 	@echo "make fuzz: needs clang with -fsanitize=fuzzer (configure found none; set FUZZ_CC)" >&2; exit 1
