@@ -153,7 +153,7 @@ FUZZ_HARNESS_SRCS = tests/fuzz/fuzz.c tests/fuzz/fuzz.h \
 	tests/fuzz/fuzz_report_def.c
 EXTRA_DIST += $(FUZZ_HARNESS_SRCS) tests/fuzz/seeds tests/lsan.supp
 # what the harnesses link: the core's parsers and what they call, and the template engine
-FUZZ_LIB_SRCS = src/core/status.c src/core/table.c src/core/inifile.c src/core/motor.c \
+FUZZ_LIB_SRCS = src/core/status.c src/core/text.c src/core/table.c src/core/inifile.c src/core/motor.c \
 	src/core/vehicle.c src/core/atmos.c src/core/us1976.c src/core/flight.c src/core/study.c \
 	src/core/campaign.c src/report/template.c tests/fuzz/fuzz.c
 FUZZ_CFLAGS = -std=c11 -g -O1 -fno-omit-frame-pointer \

@@ -23,6 +23,11 @@ START_TEST(test_range_points)
 	tu_assert_abs(ap_range_value(&r, 0), 7.40365, 1e-12);
 	tu_assert_abs(ap_range_value(&r, 7), 14.40365, 1e-12);
 	tu_assert_abs(ap_range_value(&r, 8), 14.8073, 1e-12);
+	/* a step longer than the range: MIN, then MAX (the definition: MAX always included) */
+	ck_assert_int_eq(ap_range_parse(&r, "2:5:1e10", 14.8073, 1, &d), AP_OK);
+	ck_assert_uint_eq(ap_range_count(&r), 2);
+	tu_assert_abs(ap_range_value(&r, 0), 2, 0);
+	tu_assert_abs(ap_range_value(&r, 1), 5, 0);
 	/* a step that lands on MAX: no duplicate end point */
 	ck_assert_int_eq(ap_range_parse(&r, "1.5:2.5:0.5", 3, 1, &d), AP_OK);
 	ck_assert_uint_eq(ap_range_count(&r), 3);

@@ -100,6 +100,8 @@ size_t ap_range_count(const struct ap_range *r)
 	if (!(span < 1e15)) /* not from ap_range_parse; a count no sweep accepts */
 		return SIZE_MAX / 2;
 	k = (size_t)floor(span + RANGE_EPS); /* full steps that stay within MAX */
+	if (k == 0) /* a step longer than the range: MIN, then MAX ("2:5:1e10" is 2 and 5) */
+		return 2;
 	return fabs(span - (double)k) <= RANGE_EPS ? k + 1 : k + 2;
 }
 

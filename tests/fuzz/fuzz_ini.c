@@ -12,7 +12,7 @@
 struct seen {
 	int keys;
 	int last_line;
-	int check_lines; /* 0: see lines_checkable */
+	int check_lines; /* line numbers must rise (the reader names each line) */
 };
 
 /* Accept every key, but fail on a key named "stop" so the error path is reached too. */
@@ -32,30 +32,10 @@ static enum ap_status handler(void *user, const char *section, const char *key, 
 	return AP_OK;
 }
 
-/* Whether the line numbers of 'data' can be checked (yet). Not for an input with a NUL
- * byte: the reader counts a line by the '\n' that strchr finds, and strchr stops at the
- * NUL, so such a line is not counted and every later key is reported a line too early.
- * Nor for a line longer than inih's 200-byte buffer, which inih reads as several lines
- * (keys before the end of it are reported a line early, the first line's as line 0).
- * Both are issue 8 defects in src/core/inifile.c; drop this once they are fixed. */
-static int lines_checkable(const uint8_t *data, size_t size)
-{
-	size_t i, run = 0;
-
-	for (i = 0; i < size; i++) {
-		if (data[i] == 0)
-			return 0;
-		run = data[i] == '\n' ? 0 : run + 1;
-		if (run >= 199)
-			return 0;
-	}
-	return 1;
-}
-
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	const char *path = ap_fuzz_file(data, size, ".ini");
-	struct seen s = { 0, 0, lines_checkable(data, size) };
+	struct seen s = { 0, 0, 1 };
 	struct ap_diag diag = { "" };
 	enum ap_status st = ap_ini_parse(path, handler, &s, &diag);
 

@@ -26,12 +26,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		(void)ap_stage_mr_parse(line, FUZZ_MR_MAX, &mr);
 		if (ap_range_parse(&r[n], line, FUZZ_MR_MAX, n + 1, &diag) != AP_OK)
 			continue;
-		/* A range of one point is not checked to start at MIN (yet): ap_range_count says 1
-		 * for any STEP over 1e9 times MAX - MIN ("2:5:1e10" is only 5, not 2 and 5), an
-		 * issue 8 defect in src/core/study.c; drop the 'count > 1' once it is fixed. */
+		/* every range starts at MIN and ends at MAX */
 		count = ap_range_count(&r[n]);
-		if (count < 1 || ap_range_value(&r[n], count - 1) != r[n].max ||
-		    (count > 1 && ap_range_value(&r[n], 0) != r[n].min))
+		if (count < 1 || ap_range_value(&r[n], count - 1) != r[n].max || ap_range_value(&r[n], 0) != r[n].min)
 			abort();
 		n++;
 	}
