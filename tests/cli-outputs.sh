@@ -152,17 +152,17 @@ expect 0 "" $APOGEE report "$SMALL" -o "$S/report-link" --quiet
 rmdir "$S/.real-report.tmp-$$-AbCdEf"
 
 # --- a signal stops a run: status 128 + N, measured from the signal to the exit, nothing
-# left behind, the previous report intact. The goal is 100 ms once the studies check the
-# flag between and inside flights; the bound asserted is generous (10 s: each run below
-# takes 0.5 to 1.5 s unloaded, up to 4 times that while the rest of `make check` runs), so
-# it catches a signal ignored until a long run ends; the times are printed.
+# left behind, the previous report intact. The goal is 100 ms (the studies check the flag
+# between flights and every 4096 steps inside one; measured 2 to 34 ms); the bound asserted
+# is 2 s, generous for a loaded machine yet shorter than any of these runs would take to
+# finish, so it catches a signal ignored until a long run ends; the times are printed.
 prompt() { # LABEL WANT-STATUS SIGNAL DELAY CMD...
 	label=$1 want=$2
 	shift 2
 	set -- $(run_signalled "$@")
 	echo "$label: status $1, exit $2 s after the signal"
 	[ "$1" = "$want" ] || fail "$label: status $1, expected $want"
-	python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) < 10 else 1)" "$2" ||
+	python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) < 2 else 1)" "$2" ||
 		fail "$label: exit $2 s after the signal"
 }
 prompt "report, SIGINT 0.3 s in" 130 SIGINT 0.3 $APOGEE report "$SMALL" -o "$S/report-link" --quiet
