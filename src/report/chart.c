@@ -887,9 +887,10 @@ static int place_corner(struct draw *d, struct cand *best, int where, double w, 
 	int crowded = 0;
 
 	PLACE(d, best, &crowded, scan(d, best, w, h, 0, 3, ax, ay, 0, INFINITY));
-	if (!isfinite(best->cost))
+	/* a legend or note that finds no free place is left out rather than drawn over the data
+	 * (the figure's caption carries what it says) */
+	if (!isfinite(best->cost) || crowded)
 		return 0;
-	d->l->ncrowded += (size_t)crowded;
 	return keep_box(d, best, kind, -1);
 }
 

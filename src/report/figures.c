@@ -624,7 +624,7 @@ static int fig_stage_sweeps(struct ap_figure *f, const struct ap_campaign *c, co
 			continue;
 		}
 		ap_chart_add_series(ch, AP_SERIES_SCATTER,
-		                    ap_figure_label(f, "(%c) stage %zu, %s: %s%.1f km per unit MR", (int)('a' + k), k + 1,
+		                    ap_figure_label(f, "(%c) stage %zu, %s: %s%.1f km/MR", (int)('a' + k), k + 1,
 		                                    c->vehicle.stage[k].motor.name, slope[k] < 0 ? MINUS : "",
 		                                    fabs(slope[k])),
 		                    x, y, s->n, colour[k]);
@@ -640,7 +640,8 @@ static int fig_stage_sweeps(struct ap_figure *f, const struct ap_campaign *c, co
 			ap_chart_add_series(ch, AP_SERIES_LINE, k ? NULL : "least-squares lines", fx[k], fy[k], 2,
 			                    AP_BLACK)->dashed = 1;
 	if (n > 1 && !isnan(slope[0]) && !isnan(slope[n - 1]) && slope[0] != 0)
-		ch->note = ap_figure_label(f, "per unit MR, stage %zu costs %.2f\u00d7 what stage 1 does", n, slope[n - 1] / slope[0]);
+		ch->note = ap_figure_label(f, "stage %zu costs %.2f\u00d7 stage 1", n,
+		                           slope[n - 1] / slope[0]);
 	if (n > 1)
 		snprintf(letters, sizeof letters, "(a)\u2013(%c)", (int)('a' + n - 1));
 	else
