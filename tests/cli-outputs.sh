@@ -171,9 +171,10 @@ diff -r "$S/first-report" "$S/real-report" >/dev/null || fail "an interrupted re
 [ -z "$(leftovers)" ] || fail "an interrupted report left $(leftovers)"
 prompt "sweep, SIGINT 0.3 s in" 130 SIGINT 0.3 $APOGEE sweep --mr1 half:max:0.5 --mr2 half:max:0.5 --quiet --yes \
 	--threads 1
-# (each of these runs for a second or more, so the signal comes while it simulates)
-prompt "converge, SIGINT 0.3 s in" 130 SIGINT 0.3 $APOGEE converge --dt 0.0002,0.0001
-prompt "fly, SIGTERM 0.3 s in" 143 SIGTERM 0.3 $APOGEE fly --dt 0.0001
+# (each of these runs for a second or more (fly: 60 M steps at dt 2e-5 s), so the signal
+# comes while it simulates)
+prompt "converge, SIGINT 0.3 s in" 130 SIGINT 0.3 $APOGEE converge --dt 0.00005,0.00002
+prompt "fly, SIGTERM 0.3 s in" 143 SIGTERM 0.3 $APOGEE fly --dt 0.00002
 
 # a second signal stops at once, whatever the running code checks: a sweep of 4484
 # flights (about 30 s), SIGINT at 0.3 s and again at 0.6 s; and a SIGINT ignored when the
