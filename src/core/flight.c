@@ -758,7 +758,7 @@ static int step_events(struct drive *d, const double *y1, const struct aux *x1)
 	const size_t ia = d->md.ia, ic = d->md.ic; /* the hints at the step's end */
 	int scan = s->kind == AP_METHOD_DOPRI5 || ia != d->ia_end || ic != d->ic_end ||
 	           s->t1 >= fmin(s->p->t_end, d->t_stop);
-	double a = s->t0, hv[2];
+	double a = s->t0;
 	int ended = 0;
 
 	if (d->karman == 0 && s->y1[0] >= AP_KARMAN) {
@@ -771,12 +771,7 @@ static int step_events(struct drive *d, const double *y1, const struct aux *x1)
 	if (d->side == SIDE_UP ? s->y0[1] > 0 && s->y1[1] <= 0 : s->y1[1] > 0) { /* apogee, or climbing again */
 		double t = seg_root(d, s, 1, 0);
 
-		if (d->side == SIDE_UP) { /* as before: the root's altitude, then the step end's */
-			seg_eval(s, t, hv);
-			if (hv[0] > d->h_max)
-				d->h_max = hv[0], d->t_h_max = t;
-		}
-		scan_interval(d, s, a, t);
+		scan_interval(d, s, a, t); /* turn() takes the root's altitude as the apogee */
 		turn(d, s, t);
 		a = t;
 	}
@@ -1258,7 +1253,7 @@ enum ap_status ap_flight_estimate(const struct ap_vehicle *v, const struct ap_at
 	o.trace_interval = 0;
 	if (o.method == AP_METHOD_DOPRI5) {
 		o.rtol = fmax(o.rtol, 1e-6);
-		o.atol = fmax(o.atol, o.atol * o.rtol / opts->rtol);
+		o.atol *= o.rtol / opts->rtol; /* the same ratio as rtol (o.rtol >= opts->rtol) */
 		ratio = pow(o.rtol / opts->rtol, 0.2);
 		st = ap_flight_run(v, atm, aero, &o, &r, NULL, diag);
 	} else {
