@@ -354,8 +354,9 @@ START_TEST(test_campaign_lists)
 END_TEST
 
 /* dopri5 varies its tolerance (never the time steps), the fixed-step methods their step;
- * the converged value is DOPRI5 at 1e-12, the model's converged apogee 1,145.3205 km
- * (MODEL.md). Without an rtol list dopri5 flies 1e-4 ... 1e-11. */
+ * the converged value is DOPRI5 at 1e-12, which an independent integrator, RK4 at dt
+ * 0.002 s (fourth order: its error there is far below a metre), must confirm to 1 m.
+ * Without an rtol list dopri5 flies 1e-4 ... 1e-11. */
 START_TEST(test_campaign_convergence)
 {
 	struct ap_campaign_def d;
@@ -370,7 +371,16 @@ START_TEST(test_campaign_convergence)
 	for (i = 0; i < 3; i++)
 		ck_assert(c.conv[i].rtol == d.conv_rtol[i] && isnan(c.conv[i].dt));
 	ck_assert(c.conv_ref_opts.method == AP_METHOD_DOPRI5 && c.conv_ref_opts.rtol == 1e-12);
-	ck_assert(fabs(c.conv_ref.apogee - 1145320.5) < 1);
+	{
+		struct ap_flight_opts o = d.opts;
+		struct ap_flight_result rk;
+
+		o.method = AP_METHOD_RK4;
+		o.dt = 0.002;
+		ck_assert_int_eq(ap_flight_run(&c.vehicle, &model.atm, &model.aero, &o, &rk, NULL, &diag), AP_OK);
+		ck_assert_msg(fabs(c.conv_ref.apogee - rk.apogee) < 1, "converged %.4f m, RK4 %.4f m", c.conv_ref.apogee,
+		              rk.apogee);
+	}
 	ap_campaign_free(&c);
 	d.nconv_rtol = 0;
 	ck_assert_int_eq(ap_campaign_run(&c, &d, &model.v, &model.atm, &model.aero, 1, NULL, NULL, &diag), AP_OK);

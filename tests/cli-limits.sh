@@ -55,8 +55,11 @@ sed 's/^burn_time_s = 10$/burn_time_s = 1e300/' "$FIX/single-stage.ini" >"$SCRAT
 expect 2 "(--max-steps)" $T "$APOGEE" fly --vehicle "$SCRATCH/long-burn.ini"
 # the budget by name: the paper's flight takes 119,828 steps
 expect 2 "more than its budget of 100000 (--max-steps)" $T "$APOGEE" fly --max-steps 100000
+# a budget one step above the need changes nothing: the same flight as without one
+expect 0 "" $T "$APOGEE" fly --json
+free=$(python3 -c "import json,sys; print(repr(json.load(open(sys.argv[1]))['apogee_m']))" "$SCRATCH/out")
 expect 0 "" $T "$APOGEE" fly --max-steps 119829 --json
-json_check "j['steps'] == 119828 and j['apogee_m'] == 1145137.7725705598"
+json_check "j['steps'] == 119828 and j['apogee_m'] == $free and abs(j['apogee_m'] / 1145e3 - 1) < 1e-3"
 expect 2 "--max-steps: '0' is not a whole number" $T "$APOGEE" fly --max-steps 0
 expect 2 "--max-steps: '1.5' is not a whole number" $T "$APOGEE" sweep --max-steps 1.5
 # a flight estimated over three minutes asks first (here: no terminal, so --yes is needed)

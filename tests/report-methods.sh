@@ -59,8 +59,12 @@ done
 cp "$SCRATCH/euler/data/summary.json" "$SCRATCH/out"
 # the dt list flown, not the rtol list
 json_check "[p['dt_s'] for p in j['convergence']] == [0.2, 0.1, 0.05, 0.02]"
-# the converged model's apogee is 1,145.3205 km (MODEL.md); the reference is DOPRI5 at 1e-12
-json_check "abs(j['convergence_reference']['apogee_m'] - 1145320.5) < 1 and j['convergence_reference']['rtol'] == 1e-12"
+# the reference is DOPRI5 at 1e-12, and an independent integrator agrees with it to 1 m:
+# RK4 at dt 0.002 s (fourth order), flown here
+expect 0 "" "$APOGEE" fly --method rk4 --dt 0.002 --json
+rk4=$(python3 -c "import json,sys; print(repr(json.load(open(sys.argv[1]))['apogee_m']))" "$SCRATCH/out")
+cp "$SCRATCH/euler/data/summary.json" "$SCRATCH/out"
+json_check "abs(j['convergence_reference']['apogee_m'] - $rk4) < 1 and j['convergence_reference']['rtol'] == 1e-12"
 # Euler is first order: the error falls as evals^-1 (observed order within 10 %)
 json_check "0.9 < -math.log(abs(j['convergence'][-1]['apogee_m'] - j['convergence_reference']['apogee_m']) / \
 abs(j['convergence'][0]['apogee_m'] - j['convergence_reference']['apogee_m'])) / \
