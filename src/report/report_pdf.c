@@ -448,9 +448,12 @@ enum ap_status ap_report_pdf_write(const char *path, const struct ap_campaign *c
 	enum ap_status st;
 	size_t n;
 
+	/* The first pass only counts the pages, for "page N of M": the text pages are laid out,
+	 * and every figure takes one page of its own, so it need not be drawn. */
 	surf = cairo_pdf_surface_create_for_stream(stream_discard, NULL, PAGE_W, PAGE_H);
-	if ((cs = pdf_pass(&p, surf, fig, nfig, &n)) != CAIRO_STATUS_SUCCESS)
+	if ((cs = pdf_pass(&p, surf, fig, 0, &n)) != CAIRO_STATUS_SUCCESS)
 		return ap_diag_set(diag, AP_EIO, "%s: %s", path, cairo_status_to_string(cs));
+	n += nfig;
 	if ((st = ap_atomic_open(&a, path, diag)) != AP_OK)
 		return st;
 	surf = cairo_pdf_surface_create_for_stream(stream_write, a.f, PAGE_W, PAGE_H);
