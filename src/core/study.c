@@ -16,19 +16,6 @@
  * differ only by rounding. */
 #define RANGE_EPS 1e-9
 
-static int parse_bound(const char *text, double mr_max, double *out)
-{
-	if (strcmp(text, "max") == 0) {
-		*out = mr_max;
-		return 0;
-	}
-	if (strcmp(text, "half") == 0) {
-		*out = mr_max / 2;
-		return 0;
-	}
-	return ap_parse_double(text, out);
-}
-
 static enum ap_status check_bound(double x, const char *what, const char *text, double mr_max,
                                   size_t stage, struct ap_diag *diag)
 {
@@ -63,7 +50,7 @@ enum ap_status ap_range_parse(struct ap_range *r, const char *text, double mr_ma
 	if (n == 2)
 		return ap_diag_set(diag, AP_EINVAL, "stage %zu range '%s': expected MIN:MAX:STEP (the step is missing)",
 		                   stage, text);
-	if (parse_bound(part[0], mr_max, &r->min) != 0)
+	if (ap_stage_mr_parse(part[0], mr_max, &r->min) != 0)
 		return ap_diag_set(diag, AP_EINVAL, "stage %zu range '%s': '%s' is not a number, 'half' or 'max'",
 		                   stage, text, part[0]);
 	if ((st = check_bound(r->min, n == 1 ? "value" : "MIN", part[0], mr_max, stage, diag)) != AP_OK)
@@ -73,7 +60,7 @@ enum ap_status ap_range_parse(struct ap_range *r, const char *text, double mr_ma
 	r->step = 1;
 	if (n == 1)
 		return AP_OK;
-	if (parse_bound(part[1], mr_max, &r->max) != 0)
+	if (ap_stage_mr_parse(part[1], mr_max, &r->max) != 0)
 		return ap_diag_set(diag, AP_EINVAL, "stage %zu range '%s': '%s' is not a number, 'half' or 'max'",
 		                   stage, text, part[1]);
 	if ((st = check_bound(r->max, "MAX", part[1], mr_max, stage, diag)) != AP_OK)

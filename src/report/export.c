@@ -239,19 +239,6 @@ void ap_export_sweep_json_tail(struct ap_json *j, const struct ap_sweep *s, cons
 	ap_json_end(j, '}');
 }
 
-void ap_export_sweep_json(FILE *f, const struct ap_sweep *s, const struct ap_flight_opts *o)
-{
-	struct ap_json j;
-	size_t i;
-
-	ap_json_init(&j, f);
-	ap_json_object(&j, NULL);
-	ap_json_array(&j, "flights");
-	for (i = 0; s->point && i < s->n; i++)
-		ap_export_sweep_point_json(&j, &s->point[i], s->best_vehicle.nstages);
-	ap_export_sweep_json_tail(&j, s, o);
-}
-
 void ap_export_converge_points(struct ap_json *j, const char *key, const struct ap_converge_point *p, size_t n)
 {
 	size_t i;

@@ -40,11 +40,10 @@ void ap_export_flight_members(struct ap_json *j, const struct ap_vehicle *v,
 void ap_export_flight_json(FILE *f, const struct ap_vehicle *v, const struct ap_flight_opts *o,
                            const struct ap_flight_result *r);
 
-/* A sweep: {"flights": [...], "best": {...}, "apogee_min_m": .., "apogee_max_m": ..}. */
-void ap_export_sweep_json(FILE *f, const struct ap_sweep *s, const struct ap_flight_opts *o);
-/* The same streamed (a sweep that keeps no points): after ap_json_init, ap_json_object(j,
- * NULL) and ap_json_array(j, "flights"), one ap_export_sweep_point_json per flight in
- * order, then ap_export_sweep_json_tail closes the array and adds the rest. */
+/* A sweep, streamed: {"flights": [...], "best": {...}, "apogee_min_m": .., "apogee_max_m": ..}.
+ * After ap_json_init, ap_json_object(j, NULL) and ap_json_array(j, "flights"), one
+ * ap_export_sweep_point_json per flight in order, then ap_export_sweep_json_tail closes the
+ * array and adds the rest. */
 void ap_export_sweep_point_json(struct ap_json *j, const struct ap_sweep_point *p, size_t nstages);
 void ap_export_sweep_json_tail(struct ap_json *j, const struct ap_sweep *s, const struct ap_flight_opts *o);
 

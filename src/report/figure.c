@@ -69,11 +69,6 @@ const char *ap_figure_label(struct ap_figure *f, const char *fmt, ...)
 	return s;
 }
 
-double ap_figure_css_width(const struct ap_figure *f)
-{
-	return f->width;
-}
-
 void ap_figure_size(const struct ap_figure *f, unsigned flags, double *width, double *height)
 {
 	size_t rows = (f->npanels + (size_t)f->columns - 1) / (size_t)f->columns;

@@ -38,9 +38,6 @@ struct ap_figure {
 void ap_figure_init(struct ap_figure *f, const char *id, size_t npanels, int columns, double width,
                     double height);
 
-/* The figure's natural width in CSS px (its width in points): the page may show it at
- * 'width: 100%' with 'max-width' this, the same for every figure. */
-double ap_figure_css_width(const struct ap_figure *f);
 void ap_figure_free(struct ap_figure *f);
 
 /* An array of 'n' doubles owned by the figure (freed by ap_figure_free); NULL if out of
