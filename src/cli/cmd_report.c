@@ -204,12 +204,11 @@ static void vehicle_path(char *out, size_t size, const struct run_args *a, const
 	}
 }
 
-/* The definition's mass fractions ('max' and 'half' allowed) set on the loaded vehicle,
- * and written back as numbers for the campaign. */
-static int apply_mr(struct cli_model *m, const struct run_args *a, struct ap_campaign_def *def)
+/* The definition's mass fractions ('max' and 'half' allowed) checked on the loaded vehicle
+ * now, so a bad one is named before any study runs (the campaign applies them itself). */
+static int apply_mr(struct cli_model *m, const struct run_args *a, const struct ap_campaign_def *def)
 {
 	struct ap_diag d;
-	size_t i, len = 0;
 
 	if (!def->mr[0])
 		return EXIT_OK;
@@ -219,8 +218,6 @@ static int apply_mr(struct cli_model *m, const struct run_args *a, struct ap_cam
 		cli_error("%s: mass_fractions: %s", def->path, d.msg);
 		return EXIT_USAGE;
 	}
-	for (i = 0; i < m->vehicle.nstages && len < sizeof def->mr; i++)
-		len += (size_t)snprintf(def->mr + len, sizeof def->mr - len, "%s%.17g", i ? "," : "", m->vehicle.stage[i].mr);
 	return EXIT_OK;
 }
 

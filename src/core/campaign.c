@@ -242,17 +242,16 @@ static enum ap_status run_stage_sweeps(struct ap_campaign *c, const struct ap_at
 static enum ap_status apply_vehicle(struct ap_campaign *c, const struct ap_campaign_def *def,
                                     struct ap_diag *diag)
 {
-	double mr[AP_MAX_STAGES];
 	struct ap_diag local;
-	size_t n = 0;
 
 	if (!isnan(def->payload) && ap_vehicle_set_payload(&c->vehicle, def->payload, diag) != AP_OK)
 		return AP_EINVAL;
 	if (!def->mr[0])
 		return AP_OK;
-	if (ap_parse_list(def->mr, mr, AP_MAX_STAGES, &n, &local) != AP_OK)
+	/* numbers, 'max' or 'half', as everywhere a mass fraction is given */
+	if (ap_vehicle_set_mr_text(&c->vehicle, def->mr, &local) != AP_OK)
 		return ap_diag_set(diag, AP_EINVAL, "mass_fractions: %s", local.msg);
-	return ap_vehicle_set_mr(&c->vehicle, mr, n, diag);
+	return AP_OK;
 }
 
 static const double default_rtols[] = AP_CAMPAIGN_DEFAULT_RTOLS;
