@@ -2,11 +2,11 @@
 #include <config.h>
 
 #include "atomic.h"
+#include "report_io.h"
 
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
-#include <ftw.h>
 #include <limits.h>
 #include <signal.h>
 #include <stdlib.h>
@@ -83,13 +83,6 @@ enum ap_status ap_atomic_resolve(const char *path, char *out, size_t size, struc
 	return resolve(path, out, size, &fd, diag);
 }
 
-static int rm_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
-{
-	(void)st, (void)flag, (void)ftw;
-	remove(path);
-	return 0;
-}
-
 /* 'name' is PREFIX.tmp-PID-XXXXXX: return PID, else 0. */
 static long temp_owner(const char *name, const char *prefix)
 {
@@ -131,7 +124,7 @@ int ap_atomic_remove_stale(const char *dir, const char *prefix)
 		if (lstat(path, &st) != 0)
 			continue;
 		if (S_ISDIR(st.st_mode))
-			nftw(path, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
+			ap_report_rm_rf(path);
 		else
 			unlink(path);
 		n++;

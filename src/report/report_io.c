@@ -30,10 +30,12 @@ enum ap_status ap_report_mkdir_p(const char *path, struct ap_diag *diag)
 	return AP_OK;
 }
 
+/* A failure to remove one entry does not stop the walk: what can go, goes. */
 static int rm_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
 {
 	(void)st, (void)flag, (void)ftw;
-	return remove(path);
+	remove(path);
+	return 0;
 }
 
 void ap_report_rm_rf(const char *path)
