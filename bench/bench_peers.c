@@ -103,6 +103,8 @@ enum kind { K_APOGEE, K_GSL };
 struct setting {
 	enum kind kind;
 	enum ap_method method;    /* K_APOGEE */
+	enum ap_until until;      /* K_APOGEE: to the apogee alone (as the GSL peer flies) or the
+	                             whole flight with every event */
 	int gsl;                  /* K_GSL: index in gsl_types */
 	double rtol, atol, dt;    /* dt > 0: a fixed step */
 	double err;               /* m, apogee minus the reference */
@@ -227,6 +229,7 @@ static double fly(struct setting *s, const struct ap_vehicle *v, const struct ap
 
 		ap_flight_opts_default(&o);
 		o.method = s->method;
+		o.until = s->until;
 		if (s->dt > 0)
 			o.dt = s->dt;
 		else
@@ -262,24 +265,28 @@ static void ladder_add(struct ladder *l, struct setting s)
 	l->s[l->n++] = s;
 }
 
-/* The ladders: apogee's DOPRI5 and GSL's adaptive steppers with atol = rtol (in m and
- * m/s) and with atol 1e-6; apogee's RK4 and GSL's rk4 at fixed steps. */
+/* The ladders: apogee's DOPRI5 (flown to the apogee, like the GSL peer, and the whole
+ * flight with every event) and GSL's adaptive steppers, with atol = rtol (in m and m/s)
+ * and with atol 1e-6; apogee's RK4 and GSL's rk4 at fixed steps. */
 static int make_ladders(struct ladder *L, int have_gsl)
 {
 	const double atols[2] = { 0, 1e-6 }; /* 0: atol = rtol */
-	int n = 0, a, i;
+	int n = 0, a, i, u;
 	unsigned g;
 
 	for (a = 0; a < 2; a++) {
 		char an[16];
 
 		snprintf(an, sizeof an, a ? "atol 1e-6" : "atol=rtol");
-		L[n] = (struct ladder){ "", K_APOGEE, { { 0 } }, 0 };
-		snprintf(L[n].name, sizeof L[n].name, "apogee dopri5 %s", an);
-		for (i = 0; i < NTOL; i++)
-			ladder_add(&L[n], (struct setting){ .kind = K_APOGEE, .method = AP_METHOD_DOPRI5, .rtol = ladder_tol(i),
-			                                    .atol = a ? atols[a] : ladder_tol(i) });
-		n++;
+		for (u = 0; u < 2; u++) { /* to the apogee (the peer's work), then the whole flight */
+			L[n] = (struct ladder){ "", K_APOGEE, { { 0 } }, 0 };
+			snprintf(L[n].name, sizeof L[n].name, u ? "apogee dopri5 whole flight" : "apogee dopri5 to apogee");
+			for (i = 0; i < NTOL; i++)
+				ladder_add(&L[n], (struct setting){ .kind = K_APOGEE, .method = AP_METHOD_DOPRI5,
+				                                    .until = u ? AP_UNTIL_IMPACT : AP_UNTIL_APOGEE,
+				                                    .rtol = ladder_tol(i), .atol = a ? atols[a] : ladder_tol(i) });
+			n++;
+		}
 		for (g = 1; have_gsl && g < 5; g++) {
 			L[n] = (struct ladder){ "", K_GSL, { { 0 } }, 0 };
 #ifdef AP_HAVE_GSL
@@ -329,15 +336,17 @@ static const struct setting *ladder_reach(const struct ladder *l, double level)
 	return best;
 }
 
-/* The fastest setting of every ladder of kind 'k' reaching 'level'; its ladder too. */
-static const struct setting *kind_reach(const struct ladder *L, int n, enum kind k, double level,
-                                        const struct ladder **lout)
+/* The fastest setting of every ladder of kind 'k' reaching 'level' (apogee's: its DOPRI5
+ * flown as far as 'until'); its ladder too. */
+static const struct setting *kind_reach(const struct ladder *L, int n, enum kind k, enum ap_until until,
+                                        double level, const struct ladder **lout)
 {
 	const struct setting *best = NULL, *s;
 	int j;
 
 	for (j = 0; j < n; j++) {
-		if (L[j].kind != k || (k == K_APOGEE && L[j].s[0].method != AP_METHOD_DOPRI5))
+		if (L[j].kind != k ||
+		    (k == K_APOGEE && (L[j].s[0].method != AP_METHOD_DOPRI5 || L[j].s[0].until != until)))
 			continue;
 		s = ladder_reach(&L[j], level);
 		if (s && (!best || s->med < best->med))
@@ -371,17 +380,29 @@ static void print_matrix(const struct ladder *L, int from, int n, const char *ti
 	}
 }
 
+/* The loosest tolerance of ladder 'l' from which its error never grows as the tolerance
+ * tightens (each setting's |error| at most the looser one's), to the end of the ladder. */
+static double monotone_from(const struct ladder *l)
+{
+	int i = l->n - 1;
+
+	while (i > 0 && fabs(l->s[i].err) <= fabs(l->s[i - 1].err))
+		i--;
+	return l->s[i].rtol;
+}
+
 static void summary(const struct ladder *L, int n, int have_gsl)
 {
-	int k;
+	int k, j;
 
 	for (k = 0; k < 2; k++) {
-		const struct ladder *la = NULL, *lg = NULL;
-		const struct setting *a = kind_reach(L, n, K_APOGEE, levels[k], &la);
-		const struct setting *g = have_gsl ? kind_reach(L, n, K_GSL, levels[k], &lg) : NULL;
+		const struct ladder *la = NULL, *lw = NULL, *lg = NULL;
+		const struct setting *a = kind_reach(L, n, K_APOGEE, AP_UNTIL_APOGEE, levels[k], &la);
+		const struct setting *w = kind_reach(L, n, K_APOGEE, AP_UNTIL_IMPACT, levels[k], &lw);
+		const struct setting *g = have_gsl ? kind_reach(L, n, K_GSL, AP_UNTIL_IMPACT, levels[k], &lg) : NULL;
 		char name[128];
 
-		printf("accuracy %g m:\n", levels[k]);
+		printf("accuracy %g m (the fastest setting within it from which every tighter one is too):\n", levels[k]);
 		if (a) {
 			setting_name(name, sizeof name, la, a);
 			printf("  apogee: %s: %.1f us median (best %.1f), error %+.2e m, %llu evaluations, %.0f ns each "
@@ -389,6 +410,11 @@ static void summary(const struct ladder *L, int n, int have_gsl)
 			       a->med / (double)a->evals * 1e9, target_us[k], verdict(a->med * 1e6 <= target_us[k]));
 		} else {
 			printf("  apogee: no DOPRI5 setting reaches it (target <= %g us: NOT met)\n", target_us[k]);
+		}
+		if (w) {
+			setting_name(name, sizeof name, lw, w);
+			printf("  apogee, the whole flight (impact, the maxima, the losses too): %s: %.1f us median, "
+			       "error %+.2e m, %llu evaluations\n", name, w->med * 1e6, w->err, w->evals);
 		}
 		if (g) {
 			setting_name(name, sizeof name, lg, g);
@@ -398,12 +424,17 @@ static void summary(const struct ladder *L, int n, int have_gsl)
 			printf("  GSL:    no setting reaches it\n");
 		}
 		if (a && g)
-			printf("  apogee's speed-up over GSL's best (GSL's time / apogee's): median %.2fx, best %.2fx "
-			       "(>= %gx: %s)\n", g->med / a->med, g->best / a->best, target_ratio[k],
+			printf("  apogee's speed-up over GSL's best, both to the apogee (GSL's time / apogee's): median "
+			       "%.2fx, best %.2fx (>= %gx: %s)\n", g->med / a->med, g->best / a->best, target_ratio[k],
 			       verdict(g->med / a->med >= target_ratio[k]));
 		else
 			printf("  ratio to GSL: n/a (%s)\n", have_gsl ? "one side reaches no setting" : "GSL peer skipped");
 	}
+	for (j = 0; j < n; j++)
+		if (L[j].kind == K_APOGEE && L[j].s[0].method == AP_METHOD_DOPRI5)
+			printf("%s, %s: the error falls monotonically from rtol %.1e to %.1e\n", L[j].name,
+			       L[j].s[0].atol == L[j].s[0].rtol ? "atol = rtol" : "atol 1e-6", monotone_from(&L[j]),
+			       L[j].s[L[j].n - 1].rtol);
 }
 
 /* The converged apogee: apogee's RK4 at dt = 0.001 s; cross-checked against apogee's
@@ -481,7 +512,7 @@ static void bench_methods(const struct ap_vehicle *v, const struct ap_atmos *atm
 			L[j].s[i].med = median(L[j].s[i].t, METHOD_ROUNDS, &L[j].s[i].best);
 	printf("methods on the default vehicle, %d rounds (every setting once a round, CPU time)%s:\n", METHOD_ROUNDS,
 	       varied ? ", WARNING: some apogees differed between rounds" : "");
-	i = have_gsl ? 5 : 1;
+	i = have_gsl ? 6 : 2;
 	print_matrix(L, 0, i, "atol = rtol");
 	print_matrix(L, i, i, "atol = 1e-6");
 	print_matrix(L, 2 * i, have_gsl ? 2 : 1,
@@ -497,6 +528,82 @@ static void bench_methods(const struct ap_vehicle *v, const struct ap_atmos *atm
 	for (g = 0; g < NGSL; g++)
 		gsl_odeiv2_step_free(loc[g]);
 #endif
+}
+
+/* --- three other vehicles: is DOPRI5's error monotone there too, and within 1 m at the
+ * defaults? ------------------------------------------------------------------------------ */
+
+#define VEHICLE_ROUNDS 3
+
+/* One other vehicle: its reference, the default options' error, the to-apogee ladder at
+ * atol = rtol (its monotone range, and where it reaches 1 m and 1 mm). */
+static void bench_vehicle(const char *what, const struct ap_vehicle *v, const struct ap_atmos *atm,
+                          const struct ap_aero *aero)
+{
+	struct setting rk4 = { .kind = K_APOGEE, .method = AP_METHOD_RK4, .dt = 0.001 };
+	struct setting dp = { .kind = K_APOGEE, .method = AP_METHOD_DOPRI5, .rtol = 1e-12, .atol = 1e-9 };
+	struct setting def = { .kind = K_APOGEE, .method = AP_METHOD_DOPRI5, .rtol = 1e-9, .atol = 1e-6 };
+	static struct ladder l;
+	double ref, ad, a, t0;
+	int i, r, k;
+
+	l = (struct ladder){ "apogee dopri5 to apogee", K_APOGEE, { { 0 } }, 0 };
+	for (i = 0; i < NTOL; i++)
+		ladder_add(&l, (struct setting){ .kind = K_APOGEE, .method = AP_METHOD_DOPRI5, .until = AP_UNTIL_APOGEE,
+		                                 .rtol = ladder_tol(i), .atol = ladder_tol(i) });
+	ref = fly(&rk4, v, atm, aero, NULL);
+	ad = fly(&dp, v, atm, aero, NULL);
+	a = fly(&def, v, atm, aero, NULL);
+	for (r = 0; r < VEHICLE_ROUNDS; r++)
+		for (i = 0; i < l.n; i++) {
+			t0 = bench_cpu();
+			l.s[i].err = fly(&l.s[i], v, atm, aero, NULL) - ref;
+			l.s[i].t[r] = bench_cpu() - t0;
+		}
+	for (i = 0; i < l.n; i++)
+		l.s[i].med = median(l.s[i].t, VEHICLE_ROUNDS, &l.s[i].best);
+	printf("  %s: reference %.3f m (rk4 dt 0.001 s; dopri5 rtol 1e-12: %+.1e m)\n", what, ref, ad - ref);
+	printf("    defaults (dopri5 rtol 1e-9, atol 1e-6, whole flight): error %+.2e m (within 1 m: %s)\n", a - ref,
+	       fabs(a - ref) <= 1 ? "yes" : "NO");
+	printf("    to the apogee, atol = rtol: the error falls monotonically from rtol %.1e to %.1e", monotone_from(&l),
+	       l.s[l.n - 1].rtol);
+	for (k = 0; k < 2; k++) {
+		const struct setting *s = ladder_reach(&l, levels[k]);
+
+		if (s)
+			printf("; %g m from rtol %.1e, %.1f us", levels[k], s->rtol, s->med * 1e6);
+		else
+			printf("; %g m never", levels[k]);
+	}
+	printf("\n    |error| by rtol 1e-3 .. 1e-12:");
+	for (i = 0; i < l.n; i++)
+		printf(" %.0e", fabs(l.s[i].err));
+	printf("\n");
+}
+
+static void bench_vehicles(const char *src, const struct ap_vehicle *v, const struct ap_atmos *atm,
+                           const struct ap_aero *aero)
+{
+	char path[4096], mdir[4096];
+	struct ap_vehicle nz, light = *v;
+	struct ap_atmos us;
+	struct ap_diag d;
+
+	printf("three other vehicles (dopri5; %d rounds):\n", VEHICLE_ROUNDS);
+	snprintf(path, sizeof path, "%s/data/vehicles/pegasus-xl-nozzles.ini", src);
+	snprintf(mdir, sizeof mdir, "%s/data/motors", src);
+	if (ap_vehicle_load(&nz, path, mdir, &d) != AP_OK)
+		bench_die("bench_peers", &d);
+	bench_vehicle("pegasus-xl-nozzles (shaped thrust curves, back-pressure)", &nz, atm, aero);
+	ap_vehicle_free(&nz);
+	snprintf(path, sizeof path, "%s/data", src);
+	if (ap_atmos_load_us1976(&us, path, &d) != AP_OK)
+		bench_die("bench_peers", &d);
+	bench_vehicle("pegasus-xl in the U.S. Standard Atmosphere 1976", v, &us, aero);
+	ap_atmos_free(&us);
+	if (ap_vehicle_set_payload(&light, 1000, &d) != AP_OK)
+		bench_die("bench_peers", &d);
+	bench_vehicle("pegasus-xl with a 1000 kg payload (a 3,365 km apogee)", &light, atm, aero);
 }
 
 int main(void)
@@ -525,6 +632,7 @@ int main(void)
 	       sysconf(_SC_NPROCESSORS_ONLN));
 	bench_euler(&v, &atm, &aero, &pm);
 	bench_methods(&v, &atm, &aero, &pm);
+	bench_vehicles(src, &v, &atm, &aero);
 	ap_atmos_free(&atm);
 	ap_aero_free(&aero);
 	ap_vehicle_free(&v);

@@ -11,13 +11,20 @@
  * m0 - (t - t0) (mdot0 + c (t - t0)), from the curve's exact cumulative impulse. Every
  * method steps exactly onto each piece's end (Euler and RK4 shorten their last step of
  * one); Euler and RK4 count their steps afresh from it, DOPRI5 keeps its step size across
- * the pieces of one stage and restarts it at a burnout. With a nozzle exit area the net
+ * the pieces of one stage and at a burnout restarts from the larger of Hairer's starting
+ * step and half the step it had. With a nozzle exit area the net
  * thrust is T_vac - p_a A_e, clamped at 0 (net_thrust_watch records a clamp; a stage that
  * could never push is refused at its ignition, ignition_check).
  * RK4 and DOPRI5 also end their steps on the table knots the trajectory crosses where
- * drag matters (atmosphere knots, the 1976 standard's band edges, Cd Mach knots: kinks
- * of the right-hand side), as an event: predicted before the step (knot_ahead), and
- * cut at on the dense output after it (knot_cut, taking the step again to the knot).
+ * the kink matters (atmosphere knots, the 1976 standard's band edges, Cd Mach knots:
+ * kinks of the right-hand side): where the jump in the acceleration's rate that the knot
+ * puts in drag or back-pressure (kink_jerk) would cost a step over it more than a tenth
+ * of its velocity tolerance (kink_error; the embedded error estimate sees only a twelfth
+ * of that cost, so the control alone lets it through). As an event: predicted before
+ * the step (knot_ahead), and cut at on the dense output after it (knot_cut, taking the
+ * step again to the knot).
+ * AP_UNTIL_APOGEE (a sweep's point) integrates h and v alone, with the same arithmetic
+ * for them as the whole flight, and stops at the apogee: no maxima, no losses.
  * Euler keeps its fixed step, landing only on the pieces' ends: the paper's numbers.
  * Events are found on each step's dense output: linear for Euler (the paper's method is
  * first order), cubic Hermite for RK4, Shampine's quartic for DOPRI5.
@@ -29,6 +36,7 @@
 #include <config.h>
 
 #include "flight.h"
+#include "fastmath.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -48,6 +56,7 @@ void ap_flight_opts_default(struct ap_flight_opts *o)
 	o->trace_interval = 0.0;
 	o->cancel = NULL;
 	o->max_steps = AP_FLIGHT_MAX_STEPS;
+	o->until = AP_UNTIL_IMPACT;
 }
 
 enum ap_status ap_flight_opts_check(const struct ap_flight_opts *o, struct ap_diag *diag)
@@ -74,6 +83,8 @@ enum ap_status ap_flight_opts_check(const struct ap_flight_opts *o, struct ap_di
 	if (o->gravity != AP_GRAVITY_INVERSE_SQUARE && o->gravity != AP_GRAVITY_UNIFORM &&
 	    o->gravity != AP_GRAVITY_NONE)
 		return ap_diag_set(diag, AP_EINVAL, "unknown gravity model");
+	if (o->until != AP_UNTIL_IMPACT && o->until != AP_UNTIL_APOGEE)
+		return ap_diag_set(diag, AP_EINVAL, "unknown flight extent (until)");
 	return AP_OK;
 }
 
@@ -85,6 +96,7 @@ const char *ap_flight_end_name(enum ap_end end)
 	case AP_END_T_CAP: return "t_cap";
 	case AP_END_ESCAPE: return "escape";
 	case AP_END_NO_LIFTOFF: return "no_liftoff";
+	case AP_END_APOGEE: return "apogee";
 	}
 	return "unknown";
 }
@@ -437,8 +449,12 @@ static inline __attribute__((always_inline)) double dopri5_try_n(struct model *m
  * a constant piece also with the simple right-hand side. */
 static double dopri5_try(struct model *md, const struct phase *p, double t, const double *y, const double *f,
                          double h, const struct ap_flight_opts *o, double *y1, double *f1, struct aux *x1,
-                         struct seg *sg)
+                         struct seg *sg, int losses)
 {
+	if (!losses) /* h and v alone: the same arithmetic for them, to the bit */
+		return p->exit_area > 0 || p->slope != 0 || p->mcurve != 0
+		           ? dopri5_try_n(md, p, t, y, f, h, o, y1, f1, x1, sg, Y_LG, 0)
+		           : dopri5_try_n(md, p, t, y, f, h, o, y1, f1, x1, sg, Y_LG, 1);
 	if (p->exit_area > 0)
 		return dopri5_try_n(md, p, t, y, f, h, o, y1, f1, x1, sg, NY, 0);
 	if (p->slope == 0 && p->mcurve == 0)
@@ -473,7 +489,9 @@ static double dopri5_initial_step(struct model *md, const struct phase *p, doubl
 	}
 	d2 = sqrt(d2 / 2) / h0;
 	h1 = fmax(d1, d2) <= 1e-15 ? fmax(1e-6, h0 * 1e-3) : pow(0.01 / fmax(d1, d2), 0.2);
-	return fmin(100 * h0, h1);
+	/* from rest (y = 0) h0 is a guess of 1e-6 s and 100 h0 would cap the start at 1e-4 s,
+	 * five steps of growth short of what the error allows: take h1 then */
+	return d0 < 1e-5 ? h1 : fmin(100 * h0, h1);
 }
 
 /* --- events and extrema on the dense output -------------------------------------------- */
@@ -521,6 +539,9 @@ struct drive {
 	int karman;               /* 0 below 100 km so far, 1 above, 2 came back below */
 	int airborne;
 	int knots;                /* steps end on the table knots that matter (rk4, dopri5) */
+	int full;                 /* the whole flight: the maxima of Mach, q and acceleration,
+	                             the loss integrals, the descent; 0 with AP_UNTIL_APOGEE,
+	                             which integrates h and v alone and stops at the apogee */
 	double skip_h, skip_m;    /* the altitude (m) and Mach knot the last step landed on, which
 	                             the next step starts at and does not cut at again; NAN: none */
 	unsigned long long budget;  /* the step budget (opts->max_steps or the default) */
@@ -931,6 +952,18 @@ static int step_events(struct drive *d, const double *y1, const struct aux *x1)
 	if (d->side == SIDE_UP ? s->y0[1] > 0 && s->y1[1] <= 0 : s->y1[1] > 0) { /* apogee, or climbing again */
 		double t = seg_root(d, s, 1, 0);
 
+		if (!d->full) { /* AP_UNTIL_APOGEE: the apogee ends the flight */
+			double hv[2];
+
+			seg_eval(s, t, hv);
+			if (hv[0] > d->h_max)
+				d->h_max = hv[0], d->t_h_max = t;
+			d->apogee = d->h_max, d->t_apogee = d->t_h_max;
+			d->r->end = AP_END_APOGEE;
+			d->r->t_end = t;
+			d->md.ia = d->ia_end = ia, d->md.ic = d->ic_end = ic;
+			return 1;
+		}
 		scan_interval(d, s, a, t); /* turn() takes the root's altitude as the apogee */
 		turn(d, s, t);
 		a = t;
@@ -942,7 +975,7 @@ static int step_events(struct drive *d, const double *y1, const struct aux *x1)
 	if (d->airborne && s->y1[0] <= 0) {
 		land(d, s, a);
 		ended = 1;
-	} else {
+	} else if (d->full) {
 		if (scan)
 			scan_interval(d, s, a, s->t1);
 		sample_all(d, s->t1, y1, x1, 0);
@@ -956,20 +989,102 @@ static int step_events(struct drive *d, const double *y1, const struct aux *x1)
 
 /* The first of the 'n' increasing knots 'x' strictly between 'a' and 'b', going from 'a'
  * towards 'b', other than 'skip'; NAN if there is none. */
-static double first_knot(const double *x, size_t n, double a, double b, double skip)
+static double first_knot_from(const double *x, size_t n, size_t from, double a, double b, double skip)
 {
 	size_t k;
 
+	if (from >= n)
+		from = 0;
 	if (b > a) {
-		for (k = 0; k < n; k++)
-			if (x[k] > a && x[k] < b && x[k] != skip)
+		while (from > 0 && x[from] > a) /* the hint may lie ahead of 'a' */
+			from--;
+		for (k = from; k < n && x[k] < b; k++)
+			if (x[k] > a && x[k] != skip)
 				return x[k];
 	} else {
-		for (k = n; k-- > 0;)
-			if (x[k] < a && x[k] > b && x[k] != skip)
+		while (from + 1 < n && x[from] < a)
+			from++;
+		for (k = from + 1; k-- > 0 && x[k] > b;)
+			if (x[k] < a && x[k] != skip)
 				return x[k];
 	}
 	return NAN;
+}
+
+/* The same, searching the whole of 'x'. */
+static double first_knot(const double *x, size_t n, double a, double b, double skip)
+{
+	return first_knot_from(x, n, 0, a, b, skip);
+}
+
+/* A kink left inside a step may cost at most this share of the step's velocity tolerance
+ * (atol + rtol |v|); a larger one is a step boundary. */
+#define KINK_SHARE 0.1
+
+/* The index of knot 'k' (one of the values) in the 'n' increasing knots 'x'. */
+static size_t knot_index(const double *x, size_t n, double k)
+{
+	size_t lo = 0, hi = n - 1;
+
+	while (lo < hi) {
+		size_t mid = lo + (hi - lo) / 2;
+
+		if (x[mid] < k)
+			lo = mid + 1;
+		else
+			hi = mid;
+	}
+	return lo;
+}
+
+/* The size of the kink a table knot puts in the right-hand side: the jump J (m/s^3) in
+ * the rate of the acceleration where the trajectory crosses it, from the state (y, f, x):
+ * at a drag-table Mach knot i, D/m |dS| / Cd |dM/dt| (dS the jump in dCd/dM there); at
+ * an atmosphere knot, |v| times the jumps in the density's and the temperature's
+ * logarithmic slopes, through drag (density, and Mach in Cd) and back-pressure (the
+ * pressure); at the 1976 standard's band edges (where only the temperature's gradient
+ * jumps) a bound. */
+static double kink_jerk(const struct drive *d, int mach, size_t i, const double *y, const double *f,
+                        const struct aux *x)
+{
+	const struct ap_atmos *atm = d->md.atm;
+	const double drag = fabs(f[Y_LD]), back = fabs(f[Y_LP]), v = fabs(y[Y_V]);
+	const struct ap_table *cd = &d->md.cd;
+	double temp = 0, rho = 0, sc = fabs(cd->slope[0][d->md.ic]) / fmax(cd->y[0][d->md.ic], 1e-9);
+
+	if (mach) { /* dM/dt = d(|v| / c)/dt: the speed's and the sound speed's (temperature's) change */
+		double ds = fabs(cd->slope[0][i] - cd->slope[0][i - 1]) / fmax(cd->y[0][i], 1e-9);
+		double st = 0, mrate;
+		size_t ia = d->md.ia;
+
+		ap_atmos_eval(atm, y[Y_H], &ia, &rho, &temp);
+		if (atm->kind != AP_ATMOS_US1976 && ia + 1 < atm->t.n)
+			st = atm->t.slope[AP_ATMOS_TEMP][ia];
+		mrate = x->mach * (fabs(f[Y_V]) / fmax(v, 1e-9) + 0.5 * fabs(st * y[Y_V]) / temp);
+		return drag * ds * mrate;
+	}
+	if (atm->kind == AP_ATMOS_US1976) /* band edges: T' jumps by a few K/km, 1e-5 /m of T; bound it by 1e-3 /m */
+		return v * (drag + back) * 1e-3;
+	if (i == 0 || i + 1 > atm->t.n)
+		return INFINITY;
+	{
+		const struct ap_table *t = &atm->t;
+		double dr, dt_, r0 = t->y[AP_ATMOS_RHO][i], t0 = t->y[AP_ATMOS_TEMP][i];
+
+		dr = atm->log_density ? fabs(t->slope[AP_ATMOS_LNRHO][i] - t->slope[AP_ATMOS_LNRHO][i - 1])
+		                      : fabs(t->slope[AP_ATMOS_RHO][i] - t->slope[AP_ATMOS_RHO][i - 1]) / fmax(r0, 1e-300);
+		dt_ = fabs(t->slope[AP_ATMOS_TEMP][i] - t->slope[AP_ATMOS_TEMP][i - 1]) / t0;
+		return v * (drag * (dr + sc * x->mach * 0.5 * dt_) + back * (dr + dt_));
+	}
+}
+
+/* The velocity error (m/s) of DOPRI5 across a kink of jerk J inside a step of 'w' at a
+ * distance 'delta' from its nearer end: at most 0.0225 J w^2, falling to about 0.13 J w
+ * delta near an end (the 5th-order quadrature applied to J (t - t*)_+; its embedded
+ * estimate sees only a twelfth of it, so the step control alone does not catch it). */
+static double kink_error(double jerk, double w, double delta)
+{
+	return jerk * fmin(0.0225 * w * w, 0.13 * w * delta);
 }
 
 /* The first crossing of a knot of 'x' ('n' increasing knots) by 'fn' on step 's', from
@@ -977,15 +1092,24 @@ static double first_knot(const double *x, size_t n, double a, double b, double s
  * would cost more than 'tol' of velocity, 'rate' times its distance from the nearer end
  * of the step (a kink at a distance delta from an end costs DOPRI5 about 0.1 delta w
  * times the jump in the acceleration's rate; RK4 like it). NAN if none. */
-static double first_cut(struct drive *d, const struct seg *s, seg_fn fn, const double *x, size_t n, double fa,
-                        double fb, double rate, double tol, double *knot)
+static double first_cut(struct drive *d, const struct seg *s, seg_fn fn, const double *x, size_t n, size_t off,
+                        int mach, double fa, double fb, const double *y, const double *f, const struct aux *xs,
+                        double tol, double skip0, double skip1, double *knot)
 {
-	double k = fa, t;
+	const double w = s->t1 - s->t0;
+	double k = fa, t, jerk;
 	int i;
 
 	for (i = 0; i < 4 && !isnan(k = first_knot(x, n, k, fb, NAN)); i++) {
+		jerk = kink_jerk(d, mach, knot_index(x, n, k) + off, y, f, xs);
+		if (!(kink_error(jerk, w, 0.5 * w) > tol))
+			continue; /* too small a kink to matter anywhere in the step */
+		if ((k == skip0 && kink_error(jerk, w, 2 * w * fabs((k - fa) / (fb - fa))) <= tol) ||
+		    (k == skip1 && kink_error(jerk, w, 2 * w * fabs((fb - k) / (fb - fa))) <= tol))
+			continue; /* the knot the step started on or was cut to end on, crossed (by the
+			             linear estimate, with a margin) too near that end to matter */
 		t = root_in(d, s, fn, k, s->t0, fa, s->t1, fb);
-		if (rate * fmin(t - s->t0, s->t1 - t) > tol) {
+		if (kink_error(jerk, w, fmin(t - s->t0, s->t1 - t)) > tol) {
 			*knot = k;
 			return t;
 		}
@@ -997,37 +1121,40 @@ static double first_cut(struct drive *d, const struct seg *s, seg_fn fn, const d
  * 'x0' to the one with 'f1', 'x1'), first crosses a knot where the right-hand side's slope
  * jumps: an atmosphere knot (the 1976 standard's band edges only, ap_atmos_kinked) or a
  * drag-table Mach knot, located on the step's dense output. A kink inside a step costs
- * DOPRI5 rejected steps and RK4 its order; a step that ends on it costs neither. A knot
- * is left inside the step where the kink costs less than a tenth of the velocity's
- * tolerance (dopri5's; for rk4 a 1e-12 relative one), its cost estimated from the drag's
- * and back-pressure's change over the step and the crossing's distance from the step's
- * nearer end: so knots where drag is negligible are skipped, and a crossing a hair from
- * an end (a landing on the knot) is not cut again. Returns NAN when there is nothing to
+ * DOPRI5 accuracy its error estimate does not see, and RK4 its order; a step that ends
+ * on it costs neither. A knot is left inside the step where the kink costs less than
+ * KINK_SHARE of the velocity's tolerance (dopri5's; for rk4 a 1e-12 relative one), its
+ * cost from kink_jerk at the end of the step with more drag and the crossing's distance
+ * from the step's nearer end (kink_error): so knots where drag is negligible are
+ * skipped without a search, and a crossing a hair from an end (a landing on the knot,
+ * 'end_h' or 'end_m', or the knot the step started on) is not cut again. Returns NAN when there is nothing to
  * cut at; else the crossing's time, the knot in '*knot' and whether it is a Mach knot in
  * '*mach'. The table hints are left at the step's end. */
 static __attribute__((noinline)) double knot_cut(struct drive *d, const double *f0, const double *f1,
-                                                 const struct aux *x0, const struct aux *x1, double *knot,
-                                                 int *mach)
+                                                 const struct aux *x0, const struct aux *x1, double end_h,
+                                                 double end_m, double *knot, int *mach)
 {
 	const struct seg *s = &d->sg[d->cur];
 	const struct ap_atmos *atm = d->md.atm;
 	const struct ap_table *at = atm->kind == AP_ATMOS_US1976 ? &atm->upper : &atm->t;
 	const size_t ia = d->md.ia, ic = d->md.ic;
-	const double w = s->t1 - s->t0, rtol = d->o->method == AP_METHOD_DOPRI5 ? d->o->rtol : 1e-12;
+	const double rtol = d->o->method == AP_METHOD_DOPRI5 ? d->o->rtol : 1e-12;
 	const double atol = d->o->method == AP_METHOD_DOPRI5 ? d->o->atol : 1e-9;
-	const double tol = 0.1 * (atol + rtol * fmax(fabs(s->y0[1]), fabs(s->y1[1])));
-	double tk = NAN, kh = NAN, km = NAN, rate;
+	const double tol = KINK_SHARE * (atol + rtol * fmax(fabs(s->y0[1]), fabs(s->y1[1])));
+	/* the kinks are sized from the end of the step with more drag and back-pressure */
+	const int late = fabs(f1[Y_LD]) + fabs(f1[Y_LP]) > fabs(f0[Y_LD]) + fabs(f0[Y_LP]);
+	const double ys[2] = { late ? s->y1[0] : s->y0[0], late ? s->y1[1] : s->y0[1] }, *fs = late ? f1 : f0;
+	const struct aux *xs = late ? x1 : x0;
+	double tk = NAN, kh = NAN, km = NAN;
 
-	/* the jump in the acceleration's rate, at most about twice the drag's rate */
-	rate = 0.2 * (fabs(f1[Y_LD] - f0[Y_LD]) + fabs(f1[Y_LP] - f0[Y_LP]) +
-	              0.1 * (fabs(f0[Y_LD]) + fabs(f1[Y_LD]) + fabs(f0[Y_LP]) + fabs(f1[Y_LP])));
 	*mach = 0;
-	if (!(rate * 0.5 * w > tol))
-		return NAN; /* drag and back-pressure are below the tolerance: their kinks too */
+	if (fs[Y_LD] == 0 && fs[Y_LP] == 0)
+		return NAN; /* no drag, no back-pressure: no kinks */
 	if (ia != d->ia_end && ap_atmos_kinked(atm, ia, d->ia_end))
-		tk = first_cut(d, s, fn_h, at->x, at->n, s->y0[0], s->y1[0], rate, tol, &kh);
+		tk = first_cut(d, s, fn_h, at->x, at->n, 0, 0, s->y0[0], s->y1[0], ys, fs, xs, tol, d->skip_h, end_h, &kh);
 	if (ic != d->ic_end && d->md.half_area > 0) {
-		double tm = first_cut(d, s, fn_mach, d->md.cd.x + 1, d->md.cd.n - 1, x0->mach, x1->mach, rate, tol, &km);
+		double tm = first_cut(d, s, fn_mach, d->md.cd.x + 1, d->md.cd.n - 1, 1, 1, x0->mach, x1->mach, ys, fs, xs,
+		                      tol, d->skip_m, end_m, &km);
 
 		if (!isnan(tm) && (isnan(tk) || tm < tk))
 			tk = tm, *mach = 1;
@@ -1076,12 +1203,15 @@ static void temp_slope(const struct ap_atmos *atm, double h, size_t ia, double *
  * knot_cut), predicted from the state's Taylor polynomial: h + v tau + a tau^2 / 2 for an
  * altitude knot; for a Mach knot M_k the same h and v + a tau against the temperature's
  * linear run through the current table segment, (v + a tau)^2 = M_k^2 gamma R (T + T'
- * (h(tau) - h)), a quadratic in tau too. Returns INFINITY if no knot is predicted inside
- * the step (away from its ends); else the time, the knot in '*knot' and whether it is a
- * Mach knot in '*mach'. Steps end on it, so they do not straddle a kink: the check after
- * the step (knot_cut) catches a poor prediction. */
+ * (h(tau) - h)), a quadratic in tau too; each root then refined for the jerk (a' from the
+ * last step) by the chord method. Knots whose kink would cost less than KINK_SHARE of
+ * the tolerance (kink_error, 'x' the state's Mach number) are passed over for the next
+ * ones (up to four in each direction). Returns INFINITY if no knot that matters is
+ * predicted inside the step (away from its ends); else the time, the knot in '*knot' and
+ * whether it is a Mach knot in '*mach'. Steps end on it, so they do not straddle a kink:
+ * the check after the step (knot_cut) catches a poor prediction. */
 static double knot_ahead(struct drive *d, const struct phase *p, double t, const double *y, const double *f,
-                         double w, double *knot, int *mach)
+                         const struct aux *x, double w, double *knot, int *mach)
 {
 	const struct seg *prev = &d->sg[d->cur ^ 1];
 	const struct ap_atmos *atm = d->md.atm;
@@ -1089,40 +1219,74 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 	const struct ap_table *cd = &d->md.cd;
 	const double rtol = d->o->method == AP_METHOD_DOPRI5 ? d->o->rtol : 1e-12;
 	const double atol = d->o->method == AP_METHOD_DOPRI5 ? d->o->atol : 1e-9;
-	const double h = y[Y_H], v = y[Y_V], a = f[Y_V];
-	double best = INFINITY, k, tau, temp, st, m0, jerk = 0;
-	int dir, j, it;
+	const double h = y[Y_H], v = y[Y_V], a = f[Y_V], tol = KINK_SHARE * (atol + rtol * fabs(v));
+	double best = INFINITY, k, from, tau, temp, st, m0, jerk = 0;
+	int dir, j, it, n;
 
 	if (!(w > 0) || (fabs(f[Y_LD]) + fabs(f[Y_LP])) * w < atol + rtol * fabs(v))
 		return INFINITY; /* drag and back-pressure are below the tolerance: their kinks too */
 	dir = v != 0 ? (v > 0 ? 1 : -1) : (a > 0 ? 1 : -1);
 	if (prev->p == p && prev->t1 == t && prev->t1 > prev->t0)
 		jerk = (prev->f1[1] - prev->f0[1]) / (prev->t1 - prev->t0); /* a' from the last step */
-	k = first_knot(at->x, at->n, h, dir * INFINITY, d->skip_h);
-	if (!isnan(k) && isfinite(tau = first_root(0.5 * a, v, h - k))) {
-		for (it = 0; it < 3; it++) /* Newton on the cubic, with the jerk */
-			tau -= (h - k + tau * (v + tau * (0.5 * a + tau * jerk / 6))) / (v + tau * (a + 0.5 * tau * jerk));
-		if (tau > 0 && tau < best)
-			best = tau, *knot = k, *mach = 0;
+	/* the altitude knots ahead, nearest first, until one whose kink matters (or the end
+	 * of the step): a knot whose kink costs less than its share of the tolerance is
+	 * stepped over */
+	for (n = 0, from = h; n < 4; n++, from = k) {
+		double inv;
+
+		k = first_knot_from(at->x, at->n, atm->kind == AP_ATMOS_US1976 ? 0 : d->md.ia, from, dir * INFINITY,
+		                    d->skip_h);
+		if (isnan(k) || !((tau = first_root(0.5 * a, v, h - k)) < 2 * w))
+			break; /* none, or far beyond the step */
+		/* the cubic with the jerk, by the chord method from the quadratic's root (one
+		 * division: the jerk's term is small, so the slope hardly moves) */
+		inv = 1 / (v + tau * (a + 0.5 * tau * jerk));
+		for (it = 0; it < 3; it++)
+			tau -= (h - k + tau * (v + tau * (0.5 * a + tau * jerk / 6))) * inv;
+		if (!(tau < w))
+			break;
+		if (kink_error(kink_jerk(d, 0, knot_index(at->x, at->n, k), y, f, x), w, 0.5 * w) > tol) {
+			if (tau > 0)
+				best = tau, *knot = k, *mach = 0;
+			break;
+		}
 	}
 	if (d->md.half_area > 0 && cd->n > 1) {
 		temp_slope(atm, h, d->md.ia, &temp, &st);
 		m0 = fabs(v) / sqrt(AP_GAMMA * AP_R_AIR * temp);
-		for (j = -1; j <= 1; j += 2) { /* the Mach knots above and below (not Mach 0) */
-			double kk = AP_GAMMA * AP_R_AIR, mk = first_knot(cd->x + 1, cd->n - 1, m0, j * INFINITY, d->skip_m);
+		/* the Mach knots ahead (not Mach 0): M^2 ~ v^2 / T moves as 2 v a T - v^2 T' v */
+		j = 2 * v * a * temp - v * v * st * v >= 0 ? 1 : -1;
+		for (; j <= 1; j += 2) { /* and, when it falls, the ones above too: it may turn */
+			for (n = 0, from = m0; n < 4; n++, from = k) {
+				double kk = AP_GAMMA * AP_R_AIR;
 
-			if (isnan(mk))
-				continue;
-			kk *= mk * mk;
-			tau = first_root(a * a - 0.5 * kk * st * a, 2 * v * a - kk * st * v, v * v - kk * temp);
-			for (it = 0; it < 3 && isfinite(tau); it++) { /* Newton with the jerk */
-				double vt = v + tau * (a + 0.5 * tau * jerk), at_ = a + tau * jerk;
-				double g = vt * vt - kk * (temp + st * tau * (v + tau * (0.5 * a + tau * jerk / 6)));
+				k = first_knot_from(cd->x + 1, cd->n - 1, d->md.ic ? d->md.ic - 1 : 0, from, j * INFINITY,
+				                    d->skip_m);
+				if (isnan(k))
+					break;
+				kk *= k * k;
+				tau = first_root(a * a - 0.5 * kk * st * a, 2 * v * a - kk * st * v, v * v - kk * temp);
+				if (!(tau < 2 * w))
+					break;
+				{ /* with the jerk: the chord method again */
+					double vt = v + tau * (a + 0.5 * tau * jerk), inv = 1 / (2 * vt * (a + tau * jerk) - kk * st * vt);
 
-				tau -= g / (2 * vt * at_ - kk * st * vt);
+					for (it = 0; it < 3; it++) {
+						double g;
+
+						vt = v + tau * (a + 0.5 * tau * jerk);
+						g = vt * vt - kk * (temp + st * tau * (v + tau * (0.5 * a + tau * jerk / 6)));
+						tau -= g * inv;
+					}
+				}
+				if (!(tau < w) || !(tau < best))
+					break;
+				if (kink_error(kink_jerk(d, 1, knot_index(cd->x, cd->n, k), y, f, x), w, 0.5 * w) > tol) {
+					if (tau > 0)
+						best = tau, *knot = k, *mach = 1;
+					break;
+				}
 			}
-			if (tau > 0 && tau < best)
-				best = tau, *knot = mk, *mach = 1;
 		}
 	}
 	if (!(best > 1e-9 * w) || !(best < (1 - 1e-3) * w))
@@ -1150,24 +1314,28 @@ static int take_step(struct drive *d, const struct phase *p, double *t, double *
 	for (c = 0; c < 2; c++)
 		s->y0[c] = y[c], s->f0[c] = f[c];
 	if (d->o->method == AP_METHOD_DOPRI5) {
+		int rej = 0;
+
 		for (;;) {
 			double err, fac, h_try = *h;
 
 			hh = fmin(*h, t_lim - *t);
 			if (t_lim - (*t + hh) < 1e-9 * hh) /* do not leave a sliver before the boundary */
 				hh = t_lim - *t;
-			err = dopri5_try(&d->md, p, *t, y, f, hh, d->o, y1, f1, x, s);
+			err = dopri5_try(&d->md, p, *t, y, f, hh, d->o, y1, f1, x, s, d->full);
 			if (!isfinite(err))
 				return -1;
-			fac = err == 0 ? 5 : fmin(5.0, fmax(0.2, 0.9 * exp(-0.2 * log(err)))); /* err^-0.2 without pow */
+			/* 0.9 err^-0.2 within [0.2, 5]: 5 below err 1.9e-4, 0.2 above 1845 */
+			fac = err < 1.9e-4 ? 5 : err > 1845 ? 0.2 : fmin(5.0, fmax(0.2, 0.9 * ap_pow_m02(err)));
 			if (err <= 1) {
-				*h = hh * (d->r->rejected && fac > 1 ? fmin(fac, 2.0) : fac);
+				*h = hh * (rej ? fmin(fac, 1.0) : fac); /* no growth right after a rejection (Hairer) */
 				if (hh < h_try && fac >= 1 && *h < h_try)
 					*h = h_try; /* cut short by a boundary: keep the step it had earned */
 				t1 = hh == t_lim - *t ? t_lim : *t + hh;
 				break;
 			}
 			d->r->rejected++;
+			rej = 1;
 			*h = hh * fmin(fac, 1.0);
 			if (*h < 1e-12 * fmax(1.0, fabs(*t)))
 				return -1;
@@ -1510,9 +1678,12 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 
 	if (d->o->method != AP_METHOD_DOPRI5)
 		*h = d->o->dt;
-	else if (fresh || !(*h > 0))
+	else if (!(*h > 0))
 		*h = dopri5_initial_step(&d->md, p, *t, y, f, d->o);
-	sample_all(d, *t, y, x, 1);
+	else if (fresh) /* an ignition or burnout: the acceleration jumps, its smoothness does not */
+		*h = fmax(dopri5_initial_step(&d->md, p, *t, y, f, d->o), 0.5 * *h);
+	if (d->full)
+		sample_all(d, *t, y, x, 1);
 	while (*t < t_lim) {
 		double t0 = *t, y0[NY], f0[NY], h0 = *h, tk, knot;
 		unsigned long long k0 = k;
@@ -1526,13 +1697,14 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 			double w = d->o->method == AP_METHOD_DOPRI5 ? *h : t_base + (double)(k + 1) * d->o->dt - t0;
 
 			memcpy(y0, y, sizeof y0), memcpy(f0, f, sizeof f0), x0 = *x;
-			t_to = fmin(t_lim, knot_ahead(d, p, t0, y, f, fmin(w, t_lim - t0), &kp, &mp));
+			t_to = fmin(t_lim, knot_ahead(d, p, t0, y, f, x, fmin(w, t_lim - t0), &kp, &mp));
 		}
 		if (take_step(d, p, t, y, f, x, h, t_to, t_base, &k) != 0)
 			return RC_NONFINITE;
 		if (t_to < t_lim && *t == t_to)
 			k = k0; /* on the predicted knot; rk4: the fixed step's grid point is still ahead */
-		if (d->knots && !isnan(tk = knot_cut(d, f0, f, &x0, x, &knot, &mach))) {
+		if (d->knots && !isnan(tk = knot_cut(d, f0, f, &x0, x, *t == t_to && !mp ? kp : NAN,
+		                                     *t == t_to && mp ? kp : NAN, &knot, &mach))) {
 			/* take the step again, to the knot: its state there is the integrator's own */
 			memcpy(y, y0, sizeof y0), memcpy(f, f0, sizeof f0), *x = x0;
 			*t = t0, *h = h0, k = k0;
@@ -1640,9 +1812,13 @@ static void burnout(struct drive *d, const struct phase *p, double t, const doub
 	} else {
 		b->ideal = c->total_impulse / st->motor.m_prop * log(d->m_ign[i] / (d->m_ign[i] - st->motor.m_prop));
 	}
-	b->gravity_loss = y[Y_LG] - y_ign[Y_LG];
-	b->drag_loss = y[Y_LD] - y_ign[Y_LD];
-	b->pressure_loss = y[Y_LP] - y_ign[Y_LP];
+	if (!d->full) { /* AP_UNTIL_APOGEE integrates no losses */
+		b->gravity_loss = b->drag_loss = b->pressure_loss = NAN;
+	} else {
+		b->gravity_loss = y[Y_LG] - y_ign[Y_LG];
+		b->drag_loss = y[Y_LD] - y_ign[Y_LD];
+		b->pressure_loss = y[Y_LP] - y_ign[Y_LP];
+	}
 	b->achieved = y[Y_V] - y_ign[Y_V];
 }
 
@@ -1670,7 +1846,7 @@ static int run_pieces(struct drive *d, const struct phase *ph, size_t np, double
                       struct aux *x, struct ap_diag *diag)
 {
 	const struct ap_flight_opts *o = d->o;
-	double y_ign[NY], h = 0;
+	double y_ign[NY] = { 0 }, h = 0;
 	size_t k;
 	int rc = 0;
 
@@ -1733,6 +1909,7 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 	d.poll_at = POLL_STEPS < d.budget ? POLL_STEPS : d.budget;
 	d.apogee = d.t_apogee = NAN;
 	d.knots = opts->method != AP_METHOD_EULER;
+	d.full = opts->until != AP_UNTIL_APOGEE;
 	d.skip_h = d.skip_m = NAN;
 	for (i = 0; i < NX; i++) {
 		d.tr[i] = (struct tracker){ -INFINITY, NAN, NAN, 0, 0 };
@@ -1755,7 +1932,7 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 	rc = run_pieces(&d, ph, np, &t, y, f, &x, diag);
 	if (rc < 0)
 		goto out;
-	if (r->end != AP_END_IMPACT)
+	if (r->end != AP_END_IMPACT && r->end != AP_END_APOGEE)
 		r->t_end = t;
 	result_finish(&d);
 	if (opts->method != AP_METHOD_DOPRI5 && opts->dt > r->t_end)

@@ -47,7 +47,16 @@ enum ap_end {
 	AP_END_T_MAX,      /* reached the caller's t_max */
 	AP_END_T_CAP,      /* reached AP_FLIGHT_T_CAP without an impact */
 	AP_END_ESCAPE,     /* coasting upward faster than the escape speed */
-	AP_END_NO_LIFTOFF  /* thrust never exceeded weight: the vehicle stayed on the pad */
+	AP_END_NO_LIFTOFF, /* thrust never exceeded weight: the vehicle stayed on the pad */
+	AP_END_APOGEE      /* stopped at the apogee, as asked (AP_UNTIL_APOGEE) */
+};
+
+/* How far a flight is flown. */
+enum ap_until {
+	AP_UNTIL_IMPACT,   /* to the ground (or t_max): every event and maximum (the default) */
+	AP_UNTIL_APOGEE    /* to the first apogee only, with no maxima tracked: what a sweep's
+	                      points need (apogee, its time); the later events, the descent and
+	                      the maxima of Mach, q and acceleration are NAN */
 };
 
 enum ap_method {
@@ -69,6 +78,7 @@ struct ap_flight_opts {
 	                                  study flying it with AP_ECANCEL; NULL: never */
 	unsigned long long max_steps;  /* step budget (accepted plus rejected steps); more is
 	                                  AP_ESIM naming it; 0: AP_FLIGHT_MAX_STEPS */
+	enum ap_until until;           /* AP_UNTIL_IMPACT (0, the default) or AP_UNTIL_APOGEE */
 };
 
 /* A stage's delta-v budget: ideal (Tsiolkovsky, v_e ln(m_ignition / m_burnout) with
