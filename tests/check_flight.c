@@ -15,6 +15,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "accuracy.h"
 #include "fastmath.h"
 #include "flight.h"
 #include "testutil.h"
@@ -1022,6 +1023,48 @@ START_TEST(test_pow_m02)
 }
 END_TEST
 
+/* ap_flight_tolerances_for: the tolerances it picks for 1 m and for 1 mm put the apogee
+ * within that of an independent converged reference (RK4 at dt 0.001 s, the whole
+ * flight), on the paper's vehicle and on the same vehicle with a 1000 kg payload (a
+ * 3,365 km apogee, a longer coast); 1 mm needs a tighter rtol than 1 m. A target that is
+ * not a positive distance is refused. */
+START_TEST(test_tolerances_for_accuracy)
+{
+	static const double targets[2] = { 1.0, 1e-3 };
+	struct tu_model m;
+	struct ap_flight_result ref, r;
+	struct ap_flight_opts o;
+	struct ap_accuracy a[2];
+	struct ap_diag d;
+	int vi, k;
+
+	tu_model_load(&m, "data/vehicles/pegasus-xl.ini");
+	for (vi = 0; vi < 2; vi++) {
+		if (vi)
+			ck_assert_int_eq(ap_vehicle_set_payload(&m.v, 1000, &d), AP_OK);
+		ap_flight_opts_default(&o);
+		o.method = AP_METHOD_RK4;
+		o.dt = 0.001;
+		ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &ref, NULL, &d), AP_OK);
+		for (k = 0; k < 2; k++) {
+			ap_flight_opts_default(&o);
+			ck_assert_int_eq(ap_flight_tolerances_for(&m.v, &m.atm, &m.aero, &o, targets[k], &a[k], &d), AP_OK);
+			ck_assert(a[k].estimate <= 0.5 * targets[k] && a[k].flights >= 2);
+			o.method = AP_METHOD_DOPRI5;
+			o.rtol = a[k].rtol, o.atol = a[k].atol;
+			ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);
+			ck_assert_msg(fabs(r.apogee - ref.apogee) <= targets[k], "payload %g kg, %g m: rtol %g gives %g m off",
+			              m.v.payload, targets[k], a[k].rtol, r.apogee - ref.apogee);
+		}
+		ck_assert(a[1].rtol < a[0].rtol);
+	}
+	ap_flight_opts_default(&o);
+	ck_assert_int_eq(ap_flight_tolerances_for(&m.v, &m.atm, &m.aero, &o, 0, &a[0], &d), AP_EINVAL);
+	ck_assert_int_eq(ap_flight_tolerances_for(&m.v, &m.atm, &m.aero, &o, NAN, &a[0], &d), AP_EINVAL);
+	tu_model_free(&m);
+}
+END_TEST
+
 static Suite *flight_suite(void)
 {
 	Suite *s = suite_create("flight");
@@ -1045,6 +1088,7 @@ static Suite *flight_suite(void)
 	tcase_add_test(core, test_euler_steps_only_on_burnouts);
 	tcase_add_test(core, test_until_apogee_same_bits);
 	tcase_add_test(core, test_pow_m02);
+	tcase_add_test(core, test_tolerances_for_accuracy);
 	tcase_add_test(limits, test_not_reached);
 	tcase_add_test(limits, test_end_conditions);
 	tcase_add_test(limits, test_step_budget);

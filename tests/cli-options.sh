@@ -37,6 +37,21 @@ expect 0 "" "$APOGEE" sweep --mr half,max,max --mr3 half:max:4 --json --quiet
 json_check "abs(j['best']['stage_mr'][0] - $MR1 / 2) < 1e-9 and len(j['flights']) == 3"
 expect 2 "--mr: stage 2: 'maxi' is not a finite number, 'max' or 'half'" "$APOGEE" fly --mr max,maxi,half
 
+# --- --accuracy M: dopri5 at the tolerances it found (said on stderr, used in the JSON);
+# the converged apogee is 1,145,320.541 m (RK4 at dt 0.001 s, README / MODEL.md)
+expect 0 "apogee: --accuracy 1 m: dopri5 rtol" "$APOGEE" fly --accuracy 1 --json
+json_check "j['method'] == 'dopri5' and abs(j['apogee_m'] - 1145320.541) <= 1"
+expect 0 "apogee: --accuracy 0.001 m: dopri5 rtol" "$APOGEE" fly --accuracy 0.001 --json
+json_check "j['method'] == 'dopri5' and abs(j['apogee_m'] - 1145320.541) <= 1e-3"
+expect 0 "" "$APOGEE" sweep --mr3 half:max:4 --accuracy 10 --json --quiet
+[ -s "$SCRATCH/err" ] && fail "sweep --quiet --accuracy wrote to stderr: $(cat "$SCRATCH/err")"
+json_check "len(j['flights']) == 3"
+expect 2 "--accuracy picks dopri5's tolerances; euler steps at a fixed --dt" "$APOGEE" fly --accuracy 1 --method euler
+expect 2 "--accuracy and --rtol/--atol both set dopri5's tolerances" "$APOGEE" sweep --accuracy 1 --atol 1e-3
+expect 2 "--accuracy: 0 m must be a positive distance in metres" "$APOGEE" fly --accuracy 0
+expect 2 "--accuracy: 'm' is not a finite number" "$APOGEE" fly --accuracy m
+expect 1 "no tolerance puts the apogee within 1e-09 m" "$APOGEE" fly --accuracy 1e-9
+
 # --- unit suffixes in any case; a bad one names the file, the line, the key and the valid keys
 expect 0 "" "$APOGEE" motors --vehicle "$FIX/unit-case.ini" --json
 json_check "abs(j['stages'][0]['avg_thrust_n'] - 20000) < 1e-9 and abs(j['stages'][0]['propellant_kg'] - 350) < 1e-12"

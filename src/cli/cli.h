@@ -22,7 +22,7 @@ enum {
 	OPT_VEHICLE = 256, OPT_DATA_DIR, OPT_PAYLOAD, OPT_MR, OPT_DT, OPT_T_MAX, OPT_NO_DRAG,
 	OPT_GRAVITY, OPT_JSON, OPT_CSV, OPT_QUIET, OPT_YES, OPT_THREADS, OPT_SAMPLE,
 	OPT_HELP, OPT_METHOD, OPT_RTOL, OPT_ATOL, OPT_ATMOSPHERE, OPT_DENSITY_INTERP,
-	OPT_MAX_STEPS, OPT_ASSUME_YES,
+	OPT_MAX_STEPS, OPT_ASSUME_YES, OPT_ACCURACY,
 	OPT_MR_N /* OPT_MR_N + k is --mr<k+1> (sweep) */
 };
 
@@ -87,6 +87,9 @@ struct cli_common {
 	const char *mr;         /* --mr list, NULL: the vehicle's */
 	const char *atmosphere; /* --atmosphere: us1976 or a table name; NULL: the vehicle's */
 	int log_density;        /* --density-interp log */
+	double accuracy;        /* --accuracy, m (fly, sweep); NAN: not given */
+	int method_given;       /* --method was given */
+	int tol_given;          /* --rtol or --atol was given */
 	struct ap_flight_opts opts;
 };
 
@@ -139,6 +142,20 @@ int cli_data_dir(char *out, size_t size, const struct cli_common *c);
 /* Find the data folder, load the vehicle, its tables, and apply --payload and --mr.
  * Prints the error and returns EXIT_USAGE on failure, EXIT_OK on success. */
 int cli_model_load(struct cli_model *m, const struct cli_common *c);
+
+/* The help line of --accuracy (fly, sweep). */
+#define CLI_HELP_ACCURACY \
+	"  --accuracy M      fly dopri5 with tolerances that put the apogee within M metres\n" \
+	"                    (found by tightening rtol by tens until two flights agree to M/2;\n" \
+	"                    not with --rtol or --atol, nor another --method)\n"
+
+/* Parse --accuracy M into c->accuracy; prints the error and returns -1 if bad. */
+int cli_accuracy(struct cli_common *c, const char *arg);
+
+/* With --accuracy: check it goes with the other options, find dopri5's tolerances for
+ * it on the loaded model (ap_flight_tolerances_for), set them in c->opts and say so on
+ * stderr (unless 'quiet'). Returns EXIT_OK (also without --accuracy), EXIT_USAGE, or EXIT_FAIL. */
+int cli_apply_accuracy(struct cli_common *c, const struct cli_model *m, int quiet);
 void cli_model_free(struct cli_model *m);
 
 /* A file named on the command line: a path (it has a '/' or names something other than

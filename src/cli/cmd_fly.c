@@ -20,7 +20,8 @@ static int usage(void)
 	       "  --csv FILE        also write the trace (t, h, v, a, Mach, mass, stage) to FILE\n"
 	       "  --sample S        trace sampling interval in seconds (default 0.1, at least\n"
 	       "                    1e-4; a trace of more than 4 million samples is refused)\n"
-	       "  --yes             fly a flight estimated to take over three minutes without asking\n\n%s",
+	       "  --yes             fly a flight estimated to take over three minutes without asking\n"
+	       CLI_HELP_ACCURACY "\n%s",
 	       cli_common_help);
 	return cli_finish_stdout(EXIT_OK);
 }
@@ -39,6 +40,7 @@ int cmd_fly(int argc, char **argv)
 		{ "csv", required_argument, NULL, OPT_CSV },
 		{ "sample", required_argument, NULL, OPT_SAMPLE },
 		{ "yes", no_argument, NULL, OPT_YES },
+		{ "accuracy", required_argument, NULL, OPT_ACCURACY },
 		{ NULL, 0, NULL, 0 }
 	};
 	struct cli_common c;
@@ -66,6 +68,9 @@ int cmd_fly(int argc, char **argv)
 				return EXIT_USAGE;
 		} else if (opt == OPT_YES) {
 			yes = 1;
+		} else if (opt == OPT_ACCURACY) {
+			if (cli_accuracy(&c, optarg) != 0)
+				return EXIT_USAGE;
 		} else if ((handled = cli_common_option(&c, opt, optarg)) != 1) {
 			return EXIT_USAGE;
 		}
@@ -74,6 +79,10 @@ int cmd_fly(int argc, char **argv)
 		return cli_usage_error("fly: unexpected argument '%s'", argv[optind]);
 	if ((st = cli_model_load(&m, &c)) != EXIT_OK)
 		return st;
+	if ((st = cli_apply_accuracy(&c, &m, 0)) != EXIT_OK) {
+		cli_model_free(&m);
+		return st;
+	}
 	c.opts.trace_interval = sample;
 	ap_trace_init(&trace);
 	if ((st = cli_flight_estimate(&m, &m.vehicle, &c.opts, &estimate)) != EXIT_OK)

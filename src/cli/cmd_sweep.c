@@ -14,8 +14,8 @@
 /* Sweeps estimated above this ask for confirmation (or --yes without a terminal). */
 #define CONFIRM_SECONDS 180.0
 
-/* The named options before the --mrN ones: the common ones plus six of sweep's own. */
-#define NFIXED_OPTS (CLI_NCOMMON_OPTS + 6)
+/* The named options before the --mrN ones: the common ones plus seven of sweep's own. */
+#define NFIXED_OPTS (CLI_NCOMMON_OPTS + 7)
 
 static int usage(void)
 {
@@ -32,7 +32,9 @@ static int usage(void)
 	       "  --csv FILE        write every flight (mass fractions, apogee) to FILE\n"
 	       "  --threads N       flights flown at once (default: the number of processors)\n"
 	       "  --quiet           no estimate, progress bar or timing on stderr\n"
-	       "  --yes             run a long sweep without asking\n\n"
+	       "  --yes             run a long sweep without asking\n"
+	       CLI_HELP_ACCURACY
+	       "                    (found once, on the vehicle as given, for every flight)\n\n"
 	       "Example, the paper's Fig. 5 grid:\n"
 	       "  apogee sweep --mr1 half:max:1 --mr2 half:max:1 --mr3 half:max:1\n\n%s",
 	       cli_common_help);
@@ -232,6 +234,7 @@ int cmd_sweep(int argc, char **argv)
 		{ "threads", required_argument, NULL, OPT_THREADS },
 		{ "quiet", no_argument, NULL, OPT_QUIET },
 		{ "yes", no_argument, NULL, OPT_YES },
+		{ "accuracy", required_argument, NULL, OPT_ACCURACY },
 		[NFIXED_OPTS + AP_MAX_STAGES] = { NULL, 0, NULL, 0 }
 	};
 	static char names[AP_MAX_STAGES][8];
@@ -267,6 +270,9 @@ int cmd_sweep(int argc, char **argv)
 		} else if (opt == OPT_THREADS) {
 			if (cli_threads(optarg, &a.threads) != 0)
 				return EXIT_USAGE;
+		} else if (opt == OPT_ACCURACY) {
+			if (cli_accuracy(&c, optarg) != 0)
+				return EXIT_USAGE;
 		} else if (cli_common_option(&c, opt, optarg) != 1) {
 			return EXIT_USAGE;
 		}
@@ -275,6 +281,8 @@ int cmd_sweep(int argc, char **argv)
 		return cli_usage_error("sweep: unexpected argument '%s'", argv[optind]);
 	if ((st = cli_model_load(&m, &c)) != EXIT_OK)
 		return st;
+	if ((st = cli_apply_accuracy(&c, &m, !a.preamble)) != EXIT_OK)
+		goto out;
 	st = EXIT_USAGE;
 	for (k = (int)m.vehicle.nstages; k < AP_MAX_STAGES; k++)
 		if (range_text[k]) {

@@ -3,6 +3,7 @@
 #include <config.h>
 
 #include "cli.h"
+#include "accuracy.h"
 #include "atomic.h"
 #include "text.h"
 
@@ -130,6 +131,7 @@ void cli_common_init(struct cli_common *c)
 {
 	memset(c, 0, sizeof *c);
 	c->payload = NAN;
+	c->accuracy = NAN;
 	ap_flight_opts_default(&c->opts);
 	c->opts.cancel = &cli_cancel;
 }
@@ -175,6 +177,7 @@ int cli_common_option(struct cli_common *c, int opt, const char *arg)
 			cli_usage_error("--method: '%s' is not a method (expected euler, rk4 or dopri5)", arg);
 			return -1;
 		}
+		c->method_given = 1;
 		return 1;
 	case OPT_MAX_STEPS:
 		if (cli_number("--max-steps", arg, &x) != 0)
@@ -200,6 +203,7 @@ int cli_common_option(struct cli_common *c, int opt, const char *arg)
 			return -1;
 		}
 		*(opt == OPT_RTOL ? &c->opts.rtol : &c->opts.atol) = x;
+		c->tol_given = 1;
 		return 1;
 	case OPT_ATMOSPHERE:
 		if (!arg[0] || strchr(arg, '/') || arg[0] == '.') {
@@ -337,6 +341,48 @@ fail:
 	cli_error("%s", d.msg);
 	cli_model_free(m);
 	return EXIT_USAGE;
+}
+
+int cli_accuracy(struct cli_common *c, const char *arg)
+{
+	double x;
+
+	if (cli_number("--accuracy", arg, &x) != 0)
+		return -1;
+	if (!(x > 0)) {
+		cli_usage_error("--accuracy: %s m must be a positive distance in metres", arg);
+		return -1;
+	}
+	c->accuracy = x;
+	return 0;
+}
+
+int cli_apply_accuracy(struct cli_common *c, const struct cli_model *m, int quiet)
+{
+	struct ap_accuracy a;
+	struct ap_diag d;
+	enum ap_status st;
+
+	if (isnan(c->accuracy))
+		return EXIT_OK;
+	if (c->method_given && c->opts.method != AP_METHOD_DOPRI5)
+		return cli_usage_error("--accuracy picks dopri5's tolerances; %s steps at a fixed --dt (drop --method "
+		                       "%s, or give --method dopri5)", ap_method_name(c->opts.method),
+		                       ap_method_name(c->opts.method));
+	if (c->tol_given)
+		return cli_usage_error("--accuracy and --rtol/--atol both set dopri5's tolerances: give one or the "
+		                       "other");
+	st = ap_flight_tolerances_for(&m->vehicle, &m->atm, &m->aero, &c->opts, c->accuracy, &a, &d);
+	if (st != AP_OK) {
+		cli_error("--accuracy %g m: %s", c->accuracy, d.msg);
+		return st == AP_EINVAL ? EXIT_USAGE : EXIT_FAIL;
+	}
+	c->opts.method = AP_METHOD_DOPRI5;
+	c->opts.rtol = a.rtol, c->opts.atol = a.atol;
+	if (!quiet)
+		fprintf(stderr, "apogee: --accuracy %g m: dopri5 rtol %g, atol %g (the apogee at rtol/10 differs by "
+		        "%.2g m; %d flights to find them)\n", c->accuracy, a.rtol, a.atol, a.estimate, a.flights);
+	return EXIT_OK;
 }
 
 void cli_model_free(struct cli_model *m)

@@ -1,0 +1,59 @@
+/* accuracy.c: DOPRI5's tolerances for a target apogee accuracy (see accuracy.h). */
+#include <config.h>
+
+#include "accuracy.h"
+
+#include <math.h>
+
+/* The apogee (or, without one, the highest altitude) of 'v' with dopri5 at 'rtol'. */
+static enum ap_status apogee_at(const struct ap_vehicle *v, const struct ap_atmos *atm,
+                                const struct ap_aero *aero, const struct ap_flight_opts *opts, double rtol,
+                                double *apogee, struct ap_diag *diag)
+{
+	struct ap_flight_opts o = *opts;
+	struct ap_flight_result r;
+	enum ap_status st;
+
+	o.method = AP_METHOD_DOPRI5;
+	o.rtol = o.atol = rtol;
+	o.until = AP_UNTIL_APOGEE;
+	o.trace_interval = 0;
+	if ((st = ap_flight_run(v, atm, aero, &o, &r, NULL, diag)) != AP_OK)
+		return st;
+	*apogee = isfinite(r.apogee) ? r.apogee : r.h_max;
+	return AP_OK;
+}
+
+enum ap_status ap_flight_tolerances_for(const struct ap_vehicle *v, const struct ap_atmos *atm,
+                                        const struct ap_aero *aero, const struct ap_flight_opts *opts,
+                                        double metres, struct ap_accuracy *out, struct ap_diag *diag)
+{
+	double rtol, a, a10, diff = NAN;
+	enum ap_status st;
+
+	if (!isfinite(metres) || !(metres > 0))
+		return ap_diag_set(diag, AP_EINVAL, "accuracy %g m must be a positive number of metres", metres);
+	rtol = fmin(1e-3, AP_ACCURACY_RTOL_PER_M * metres);
+	out->flights = 0;
+	if (rtol < 10 * AP_FLIGHT_RTOL_MIN)
+		rtol = 10 * AP_FLIGHT_RTOL_MIN;
+	if ((st = apogee_at(v, atm, aero, opts, rtol, &a, diag)) != AP_OK)
+		return st;
+	out->flights++;
+	for (;;) {
+		if ((st = apogee_at(v, atm, aero, opts, rtol / 10, &a10, diag)) != AP_OK)
+			return st;
+		out->flights++;
+		diff = fabs(a - a10);
+		if (diff <= 0.5 * metres)
+			break;
+		if (rtol / 10 < 10 * AP_FLIGHT_RTOL_MIN * (1 - 1e-9))
+			return ap_diag_set(diag, AP_ESIM, "no tolerance puts the apogee within %g m: at rtol %g and %g "
+			                   "it still differs by %g m", metres, rtol, rtol / 10, diff);
+		rtol /= 10, a = a10;
+	}
+	out->rtol = out->atol = rtol;
+	out->apogee = a;
+	out->estimate = diff;
+	return AP_OK;
+}
