@@ -1011,10 +1011,33 @@ static double first_knot_from(const double *x, size_t n, size_t from, double a, 
 	return NAN;
 }
 
-/* The same, searching the whole of 'x'. */
+/* The same, without a hint: a binary search for where 'a' lies starts it. */
 static double first_knot(const double *x, size_t n, double a, double b, double skip)
 {
-	return first_knot_from(x, n, 0, a, b, skip);
+	size_t lo = 0, hi = n;
+
+	while (hi - lo > 1) { /* x[lo] <= a < x[hi], as far as the ends allow */
+		size_t mid = lo + (hi - lo) / 2;
+
+		if (x[mid] <= a)
+			lo = mid;
+		else
+			hi = mid;
+	}
+	return first_knot_from(x, n, lo, a, b, skip);
+}
+
+/* The temperature (K) and its slope with altitude (K/m) at altitude 'h' (table hint 'ia'
+ * copied). */
+static void temp_slope(const struct ap_atmos *atm, double h, size_t ia, double *temp, double *st)
+{
+	double rho;
+
+	ap_atmos_eval(atm, h, &ia, &rho, temp);
+	if (atm->kind == AP_ATMOS_US1976)
+		*st = ia + 1 < atm->nknot && h > atm->kx[ia] ? atm->knot[ia].st : 0;
+	else
+		*st = ia + 1 < atm->t.n && h > atm->t.x[ia] ? atm->t.slope[AP_ATMOS_TEMP][ia] : 0;
 }
 
 /* A kink left inside a step may cost at most this share of the step's velocity tolerance
@@ -1038,31 +1061,27 @@ static size_t knot_index(const double *x, size_t n, double k)
 }
 
 /* The size of the kink a table knot puts in the right-hand side: the jump J (m/s^3) in
- * the rate of the acceleration where the trajectory crosses it, from the state (y, f, x):
+ * the rate of the acceleration where the trajectory crosses it, from the state (y, f, x;
+ * the temperature 'temp' there and its slope with altitude 'st', for a Mach knot):
  * at a drag-table Mach knot i, D/m |dS| / Cd |dM/dt| (dS the jump in dCd/dM there); at
  * an atmosphere knot, |v| times the jumps in the density's and the temperature's
  * logarithmic slopes, through drag (density, and Mach in Cd) and back-pressure (the
  * pressure); at the 1976 standard's band edges (where only the temperature's gradient
  * jumps) a bound. */
 static double kink_jerk(const struct drive *d, int mach, size_t i, const double *y, const double *f,
-                        const struct aux *x)
+                        const struct aux *x, double temp, double st)
 {
 	const struct ap_atmos *atm = d->md.atm;
 	const double drag = fabs(f[Y_LD]), back = fabs(f[Y_LP]), v = fabs(y[Y_V]);
 	const struct ap_table *cd = &d->md.cd;
-	double temp = 0, rho = 0, sc = fabs(cd->slope[0][d->md.ic]) / fmax(cd->y[0][d->md.ic], 1e-9);
+	double sc;
 
 	if (mach) { /* dM/dt = d(|v| / c)/dt: the speed's and the sound speed's (temperature's) change */
 		double ds = fabs(cd->slope[0][i] - cd->slope[0][i - 1]) / fmax(cd->y[0][i], 1e-9);
-		double st = 0, mrate;
-		size_t ia = d->md.ia;
 
-		ap_atmos_eval(atm, y[Y_H], &ia, &rho, &temp);
-		if (atm->kind != AP_ATMOS_US1976 && ia + 1 < atm->t.n)
-			st = atm->t.slope[AP_ATMOS_TEMP][ia];
-		mrate = x->mach * (fabs(f[Y_V]) / fmax(v, 1e-9) + 0.5 * fabs(st * y[Y_V]) / temp);
-		return drag * ds * mrate;
+		return drag * ds * x->mach * (fabs(f[Y_V]) / fmax(v, 1e-9) + 0.5 * fabs(st * y[Y_V]) / temp);
 	}
+	sc = fabs(cd->slope[0][d->md.ic]) / fmax(cd->y[0][d->md.ic], 1e-9);
 	if (atm->kind == AP_ATMOS_US1976) /* band edges: T' jumps by a few K/km, 1e-5 /m of T; bound it by 1e-3 /m */
 		return v * (drag + back) * 1e-3;
 	if (i == 0 || i + 1 > atm->t.n)
@@ -1097,11 +1116,13 @@ static double first_cut(struct drive *d, const struct seg *s, seg_fn fn, const d
                         double tol, double skip0, double skip1, double *knot)
 {
 	const double w = s->t1 - s->t0;
-	double k = fa, t, jerk;
+	double k = fa, t, jerk, temp = 0, st = 0;
 	int i;
 
+	if (mach)
+		temp_slope(d->md.atm, y[Y_H], d->md.ia, &temp, &st);
 	for (i = 0; i < 4 && !isnan(k = first_knot(x, n, k, fb, NAN)); i++) {
-		jerk = kink_jerk(d, mach, knot_index(x, n, k) + off, y, f, xs);
+		jerk = kink_jerk(d, mach, knot_index(x, n, k) + off, y, f, xs, temp, st);
 		if (!(kink_error(jerk, w, 0.5 * w) > tol))
 			continue; /* too small a kink to matter anywhere in the step */
 		if ((k == skip0 && kink_error(jerk, w, 2 * w * fabs((k - fa) / (fb - fa))) <= tol) ||
@@ -1186,19 +1207,6 @@ static double first_root(double c2, double c1, double c0)
 	return best;
 }
 
-/* The temperature (K) and its slope with altitude (K/m) at altitude 'h' (table hint 'ia'
- * copied). */
-static void temp_slope(const struct ap_atmos *atm, double h, size_t ia, double *temp, double *st)
-{
-	double rho;
-
-	ap_atmos_eval(atm, h, &ia, &rho, temp);
-	if (atm->kind == AP_ATMOS_US1976)
-		*st = ia + 1 < atm->nknot && h > atm->kx[ia] ? atm->knot[ia].st : 0;
-	else
-		*st = ia + 1 < atm->t.n && h > atm->t.x[ia] ? atm->t.slope[AP_ATMOS_TEMP][ia] : 0;
-}
-
 /* When a step of 'w' from (t, y) with y' = f would first cross a knot that matters (as in
  * knot_cut), predicted from the state's Taylor polynomial: h + v tau + a tau^2 / 2 for an
  * altitude knot; for a Mach knot M_k the same h and v + a tau against the temperature's
@@ -1245,7 +1253,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 			tau -= (h - k + tau * (v + tau * (0.5 * a + tau * jerk / 6))) * inv;
 		if (!(tau < w))
 			break;
-		if (kink_error(kink_jerk(d, 0, knot_index(at->x, at->n, k), y, f, x), w, 0.5 * w) > tol) {
+		if (kink_error(kink_jerk(d, 0, knot_index(at->x, at->n, k), y, f, x, 0, 0), w, 0.5 * w) > tol) {
 			if (tau > 0)
 				best = tau, *knot = k, *mach = 0;
 			break;
@@ -1281,7 +1289,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 				}
 				if (!(tau < w) || !(tau < best))
 					break;
-				if (kink_error(kink_jerk(d, 1, knot_index(cd->x, cd->n, k), y, f, x), w, 0.5 * w) > tol) {
+				if (kink_error(kink_jerk(d, 1, knot_index(cd->x, cd->n, k), y, f, x, temp, st), w, 0.5 * w) > tol) {
 					if (tau > 0)
 						best = tau, *knot = k, *mach = 1;
 					break;
