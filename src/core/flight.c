@@ -44,6 +44,17 @@
 
 enum { Y_H, Y_V, Y_LG, Y_LD, Y_LP, NY };
 
+/* fmin and fmax for numbers that are not NAN, inline (libm's are calls: 16 a step) */
+static inline double min2(double a, double b)
+{
+	return b < a ? b : a;
+}
+
+static inline double max2(double a, double b)
+{
+	return b > a ? b : a;
+}
+
 void ap_flight_opts_default(struct ap_flight_opts *o)
 {
 	o->method = AP_METHOD_EULER;
@@ -413,10 +424,15 @@ static inline __attribute__((always_inline)) double dopri5_try_n(struct model *m
 	memcpy(k[0], f, sizeof k[0]);
 	for (c = ny; c < NY; c++) /* a component left out is constant (its derivative 0) */
 		yt[c] = y[c];
+	/* unrolled: the stages' sums become straight-line code with the coefficients as
+	 * constants (the loop over s and j cost a third of a step's time) */
+#pragma GCC unroll 7
 	for (s = 1; s < 7; s++) {
+#pragma GCC unroll 5
 		for (c = 0; c < ny; c++) {
 			double acc = 0;
 
+#pragma GCC unroll 7
 			for (j = 0; j < s; j++)
 				acc += DP_A[s][j] * k[j][c];
 			yt[c] = y[c] + h * acc;
@@ -427,9 +443,11 @@ static inline __attribute__((always_inline)) double dopri5_try_n(struct model *m
 	memcpy(f1, k[6], sizeof k[6]);
 	if (simple)
 		f1[Y_LP] = f[Y_LP]; /* 0: a simple rhs leaves it alone */
+#pragma GCC unroll 2
 	for (c = 0; c < 2; c++) {
-		double e = 0, sc = o->atol + o->rtol * fmax(fabs(y[c]), fabs(y1[c])), d = 0;
+		double e = 0, sc = o->atol + o->rtol * max2(fabs(y[c]), fabs(y1[c])), d = 0;
 
+#pragma GCC unroll 7
 		for (j = 0; j < 7; j++) {
 			e += DP_E[j] * k[j][c];
 			d += DP_D[j] * k[j][c];
@@ -1077,11 +1095,11 @@ static double kink_jerk(const struct drive *d, int mach, size_t i, const double 
 	double sc;
 
 	if (mach) { /* dM/dt = d(|v| / c)/dt: the speed's and the sound speed's (temperature's) change */
-		double ds = fabs(cd->slope[0][i] - cd->slope[0][i - 1]) / fmax(cd->y[0][i], 1e-9);
+		double ds = fabs(cd->slope[0][i] - cd->slope[0][i - 1]) / max2(cd->y[0][i], 1e-9);
 
-		return drag * ds * x->mach * (fabs(f[Y_V]) / fmax(v, 1e-9) + 0.5 * fabs(st * y[Y_V]) / temp);
+		return drag * ds * x->mach * (fabs(f[Y_V]) / max2(v, 1e-9) + 0.5 * fabs(st * y[Y_V]) / temp);
 	}
-	sc = fabs(cd->slope[0][d->md.ic]) / fmax(cd->y[0][d->md.ic], 1e-9);
+	sc = fabs(cd->slope[0][d->md.ic]) / max2(cd->y[0][d->md.ic], 1e-9);
 	if (atm->kind == AP_ATMOS_US1976) /* band edges: T' jumps by a few K/km, 1e-5 /m of T; bound it by 1e-3 /m */
 		return v * (drag + back) * 1e-3;
 	if (i == 0 || i + 1 > atm->t.n)
@@ -1091,7 +1109,7 @@ static double kink_jerk(const struct drive *d, int mach, size_t i, const double 
 		double dr, dt_, r0 = t->y[AP_ATMOS_RHO][i], t0 = t->y[AP_ATMOS_TEMP][i];
 
 		dr = atm->log_density ? fabs(t->slope[AP_ATMOS_LNRHO][i] - t->slope[AP_ATMOS_LNRHO][i - 1])
-		                      : fabs(t->slope[AP_ATMOS_RHO][i] - t->slope[AP_ATMOS_RHO][i - 1]) / fmax(r0, 1e-300);
+		                      : fabs(t->slope[AP_ATMOS_RHO][i] - t->slope[AP_ATMOS_RHO][i - 1]) / max2(r0, 1e-300);
 		dt_ = fabs(t->slope[AP_ATMOS_TEMP][i] - t->slope[AP_ATMOS_TEMP][i - 1]) / t0;
 		return v * (drag * (dr + sc * x->mach * 0.5 * dt_) + back * (dr + dt_));
 	}
@@ -1103,7 +1121,7 @@ static double kink_jerk(const struct drive *d, int mach, size_t i, const double 
  * estimate sees only a twelfth of it, so the step control alone does not catch it). */
 static double kink_error(double jerk, double w, double delta)
 {
-	return jerk * fmin(0.0225 * w * w, 0.13 * w * delta);
+	return jerk * min2(0.0225 * w * w, 0.13 * w * delta);
 }
 
 /* The first crossing of a knot of 'x' ('n' increasing knots) by 'fn' on step 's', from
@@ -1130,7 +1148,7 @@ static double first_cut(struct drive *d, const struct seg *s, seg_fn fn, const d
 			continue; /* the knot the step started on or was cut to end on, crossed (by the
 			             linear estimate, with a margin) too near that end to matter */
 		t = root_in(d, s, fn, k, s->t0, fa, s->t1, fb);
-		if (kink_error(jerk, w, fmin(t - s->t0, s->t1 - t)) > tol) {
+		if (kink_error(jerk, w, min2(t - s->t0, s->t1 - t)) > tol) {
 			*knot = k;
 			return t;
 		}
@@ -1161,7 +1179,7 @@ static __attribute__((noinline)) double knot_cut(struct drive *d, const double *
 	const size_t ia = d->md.ia, ic = d->md.ic;
 	const double rtol = d->o->method == AP_METHOD_DOPRI5 ? d->o->rtol : 1e-12;
 	const double atol = d->o->method == AP_METHOD_DOPRI5 ? d->o->atol : 1e-9;
-	const double tol = KINK_SHARE * (atol + rtol * fmax(fabs(s->y0[1]), fabs(s->y1[1])));
+	const double tol = KINK_SHARE * (atol + rtol * max2(fabs(s->y0[1]), fabs(s->y1[1])));
 	/* the kinks are sized from the end of the step with more drag and back-pressure */
 	const int late = fabs(f1[Y_LD]) + fabs(f1[Y_LP]) > fabs(f0[Y_LD]) + fabs(f0[Y_LP]);
 	const double ys[2] = { late ? s->y1[0] : s->y0[0], late ? s->y1[1] : s->y0[1] }, *fs = late ? f1 : f0;
@@ -1327,16 +1345,16 @@ static int take_step(struct drive *d, const struct phase *p, double *t, double *
 		for (;;) {
 			double err, fac, h_try = *h;
 
-			hh = fmin(*h, t_lim - *t);
+			hh = min2(*h, t_lim - *t);
 			if (t_lim - (*t + hh) < 1e-9 * hh) /* do not leave a sliver before the boundary */
 				hh = t_lim - *t;
 			err = dopri5_try(&d->md, p, *t, y, f, hh, d->o, y1, f1, x, s, d->full);
 			if (!isfinite(err))
 				return -1;
 			/* 0.9 err^-0.2 within [0.2, 5]: 5 below err 1.9e-4, 0.2 above 1845 */
-			fac = err < 1.9e-4 ? 5 : err > 1845 ? 0.2 : fmin(5.0, fmax(0.2, 0.9 * ap_pow_m02(err)));
+			fac = err < 1.9e-4 ? 5 : err > 1845 ? 0.2 : min2(5.0, max2(0.2, 0.9 * ap_pow_m02(err)));
 			if (err <= 1) {
-				*h = hh * (rej ? fmin(fac, 1.0) : fac); /* no growth right after a rejection (Hairer) */
+				*h = hh * (rej ? min2(fac, 1.0) : fac); /* no growth right after a rejection (Hairer) */
 				if (hh < h_try && fac >= 1 && *h < h_try)
 					*h = h_try; /* cut short by a boundary: keep the step it had earned */
 				t1 = hh == t_lim - *t ? t_lim : *t + hh;
@@ -1344,8 +1362,8 @@ static int take_step(struct drive *d, const struct phase *p, double *t, double *
 			}
 			d->r->rejected++;
 			rej = 1;
-			*h = hh * fmin(fac, 1.0);
-			if (*h < 1e-12 * fmax(1.0, fabs(*t)))
+			*h = hh * min2(fac, 1.0);
+			if (*h < 1e-12 * max2(1.0, fabs(*t)))
 				return -1;
 		}
 	} else {
@@ -1679,7 +1697,7 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
                      double *h, int fresh)
 {
 	const struct phase *p = &d->ph[i];
-	const double t_lim = fmin(p->t_end, t_stop), t_base = *t;
+	const double t_lim = min2(p->t_end, t_stop), t_base = *t;
 	const size_t stage = p->stage;
 	unsigned long long k = 0;
 	int rc;
@@ -1689,7 +1707,7 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 	else if (!(*h > 0))
 		*h = dopri5_initial_step(&d->md, p, *t, y, f, d->o);
 	else if (fresh) /* an ignition or burnout: the acceleration jumps, its smoothness does not */
-		*h = fmax(dopri5_initial_step(&d->md, p, *t, y, f, d->o), 0.5 * *h);
+		*h = max2(dopri5_initial_step(&d->md, p, *t, y, f, d->o), 0.5 * *h);
 	if (d->full)
 		sample_all(d, *t, y, x, 1);
 	while (*t < t_lim) {
@@ -1705,7 +1723,7 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 			double w = d->o->method == AP_METHOD_DOPRI5 ? *h : t_base + (double)(k + 1) * d->o->dt - t0;
 
 			memcpy(y0, y, sizeof y0), memcpy(f0, f, sizeof f0), x0 = *x;
-			t_to = fmin(t_lim, knot_ahead(d, p, t0, y, f, x, fmin(w, t_lim - t0), &kp, &mp));
+			t_to = min2(t_lim, knot_ahead(d, p, t0, y, f, x, min2(w, t_lim - t0), &kp, &mp));
 		}
 		if (take_step(d, p, t, y, f, x, h, t_to, t_base, &k) != 0)
 			return RC_NONFINITE;
