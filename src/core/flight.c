@@ -1006,7 +1006,8 @@ static int step_events(struct drive *d, const double *y1, const struct aux *x1)
 /* --- table knots as step boundaries ---------------------------------------------------- */
 
 /* The first of the 'n' increasing knots 'x' strictly between 'a' and 'b', going from 'a'
- * towards 'b', other than 'skip'; NAN if there is none. */
+ * towards 'b', other than 'skip'; NAN if there is none. The search starts at 'from' (a
+ * table hint near 'a'; any index works, a near one is quick). */
 static double first_knot_from(const double *x, size_t n, size_t from, double a, double b, double skip)
 {
 	size_t k;
@@ -1027,22 +1028,6 @@ static double first_knot_from(const double *x, size_t n, size_t from, double a, 
 				return x[k];
 	}
 	return NAN;
-}
-
-/* The same, without a hint: a binary search for where 'a' lies starts it. */
-static double first_knot(const double *x, size_t n, double a, double b, double skip)
-{
-	size_t lo = 0, hi = n;
-
-	while (hi - lo > 1) { /* x[lo] <= a < x[hi], as far as the ends allow */
-		size_t mid = lo + (hi - lo) / 2;
-
-		if (x[mid] <= a)
-			lo = mid;
-		else
-			hi = mid;
-	}
-	return first_knot_from(x, n, lo, a, b, skip);
 }
 
 /* The temperature (K) and its slope with altitude (K/m) at altitude 'h' (table hint 'ia'
@@ -1130,7 +1115,7 @@ static double kink_error(double jerk, double w, double delta)
  * of the step (a kink at a distance delta from an end costs DOPRI5 about 0.1 delta w
  * times the jump in the acceleration's rate; RK4 like it). NAN if none. */
 static double first_cut(struct drive *d, const struct seg *s, seg_fn fn, const double *x, size_t n, size_t off,
-                        int mach, double fa, double fb, const double *y, const double *f, const struct aux *xs,
+                        size_t from, int mach, double fa, double fb, const double *y, const double *f, const struct aux *xs,
                         double tol, double skip0, double skip1, double *knot)
 {
 	const double w = s->t1 - s->t0;
@@ -1139,7 +1124,7 @@ static double first_cut(struct drive *d, const struct seg *s, seg_fn fn, const d
 
 	if (mach)
 		temp_slope(d->md.atm, y[Y_H], d->md.ia, &temp, &st);
-	for (i = 0; i < 4 && !isnan(k = first_knot(x, n, k, fb, NAN)); i++) {
+	for (i = 0; i < 4 && !isnan(k = first_knot_from(x, n, from, k, fb, NAN)); i++) {
 		jerk = kink_jerk(d, mach, knot_index(x, n, k) + off, y, f, xs, temp, st);
 		if (!(kink_error(jerk, w, 0.5 * w) > tol))
 			continue; /* too small a kink to matter anywhere in the step */
@@ -1190,10 +1175,10 @@ static __attribute__((noinline)) double knot_cut(struct drive *d, const double *
 	if (fs[Y_LD] == 0 && fs[Y_LP] == 0)
 		return NAN; /* no drag, no back-pressure: no kinks */
 	if (ia != d->ia_end && ap_atmos_kinked(atm, ia, d->ia_end))
-		tk = first_cut(d, s, fn_h, at->x, at->n, 0, 0, s->y0[0], s->y1[0], ys, fs, xs, tol, d->skip_h, end_h, &kh);
+		tk = first_cut(d, s, fn_h, at->x, at->n, 0, atm->kind == AP_ATMOS_US1976 ? 0 : d->ia_end, 0, s->y0[0], s->y1[0], ys, fs, xs, tol, d->skip_h, end_h, &kh);
 	if (ic != d->ic_end && d->md.half_area > 0) {
-		double tm = first_cut(d, s, fn_mach, d->md.cd.x + 1, d->md.cd.n - 1, 1, 1, x0->mach, x1->mach, ys, fs, xs,
-		                      tol, d->skip_m, end_m, &km);
+		double tm = first_cut(d, s, fn_mach, d->md.cd.x + 1, d->md.cd.n - 1, 1, d->ic_end ? d->ic_end - 1 : 0, 1,
+		                      x0->mach, x1->mach, ys, fs, xs, tol, d->skip_m, end_m, &km);
 
 		if (!isnan(tm) && (isnan(tk) || tm < tk))
 			tk = tm, *mach = 1;
