@@ -506,7 +506,7 @@ static double dopri5_initial_step(struct model *md, const struct phase *p, doubl
 		d2 += ((ft[c] - f[c]) / sc) * ((ft[c] - f[c]) / sc);
 	}
 	d2 = sqrt(d2 / 2) / h0;
-	h1 = fmax(d1, d2) <= 1e-15 ? fmax(1e-6, h0 * 1e-3) : pow(0.01 / fmax(d1, d2), 0.2);
+	h1 = fmax(d1, d2) <= 1e-15 ? fmax(1e-6, h0 * 1e-3) : ap_pow_m02(fmax(d1, d2) / 0.01); /* (0.01 / d)^(1/5) */
 	/* from rest (y = 0) h0 is a guess of 1e-6 s and 100 h0 would cap the start at 1e-4 s,
 	 * five steps of growth short of what the error allows: take h1 then */
 	return d0 < 1e-5 ? h1 : fmin(100 * h0, h1);
