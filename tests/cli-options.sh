@@ -51,6 +51,7 @@ expect 2 "--accuracy and --rtol/--atol both set dopri5's tolerances" "$APOGEE" s
 expect 2 "--accuracy: 0 m must be a positive distance in metres" "$APOGEE" fly --accuracy 0
 expect 2 "--accuracy: 'm' is not a finite number" "$APOGEE" fly --accuracy m
 expect 1 "no tolerance puts the apogee within 1e-09 m" "$APOGEE" fly --accuracy 1e-9
+expect 2 "the vehicle escapes" "$APOGEE" fly --accuracy 1 --payload 1
 
 # --- unit suffixes in any case; a bad one names the file, the line, the key and the valid keys
 expect 0 "" "$APOGEE" motors --vehicle "$FIX/unit-case.ini" --json

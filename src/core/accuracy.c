@@ -5,7 +5,8 @@
 
 #include <math.h>
 
-/* The apogee (or, without one, the highest altitude) of 'v' with dopri5 at 'rtol'. */
+/* The apogee of 'v' with dopri5 at 'rtol' (or the highest altitude, in a flight that
+ * stops at t_max before its apogee or never lifts off); AP_EINVAL for one that escapes. */
 static enum ap_status apogee_at(const struct ap_vehicle *v, const struct ap_atmos *atm,
                                 const struct ap_aero *aero, const struct ap_flight_opts *opts, double rtol,
                                 double *apogee, struct ap_diag *diag)
@@ -20,6 +21,10 @@ static enum ap_status apogee_at(const struct ap_vehicle *v, const struct ap_atmo
 	o.trace_interval = 0;
 	if ((st = ap_flight_run(v, atm, aero, &o, &r, NULL, diag)) != AP_OK)
 		return st;
+	if (r.end == AP_END_ESCAPE) /* where it stops climbing is where the steps notice it escapes */
+		return ap_diag_set(diag, AP_EINVAL, "the vehicle escapes (faster than the escape speed at %.0f km, "
+		                   "t = %.1f s): it has no apogee to aim at; give --rtol and --atol instead",
+		                   r.h_max / 1000, r.t_end);
 	*apogee = isfinite(r.apogee) ? r.apogee : r.h_max;
 	return AP_OK;
 }
