@@ -28,6 +28,7 @@ src_core_libapcore_la_LIBADD = $(INIH_LIBS) $(EXPAT_LIBS)
 # --- the report library: machine-readable writers now, charts and the HTML report later
 src_report_libapreport_la_SOURCES = \
 	src/report/export.c src/report/export.h \
+	src/report/dtoa.c src/report/dtoa.h \
 	src/report/atomic.c src/report/atomic.h \
 	src/report/ticks.c src/report/ticks.h \
 	src/report/chart.c src/report/chart.h \
@@ -94,7 +95,8 @@ check_PROGRAMS = \
 	tests/check_figures \
 	tests/check_template \
 	tests/check_verify \
-	tests/check_curve
+	tests/check_curve \
+	tests/check_dtoa
 tests_check_table_SOURCES = tests/check_table.c tests/testutil.h
 tests_check_table_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_table_LDADD = $(TEST_LIBS)
@@ -131,6 +133,9 @@ tests_check_verify_LDADD = $(TEST_LIBS)
 tests_check_curve_SOURCES = tests/check_curve.c tests/testutil.h
 tests_check_curve_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_curve_LDADD = $(TEST_LIBS)
+tests_check_dtoa_SOURCES = tests/check_dtoa.c tests/testutil.h
+tests_check_dtoa_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_dtoa_LDADD = $(TEST_LIBS)
 
 SHELL_TESTS = \
 	tests/cli-commands.sh \
