@@ -1,4 +1,6 @@
-/* export.c: JSON and CSV writers for flights, sweeps and convergence studies. */
+/* export.c: JSON and CSV writers for flights, sweeps and convergence studies. Numbers are
+ * formatted by dtoa.c into a buffer and written with fwrite, not printf: a 3-D sweep
+ * writes over a million of them. */
 #include <config.h>
 
 #include "export.h"
@@ -7,15 +9,33 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dtoa.h"
+
+/* The text used to be the first of %.15g, %.16g and %.17g that strtod read back as 'x';
+ * dtoa.h says where the shortest digits differ from that (subnormals, a few powers of
+ * two) and the tests check that nothing else does. */
 void ap_format_double(char *buf, size_t size, double x)
 {
-	int prec;
+	char tmp[AP_DTOA_SIZE];
+	size_t n;
 
-	for (prec = 15; prec <= 17; prec++) {
-		snprintf(buf, size, "%.*g", prec, x);
-		if (strtod(buf, NULL) == x)
-			return;
+	if (size == 0)
+		return;
+	n = ap_dtoa_format(tmp, x);
+	if (n >= size)
+		n = size - 1;
+	memcpy(buf, tmp, n);
+	buf[n] = '\0';
+}
+
+/* 'x' at 'p' as JSON (null where not finite); returns the end. */
+static char *number_text(char *p, double x)
+{
+	if (!isfinite(x)) {
+		memcpy(p, "null", 4);
+		return p + 4;
 	}
+	return p + ap_dtoa_format(p, x);
 }
 
 void ap_json_init(struct ap_json *j, FILE *f)
@@ -46,17 +66,32 @@ static void put_string(FILE *f, const char *s)
 	fputc('"', f);
 }
 
-/* Separator, newline and indentation before a member, then its key. */
-static void member(struct ap_json *j, const char *key)
+/* The longest member_prefix: ",\n" and two spaces for each of 31 levels. */
+#define PREFIX_MAX (2 + 2 * 31)
+
+/* Separator, newline and indentation before a member, at 'p' (PREFIX_MAX bytes at most),
+ * and the member counted; returns the end. */
+static char *member_prefix(struct ap_json *j, char *p)
 {
 	int i;
 
 	if (j->depth > 0) {
-		fputs(j->count[j->depth] ? ",\n" : "\n", j->f);
-		for (i = 0; i < j->depth; i++)
-			fputs("  ", j->f);
+		if (j->count[j->depth])
+			*p++ = ',';
+		*p++ = '\n';
+		for (i = 0; i < j->depth; i++, p += 2)
+			memcpy(p, "  ", 2);
 	}
 	j->count[j->depth]++;
+	return p;
+}
+
+/* Separator, newline and indentation before a member, then its key. */
+static void member(struct ap_json *j, const char *key)
+{
+	char buf[PREFIX_MAX];
+
+	fwrite(buf, 1, (size_t)(member_prefix(j, buf) - buf), j->f);
 	if (key) {
 		put_string(j->f, key);
 		fputs(": ", j->f);
@@ -93,15 +128,10 @@ void ap_json_end(struct ap_json *j, char close)
 
 void ap_json_number(struct ap_json *j, const char *key, double x)
 {
-	char buf[32];
+	char buf[AP_DTOA_SIZE];
 
 	member(j, key);
-	if (!isfinite(x)) {
-		fputs("null", j->f);
-		return;
-	}
-	ap_format_double(buf, sizeof buf, x);
-	fputs(buf, j->f);
+	fwrite(buf, 1, (size_t)(number_text(buf, x) - buf), j->f);
 }
 
 void ap_json_uint(struct ap_json *j, const char *key, unsigned long long x)
@@ -224,14 +254,76 @@ void ap_export_flight_json(FILE *f, const struct ap_vehicle *v, const struct ap_
 	ap_json_end(&j, '}');
 }
 
+/* The buffer versions of member, open_container and ap_json_end, for the sweep's points:
+ * the same bytes and counts. 'key' is written as it is, so it must need no escapes. */
+static char *plain_key(char *p, const char *key)
+{
+	size_t n = strlen(key);
+
+	*p++ = '"';
+	memcpy(p, key, n);
+	p += n;
+	memcpy(p, "\": ", 3);
+	return p + 3;
+}
+
+static char *open_text(struct ap_json *j, char *p, const char *key, char c)
+{
+	p = member_prefix(j, p);
+	if (key)
+		p = plain_key(p, key);
+	*p++ = c;
+	if (j->depth < 31)
+		j->depth++;
+	j->count[j->depth] = 0;
+	return p;
+}
+
+static char *number_member_text(struct ap_json *j, char *p, const char *key, double x)
+{
+	p = member_prefix(j, p);
+	if (key)
+		p = plain_key(p, key);
+	return number_text(p, x);
+}
+
+static char *end_text(struct ap_json *j, char *p, char close)
+{
+	int i, had = j->count[j->depth];
+
+	if (j->depth > 0)
+		j->depth--;
+	if (had) {
+		*p++ = '\n';
+		for (i = 0; i < j->depth; i++, p += 2)
+			memcpy(p, "  ", 2);
+	}
+	*p++ = close;
+	if (j->depth == 0)
+		*p++ = '\n';
+	return p;
+}
+
+/* One flight of a sweep: the object is built in a buffer and written with one fwrite.
+ * A line is at most PREFIX_MAX + 16 (the longest key) + AP_DTOA_SIZE bytes, and there
+ * are nstages + 7 of them. */
 void ap_export_sweep_point_json(struct ap_json *j, const struct ap_sweep_point *p, size_t nstages)
 {
-	ap_json_object(j, NULL);
-	number_array(j, "stage_mr", p->mr, nstages);
-	ap_json_number(j, "mr_overall", p->mr_overall);
-	ap_json_number(j, "apogee_m", p->apogee);
-	ap_json_number(j, "t_apogee_s", p->t_apogee);
-	ap_json_end(j, '}');
+	char buf[(AP_MAX_STAGES + 7) * (PREFIX_MAX + 16 + AP_DTOA_SIZE)], *q = buf;
+	size_t k;
+
+	if (nstages > AP_MAX_STAGES)
+		nstages = AP_MAX_STAGES;
+	q = open_text(j, q, NULL, '{');
+	q = open_text(j, q, "stage_mr", '[');
+	for (k = 0; k < nstages; k++)
+		q = number_member_text(j, q, NULL, p->mr[k]);
+	q = end_text(j, q, ']');
+	q = number_member_text(j, q, "mr_overall", p->mr_overall);
+	q = number_member_text(j, q, "apogee_m", p->apogee);
+	q = number_member_text(j, q, "t_apogee_s", p->t_apogee);
+	q = end_text(j, q, '}');
+	fwrite(buf, 1, (size_t)(q - buf), j->f);
 }
 
 void ap_export_sweep_json_tail(struct ap_json *j, const struct ap_sweep *s, const struct ap_flight_opts *o)
@@ -275,16 +367,21 @@ void ap_export_converge_json(FILE *f, const struct ap_converge_point *p, size_t 
 	ap_json_end(&j, '}');
 }
 
+/* 'x' (nothing where not finite) and 'sep' at 'p' (AP_DTOA_SIZE + 1 bytes at most);
+ * returns the end. */
+static char *csv_number_text(char *p, double x, char sep)
+{
+	if (isfinite(x))
+		p += ap_dtoa_format(p, x);
+	*p++ = sep;
+	return p;
+}
+
 static void csv_number(FILE *f, double x, char sep)
 {
-	char buf[32];
+	char buf[AP_DTOA_SIZE + 1];
 
-	if (isfinite(x))
-		ap_format_double(buf, sizeof buf, x);
-	else
-		buf[0] = '\0';
-	fputs(buf, f);
-	fputc(sep, f);
+	fwrite(buf, 1, (size_t)(csv_number_text(buf, x, sep) - buf), f);
 }
 
 void ap_export_trace_csv(FILE *f, const struct ap_trace *t)
@@ -322,15 +419,20 @@ void ap_export_sweep_csv_header(FILE *f, size_t nstages)
 	fputs("overall mass fraction (1),apogee (m),apogee time (s)\n", f);
 }
 
+/* One row in a buffer, one fwrite. */
 void ap_export_sweep_csv_row(FILE *f, const struct ap_sweep_point *p, size_t nstages)
 {
+	char buf[(AP_MAX_STAGES + 3) * (AP_DTOA_SIZE + 1)], *q = buf;
 	size_t k;
 
+	if (nstages > AP_MAX_STAGES)
+		nstages = AP_MAX_STAGES;
 	for (k = 0; k < nstages; k++)
-		csv_number(f, p->mr[k], ',');
-	csv_number(f, p->mr_overall, ',');
-	csv_number(f, p->apogee, ',');
-	csv_number(f, p->t_apogee, '\n');
+		q = csv_number_text(q, p->mr[k], ',');
+	q = csv_number_text(q, p->mr_overall, ',');
+	q = csv_number_text(q, p->apogee, ',');
+	q = csv_number_text(q, p->t_apogee, '\n');
+	fwrite(buf, 1, (size_t)(q - buf), f);
 }
 
 void ap_export_sweep_csv(FILE *f, const struct ap_sweep *s, size_t nstages)

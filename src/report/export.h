@@ -29,7 +29,9 @@ void ap_json_uint(struct ap_json *j, const char *key, unsigned long long x);
 void ap_json_string(struct ap_json *j, const char *key, const char *s);
 void ap_json_bool(struct ap_json *j, const char *key, int b);
 
-/* Write 'x' to 'buf' in the shortest %g form that reads back exactly. */
+/* Write 'x' to 'buf' ('size' bytes, the text cut short to fit) in the shortest %g form
+ * that reads back exactly: ap_dtoa_format (dtoa.h), which says where that differs from
+ * the first of %.15g, %.16g and %.17g that reads back (subnormals, a few powers of two). */
 void ap_format_double(char *buf, size_t size, double x);
 
 /* The members of a flight (fly --json), without the enclosing braces. Events that did not
