@@ -266,13 +266,16 @@ endif
 .PHONY: fuzz fuzz-build
 
 # --- benchmarks (never part of make check)
-EXTRA_PROGRAMS = bench/bench_flight bench/bench_atmos bench/bench_peers
+EXTRA_PROGRAMS = bench/bench_flight bench/bench_atmos bench/bench_peers bench/bench_format
 bench_bench_flight_SOURCES = bench/bench_flight.c bench/bench.h
 bench_bench_flight_LDADD = src/report/libapreport.la src/core/libapcore.la
 bench_bench_flight_CPPFLAGS = $(AM_CPPFLAGS) -DAP_SRCDIR='"$(abs_top_srcdir)"' -DAP_BUILDDIR='"$(abs_top_builddir)"'
 bench_bench_atmos_SOURCES = bench/bench_atmos.c bench/bench.h
 bench_bench_atmos_LDADD = src/core/libapcore.la
 bench_bench_atmos_CPPFLAGS = $(AM_CPPFLAGS) -DAP_SRCDIR='"$(abs_top_srcdir)"'
+bench_bench_format_SOURCES = bench/bench_format.c bench/bench.h
+bench_bench_format_LDADD = src/report/libapreport.la src/core/libapcore.la
+bench_bench_format_CPPFLAGS = $(AM_CPPFLAGS) -DAP_BUILDDIR='"$(abs_top_builddir)"'
 # The plain-C floor always; the GSL peer only when configure found GSL (a benchmark
 # dependency only: nothing else links it).
 bench_bench_peers_SOURCES = bench/bench_peers.c bench/peer_model.h bench/bench.h
@@ -287,10 +290,12 @@ clean-local:
 	rm -rf bench/report-out tests/*.tmp
 	rm -rf tests/fuzz/obj tests/fuzz/corpus tests/fuzz/libfuzzcore.a tests/fuzz/fuzz_*.log $(FUZZ_PROGS)
 
-bench: bench/bench_flight$(EXEEXT) bench/bench_atmos$(EXEEXT) bench/bench_peers$(EXEEXT) src/apogee$(EXEEXT)
+bench: bench/bench_flight$(EXEEXT) bench/bench_atmos$(EXEEXT) bench/bench_peers$(EXEEXT) bench/bench_format$(EXEEXT) \
+	src/apogee$(EXEEXT)
 	bench/bench_flight$(EXEEXT)
 	bench/bench_atmos$(EXEEXT)
 	bench/bench_peers$(EXEEXT)
+	bench/bench_format$(EXEEXT)
 
 # The main job: the paper's report, without a display (reports/out/paper/index.html).
 report: src/apogee$(EXEEXT)
