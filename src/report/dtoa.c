@@ -25,7 +25,7 @@ static pthread_once_t tables_once = PTHREAD_ONCE_INIT;
 
 /* --- the tables, from exact integers held as 32-bit limbs, least significant first */
 
-#define BIG_LIMBS 36 /* 1152 bits: 2^1100 below, 5^325 (755 bits) */
+#define BIG_LIMBS 36 /* 1152 bits: 2^1100 and 5^325 (755 bits) fit */
 
 static uint32_t big_limb(const uint32_t *b, int k) { return k >= 0 && k < BIG_LIMBS ? b[k] : 0; }
 
