@@ -83,7 +83,7 @@ head -1 "$S/other-name.csv" | grep -q '^time (s)' || fail "the other hard link h
 [ -z "$(leftovers)" ] || fail "leftovers: $(leftovers)"
 
 # --- signals during a large --csv write: the temporary file goes, the old file stays
-# (the trace at 5 ms is about 25 MB: it takes a second or so to write)
+# (the trace at 5 ms is about 25 MB)
 run_signalled() { # SIGNAL DELAY CMD...: prints "STATUS SECONDS" (status 128 + N when killed)
 	python3 - "$@" <<'PY'
 import signal, subprocess, sys, time
@@ -99,11 +99,33 @@ rc = p.wait()
 print(128 - rc if rc < 0 else rc, "%.3f" % (time.monotonic() - t0))
 PY
 }
+# SIGNAL FILE CMD...: as run_signalled, the signal sent as soon as FILE's temporary
+# (FILE.tmp-PID-XXXXXX) exists: in the middle of the write (a fast writer finishes the
+# 25 MB in a few tenths of a second, a fixed delay can miss it)
+run_signalled_writing() {
+	python3 - "$@" <<'PY'
+import os, signal, subprocess, sys, time
+sig, path = getattr(signal, sys.argv[1]), sys.argv[2]
+d, base = os.path.split(path)
+def default():
+    for s in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(s, signal.SIG_DFL)
+p = subprocess.Popen(sys.argv[3:], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, preexec_fn=default)
+prefix = "%s.tmp-%d-" % (base, p.pid)
+deadline = time.monotonic() + 20  # a loaded machine starts it late
+while time.monotonic() < deadline and p.poll() is None and not any(n.startswith(prefix) for n in os.listdir(d or ".")):
+    time.sleep(0.001)
+t0 = time.monotonic()
+p.send_signal(sig)
+rc = p.wait()
+print(128 - rc if rc < 0 else rc, "%.3f" % (time.monotonic() - t0))
+PY
+}
 echo "keep me" >"$S/big.csv"
 for sig in INT TERM; do
-	set -- $(run_signalled SIG$sig 0.5 $APOGEE fly --csv "$S/big.csv" --sample 0.005)
+	set -- $(run_signalled_writing SIG$sig "$S/big.csv" $APOGEE fly --csv "$S/big.csv" --sample 0.005)
 	want=$([ $sig = INT ] && echo 130 || echo 143)
-	echo "fly --csv, SIG$sig 0.5 s in: status $1 after $2 s"
+	echo "fly --csv, SIG$sig while writing: status $1 after $2 s"
 	[ "$1" = "$want" ] || fail "fly --csv, SIG$sig: status $1, expected $want"
 	[ "$(cat "$S/big.csv")" = "keep me" ] || fail "fly --csv, SIG$sig: the previous file changed"
 	[ -z "$(leftovers)" ] || fail "fly --csv, SIG$sig left $(leftovers)"
