@@ -18,7 +18,7 @@ src_core_libapcore_la_SOURCES = \
 	src/core/vehicle.c src/core/vehicle.h \
 	src/core/atmos.c src/core/atmos.h \
 	src/core/us1976.c \
-	src/core/flight.c src/core/flight.h \
+	src/core/flight.c src/core/flight.h src/core/flight_model.h \
 	src/core/study.c src/core/study.h \
 	src/core/campaign.c src/core/campaign.h
 # The core never reads errno after a math function, so sqrt and friends need not set it.

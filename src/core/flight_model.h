@@ -1,0 +1,210 @@
+/* flight_model.h: the vertical flight's model, internal to the core: the state's
+ * components, the pieces of a flight (phases) and the right-hand side. Included by
+ * flight.c (one flight, every method) and by the batched Euler of sweeps, so both fly
+ * the same arithmetic from one source. Not an installed or public header. */
+#ifndef AP_FLIGHT_MODEL_H
+#define AP_FLIGHT_MODEL_H
+
+#include <math.h>
+#include <stddef.h>
+
+#include "atmos.h"
+#include "flight.h"
+#include "model.h"
+#include "table.h"
+#include "vehicle.h"
+
+enum { Y_H, Y_V, Y_LG, Y_LD, Y_LP, NY };
+
+/* --- the model: phases and the right-hand side --------------------------------------- */
+
+/* One piece of a burn (or the final coast) as the integrator sees it: within it the
+ * vacuum thrust is linear and the mass quadratic in the time since its start. */
+struct phase {
+	double thrust;   /* N, vacuum thrust at t_start */
+	double slope;    /* N/s, the vacuum thrust's rate of change */
+	double m_start;  /* kg, vehicle mass at t_start */
+	double mdot;     /* kg/s, mass flow at t_start */
+	double mcurve;   /* kg/s^2: m = m_start - dt (mdot + mcurve dt), dt = t - t_start */
+	double t_start;  /* s */
+	double t_end;    /* s; INFINITY for the final coast */
+	double exit_area; /* m^2, the nozzle's exit area; 0: no back-pressure */
+	size_t stage;    /* the stage burning, from 0; the vehicle's stage count for the coast */
+	int last;        /* the stage's last piece: it burns out at t_end */
+};
+
+struct model {
+	const struct ap_atmos *atm;
+	struct ap_table cd;      /* a shallow copy, so the loop keeps it in registers */
+	double half_area;        /* m^2, 0 without drag */
+	int uniform;             /* gravity g_uniform everywhere (uniform or none) */
+	double g_uniform;        /* m/s^2: AP_G0, or 0 for no gravity */
+	int on_pad;              /* not yet airborne: the pad holds the vehicle up */
+	unsigned long long evals;
+	size_t ia, ic;           /* table hints */
+};
+
+/* What the right-hand side also computes, for events and the trace. */
+struct aux {
+	double mach, q, a, m;
+};
+
+/* The forces at one point, for the trace only (rhs fills them when asked). */
+struct forces {
+	double thrust, drag, rho, cd;
+};
+
+/* The vacuum thrust (N) of piece 'p' at 't'. */
+static inline double vac_thrust(const struct phase *p, double t)
+{
+	return p->thrust + p->slope * (t - p->t_start);
+}
+
+/* The most pieces the flight of 'v' can have: one per curve piece (one per constant
+ * burn) and the coast. */
+static inline size_t count_phases(const struct ap_vehicle *v)
+{
+	size_t i, n = 1;
+
+	for (i = 0; i < v->nstages; i++) {
+		const struct ap_curve *c = v->stage[i].motor.curve;
+
+		n += c && !c->constant ? c->n - 1 : 1;
+	}
+	return n;
+}
+
+/* The pieces of stage 's' (0-based index 'i', ignition mass 'above') into ph[*n...]. A
+ * constant burn (no curve or a constant one) is one piece with the paper's constant
+ * thrust and mass flow; a curve gives one piece per pair of distinct consecutive times,
+ * the mass following the impulse delivered: m = m_ign - m_prop I(tau) / I_total. */
+static inline void stage_phases(const struct ap_stage *s, size_t i, double above, struct phase *ph, size_t *n)
+{
+	const struct ap_curve *c = s->motor.curve;
+	double rate;
+	size_t k, first = *n;
+
+	if (!c || c->constant) {
+		ph[(*n)++] = (struct phase){ c ? c->f[0] : s->motor.thrust, 0, above, s->mdot, 0, s->t_ignite,
+		                             s->t_burnout, s->motor.exit_area, i, 1 };
+		return;
+	}
+	rate = s->motor.m_prop / c->total_impulse; /* kg of propellant per N s */
+	for (k = 0; k + 1 < c->n; k++) {
+		double t0 = s->t_ignite + c->t[k], t1 = k + 2 == c->n ? s->t_burnout : s->t_ignite + c->t[k + 1];
+		double slope;
+
+		if (!(c->t[k + 1] > c->t[k]) || !(t1 > t0))
+			continue; /* a step, or a sliver rounding cannot hold */
+		slope = (c->f[k + 1] - c->f[k]) / (c->t[k + 1] - c->t[k]);
+		ph[(*n)++] = (struct phase){ c->f[k], slope, above - rate * c->impulse[k], rate * c->f[k], 0.5 * rate * slope,
+		                             t0, t1, s->motor.exit_area, i, 0 };
+	}
+	if (*n == first) /* not reachable for a valid curve: a burn always has a piece */
+		ph[(*n)++] = (struct phase){ 0, 0, above, 0, 0, s->t_ignite, s->t_burnout, s->motor.exit_area, i, 0 };
+	ph[*n - 1].t_end = s->t_burnout;
+	ph[*n - 1].last = 1;
+}
+
+/* Fill 'ph' (count_phases(v) entries) with the flight's pieces, the coast last; each
+ * stage's ignition mass and peak vacuum thrust into 'm_ign' and 'peak'. Returns the
+ * number of pieces. */
+static inline size_t build_phases(const struct ap_vehicle *v, struct phase *ph, double *m_ign, double *peak)
+{
+	double above = v->payload;
+	size_t i, n = 0, ns = v->nstages;
+
+	for (i = 0; i < ns; i++)
+		above += v->stage[i].m0;
+	for (i = 0; i < ns; i++) {
+		const struct ap_stage *s = &v->stage[i];
+
+		m_ign[i] = above;
+		peak[i] = s->motor.curve ? s->motor.curve->peak : s->motor.thrust;
+		stage_phases(s, i, above, ph, &n);
+		above -= s->m0;
+	}
+	ph[n++] = (struct phase){ 0, 0, v->payload + v->stage[ns - 1].mf, 0, 0, v->stage[ns - 1].t_burnout, INFINITY,
+	                          0, ns, 0 };
+	return n;
+}
+
+/* f = y' at (t, y) in phase 'p'; 'x' receives Mach, q, a and m, and 'fo' (NULL in the
+ * integrators, so the work folds away) the forces. Always inlined: the Euler loop keeps
+ * 'md' in registers only if nothing takes its address. With no curve and no exit area
+ * (slope and mcurve 0) this is the paper's constant-thrust arithmetic to the last bit:
+ * thrust + 0 dt and mdot + 0 dt are exactly thrust and mdot. 'simple' (a constant: the
+ * Euler hot path's constant pieces) leaves out that arithmetic and the exit area's test
+ * for the same numbers. */
+static inline __attribute__((always_inline)) void rhs_k(struct model *md, const struct phase *p, double t,
+                                                        const double *y, double *f, struct aux *x,
+                                                        struct forces *fo, const int simple)
+{
+	const double re2 = AP_RE * AP_RE;
+	double rho, temp, speed, mach, drag, g, m, inv_m, a, dx, cd, dtp = t - p->t_start, tvac, tnet;
+	size_t i;
+
+	md->evals++;
+	if (simple) /* the same numbers as below with slope, mcurve and exit area 0 */
+		m = p->m_start - p->mdot * dtp, tvac = p->thrust;
+	else
+		m = p->m_start - dtp * (p->mdot + p->mcurve * dtp), tvac = p->thrust + p->slope * dtp;
+	inv_m = 1.0 / m; /* depends on t only: off the chain from one state to the next */
+	if (!simple && p->exit_area > 0) {
+		double pa;
+
+		ap_atmos_eval_p(md->atm, y[Y_H], &md->ia, &rho, &temp, &pa);
+		tnet = tvac - pa * p->exit_area;
+		if (!(tnet > 0))
+			tnet = 0; /* a nozzle does not pull */
+	} else {
+		ap_atmos_eval(md->atm, y[Y_H], &md->ia, &rho, &temp);
+		tnet = tvac;
+	}
+	speed = fabs(y[Y_V]);
+	mach = speed / sqrt(AP_GAMMA * AP_R_AIR * temp);
+	i = ap_table_locate(&md->cd, mach, &md->ic, &dx);
+	cd = ap_table_at(&md->cd, 0, i, dx);
+	drag = md->half_area * rho * y[Y_V] * speed * cd;
+	g = md->uniform ? md->g_uniform : AP_G0 * re2 / ((AP_RE + y[Y_H]) * (AP_RE + y[Y_H]));
+	a = (tnet - m * g - drag) * inv_m;
+	f[Y_LG] = g;
+	if (md->on_pad && a < 0 && y[Y_H] <= 0) {
+		/* held on the pad until thrust exceeds weight: the pad bears what the thrust does
+		 * not, so only the thrust spent against gravity counts as gravity loss (and the
+		 * budget still closes for a curve that starts below the weight) */
+		f[Y_LG] = g + a;
+		a = 0;
+	}
+	f[Y_H] = y[Y_V];
+	f[Y_V] = a;
+	f[Y_LD] = drag * inv_m;
+	if (!simple) /* a simple piece's is 0 throughout, as its caller's f holds it */
+		f[Y_LP] = (tvac - tnet) * inv_m;
+	x->mach = mach;
+	x->q = 0.5 * rho * y[Y_V] * y[Y_V];
+	x->a = a;
+	x->m = m;
+	if (fo)
+		*fo = (struct forces){ tnet, fabs(drag), rho, cd };
+}
+
+/* rhs_k for any piece. */
+static inline __attribute__((always_inline)) void rhs(struct model *md, const struct phase *p, double t,
+                                                      const double *y, double *f, struct aux *x,
+                                                      struct forces *fo)
+{
+	rhs_k(md, p, t, y, f, x, fo, 0);
+}
+
+/* Mach number and dynamic pressure from the state alone (no right-hand side). */
+static inline void mach_q(struct model *md, double h, double v, double *mach, double *q)
+{
+	double rho, temp;
+
+	ap_atmos_eval(md->atm, h, &md->ia, &rho, &temp);
+	*mach = fabs(v) / sqrt(AP_GAMMA * AP_R_AIR * temp);
+	*q = 0.5 * rho * v * v;
+}
+
+#endif
