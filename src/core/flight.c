@@ -1049,13 +1049,11 @@ static int trace_step(struct drive *d, size_t stage, double t_until, int last)
  * away faster than the escape speed. Sets the end reason and returns 1 if so. */
 static inline int ended_aloft(struct drive *d, int coast, int airborne, double h, double v)
 {
-	const double two_mu = 2.0 * AP_G0 * AP_RE * AP_RE;
-
 	if (!coast)
 		return 0;
 	if (!airborne)
 		d->r->end = AP_END_NO_LIFTOFF;
-	else if (!d->md.uniform && v > 0 && v * v * (AP_RE + h) >= two_mu)
+	else if (!d->md.uniform && model_escaping(h, v))
 		d->r->end = AP_END_ESCAPE;
 	else
 		return 0;
@@ -1099,7 +1097,7 @@ static void euler_seg(struct drive *d, int slot, const struct phase *p, double t
  * the locals are written back. Returns as run_phase. */
 static inline __attribute__((always_inline)) int euler_loop(struct drive *d, size_t i, double *t, double *y,
                                                             double *f, struct aux *x, double t_stop,
-                                                            const int simple)
+                                                            const int simple, const int held)
 {
 	const struct phase *p = &d->ph[i];
 	const double t_lim = fmin(p->t_end, t_stop), dt = d->o->dt, t_base = *t;
@@ -1114,7 +1112,12 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 	int n, rc = 0, karman = d->karman, airborne = d->airborne, down = d->side == SIDE_DOWN;
 	size_t ia_end = d->ia_end, ic_end = d->ic_end;
 	struct aux xx = *x;
+	struct hold ha, hc; /* the segments of the atmosphere (when 'held') and of the drag table */
 
+	md.cd_tab = &d->md.cd; /* hold_find's, so the loop's own copy never leaves registers */
+	if (held)
+		hold_at(&ha, &md.atm->t, md.ia < md.atm->t.n ? md.ia : 0, AP_ATMOS_TEMP, AP_ATMOS_RHO);
+	hold_at(&hc, md.cd_tab, md.ic < md.cd.n ? md.ic : 0, 0, 0);
 	memcpy(yy, y, sizeof yy);
 	memcpy(ff, f, sizeof ff);
 	sample_all(d, *t, y, x, 1);
@@ -1122,7 +1125,8 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 	n = d->tr[0].n;
 	h_max = d->h_max, t_h_max = d->t_h_max;
 	while (t0 < t_lim) {
-		double t1 = t_base + (double)(k + 1) * dt, hh, s[NX];
+		double t1 = t_base + (double)(k + 1) * dt, hh, s[NX], ys[NY];
+		struct aux xs;
 
 		if (t1 > t_last)
 			t1 = t_lim;
@@ -1134,7 +1138,7 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 		yy[Y_LD] += ff[Y_LD] * hh;
 		if (!simple)
 			yy[Y_LP] += ff[Y_LP] * hh;
-		rhs_k(&md, p, t1, yy, ff, &xx, NULL, simple);
+		rhs_core(&md, held ? &ha : NULL, &hc, p, t1, yy, ff, &xx, NULL, simple);
 		k++;
 		if (!isfinite(yy[Y_H])) { /* h takes in v, so a non-finite v shows here too */
 			rc = RC_NONFINITE;
@@ -1164,12 +1168,17 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 			euler_seg(d, 1, p, tp, hp, vp, t0, h0, v0);
 			euler_seg(d, 0, p, t0, h0, v0, t1, yy[Y_H], yy[Y_V]);
 			EACH_X(STORE_X);
-			rc = step_events(d, yy, &xx);
+			memcpy(ys, yy, sizeof ys), xs = xx; /* copies: the loop's own never leave registers */
+			rc = step_events(d, ys, &xs);
 			md = d->md;
 			EACH_X(LOAD_X);
 			karman = d->karman, airborne = d->airborne, h_max = d->h_max, t_h_max = d->t_h_max;
 			down = d->side == SIDE_DOWN, ia_end = d->ia_end, ic_end = d->ic_end;
 			n = d->tr[0].n;
+			if (held && md.ia != ha.i) /* the hints moved: the holds follow */
+				hold_at(&ha, &md.atm->t, md.ia, AP_ATMOS_TEMP, AP_ATMOS_RHO);
+			if (md.ic != hc.i)
+				hold_at(&hc, md.cd_tab, md.ic, 0, 0);
 			if (rc)
 				break;
 		} else {
@@ -1205,14 +1214,15 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 
 /* euler_loop, specialised for a constant piece without back-pressure (the paper's every
  * burn and the coast: no thrust slope, no mass curvature) or any other piece. */
-static int run_phase_euler(struct drive *d, size_t i, double *t, double *y, double *f, struct aux *x,
+static __attribute__((optimize("no-tree-slp-vectorize"))) int run_phase_euler(struct drive *d, size_t i, double *t, double *y, double *f, struct aux *x,
                            double t_stop)
 {
 	const struct phase *p = &d->ph[i];
+	const int held = hold_atmos_ok(d->md.atm);
 
 	if (p->slope == 0 && p->mcurve == 0 && !(p->exit_area > 0))
-		return euler_loop(d, i, t, y, f, x, t_stop, 1);
-	return euler_loop(d, i, t, y, f, x, t_stop, 0);
+		return held ? euler_loop(d, i, t, y, f, x, t_stop, 1, 1) : euler_loop(d, i, t, y, f, x, t_stop, 1, 0);
+	return held ? euler_loop(d, i, t, y, f, x, t_stop, 0, 1) : euler_loop(d, i, t, y, f, x, t_stop, 0, 0);
 }
 
 /* The unclamped net thrust T_vac - p_a A_e (N) of piece 'p' at time 't' and altitude
@@ -1536,7 +1546,7 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 	memset(&d, 0, sizeof d);
 	np = build_phases(v, ph, d.m_ign, d.peak);
 	d.md = (struct model){ atm, aero->cd, opts->drag ? 0.5 * v->ref_area : 0.0, opts->gravity != AP_GRAVITY_INVERSE_SQUARE,
-	                       opts->gravity == AP_GRAVITY_NONE ? 0.0 : AP_G0, 1, 0, 0, 0 };
+	                       opts->gravity == AP_GRAVITY_NONE ? 0.0 : AP_G0, 1, 0, 0, 0, NULL };
 	d.ph = ph, d.n = v->nstages, d.v = v, d.o = opts, d.r = r, d.trace = trace;
 	d.t_stop = t_stop;
 	d.budget = opts->max_steps ? opts->max_steps : AP_FLIGHT_MAX_STEPS;

@@ -42,6 +42,9 @@ struct model {
 	int on_pad;              /* not yet airborne: the pad holds the vehicle up */
 	unsigned long long evals;
 	size_t ia, ic;           /* table hints */
+	const struct ap_table *cd_tab; /* the drag table a held segment comes from (rhs_core's
+	                                  'hc'): not 'cd', whose address would keep the model
+	                                  out of registers */
 };
 
 /* What the right-hand side also computes, for events and the trace. */
@@ -129,26 +132,138 @@ static inline size_t build_phases(const struct ap_vehicle *v, struct phase *ph, 
 	return n;
 }
 
-/* f = y' at (t, y) in phase 'p'; 'x' receives Mach, q, a and m, and 'fo' (NULL in the
- * integrators, so the work folds away) the forces. Always inlined: the Euler loop keeps
- * 'md' in registers only if nothing takes its address. With no curve and no exit area
- * (slope and mcurve 0) this is the paper's constant-thrust arithmetic to the last bit:
- * thrust + 0 dt and mdot + 0 dt are exactly thrust and mdot. 'simple' (a constant: the
- * Euler hot path's constant pieces) leaves out that arithmetic and the exit area's test
- * for the same numbers. */
-static inline __attribute__((always_inline)) void rhs_k(struct model *md, const struct phase *p, double t,
-                                                        const double *y, double *f, struct aux *x,
-                                                        struct forces *fo, const int simple)
+/* --- held table segments ---------------------------------------------------------------- */
+
+/* One segment of a table, held while the argument stays in [lo, hi): column k's value is
+ * c[k] + s[k] dx with dx = x > x0 ? x - x0 : 0. That is what ap_table_locate and
+ * ap_table_at compute anywhere in it, to the bit: the first segment reaches down to -inf
+ * (below its knot dx is 0), the last up to +inf with x0 = +inf (its dx is 0). 'i' is the
+ * row ap_table_locate would return, the model's hint. */
+struct hold {
+	double lo, hi, x0;
+	double c[2], s[2]; /* columns col[0], col[1] of the table (both col[0] if one) */
+	size_t i;
+};
+
+/* Hold row 'i' of 't', columns 'c0' and 'c1'. */
+static inline void hold_at(struct hold *hd, const struct ap_table *t, size_t i, size_t c0, size_t c1)
+{
+	const int last = i + 1 >= t->n;
+
+	hd->lo = i == 0 ? -INFINITY : t->x[i];
+	hd->hi = last ? INFINITY : t->x[i + 1];
+	hd->x0 = last ? INFINITY : t->x[i];
+	hd->c[0] = t->y[c0][i], hd->s[0] = t->slope[c0][i];
+	hd->c[1] = t->y[c1][i], hd->s[1] = t->slope[c1][i];
+	hd->i = i;
+}
+
+/* Hold the segment of 't' holding 'x' (hunting from the one held). Rare: out of line. */
+static __attribute__((noinline)) void hold_find(struct hold *hd, const struct ap_table *t, double x, size_t c0,
+                                                size_t c1)
+{
+	size_t i = hd->i;
+	double dx;
+
+	hold_at(hd, t, ap_table_locate(t, x, &i, &dx), c0, c1);
+}
+
+/* dx of 'x' in the segment of 't' that holds it, moving 'hd' there if 'x' has left it
+ * (and the hint '*hint' with it). */
+static inline __attribute__((always_inline)) double hold_dx(struct hold *hd, const struct ap_table *t, double x,
+                                                            size_t c0, size_t c1, size_t *hint)
+{
+	if (__builtin_expect(!(x >= hd->lo && x < hd->hi), 0)) {
+		hold_find(hd, t, x, c0, c1);
+		*hint = hd->i;
+	}
+	return x > hd->x0 ? x - hd->x0 : 0.0;
+}
+
+/* Can the atmosphere be held (a linearly interpolated table)? */
+static inline int hold_atmos_ok(const struct ap_atmos *atm)
+{
+	return atm->kind == AP_ATMOS_TABLE && !atm->log_density;
+}
+
+/* --- the model's arithmetic, one source for every caller ------------------------------ */
+
+/* The vehicle's mass (kg) at 'dtp' s into piece 'p' and its vacuum thrust (N) into
+ * '*tvac'. With no curve and no exit area (slope and mcurve 0) this is the paper's
+ * constant-thrust arithmetic to the last bit: thrust + 0 dt and mdot + 0 dt are exactly
+ * thrust and mdot; 'simple' (a constant: such a piece) leaves that arithmetic out. */
+static inline __attribute__((always_inline)) double model_mass(const struct phase *p, double dtp, double *tvac,
+                                                               const int simple)
+{
+	if (simple) {
+		*tvac = p->thrust;
+		return p->m_start - p->mdot * dtp;
+	}
+	*tvac = p->thrust + p->slope * dtp;
+	return p->m_start - dtp * (p->mdot + p->mcurve * dtp);
+}
+
+/* The Mach number at speed 'speed' (m/s) in air at 'temp' (K). */
+static inline __attribute__((always_inline)) double model_mach(double speed, double temp)
+{
+	return speed / sqrt(AP_GAMMA * AP_R_AIR * temp);
+}
+
+/* The drag force (N, along 'v': the caller subtracts it) at density 'rho', vertical
+ * velocity 'v', speed |v| 'speed' and drag coefficient 'cd'; 'half_area' A / 2 (m^2). */
+static inline __attribute__((always_inline)) double model_drag(double half_area, double rho, double v,
+                                                               double speed, double cd)
+{
+	return half_area * rho * v * speed * cd;
+}
+
+/* Gravity (m/s^2) at altitude 'h'. */
+static inline __attribute__((always_inline)) double model_gravity(const struct model *md, double h)
 {
 	const double re2 = AP_RE * AP_RE;
-	double rho, temp, speed, mach, drag, g, m, inv_m, a, dx, cd, dtp = t - p->t_start, tvac, tnet;
+
+	return md->uniform ? md->g_uniform : AP_G0 * re2 / ((AP_RE + h) * (AP_RE + h));
+}
+
+/* The vertical acceleration (m/s^2) from net thrust 'tnet', mass 'm' (1 / m: 'inv_m'),
+ * gravity 'g' and drag 'drag'. */
+static inline __attribute__((always_inline)) double model_accel(double tnet, double m, double inv_m, double g,
+                                                                double drag)
+{
+	return (tnet - m * g - drag) * inv_m;
+}
+
+/* Does the pad hold the vehicle up ('on_pad', acceleration 'a', altitude 'h')? */
+static inline __attribute__((always_inline)) int model_pad_holds(int on_pad, double a, double h)
+{
+	return on_pad && a < 0 && h <= 0;
+}
+
+/* Coasting up at 'v' (m/s) from altitude 'h' (m): at or above the escape speed? */
+static inline __attribute__((always_inline)) int model_escaping(double h, double v)
+{
+	const double two_mu = 2.0 * AP_G0 * AP_RE * AP_RE;
+
+	return v > 0 && v * v * (AP_RE + h) >= two_mu;
+}
+
+/* f = y' at (t, y) in phase 'p'; 'x' receives Mach, q, a and m, and 'fo' (NULL in the
+ * integrators, so the work folds away) the forces. Always inlined: the Euler loop keeps
+ * 'md' in registers only if nothing takes its address. 'simple': see model_mass; it also
+ * leaves out the exit area's test. 'ha' and 'hc' (constants NULL, or the Euler loop's
+ * held segments of a held atmosphere, hold_atmos_ok, and of the drag table) replace the
+ * hunts of the atmosphere and the drag table for the same numbers; never 'ha' for a
+ * piece with an exit area. */
+static inline __attribute__((always_inline)) void rhs_core(struct model *md, struct hold *ha, struct hold *hc,
+                                                           const struct phase *p, double t, const double *y,
+                                                           double *f, struct aux *x, struct forces *fo,
+                                                           const int simple)
+{
+	double rho, temp, speed, mach, drag, g, m, inv_m, a, dx, cd, tvac, tnet;
 	size_t i;
 
 	md->evals++;
-	if (simple) /* the same numbers as below with slope, mcurve and exit area 0 */
-		m = p->m_start - p->mdot * dtp, tvac = p->thrust;
-	else
-		m = p->m_start - dtp * (p->mdot + p->mcurve * dtp), tvac = p->thrust + p->slope * dtp;
+	m = model_mass(p, t - p->t_start, &tvac, simple);
 	inv_m = 1.0 / m; /* depends on t only: off the chain from one state to the next */
 	if (!simple && p->exit_area > 0) {
 		double pa;
@@ -157,19 +272,29 @@ static inline __attribute__((always_inline)) void rhs_k(struct model *md, const 
 		tnet = tvac - pa * p->exit_area;
 		if (!(tnet > 0))
 			tnet = 0; /* a nozzle does not pull */
+	} else if (ha) {
+		dx = hold_dx(ha, &md->atm->t, y[Y_H], AP_ATMOS_TEMP, AP_ATMOS_RHO, &md->ia);
+		temp = ha->c[0] + ha->s[0] * dx;
+		rho = ha->c[1] + ha->s[1] * dx;
+		tnet = tvac;
 	} else {
 		ap_atmos_eval(md->atm, y[Y_H], &md->ia, &rho, &temp);
 		tnet = tvac;
 	}
 	speed = fabs(y[Y_V]);
-	mach = speed / sqrt(AP_GAMMA * AP_R_AIR * temp);
-	i = ap_table_locate(&md->cd, mach, &md->ic, &dx);
-	cd = ap_table_at(&md->cd, 0, i, dx);
-	drag = md->half_area * rho * y[Y_V] * speed * cd;
-	g = md->uniform ? md->g_uniform : AP_G0 * re2 / ((AP_RE + y[Y_H]) * (AP_RE + y[Y_H]));
-	a = (tnet - m * g - drag) * inv_m;
+	mach = model_mach(speed, temp);
+	if (hc) {
+		dx = hold_dx(hc, md->cd_tab, mach, 0, 0, &md->ic);
+		cd = hc->c[0] + hc->s[0] * dx;
+	} else {
+		i = ap_table_locate(&md->cd, mach, &md->ic, &dx);
+		cd = ap_table_at(&md->cd, 0, i, dx);
+	}
+	drag = model_drag(md->half_area, rho, y[Y_V], speed, cd);
+	g = model_gravity(md, y[Y_H]);
+	a = model_accel(tnet, m, inv_m, g, drag);
 	f[Y_LG] = g;
-	if (md->on_pad && a < 0 && y[Y_H] <= 0) {
+	if (model_pad_holds(md->on_pad, a, y[Y_H])) {
 		/* held on the pad until thrust exceeds weight: the pad bears what the thrust does
 		 * not, so only the thrust spent against gravity counts as gravity loss (and the
 		 * budget still closes for a curve that starts below the weight) */
@@ -187,6 +312,14 @@ static inline __attribute__((always_inline)) void rhs_k(struct model *md, const 
 	x->m = m;
 	if (fo)
 		*fo = (struct forces){ tnet, fabs(drag), rho, cd };
+}
+
+/* rhs_core hunting the tables (no held segments). */
+static inline __attribute__((always_inline)) void rhs_k(struct model *md, const struct phase *p, double t,
+                                                        const double *y, double *f, struct aux *x,
+                                                        struct forces *fo, const int simple)
+{
+	rhs_core(md, NULL, NULL, p, t, y, f, x, fo, simple);
 }
 
 /* rhs_k for any piece. */
