@@ -19,6 +19,7 @@ src_core_libapcore_la_SOURCES = \
 	src/core/atmos.c src/core/atmos.h \
 	src/core/us1976.c \
 	src/core/flight.c src/core/flight.h src/core/flight_model.h \
+	src/core/flight_batch.c src/core/flight_batch.h \
 	src/core/study.c src/core/study.h \
 	src/core/campaign.c src/core/campaign.h
 # The core never reads errno after a math function, so sqrt and friends need not set it.
@@ -173,7 +174,7 @@ EXTRA_DIST += $(FUZZ_HARNESS_SRCS) tests/fuzz/seeds tests/lsan.supp
 # what the harnesses link: the core's parsers and what they call, and the template engine
 FUZZ_LIB_SRCS = src/core/status.c src/core/text.c src/core/table.c src/core/inifile.c src/core/motor.c \
 	src/core/curve.c src/core/curve_eng.c src/core/curve_rse.c src/core/curve_csv.c src/core/curve_write.c \
-	src/core/vehicle.c src/core/atmos.c src/core/us1976.c src/core/flight.c src/core/study.c \
+	src/core/vehicle.c src/core/atmos.c src/core/us1976.c src/core/flight.c src/core/flight_batch.c src/core/study.c \
 	src/core/campaign.c src/report/template.c tests/fuzz/fuzz.c
 FUZZ_CFLAGS = -std=c11 -g -O1 -fno-omit-frame-pointer \
 	-fsanitize=address,undefined -fno-sanitize-recover=all $(DEFS) -I$(top_builddir) \

@@ -192,12 +192,17 @@ static inline int hold_atmos_ok(const struct ap_atmos *atm)
  * '*tvac'. With no curve and no exit area (slope and mcurve 0) this is the paper's
  * constant-thrust arithmetic to the last bit: thrust + 0 dt and mdot + 0 dt are exactly
  * thrust and mdot; 'simple' (a constant: such a piece) leaves that arithmetic out. */
+static inline __attribute__((always_inline)) double model_mass_const(double m_start, double mdot, double dtp)
+{
+	return m_start - mdot * dtp;
+}
+
 static inline __attribute__((always_inline)) double model_mass(const struct phase *p, double dtp, double *tvac,
                                                                const int simple)
 {
 	if (simple) {
 		*tvac = p->thrust;
-		return p->m_start - p->mdot * dtp;
+		return model_mass_const(p->m_start, p->mdot, dtp);
 	}
 	*tvac = p->thrust + p->slope * dtp;
 	return p->m_start - dtp * (p->mdot + p->mcurve * dtp);
@@ -217,12 +222,18 @@ static inline __attribute__((always_inline)) double model_drag(double half_area,
 	return half_area * rho * v * speed * cd;
 }
 
-/* Gravity (m/s^2) at altitude 'h'. */
-static inline __attribute__((always_inline)) double model_gravity(const struct model *md, double h)
+/* Inverse-square gravity (m/s^2) at altitude 'h'. */
+static inline __attribute__((always_inline)) double model_gravity_r2(double h)
 {
 	const double re2 = AP_RE * AP_RE;
 
-	return md->uniform ? md->g_uniform : AP_G0 * re2 / ((AP_RE + h) * (AP_RE + h));
+	return AP_G0 * re2 / ((AP_RE + h) * (AP_RE + h));
+}
+
+/* Gravity (m/s^2) at altitude 'h'. */
+static inline __attribute__((always_inline)) double model_gravity(const struct model *md, double h)
+{
+	return md->uniform ? md->g_uniform : model_gravity_r2(h);
 }
 
 /* The vertical acceleration (m/s^2) from net thrust 'tnet', mass 'm' (1 / m: 'inv_m'),

@@ -3,6 +3,8 @@
 
 #include "study.h"
 
+#include "flight_batch.h"
+
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -268,9 +270,61 @@ static void sweep_work(struct sweep_job *j, int report)
 	}
 }
 
+/* sweep_work for flights that can be batched (ap_batch_supported): AP_BATCH_WIDTH
+ * consecutive grid points at a time, flown in lockstep by ap_batch_fly, each point the
+ * same to the bit as ap_flight_run's. */
+static void sweep_work_batched(struct sweep_job *j, int report)
+{
+	struct ap_vehicle v = *j->v;
+	struct ap_sweep_point p[AP_BATCH_WIDTH];
+	struct ap_batch_out out[AP_BATCH_WIDTH];
+	double mr[AP_BATCH_WIDTH][AP_MAX_STAGES];
+	struct ap_diag d;
+	enum ap_status st = AP_OK;
+	size_t i, k, n, ok;
+
+	while (!atomic_load(&j->failed) && (i = atomic_fetch_add(&j->next, AP_BATCH_WIDTH)) < j->total) {
+		n = j->total - i < AP_BATCH_WIDTH ? j->total - i : AP_BATCH_WIDTH;
+		if (wait_window(j, i + n - 1) != 0)
+			return;
+		if (j->opts->cancel && *j->opts->cancel) {
+			job_fail(j, ap_diag_set(&d, AP_ECANCEL, "cancelled after %zu of %zu flights",
+			                        atomic_load(&j->done), j->total), &d);
+			return;
+		}
+		for (k = 0; k < n && st == AP_OK; k++) {
+			memset(&p[k], 0, sizeof p[k]);
+			grid_point(j->ranges, v.nstages, i + k, p[k].mr);
+			memcpy(mr[k], p[k].mr, sizeof mr[k]);
+			if ((st = ap_vehicle_set_mr(&v, p[k].mr, v.nstages, &d)) == AP_OK)
+				p[k].mr_overall = ap_vehicle_mr_overall(&v);
+		}
+		ok = 0;
+		if (st == AP_OK)
+			st = ap_batch_fly(j->v, (const double (*)[AP_MAX_STAGES])mr, n, j->atm, j->aero, j->opts, out, &ok, &d);
+		for (k = 0; k < ok; k++) {
+			p[k].apogee = out[k].apogee;
+			p[k].t_apogee = out[k].t_apogee;
+			finish_point(j, i + k, &p[k]);
+			atomic_fetch_add(&j->done, 1);
+			if (report && j->progress)
+				j->progress(j->user, atomic_load(&j->done), j->total);
+		}
+		if (st != AP_OK) {
+			job_fail(j, st == AP_ECANCEL ? AP_ECANCEL : AP_ESIM, &d);
+			return;
+		}
+	}
+}
+
 static void *sweep_thread(void *arg)
 {
-	sweep_work(arg, 0);
+	struct sweep_job *j = arg;
+
+	if (ap_batch_supported(j->v, j->atm, j->opts))
+		sweep_work_batched(j, 0);
+	else
+		sweep_work(j, 0);
 	return NULL;
 }
 
@@ -287,7 +341,10 @@ static enum ap_status sweep_threads(struct sweep_job *j, unsigned threads)
 	for (i = 1; tid && i < threads; i++)
 		if (pthread_create(&tid[started], NULL, sweep_thread, j) == 0)
 			started++;
-	sweep_work(j, 1);
+	if (ap_batch_supported(j->v, j->atm, j->opts))
+		sweep_work_batched(j, 1);
+	else
+		sweep_work(j, 1);
 	for (i = 0; i < started; i++)
 		pthread_join(tid[i], NULL);
 	free(tid);
