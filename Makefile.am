@@ -95,7 +95,8 @@ check_PROGRAMS = \
 	tests/check_figures \
 	tests/check_template \
 	tests/check_verify \
-	tests/check_curve
+	tests/check_curve \
+	tests/check_batch
 tests_check_table_SOURCES = tests/check_table.c tests/testutil.h
 tests_check_table_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_table_LDADD = $(TEST_LIBS)
@@ -132,6 +133,9 @@ tests_check_verify_LDADD = $(TEST_LIBS)
 tests_check_curve_SOURCES = tests/check_curve.c tests/testutil.h
 tests_check_curve_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_curve_LDADD = $(TEST_LIBS)
+tests_check_batch_SOURCES = tests/check_batch.c tests/testutil.h
+tests_check_batch_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_batch_LDADD = $(TEST_LIBS)
 
 SHELL_TESTS = \
 	tests/cli-commands.sh \

@@ -37,12 +37,12 @@
 /* The most pieces a batched flight has: one per constant burn and the coast. */
 #define BATCH_PIECES (AP_MAX_STAGES + 1)
 
-/* fly_piece is built for AVX-512 and AVX2 as well, picked at run time (an ifunc), where
- * GCC on x86-64 with glibc can; elsewhere the portable build alone. */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__gnu_linux__)
-#define BATCH_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+/* fly_piece is built for AVX-512 and AVX2 as well, picked at run time from what the CPU
+ * has (ap_batch_set_isa), where GCC on x86-64 can; elsewhere the portable build alone. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define BATCH_X86 1
 #else
-#define BATCH_CLONES
+#define BATCH_X86 0
 #endif
 
 /* Steps between looks at the cancel flag (as flight.c's POLL_STEPS). */
@@ -223,10 +223,9 @@ static void lanes_piece(struct lanes *L, const struct batch *b, size_t k, double
 
 /* Fly piece 'k' from '*t' (euler_loop's clock: steps from the piece's start, the last cut
  * to its end); '*steps' counts every step. Returns 1 when no lane is left, -1 on a
- * cancel. Built for AVX-512 and AVX2 as well where the compiler can: the same IEEE
- * operations (no FMA: C11 mode does not contract), so the same bits on any of them. */
-BATCH_CLONES
-static int fly_piece(struct lanes *L, const struct batch *b, size_t k, double *t, unsigned long long *steps)
+ * cancel. Inlined into one build per instruction set below. */
+static inline __attribute__((always_inline)) int fly_piece_k(struct lanes *L, const struct batch *b, size_t k,
+                                                             double *t, unsigned long long *steps)
 {
 	const struct phase *p = &b->ph[0][k];
 	const double t_lim = fmin(p->t_end, b->t_stop), dt = b->o->dt, t_base = *t;
@@ -286,6 +285,94 @@ static int fly_piece(struct lanes *L, const struct batch *b, size_t k, double *t
 		if (L->active[l])
 			return 0;
 	return 1;
+}
+
+/* fly_piece_k built for each instruction set: the same IEEE operations in every one (no
+ * FMA: C11 mode does not contract a * b + c), so the same bits whichever runs. */
+typedef int (*fly_piece_fn)(struct lanes *, const struct batch *, size_t, double *, unsigned long long *);
+
+static int fly_piece_portable(struct lanes *L, const struct batch *b, size_t k, double *t, unsigned long long *steps)
+{
+	return fly_piece_k(L, b, k, t, steps);
+}
+
+#if BATCH_X86
+__attribute__((target("avx2"))) static int fly_piece_avx2(struct lanes *L, const struct batch *b, size_t k,
+                                                          double *t, unsigned long long *steps)
+{
+	return fly_piece_k(L, b, k, t, steps);
+}
+
+__attribute__((target("avx512f"))) static int fly_piece_avx512(struct lanes *L, const struct batch *b, size_t k,
+                                                               double *t, unsigned long long *steps)
+{
+	return fly_piece_k(L, b, k, t, steps);
+}
+#endif
+
+static _Atomic int forced_isa = AP_BATCH_ISA_AUTO;
+
+/* Does this CPU (and build) have 'isa'? */
+static int isa_available(enum ap_batch_isa isa)
+{
+	switch (isa) {
+	case AP_BATCH_ISA_AUTO:
+	case AP_BATCH_ISA_PORTABLE:
+		return 1;
+#if BATCH_X86
+	case AP_BATCH_ISA_AVX2:
+		return __builtin_cpu_supports("avx2");
+	case AP_BATCH_ISA_AVX512:
+		return __builtin_cpu_supports("avx512f");
+#else
+	default:
+		return 0;
+#endif
+	}
+	return 0;
+}
+
+/* The instruction set the next batch runs with. */
+static enum ap_batch_isa isa_in_use(void)
+{
+	enum ap_batch_isa isa = forced_isa;
+
+	if (isa != AP_BATCH_ISA_AUTO)
+		return isa;
+	if (isa_available(AP_BATCH_ISA_AVX512))
+		return AP_BATCH_ISA_AVX512;
+	return isa_available(AP_BATCH_ISA_AVX2) ? AP_BATCH_ISA_AVX2 : AP_BATCH_ISA_PORTABLE;
+}
+
+static fly_piece_fn fly_piece_pick(void)
+{
+	switch (isa_in_use()) {
+#if BATCH_X86
+	case AP_BATCH_ISA_AVX512:
+		return fly_piece_avx512;
+	case AP_BATCH_ISA_AVX2:
+		return fly_piece_avx2;
+#endif
+	default:
+		return fly_piece_portable;
+	}
+}
+
+int ap_batch_set_isa(enum ap_batch_isa isa)
+{
+	if (!isa_available(isa))
+		return -1;
+	forced_isa = isa;
+	return 0;
+}
+
+const char *ap_batch_isa_name(void)
+{
+	switch (isa_in_use()) {
+	case AP_BATCH_ISA_AVX512: return "avx512f";
+	case AP_BATCH_ISA_AVX2: return "avx2";
+	default: return "portable";
+	}
 }
 
 int ap_batch_supported(const struct ap_vehicle *v, const struct ap_atmos *atm, const struct ap_flight_opts *o)
@@ -384,6 +471,7 @@ enum ap_status ap_batch_fly(const struct ap_vehicle *v, const double (*mr)[AP_MA
 {
 	struct batch b;
 	struct lanes L;
+	fly_piece_fn fly;
 	struct ap_vehicle vl = *v;
 	enum ap_status st;
 	unsigned long long steps = 0;
@@ -411,9 +499,10 @@ enum ap_status ap_batch_fly(const struct ap_vehicle *v, const double (*mr)[AP_MA
 	b.t_stop = fmin(o->t_max, AP_FLIGHT_T_CAP);
 	b.budget = o->max_steps ? o->max_steps : AP_FLIGHT_MAX_STEPS;
 	lanes_init(&L, &b);
+	fly = fly_piece_pick();
 	for (k = 0; k < b.np && rc == 0; k++) {
 		lanes_piece(&L, &b, k, t);
-		rc = fly_piece(&L, &b, k, &t, &steps);
+		rc = fly(&L, &b, k, &t, &steps);
 		if (rc == 0 && t >= b.t_stop)
 			break; /* t_max: each lane's apogee is what it is */
 	}

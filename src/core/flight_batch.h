@@ -41,4 +41,19 @@ enum ap_status ap_batch_fly(const struct ap_vehicle *v, const double (*mr)[AP_MA
                             const struct ap_flight_opts *o, struct ap_batch_out *out, size_t *n_ok,
                             struct ap_diag *diag);
 
+/* The builds of the batch's step loop: each gives the same bits (tests compare them). */
+enum ap_batch_isa {
+	AP_BATCH_ISA_AUTO,     /* the best this CPU has (the default) */
+	AP_BATCH_ISA_PORTABLE, /* the compiler's baseline (SSE2 on x86-64) */
+	AP_BATCH_ISA_AVX2,
+	AP_BATCH_ISA_AVX512
+};
+
+/* For tests and benchmarks: run later batches with 'isa'. Returns 0, or -1 (nothing
+ * changed) when this CPU or build lacks it. Set it while no batch is flying. */
+int ap_batch_set_isa(enum ap_batch_isa isa);
+
+/* The name of the build batches run with now: "avx512f", "avx2" or "portable". */
+const char *ap_batch_isa_name(void);
+
 #endif
