@@ -93,61 +93,81 @@ static void refix_cd(struct lanes *L, const struct ap_table *cd, int l, double m
 	L->cc[l] = hd.c[0], L->ccs[l] = hd.s[0];
 }
 
-/* Every active lane's acceleration at 'dtp' s into the current piece (vacuum thrust
- * 'thrust', the same for all): rhs_core's arithmetic (flight_model.h) lane by lane; a
- * lane that is not active keeps still (a = 0). */
-static inline __attribute__((always_inline)) void lanes_accel_g(struct lanes *L, const struct batch *b,
-                                                                double thrust, double dtp, const int uniform)
+/* With 'step', one Euler step of 'hh' s for every lane first (the paper's order: v,
+ * then h with the new v). Then every active lane's acceleration at 'dtp' s into the
+ * current piece (vacuum thrust 'thrust', the same for all): rhs_core's arithmetic
+ * (flight_model.h) lane by lane; a lane that is not active keeps still (a = 0). With
+ * 'step', each lane's highest altitude is updated (at 't1') and the mask of lanes with
+ * rare work returned (see lane_events), else 0. Three loops over the lanes, each a
+ * vector loop; a lane leaving a held segment is moved between them. */
+static inline __attribute__((always_inline)) long long lanes_step_g(struct lanes *L, const struct batch *b,
+                                                                   double thrust, double dtp, double hh, double t1,
+                                                                   int coast, const int step, const int uniform)
 {
 	const struct model *md = &b->md;
-	double temp[W], rho[W], speed[W], mach[W];
-	long long out = 0;
+	double rho[W], speed[W], mach[W];
+	long long out = 0, ev = 0;
 	int l;
 
-	for (l = 0; l < W; l++)
+	for (l = 0; l < W; l++) {
+		if (step) {
+			L->v0[l] = L->v[l];
+			L->v[l] += L->a[l] * hh;
+			L->h[l] += L->v[l] * hh;
+		}
 		out |= !(L->h[l] >= L->alo[l] && L->h[l] < L->ahi[l]);
+	}
 	if (out)
 		for (l = 0; l < W; l++)
 			if (!(L->h[l] >= L->alo[l] && L->h[l] < L->ahi[l]))
 				refix_atmos(L, md->atm, l);
+	out = 0;
 	for (l = 0; l < W; l++) {
-		double h = L->h[l], dx = h > L->ax0[l] ? h - L->ax0[l] : 0.0;
+		double h = L->h[l], dx = h > L->ax0[l] ? h - L->ax0[l] : 0.0, temp;
 
-		temp[l] = L->at[l] + L->ats[l] * dx;
+		temp = L->at[l] + L->ats[l] * dx;
 		rho[l] = L->ar[l] + L->ars[l] * dx;
 		speed[l] = fabs(L->v[l]);
-		mach[l] = model_mach(speed[l], temp[l]);
-	}
-	out = 0;
-	for (l = 0; l < W; l++)
+		mach[l] = model_mach(speed[l], temp);
 		out |= !(mach[l] >= L->clo[l] && mach[l] < L->chi[l]);
+	}
 	if (out)
 		for (l = 0; l < W; l++)
 			if (!(mach[l] >= L->clo[l] && mach[l] < L->chi[l]))
 				refix_cd(L, md->cd_tab, l, mach[l]);
 	for (l = 0; l < W; l++) {
-		double h = L->h[l], dx = mach[l] > L->cx0[l] ? mach[l] - L->cx0[l] : 0.0, cd, m, inv_m, drag, g, a;
+		double h = L->h[l], v = L->v[l], dx = mach[l] > L->cx0[l] ? mach[l] - L->cx0[l] : 0.0, cd, m, inv_m, drag,
+		       g, a;
 
 		cd = L->cc[l] + L->ccs[l] * dx;
 		m = model_mass_const(L->m0[l], L->mdot[l], dtp); /* model_mass of a simple piece */
 		inv_m = 1.0 / m;
-		drag = model_drag(md->half_area, rho[l], L->v[l], speed[l], cd);
+		drag = model_drag(md->half_area, rho[l], v, speed[l], cd);
 		g = uniform ? md->g_uniform : model_gravity_r2(h); /* model_gravity, its test hoisted */
 		a = model_accel(thrust, m, inv_m, g, drag);
 		if (model_pad_holds(L->on_pad[l] != 0, a, h))
 			a = 0;
 		L->a[l] = L->active[l] ? a : 0.0;
+		if (step) {
+			const int up = h > L->h_max[l] && L->active[l];
+
+			L->h_max[l] = up ? h : L->h_max[l];
+			L->t_h_max[l] = up ? t1 : L->t_h_max[l];
+			ev |= L->active[l] & (((v > 0) == (L->down[l] != 0)) | (h <= 0) | !L->airborne[l] |
+			                      !(fabs(h) <= DBL_MAX) | (coast & !uniform & model_escaping(h, v)));
+		}
 	}
+	return ev;
 }
 
-/* lanes_accel_g for the model's gravity (the test out of the lanes' loop). */
-static inline __attribute__((always_inline)) void lanes_accel(struct lanes *L, const struct batch *b,
-                                                              double thrust, double dtp)
+/* lanes_step_g for the model's gravity (its test out of the lanes' loops). */
+static inline __attribute__((always_inline)) long long lanes_step(struct lanes *L, const struct batch *b,
+                                                                 double thrust, double dtp, double hh, double t1,
+                                                                 int coast, const int step)
 {
 	if (b->md.uniform)
-		lanes_accel_g(L, b, thrust, dtp, 1);
-	else
-		lanes_accel_g(L, b, thrust, dtp, 0);
+		return lanes_step_g(L, b, thrust, dtp, hh, t1, coast, step, 1);
+	return lanes_step_g(L, b, thrust, dtp, hh, t1, coast, step, 0);
 }
 
 /* Lane 'l' is done: it keeps still from now on. */
@@ -218,7 +238,7 @@ static void lanes_piece(struct lanes *L, const struct batch *b, size_t k, double
 
 		L->m0[l] = p->m_start, L->mdot[l] = p->mdot;
 	}
-	lanes_accel(L, b, b->ph[0][k].thrust, t - b->ph[0][k].t_start);
+	lanes_step(L, b, b->ph[0][k].thrust, t - b->ph[0][k].t_start, 0, t, 0, 0);
 }
 
 /* Fly piece 'k' from '*t' (euler_loop's clock: steps from the piece's start, the last cut
@@ -242,22 +262,8 @@ static inline __attribute__((always_inline)) int fly_piece_k(struct lanes *L, co
 		if (t1 > t_last)
 			t1 = t_lim;
 		hh = t1 - t0;
-		for (l = 0; l < W; l++) { /* the paper's order: v first, then h with the new v */
-			L->v0[l] = L->v[l];
-			L->v[l] += L->a[l] * hh;
-			L->h[l] += L->v[l] * hh;
-		}
-		lanes_accel(L, b, thrust, t1 - p->t_start);
+		ev = lanes_step(L, b, thrust, t1 - p->t_start, hh, t1, coast, 1);
 		n++, s++;
-		for (l = 0; l < W; l++) {
-			const double h = L->h[l], v = L->v[l];
-			const int up = h > L->h_max[l] && L->active[l];
-
-			L->h_max[l] = up ? h : L->h_max[l];
-			L->t_h_max[l] = up ? t1 : L->t_h_max[l];
-			ev |= L->active[l] & (((v > 0) == (L->down[l] != 0)) | (h <= 0) | !L->airborne[l] |
-			                      !(fabs(h) <= DBL_MAX) | (coast & !b->md.uniform & model_escaping(h, v)));
-		}
 		if (s >= b->budget || (s % BATCH_POLL == 0 && b->o->cancel && *b->o->cancel)) {
 			if (s < b->budget)
 				return -1;
