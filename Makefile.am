@@ -267,7 +267,7 @@ endif
 
 # --- benchmarks (never part of make check)
 EXTRA_PROGRAMS = bench/bench_flight bench/bench_atmos bench/bench_peers
-bench_bench_flight_SOURCES = bench/bench_flight.c bench/bench.h
+bench_bench_flight_SOURCES = bench/bench_flight.c bench/bench.h bench/bench_sweep.h bench/peer_model.h
 bench_bench_flight_LDADD = src/report/libapreport.la src/core/libapcore.la
 bench_bench_flight_CPPFLAGS = $(AM_CPPFLAGS) -DAP_SRCDIR='"$(abs_top_srcdir)"' -DAP_BUILDDIR='"$(abs_top_builddir)"'
 bench_bench_atmos_SOURCES = bench/bench_atmos.c bench/bench.h
@@ -275,7 +275,7 @@ bench_bench_atmos_LDADD = src/core/libapcore.la
 bench_bench_atmos_CPPFLAGS = $(AM_CPPFLAGS) -DAP_SRCDIR='"$(abs_top_srcdir)"'
 # The plain-C floor always; the GSL peer only when configure found GSL (a benchmark
 # dependency only: nothing else links it).
-bench_bench_peers_SOURCES = bench/bench_peers.c bench/peer_model.h bench/bench.h
+bench_bench_peers_SOURCES = bench/bench_peers.c bench/peer_model.h bench/bench.h bench/bench_sweep.h
 bench_bench_peers_LDADD = src/core/libapcore.la
 bench_bench_peers_CPPFLAGS = $(AM_CPPFLAGS) -DAP_SRCDIR='"$(abs_top_srcdir)"'
 if HAVE_GSL

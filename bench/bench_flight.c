@@ -14,7 +14,9 @@
 #include "atmos.h"
 #include "campaign.h"
 #include "bench.h"
+#include "bench_sweep.h"
 #include "flight.h"
+#include "peer_model.h"
 #include "report.h"
 #include "study.h"
 #include "vehicle.h"
@@ -189,7 +191,11 @@ int main(void)
 	struct ap_range ranges[3];
 	struct ap_sweep s;
 	struct ap_diag d;
-	double t[41], t0, best_ns, med_ns;
+	double t[41], tf[41], tb[5], tfb[5], t0, best_ns, med_ns, floor_ns, top;
+	struct peer_model pm;
+	struct peer_euler_result e;
+	struct grid g5;
+	unsigned long long sb, sf;
 	unsigned threads, k;
 	long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
 	int i, n = 41;
@@ -202,19 +208,41 @@ int main(void)
 		bench_die("bench", &d);
 	ap_flight_opts_default(&o);
 
-	for (i = 0; i < n; i++) {
-		t0 = bench_wall();
+	grid_make(&g5, &v, &atm, &aero, "half:max:1");
+	if (peer_model_init(&pm, &v, &atm, &aero) != 0) {
+		fprintf(stderr, "bench: %s is not a linear table atmosphere\n", apath);
+		return 1;
+	}
+	for (i = 0; i < n; i++) { /* apogee and the plain-C floor in turns, CPU time */
+		t0 = bench_cpu();
 		if (ap_flight_run(&v, &atm, &aero, &o, &r, NULL, &d) != AP_OK)
 			bench_die("bench", &d);
-		t[i] = bench_wall() - t0;
+		t[i] = bench_cpu() - t0;
+		t0 = bench_cpu();
+		peer_euler(&pm, o.dt, T_CAP, &e);
+		tf[i] = bench_cpu() - t0;
 	}
 	qsort(t, (size_t)n, sizeof t[0], bench_cmp_double);
+	qsort(tf, (size_t)n, sizeof tf[0], bench_cmp_double);
 	best_ns = t[0] / (double)r.steps * 1e9;
 	med_ns = t[n / 2] / (double)r.steps * 1e9;
+	floor_ns = tf[n / 2] / (double)e.steps * 1e9;
 	printf("default flight (Euler, dt = 0.01 s): %llu steps, apogee %.3f km\n", r.steps, r.apogee / 1e3);
-	printf("  time per flight: median %.3f ms, best %.3f ms (%d runs)\n", t[n / 2] * 1e3, t[0] * 1e3, n);
-	printf("  ns per Euler step: median %.2f, best %.2f (target <= 20)\n", med_ns, best_ns);
+	printf("  time per flight: median %.3f ms, best %.3f ms (%d runs, CPU time)\n", t[n / 2] * 1e3, t[0] * 1e3, n);
+	printf("  ns per Euler step: median %.2f, best %.2f; plain-C floor (peer_model.h) median %.2f in the same "
+	       "run: %.3fx (target <= 1.00x: %s)\n", med_ns, best_ns, floor_ns, med_ns / floor_ns,
+	       med_ns <= floor_ns ? "met" : "NOT met");
 	printf("  flights per second, one core: %.0f\n", 1.0 / t[n / 2]);
+	for (k = 0; k < 5; k++) { /* the Fig. 5 grid's batched flights, one thread, CPU time */
+		tb[k] = time_batched(&v, &atm, &aero, &o, &g5, &sb, &top);
+		tfb[k] = time_floor_batched(&g5, o.dt, &sf, &top);
+	}
+	qsort(tb, 5, sizeof tb[0], bench_cmp_double);
+	qsort(tfb, 5, sizeof tfb[0], bench_cmp_double);
+	printf("Fig. 5 grid batched (ap_batch_fly, %d lanes, %s, one thread, median of 5): %.2f ns per flight-step "
+	       "(target <= 6 ns: %s); plain-C batched floor %.2f ns; %.1f us per flight\n", AP_BATCH_WIDTH,
+	       ap_batch_isa_name(), tb[2] / (double)sb * 1e9, tb[2] / (double)sb * 1e9 <= 6.0 ? "met" : "NOT met",
+	       tfb[2] / (double)sf * 1e9, tb[2] / (double)g5.n * 1e6);
 
 	for (k = 0; k < 3; k++)
 		if (ap_range_parse(&ranges[k], "half:max:1", v.stage[k].mr_max, k + 1, &d) != AP_OK)
@@ -232,6 +260,7 @@ int main(void)
 	bench_methods(&v, &atm, &aero);
 	bench_report(src, &v, &atm, &aero, (unsigned)(ncpu > 1 ? ncpu : 1));
 	bench_sweep_rss();
+	grid_free(&g5);
 	ap_atmos_free(&atm);
 	ap_aero_free(&aero);
 	ap_vehicle_free(&v);

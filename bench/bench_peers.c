@@ -16,7 +16,10 @@
 #include "atmos.h"
 #include "bench.h"
 #include "flight.h"
+#include "flight_batch.h"
 #include "peer_model.h"
+#include "bench_sweep.h"
+#include "study.h"
 #include "vehicle.h"
 
 #ifdef AP_HAVE_GSL
@@ -86,12 +89,57 @@ static void bench_euler(const struct ap_vehicle *v, const struct ap_atmos *atm, 
 	printf("Euler, dt = %g s, default vehicle, %d interleaved rounds (CPU time):\n", o.dt, EULER_ROUNDS);
 	printf("  plain-C floor (peer_model.h):  %llu steps, ns/step median %6.2f, best %6.2f\n", e.steps, mf, bf);
 	printf("  apogee ap_flight_run (euler): %llu steps, ns/step median %6.2f, best %6.2f\n", r.steps, ma, ba);
-	printf("  apogee / floor: median %.3f, best %.3f (target <= 1: by the median %s, by the best %s)\n", ma / mf,
-	       ba / bf, ma <= mf ? "met" : "NOT met", ba <= bf ? "met" : "NOT met");
+	printf("  apogee / floor: median %.3fx, best %.3fx (target <= 1.00x: by the median %s, by the best %s)\n",
+	       ma / mf, ba / bf, ma <= mf ? "met" : "NOT met", ba <= bf ? "met" : "NOT met");
 	printf("  same flight? the floor's highest step end %.4f m at %.2f s; apogee's apogee (located inside its "
 	       "step) %.4f m at %.3f s: %+.3e m (%s: within 5 m); impact %.2f s (first step end at h <= 0) / %.3f s\n",
 	       e.apogee, e.t_apogee, r.apogee, r.t_apogee, r.apogee - e.apogee,
 	       fabs(r.apogee - e.apogee) <= 5 ? "agree" : "DISAGREE", e.t_impact, r.t_impact);
+}
+
+/* --- sweeps: apogee's batched Euler against single flights and a plain-C batch -------- */
+
+/* Grid 'spec' over 'rounds' interleaved rounds: apogee batched, the plain-C batched
+ * floor and (when 'singles') single flights; medians. */
+static void bench_sweep_grid(const struct ap_vehicle *v, const struct ap_atmos *atm, const struct ap_aero *aero,
+                             const char *name, const char *spec, int rounds, int singles)
+{
+	double tb[EULER_ROUNDS], tf[EULER_ROUNDS], ts[EULER_ROUNDS], best, mb, mf, ms = 0, topb, topf, tops = 0;
+	unsigned long long sb, sf, ss = 0;
+	struct ap_flight_opts o;
+	struct grid g;
+	int i;
+
+	ap_flight_opts_default(&o);
+	grid_make(&g, v, atm, aero, spec);
+	for (i = 0; i < rounds; i++) {
+		tb[i] = time_batched(v, atm, aero, &o, &g, &sb, &topb);
+		tf[i] = time_floor_batched(&g, o.dt, &sf, &topf);
+		if (singles)
+			ts[i] = time_singles(v, atm, aero, &o, &g, &ss, &tops);
+	}
+	mb = median(tb, rounds, &best), mf = median(tf, rounds, &best);
+	if (singles)
+		ms = median(ts, rounds, &best);
+	printf("  %s (%s, %zu flights), median of %d rounds:\n", name, spec, g.n, rounds);
+	printf("    apogee batched (%d lanes, %s): %6.2f ns per flight-step (%llu steps flown), %7.1f us per flight "
+	       "(target <= %.0f ns: %s)\n", AP_BATCH_WIDTH, ap_batch_isa_name(), mb / (double)sb * 1e9, sb,
+	       mb / (double)g.n * 1e6, SWEEP_TARGET_NS, mb / (double)sb * 1e9 <= SWEEP_TARGET_NS ? "met" : "NOT met");
+	printf("    plain-C batched floor (%d lanes): %6.2f ns per flight-step (%llu steps flown), %7.1f us per flight; "
+	       "apogee / floor %.3fx; highest apogee %s\n", PEER_LANES, mf / (double)sf * 1e9, sf, mf / (double)g.n * 1e6,
+	       (mb / (double)sb) / (mf / (double)sf), topb == topf ? "the same" : "DIFFERS");
+	if (singles)
+		printf("    apogee single flights (ap_flight_run): %6.2f ns per step (%llu steps, whole flights), %7.1f us "
+		       "per flight; batched is %.1fx faster per flight; highest apogee %s\n", ms / (double)ss * 1e9, ss,
+		       ms / (double)g.n * 1e6, ms / mb, tops == topb ? "the same" : "DIFFERS");
+	grid_free(&g);
+}
+
+static void bench_sweeps(const struct ap_vehicle *v, const struct ap_atmos *atm, const struct ap_aero *aero)
+{
+	printf("Euler sweeps (one thread, CPU time; a batched flight stops falling from its apogee):\n");
+	bench_sweep_grid(v, atm, aero, "paper's Fig. 5 grid", "half:max:1", 7, 1);
+	bench_sweep_grid(v, atm, aero, "a larger grid", "half:max:0.5", 5, 0);
 }
 
 /* --- the methods at equal accuracy ----------------------------------------------------- */
@@ -524,6 +572,7 @@ int main(void)
 	printf("peers and floors (load average %.2f %.2f %.2f on %ld cores)\n", load[0], load[1], load[2],
 	       sysconf(_SC_NPROCESSORS_ONLN));
 	bench_euler(&v, &atm, &aero, &pm);
+	bench_sweeps(&v, &atm, &aero);
 	bench_methods(&v, &atm, &aero, &pm);
 	ap_atmos_free(&atm);
 	ap_aero_free(&aero);

@@ -148,4 +148,60 @@ static inline __attribute__((always_inline)) void peer_euler(const struct peer_m
 	r->apogee = h_max, r->t_apogee = t_h_max, r->t_impact = h <= 0 ? t : NAN, r->steps = steps;
 }
 
+/* The lanes of the plain-C batched floor: as many flights as apogee's batch. */
+#define PEER_LANES 16
+
+/* The paper's Euler for 'n' (<= PEER_LANES) flights of one grid in lockstep (models
+ * 'mp[0..n)', the same but for their masses: each phase starts and ends at the same
+ * times), written out plainly: one clock, the lanes' states in arrays, each lane hunting
+ * its own tables (peer_accel). Like apogee's batch it keeps each flight's highest step end
+ * and stops a flight once it falls in the final coast, and all when every flight has (or
+ * at t_cap). '*steps' receives the lane-steps flown; apogees and times into r[0..n). */
+static inline void peer_euler_batch(const struct peer_model *const *mp, size_t n, double dt, double t_cap,
+                                    struct peer_euler_result *r, unsigned long long *steps)
+{
+	double h[PEER_LANES] = { 0 }, v[PEER_LANES] = { 0 }, a[PEER_LANES], h_max[PEER_LANES] = { 0 };
+	double t_h_max[PEER_LANES] = { 0 }, t = 0;
+	size_t ia[PEER_LANES] = { 0 }, ic[PEER_LANES] = { 0 }, k, l, live = n;
+	int done[PEER_LANES] = { 0 };
+	unsigned long long flown = 0;
+
+	for (l = 0; l < n; l++)
+		a[l] = peer_accel(mp[l], &mp[l]->ph[0], 0, 0, 0, &ia[l], &ic[l]);
+	for (k = 0; k < mp[0]->nph && live > 0; k++) {
+		const double t_base = t, t_lim = fmin(mp[0]->ph[k].t_end, t_cap), t_last = t_lim - 1e-9 * dt;
+		const int coast = k + 1 == mp[0]->nph;
+		unsigned long long i = 0;
+
+		if (k > 0)
+			for (l = 0; l < n; l++)
+				a[l] = peer_accel(mp[l], &mp[l]->ph[k], t, h[l], v[l], &ia[l], &ic[l]);
+		while (t < t_lim && live > 0) {
+			double t1 = t_base + (double)++i * dt, hh;
+
+			if (t1 > t_last)
+				t1 = t_lim;
+			hh = t1 - t;
+			t = t1;
+			for (l = 0; l < n; l++) {
+				if (done[l])
+					continue;
+				v[l] += a[l] * hh;
+				h[l] += v[l] * hh;
+				flown++;
+				if (h[l] > h_max[l])
+					h_max[l] = h[l], t_h_max[l] = t;
+				if ((coast && v[l] <= 0) || (h[l] <= 0 && t_h_max[l] > 0)) {
+					done[l] = 1, live--;
+					continue;
+				}
+				a[l] = peer_accel(mp[l], &mp[l]->ph[k], t, h[l], v[l], &ia[l], &ic[l]);
+			}
+		}
+	}
+	for (l = 0; l < n; l++)
+		r[l] = (struct peer_euler_result){ h_max[l], t_h_max[l], NAN, 0 };
+	*steps = flown;
+}
+
 #endif
