@@ -3,7 +3,8 @@
  * apogee time compared with memcmp. The grids are the paper's Fig. 5 (378 flights, not a
  * multiple of the batch width), one with flights that never lift off, one with escapes
  * and flights cut by t_max, no drag and uniform gravity, every instruction set the CPU
- * has, step budgets that run out, and a whole sweep (ap_sweep_run on two threads). */
+ * has, step budgets that run out, and a whole sweep (ap_sweep_run on two threads). And a
+ * single flight's fast Euler path against its generic one, every field to the bit. */
 #include <config.h>
 
 #include <string.h>
@@ -215,6 +216,49 @@ START_TEST(test_batch_sweep)
 }
 END_TEST
 
+/* The single flight's two Euler paths: the fast one (no trace: held table segments, state
+ * in registers) and the generic one (a trace: run_phase, hunting the tables) give the
+ * same result to the bit, every field of it but the count of right-hand-side evaluations
+ * (memcmp of the whole struct), over grid
+ * corners, no drag, uniform gravity, a t_max, and the atmospheres the fast path hunts
+ * (log density) or holds (the paper's table). */
+START_TEST(test_fast_generic_agree)
+{
+	static const char *const mrs[] = { "max", "half" };
+	struct ap_flight_opts o;
+	struct ap_flight_result r, rt;
+	struct ap_trace tr;
+	struct ap_diag d;
+	int k, c;
+
+	ap_trace_init(&tr);
+	for (c = 0; c < 5; c++)
+		for (k = 0; k < 4; k++) {
+			struct ap_vehicle vl = m.v;
+			double mr[3];
+			int i;
+
+			for (i = 0; i < 3; i++)
+				ck_assert_int_eq(ap_stage_mr_parse(mrs[(k >> (i % 2)) & 1], vl.stage[i].mr_max, &mr[i]), 0);
+			ck_assert_int_eq(ap_vehicle_set_mr(&vl, mr, 3, &d), AP_OK);
+			ap_flight_opts_default(&o);
+			o.drag = c != 1;
+			o.gravity = c == 2 ? AP_GRAVITY_UNIFORM : AP_GRAVITY_INVERSE_SQUARE;
+			o.t_max = c == 3 ? 600 : INFINITY;
+			ck_assert_int_eq(ap_atmos_set_log_density(&m.atm, c == 4, &d), AP_OK);
+			ck_assert_int_eq(ap_flight_run(&vl, &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);
+			o.trace_interval = 10.0;
+			ck_assert_int_eq(ap_flight_run(&vl, &m.atm, &m.aero, &o, &rt, &tr, &d), AP_OK);
+			rt.rhs_evals = r.rhs_evals; /* the event searches' evaluations differ (as before the held
+			                               segments: 120,837 against 120,591 on the paper's flight) */
+			ck_assert_msg(memcmp(&r, &rt, sizeof r) == 0, "case %d, corner %d: apogee %.17g / %.17g, steps %llu / %llu",
+			              c, k, r.apogee, rt.apogee, r.steps, rt.steps);
+		}
+	ck_assert_int_eq(ap_atmos_set_log_density(&m.atm, 0, &d), AP_OK);
+	ap_trace_free(&tr);
+}
+END_TEST
+
 static Suite *batch_suite(void)
 {
 	Suite *s = suite_create("batch");
@@ -227,6 +271,7 @@ static Suite *batch_suite(void)
 	tcase_add_test(core, test_batch_fig5);
 	tcase_add_test(core, test_batch_sweep);
 	tcase_add_test(core, test_batch_options);
+	tcase_add_test(core, test_fast_generic_agree);
 	tcase_add_test(limits, test_batch_no_liftoff);
 	tcase_add_test(limits, test_batch_escape_t_max);
 	tcase_add_test(limits, test_batch_budget);
