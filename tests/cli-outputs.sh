@@ -177,8 +177,9 @@ prompt "report, SIGINT 0.3 s in" 130 SIGINT 0.3 $APOGEE report "$SMALL" -o "$S/r
 prompt "report, SIGTERM 0.3 s in" 143 SIGTERM 0.3 $APOGEE report "$SMALL" -o "$S/report-link" --quiet
 diff -r "$S/first-report" "$S/real-report" >/dev/null || fail "an interrupted report changed the previous one"
 [ -z "$(leftovers)" ] || fail "an interrupted report left $(leftovers)"
-prompt "sweep, SIGINT 0.3 s in" 130 SIGINT 0.3 $APOGEE sweep --mr1 half:max:0.5 --mr2 half:max:0.5 --quiet --yes \
-	--threads 1
+# (21,750 flights: some 3 s even batched, 16 at a time at about 160 us a flight)
+prompt "sweep, SIGINT 0.3 s in" 130 SIGINT 0.3 $APOGEE sweep --mr1 half:max:0.1 --mr2 half:max:0.1 --mr3 half:max:1 \
+	--quiet --yes --threads 1
 # (each of these runs for a second or more (fly: 60 M steps at dt 2e-5 s), so the signal
 # comes while it simulates)
 prompt "converge, SIGINT 0.3 s in" 130 SIGINT 0.3 $APOGEE converge --dt 0.00005,0.00002
