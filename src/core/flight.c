@@ -1213,9 +1213,13 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 }
 
 /* euler_loop, specialised for a constant piece without back-pressure (the paper's every
- * burn and the coast: no thrust slope, no mass curvature) or any other piece. */
-static __attribute__((optimize("no-tree-slp-vectorize"))) int run_phase_euler(struct drive *d, size_t i, double *t, double *y, double *f, struct aux *x,
-                           double t_stop)
+ * burn and the coast: no thrust slope, no mass curvature) or any other piece, and for a
+ * held atmosphere or a hunted one. Built without GCC's SLP vectoriser: it packs h and v
+ * with the losses into vectors through the stack, on the step's critical path (measured:
+ * 0.96-1.00 s against 0.82 s for 300 default flights, the floor 0.86 s). */
+static __attribute__((optimize("no-tree-slp-vectorize"))) int run_phase_euler(struct drive *d, size_t i, double *t,
+                                                                              double *y, double *f, struct aux *x,
+                                                                              double t_stop)
 {
 	const struct phase *p = &d->ph[i];
 	const int held = hold_atmos_ok(d->md.atm);
