@@ -18,7 +18,8 @@ src_core_libapcore_la_SOURCES = \
 	src/core/vehicle.c src/core/vehicle.h \
 	src/core/atmos.c src/core/atmos.h \
 	src/core/us1976.c \
-	src/core/flight.c src/core/flight.h src/core/fastmath.h \
+	src/core/flight.c src/core/flight.h src/core/flight_model.h src/core/fastmath.h \
+	src/core/flight_batch.c src/core/flight_batch.h \
 	src/core/accuracy.c src/core/accuracy.h \
 	src/core/study.c src/core/study.h \
 	src/core/campaign.c src/core/campaign.h
@@ -97,7 +98,8 @@ check_PROGRAMS = \
 	tests/check_template \
 	tests/check_verify \
 	tests/check_curve \
-	tests/check_dtoa
+	tests/check_dtoa \
+	tests/check_batch
 tests_check_table_SOURCES = tests/check_table.c tests/testutil.h
 tests_check_table_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_table_LDADD = $(TEST_LIBS)
@@ -137,6 +139,9 @@ tests_check_curve_LDADD = $(TEST_LIBS)
 tests_check_dtoa_SOURCES = tests/check_dtoa.c tests/testutil.h
 tests_check_dtoa_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_dtoa_LDADD = $(TEST_LIBS)
+tests_check_batch_SOURCES = tests/check_batch.c tests/testutil.h
+tests_check_batch_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_batch_LDADD = $(TEST_LIBS)
 
 SHELL_TESTS = \
 	tests/cli-commands.sh \
@@ -179,7 +184,7 @@ EXTRA_DIST += $(FUZZ_HARNESS_SRCS) tests/fuzz/seeds tests/lsan.supp
 # what the harnesses link: the core's parsers and what they call, and the template engine
 FUZZ_LIB_SRCS = src/core/status.c src/core/text.c src/core/table.c src/core/inifile.c src/core/motor.c \
 	src/core/curve.c src/core/curve_eng.c src/core/curve_rse.c src/core/curve_csv.c src/core/curve_write.c \
-	src/core/vehicle.c src/core/atmos.c src/core/us1976.c src/core/flight.c src/core/study.c \
+	src/core/vehicle.c src/core/atmos.c src/core/us1976.c src/core/flight.c src/core/flight_batch.c src/core/study.c \
 	src/core/campaign.c src/report/template.c tests/fuzz/fuzz.c
 FUZZ_CFLAGS = -std=c11 -g -O1 -fno-omit-frame-pointer \
 	-fsanitize=address,undefined -fno-sanitize-recover=all $(DEFS) -I$(top_builddir) \
@@ -268,7 +273,7 @@ endif
 
 # --- benchmarks (never part of make check)
 EXTRA_PROGRAMS = bench/bench_flight bench/bench_atmos bench/bench_peers bench/bench_format
-bench_bench_flight_SOURCES = bench/bench_flight.c bench/bench.h
+bench_bench_flight_SOURCES = bench/bench_flight.c bench/bench.h bench/bench_sweep.h bench/peer_model.h
 bench_bench_flight_LDADD = src/report/libapreport.la src/core/libapcore.la
 bench_bench_flight_CPPFLAGS = $(AM_CPPFLAGS) -DAP_SRCDIR='"$(abs_top_srcdir)"' -DAP_BUILDDIR='"$(abs_top_builddir)"'
 bench_bench_atmos_SOURCES = bench/bench_atmos.c bench/bench.h
@@ -279,7 +284,7 @@ bench_bench_format_LDADD = src/report/libapreport.la src/core/libapcore.la
 bench_bench_format_CPPFLAGS = $(AM_CPPFLAGS) -DAP_BUILDDIR='"$(abs_top_builddir)"'
 # The plain-C floor always; the GSL peer only when configure found GSL (a benchmark
 # dependency only: nothing else links it).
-bench_bench_peers_SOURCES = bench/bench_peers.c bench/peer_model.h bench/bench.h
+bench_bench_peers_SOURCES = bench/bench_peers.c bench/peer_model.h bench/bench.h bench/bench_sweep.h
 bench_bench_peers_LDADD = src/core/libapcore.la
 bench_bench_peers_CPPFLAGS = $(AM_CPPFLAGS) -DAP_SRCDIR='"$(abs_top_srcdir)"'
 if HAVE_GSL
