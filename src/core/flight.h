@@ -55,8 +55,11 @@ enum ap_end {
 enum ap_until {
 	AP_UNTIL_IMPACT,   /* to the ground (or t_max): every event and maximum (the default) */
 	AP_UNTIL_APOGEE    /* to the first apogee only, with no maxima tracked: what a sweep's
-	                      points need (apogee, its time); the later events, the descent and
-	                      the maxima of Mach, q and acceleration are NAN */
+	                      points need (apogee, its time); the later events, the descent, the
+	                      loss integrals and the maxima of Mach, q and acceleration are NAN
+	                      (end AP_END_APOGEE). The apogee, its time and the burnouts are the
+	                      whole flight's to the bit. Euler's fast path (no trace, no exit
+	                      area) flies the whole flight all the same: it costs no more */
 };
 
 enum ap_method {

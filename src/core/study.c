@@ -239,12 +239,15 @@ static int wait_window(struct sweep_job *j, size_t i)
 static void sweep_work(struct sweep_job *j, int report)
 {
 	struct ap_vehicle v = *j->v;
+	struct ap_flight_opts o;
 	struct ap_flight_result r;
 	struct ap_sweep_point p;
 	struct ap_diag d;
 	enum ap_status st;
 	size_t i;
 
+	o = *j->opts;
+	o.until = AP_UNTIL_APOGEE; /* a point needs only its apogee: the best flight is flown whole after */
 	while (!atomic_load(&j->failed) && (i = atomic_fetch_add(&j->next, 1)) < j->total) {
 		if (wait_window(j, i) != 0)
 			return;
@@ -256,7 +259,7 @@ static void sweep_work(struct sweep_job *j, int report)
 		memset(&p, 0, sizeof p);
 		grid_point(j->ranges, v.nstages, i, p.mr);
 		if ((st = ap_vehicle_set_mr(&v, p.mr, v.nstages, &d)) != AP_OK ||
-		    (st = ap_flight_run(&v, j->atm, j->aero, j->opts, &r, NULL, &d)) != AP_OK) {
+		    (st = ap_flight_run(&v, j->atm, j->aero, &o, &r, NULL, &d)) != AP_OK) {
 			job_fail(j, st == AP_ECANCEL ? AP_ECANCEL : AP_ESIM, &d);
 			return;
 		}
