@@ -1,11 +1,13 @@
 /* bench_flight.c: `make bench`: the cost of the paper's default flight (Euler, dt = 0.01 s)
- * per integration step, and the paper's Fig. 5 grid on one and on all cores.
+ * per integration step, the paper's Fig. 5 grid on one and on all cores, and the paper's
+ * report end to end on one and two threads.
  * A benchmark, not a test: it prints figures and never fails on speed. */
 #include <config.h>
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -107,39 +109,101 @@ static void bench_methods(const struct ap_vehicle *v, const struct ap_atmos *atm
 	bench_dopri5_tolerances(v, atm, aero, ref.apogee);
 }
 
-/* The whole default report: the studies (simulation only), then the figures and files. */
+/* One end-to-end run of `apogee report` as the CLI does it: the studies and the
+ * verification (simulation), then the files on 'threads' threads (PNGs and report.pdf;
+ * with 'all', every figure's PDF and SVG too). Phase times in '*t', simulation wall in
+ * '*sim'; returns the wall time of the whole. */
+struct report_inputs {
+	const char *src;
+	const struct ap_vehicle *v;
+	const struct ap_atmos *atm, *us1976;
+	const struct ap_aero *aero;
+	struct ap_campaign_def def;
+	struct ap_reference ref;
+};
+
+static double report_once(const struct report_inputs *in, unsigned threads, int all, double *sim,
+                          struct ap_report_times *t)
+{
+	static struct ap_campaign camp;
+	struct ap_campaign_atmospheres atms = { in->atm, in->us1976 };
+	struct ap_report_opts o;
+	struct ap_diag d;
+	char tdir[4096], index[4200];
+	double t0 = bench_wall();
+
+	if (ap_campaign_run(&camp, &in->def, in->v, in->atm, in->aero, threads, NULL, NULL, &d) != AP_OK ||
+	    (in->def.verify && ap_campaign_verify(&camp, &in->def, &atms, in->atm, in->aero, &d) != AP_OK))
+		bench_die("bench", &d);
+	*sim = bench_wall() - t0;
+	snprintf(tdir, sizeof tdir, "%s/templates", in->src);
+	memset(t, 0, sizeof *t);
+	o = (struct ap_report_opts){ "bench/report-out", tdir, all, all, 0, 2.0, "apogee bench", "make bench", &in->def,
+	                             &in->ref, NULL, threads, t };
+	if (ap_report_write(&camp, &o, index, sizeof index, &d) != AP_OK)
+		bench_die("bench", &d);
+	ap_campaign_free(&camp);
+	return bench_wall() - t0;
+}
+
+/* The best of 'runs' end-to-end reports (the machine is shared: the least disturbed
+ * run is the code's), printed with its phases. Returns its wall time. */
+static double report_best(const struct report_inputs *in, unsigned threads, int all, int runs)
+{
+	struct ap_report_times t, best_t = { 0 };
+	double sim, best = INFINITY, best_sim = 0, w;
+	int i;
+
+	for (i = 0; i < runs; i++)
+		if ((w = report_once(in, threads, all, &sim, &t)) < best) {
+			best = w;
+			best_sim = sim;
+			best_t = t;
+		}
+	printf("  %u thread%s%s: %.3f s end to end = simulation %.3f s + files %.3f s (wall); CPU: drawing %.3f s, "
+	       "encoding %.3f s, writing %.3f s (report.pdf%s %.3f, data + HTML %.3f, figure specs %.3f)\n", threads,
+	       threads == 1 ? "" : "s", all ? " (png,pdf,svg)" : "", best, best_sim, best_t.wall, best_t.draw,
+	       best_t.encode, best_t.vector + best_t.files + best_t.build, all ? ", figures' PDF/SVG" : "",
+	       best_t.vector, best_t.files, best_t.build);
+	return best;
+}
+
+/* The paper's report end to end (issue 10: <= 0.5 s) on 2 threads, beside 1 thread as
+ * its floor; then with every figure format, for the record. */
 static void bench_report(const char *src, const struct ap_vehicle *v, const struct ap_atmos *atm,
                          const struct ap_aero *aero, unsigned threads)
 {
-	static struct ap_campaign camp;
-	struct ap_campaign_def def;
-	struct ap_reference ref;
-	struct ap_report_opts o;
+	static struct report_inputs in;
+	struct ap_atmos us;
 	struct ap_diag d;
-	char path[4096], tdir[4096], index[4200];
-	double t0, t_sim, t_files;
+	char path[4096];
+	double t1, tn;
 
+	memset(&in, 0, sizeof in);
+	in.src = src;
+	in.v = v;
+	in.atm = atm;
+	in.aero = aero;
 	snprintf(path, sizeof path, "%s/reports/paper.ini", src);
-	if (ap_campaign_def_load(&def, path, &d) != AP_OK)
+	if (ap_campaign_def_load(&in.def, path, &d) != AP_OK)
 		bench_die("bench", &d);
-	snprintf(path, sizeof path, "%s/data/reference/%s.ini", src, def.reference);
-	if (ap_reference_load(&ref, path, &d) != AP_OK)
+	snprintf(path, sizeof path, "%s/data/reference/%s.ini", src, in.def.reference);
+	if (ap_reference_load(&in.ref, path, &d) != AP_OK)
 		bench_die("bench", &d);
-	t0 = bench_wall();
-	if (ap_campaign_run(&camp, &def, v, atm, aero, threads, NULL, NULL, &d) != AP_OK)
+	snprintf(path, sizeof path, "%s/data", src);
+	if (ap_atmos_load_us1976(&us, path, &d) != AP_OK)
 		bench_die("bench", &d);
-	t_sim = bench_wall() - t0;
-	snprintf(tdir, sizeof tdir, "%s/templates", src);
-	o = (struct ap_report_opts){ "bench/report-out", tdir, 1, 1, 0, 2.0, "apogee bench", "make bench", &def, &ref,
-	                             NULL };
-	t0 = bench_wall();
-	if (ap_report_write(&camp, &o, index, sizeof index, &d) != AP_OK)
-		bench_die("bench", &d);
-	t_files = bench_wall() - t0;
-	printf("paper report (%u threads): studies %.3f s (simulation only), figures and files %.3f s "
-	       "(PNG, PDF, SVG, report.pdf, HTML), total %.3f s (target < 3 s)\n", threads, t_sim, t_files,
-	       t_sim + t_files);
-	ap_campaign_free(&camp);
+	in.us1976 = &us;
+	if (threads < 2)
+		threads = 2; /* the target is for this machine's two cores */
+	printf("paper report (as apogee report: the studies, the verification, PNGs, report.pdf, data, HTML; "
+	       "best of 3):\n");
+	t1 = report_best(&in, 1, 0, 3);
+	tn = report_best(&in, threads, 0, 3);
+	printf("  paper report on %u threads: %.3f s end to end (target <= 0.5 s: %s), %.2fx the 1-thread floor "
+	       "%.3f s\n", threads, tn, tn <= 0.5 ? "met" : "NOT met", t1 / tn, t1);
+	report_best(&in, threads, 1, 1);
+	ap_atmos_free(&us);
 }
 
 /* `apogee sweep` over 10^7 flights (1000 x 100 x 100 points), run as a child so its peak
@@ -177,7 +241,8 @@ static void bench_sweep_rss(void)
 	       (double)ru.ru_maxrss / 1024, bench_wall() - t0);
 }
 
-int main(void)
+/* `bench_flight report` runs the report's part alone. */
+int main(int argc, char **argv)
 {
 	const char *src = getenv("top_srcdir") ? getenv("top_srcdir") : AP_SRCDIR;
 	char vpath[4096], mdir[4096], apath[4096], cpath[4096];
@@ -200,6 +265,10 @@ int main(void)
 	snprintf(cpath, sizeof cpath, "%s/data/aero/v2.csv", src);
 	if (ap_vehicle_load(&v, vpath, mdir, &d) || ap_atmos_load(&atm, apath, &d) || ap_aero_load(&aero, cpath, &d))
 		bench_die("bench", &d);
+	if (argc > 1 && strcmp(argv[1], "report") == 0) {
+		bench_report(src, &v, &atm, &aero, (unsigned)(ncpu > 1 ? ncpu : 1));
+		return 0;
+	}
 	ap_flight_opts_default(&o);
 
 	for (i = 0; i < n; i++) {

@@ -109,6 +109,17 @@ cp -R "$OUT" "$SCRATCH/first"
 expect 0 "" "$APOGEE" report -o "$OUT" --format png,pdf,svg --quiet
 diff -r "$SCRATCH/first" "$OUT" >"$SCRATCH/diff" || fail "a rerun differs: $(head -5 "$SCRATCH/diff")"
 
+# --- the files are written on several threads: one thread and three give the same bytes
+expect 0 "" "$APOGEE" report -o "$OUT" --format png,pdf,svg --quiet --threads 1
+diff -r "$SCRATCH/first" "$OUT" >"$SCRATCH/diff" || fail "--threads 1 differs from the default: $(head -5 "$SCRATCH/diff")"
+expect 0 "" "$APOGEE" report -o "$OUT" --format png,pdf,svg --quiet --threads 3
+diff -r "$SCRATCH/first" "$OUT" >"$SCRATCH/diff" || fail "--threads 3 differs from the default: $(head -5 "$SCRATCH/diff")"
+# a new file gets an ordinary new file's mode (0666 less the umask), whichever thread made it
+if [ "$(umask)" = 0022 ]; then
+	bad=$(find "$OUT" -type f ! -perm 0644)
+	[ -z "$bad" ] || fail "files whose mode is not 0644 under umask 022: $bad"
+fi
+
 # --- a killed run leaves the previous report as it was
 for delay in 0.2 0.6 0.9 1.1; do
 	"$APOGEE" report -o "$OUT" --format png,pdf,svg --quiet >/dev/null 2>&1 &

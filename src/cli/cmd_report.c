@@ -26,7 +26,8 @@ static int usage(void)
 	       "      --format LIST     figure formats: png (always), pdf, svg; e.g. png,pdf,svg\n"
 	       "      --self-contained  one index.html with the CSS inline and the PNGs as data URIs\n"
 	       "      --data-dir DIR    data folder (motors/, vehicles/, atmosphere/, aero/, reference/)\n"
-	       "      --threads N       flights flown at once (default: the number of processors)\n"
+	       "      --threads N       flights flown, and files written, at once (default: the\n"
+	       "                        number of processors); the report is the same whatever N\n"
 	       "      --quiet           no progress bar or summary on stderr\n"
 	       "      --yes             run a report estimated to take over three minutes (a large\n"
 	       "                        [grid]) without asking\n"
@@ -389,7 +390,7 @@ static int run(const struct run_args *a)
 	snprintf(software, sizeof software, "apogee %s", PACKAGE_VERSION);
 	command_text(cmd, sizeof cmd, a);
 	o = (struct ap_report_opts){ out, tdir, a->pdf, a->svg, a->self_contained, 2.0, software, cmd, &def,
-	                             def.reference[0] ? &ref : NULL, &cli_cancel };
+	                             def.reference[0] ? &ref : NULL, &cli_cancel, a->threads, NULL };
 	if (ap_report_write(&camp, &o, index, sizeof index, &d) != AP_OK) {
 		cli_error("%s", d.msg);
 		st = EXIT_FAIL;

@@ -8,6 +8,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -157,15 +158,24 @@ static enum ap_status open_direct(struct ap_atomic_file *a, int fd, struct ap_di
 	return AP_OK;
 }
 
+/* The process's umask, read once: umask() can only be read by setting it, and two
+ * threads writing files at once (the report's writers) would otherwise each see the
+ * other's 0 and leave it set. The program never changes its umask. */
+static pthread_once_t umask_once = PTHREAD_ONCE_INIT;
+static mode_t process_umask;
+
+static void read_umask(void)
+{
+	process_umask = umask(0);
+	umask(process_umask);
+}
+
 /* Give the new file 'fd' what the old one 'old' had (NULL: what a new file gets). */
 static void copy_attributes(int fd, const struct stat *old)
 {
-	mode_t mask;
-
 	if (!old) { /* mkstemp makes the file 0600; give it an ordinary new file's mode */
-		mask = umask(0);
-		umask(mask);
-		fchmod(fd, 0666 & ~mask);
+		pthread_once(&umask_once, read_umask);
+		fchmod(fd, 0666 & ~process_umask);
 		return;
 	}
 	/* owner first (it clears set-id bits), where permitted: root, or a group of ours */

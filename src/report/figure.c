@@ -119,9 +119,38 @@ void ap_figure_draw(cairo_t *cr, const struct ap_figure *f)
 	ap_figure_draw_styled(cr, f, NULL, NULL);
 }
 
+void ap_figure_fonts_hold(struct ap_figure_fonts *h, double scale)
+{
+	cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
+	cairo_t *cr = cairo_create(s);
+	cairo_text_extents_t e;
+	int bold;
+
+	cairo_scale(cr, scale, scale);
+	for (bold = 0; bold < 2; bold++) {
+		h->face[bold] = cairo_toy_font_face_create(AP_CHART_FONT, CAIRO_FONT_SLANT_NORMAL,
+		                                           bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+		cairo_set_font_face(cr, h->face[bold]);
+		cairo_set_font_size(cr, 10);
+		cairo_text_extents(cr, "0", &e); /* the face's first scaled font: settles it */
+	}
+	cairo_destroy(cr);
+	cairo_surface_destroy(s);
+}
+
+void ap_figure_fonts_release(struct ap_figure_fonts *h)
+{
+	int i;
+
+	for (i = 0; i < 2; i++) {
+		cairo_font_face_destroy(h->face[i]); /* NULL is fine */
+		h->face[i] = NULL;
+	}
+}
+
 const char *ap_writer_create_date(void)
 {
-	static char buf[32];
+	static _Thread_local char buf[32]; /* the report's writers run on several threads */
 	const char *env = getenv("SOURCE_DATE_EPOCH");
 	char *end;
 	long long v;
@@ -142,6 +171,32 @@ const char *ap_writer_create_date(void)
 }
 
 /* --- PNG through libpng ------------------------------------------------------------- */
+
+/* zlib level and row filter of every PNG, chosen by measuring the paper's report's 20
+ * PNGs (CPU time of the encoding, bytes of the files):
+ *   libpng's default (level 6, adaptive filters)   517 ms  1,549,088 B
+ *   level 1, adaptive filters                      395 ms  1,771,884 B
+ *   level 1, NONE                                  122 ms  1,825,298 B
+ *   level 3, NONE                                  124 ms  1,733,648 B
+ *   level 3, UP                                    143 ms  1,771,359 B
+ *   level 3, SUB                                   146 ms  2,029,707 B
+ *   level 6, NONE                                  251 ms  1,415,457 B
+ *   Z_RLE, UP                                      132 ms  2,000,083 B
+ *   level 0 (stored: the floor of rows, CRC, Adler) 52 ms 58,173,788 B
+ * The charts are flat colours: deflate finds their runs without a filter, and the
+ * adaptive filter choice costs more than the deflating. Level 3 with NONE is as fast as
+ * level 1 and 5 % smaller; both are fixed choices, so the files stay byte-reproducible. */
+#define PNG_ZLIB_LEVEL 3
+#define PNG_ROW_FILTER PNG_FILTER_NONE
+
+/* CPU seconds of the calling thread. */
+static double thread_cpu(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 struct png_job {
 	FILE *f;
@@ -211,6 +266,8 @@ static int png_encode(struct png_job *j, char *err, size_t errsize)
 	png_set_pHYs(png, info, (png_uint_32)(72.0 * j->scale / 0.0254 + 0.5),
 	             (png_uint_32)(72.0 * j->scale / 0.0254 + 0.5), PNG_RESOLUTION_METER);
 	png_set_text(png, info, j->text, j->ntext);
+	png_set_compression_level(png, PNG_ZLIB_LEVEL);
+	png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_ROW_FILTER);
 	png_write_info(png, info);
 	for (y = 0; y < j->height; y++) {
 		const uint32_t *src = (const uint32_t *)(j->data + (size_t)y * (size_t)j->stride);
@@ -248,6 +305,13 @@ enum ap_status ap_figure_write_png_variant(const struct ap_figure *f, const char
                                            unsigned flags, const struct ap_writer_meta *meta,
                                            struct ap_diag *diag)
 {
+	return ap_figure_write_png_timed(f, path, scale, flags, meta, NULL, diag);
+}
+
+enum ap_status ap_figure_write_png_timed(const struct ap_figure *f, const char *path, double scale,
+                                         unsigned flags, const struct ap_writer_meta *meta,
+                                         struct ap_figure_times *times, struct ap_diag *diag)
+{
 	struct ap_chart_style style = { (flags & AP_PNG_DARK) != 0, NULL, NULL, 0 };
 	double fw, fh;
 	struct ap_atomic_file a;
@@ -256,6 +320,7 @@ enum ap_status ap_figure_write_png_variant(const struct ap_figure *f, const char
 	cairo_t *cr;
 	char err[128];
 	enum ap_status st;
+	double t0 = thread_cpu(), t1;
 
 	memset(&j, 0, sizeof j);
 	ap_figure_size(f, flags, &fw, &fh);
@@ -277,6 +342,9 @@ enum ap_status ap_figure_write_png_variant(const struct ap_figure *f, const char
 		cairo_surface_destroy(s);
 		return st;
 	}
+	t1 = thread_cpu();
+	if (times)
+		times->draw += t1 - t0;
 	j.data = cairo_image_surface_get_data(s);
 	j.stride = cairo_image_surface_get_stride(s);
 	png_set_chunk(&j.text[j.ntext++], "Title", f->title);
@@ -293,7 +361,10 @@ enum ap_status ap_figure_write_png_variant(const struct ap_figure *f, const char
 		return ap_diag_set(diag, AP_EIO, "%s: %s", path, err);
 	}
 	cairo_surface_destroy(s);
-	return ap_atomic_commit(&a, diag);
+	st = ap_atomic_commit(&a, diag);
+	if (times)
+		times->encode += thread_cpu() - t1;
+	return st;
 }
 
 /* --- PDF and SVG through Cairo streams into an atomic file ------------------------------ */
@@ -451,8 +522,40 @@ static void svg_text(const struct ap_chart_text *t, void *user)
 	buf_put(b, "</text>\n", 8);
 }
 
+/* 'n' bytes of Cairo's SVG at 'p' with every "surfaceN" renumbered 1, 2 ... in the order
+ * they first appear. Cairo names a surface by its id, a count of the surfaces the whole
+ * process made so far: with the figures written on several threads that count differs
+ * from run to run, and the file must not. */
+static void buf_put_renumbered(struct buf *b, const char *p, size_t n)
+{
+	unsigned long seen[64];
+	size_t nseen = 0, k;
+	const char *end = p + n, *q;
+
+	while (p < end) {
+		char *stop;
+		unsigned long id;
+
+		if (!(q = memmem(p, (size_t)(end - p), "surface", 7)) || q + 7 >= end || q[7] < '0' || q[7] > '9') {
+			q = q ? q + 7 : end;
+			buf_put(b, p, (size_t)(q - p));
+			p = q;
+			continue;
+		}
+		id = strtoul(q + 7, &stop, 10);
+		for (k = 0; k < nseen && seen[k] != id; k++)
+			;
+		if (k == nseen && nseen < sizeof seen / sizeof seen[0])
+			seen[nseen++] = id;
+		buf_put(b, p, (size_t)(q + 7 - p));
+		buf_printf(b, "%zu", k + 1); /* past 64 ids, 65 for them all: none of ours has two */
+		p = stop;
+	}
+}
+
 /* Cairo's SVG 'svg' with <title> and <desc> after the opening tag and the text items
- * before the closing one; 0, or -1 when 'svg' is not the SVG Cairo writes. */
+ * before the closing one, its surfaces renumbered; 0, or -1 when 'svg' is not the SVG
+ * Cairo writes. */
 static int svg_assemble(const struct ap_figure *f, const struct buf *svg, const struct buf *text, struct buf *out)
 {
 	const char *open = strstr(svg->p, "<svg"), *body, *close, *p;
@@ -464,13 +567,13 @@ static int svg_assemble(const struct ap_figure *f, const struct buf *svg, const 
 		close = p;
 	if (!close)
 		return -1;
-	buf_put(out, svg->p, (size_t)(body - svg->p));
+	buf_put_renumbered(out, svg->p, (size_t)(body - svg->p));
 	buf_put(out, "\n<title>", 8);
 	buf_escaped(out, f->title);
 	buf_put(out, "</title>\n<desc>", 15);
 	buf_escaped(out, f->alt);
 	buf_put(out, "</desc>", 7);
-	buf_put(out, body, (size_t)(close - body));
+	buf_put_renumbered(out, body, (size_t)(close - body));
 	buf_printf(out, "<g font-family=\"%s, sans-serif\">\n", AP_CHART_FONT);
 	if (text->len)
 		buf_put(out, text->p, text->len);

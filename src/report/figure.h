@@ -63,7 +63,8 @@ struct ap_writer_meta {
 };
 
 /* The creation date the writers put in PDF metadata: SOURCE_DATE_EPOCH as ISO 8601 when
- * it is set (and a valid number), otherwise "" (none), so reruns are byte-identical. */
+ * it is set (and a valid number), otherwise "" (none), so reruns are byte-identical.
+ * The string is the calling thread's own, valid until its next call. */
 const char *ap_writer_create_date(void);
 
 /* Write 'f' as a PNG at 'scale' x its size in points, through libpng, with Title,
@@ -83,6 +84,31 @@ enum ap_status ap_figure_write_png(const struct ap_figure *f, const char *path, 
 enum ap_status ap_figure_write_png_variant(const struct ap_figure *f, const char *path, double scale,
                                            unsigned flags, const struct ap_writer_meta *meta,
                                            struct ap_diag *diag);
+
+/* Where a PNG writer's time went, in CPU seconds of the calling thread (benchmarks). */
+struct ap_figure_times {
+	double draw;    /* Cairo drawing into the image */
+	double encode;  /* PNG encoding (libpng, zlib) and writing the file */
+};
+
+/* ap_figure_write_png_variant that also adds its times to '*times' (may be NULL). It
+ * may run on several threads at once, each with its own figure file. */
+enum ap_status ap_figure_write_png_timed(const struct ap_figure *f, const char *path, double scale,
+                                         unsigned flags, const struct ap_writer_meta *meta,
+                                         struct ap_figure_times *times, struct ap_diag *diag);
+
+/* Cairo settles how a font renders (its hinting) from the first surface that uses it
+ * and keeps that for every later surface, PNG or PDF. Writers running on several threads
+ * would race for that first use, so the caller of a parallel writer first calls
+ * ap_figure_fonts_hold: it uses the charts' faces on an image surface at 'scale' pixels
+ * per point, as the first PNG of the serial writer did, and keeps them alive (so they are
+ * never settled anew) until ap_figure_fonts_release. Neither can fail; release is a
+ * no-op on a zeroed hold. */
+struct ap_figure_fonts {
+	cairo_font_face_t *face[2];   /* regular, bold */
+};
+void ap_figure_fonts_hold(struct ap_figure_fonts *h, double scale);
+void ap_figure_fonts_release(struct ap_figure_fonts *h);
 
 /* The size in points of 'f' drawn as 'flags' (AP_PNG_NARROW or not). */
 void ap_figure_size(const struct ap_figure *f, unsigned flags, double *width, double *height);

@@ -16,11 +16,18 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
+
+/* The most threads the writer starts (the report has a few dozen files). */
+#define AP_REPORT_MAX_THREADS 64
 
 static int cancelled(const struct ap_report_opts *o)
 {
@@ -173,40 +180,199 @@ static enum ap_status write_data(const struct ap_campaign *c, const char *tmp, s
 	return AP_OK;
 }
 
-/* --- figures and the whole report -------------------------------------------------------- */
+/* --- the files, written on several threads ----------------------------------------------- */
 
-static enum ap_status write_figures(const struct ap_figure *fig, size_t nfig, const struct ap_report_opts *o,
-                                    const char *tmp, struct ap_diag *diag)
+/* Every file but index.html is one job, made by one thread from the campaign and the
+ * figures alone, so the bytes are the same whatever thread runs it and whenever. The
+ * longest (report.pdf) goes first so that the others fill the second thread meanwhile. */
+enum job_kind { JOB_REPORT_PDF, JOB_DATA, JOB_PNG, JOB_PNG_NARROW, JOB_FIG_PDF, JOB_FIG_SVG };
+
+struct job {
+	enum job_kind kind;
+	size_t fig;                  /* the figure of a figure's file */
+	enum ap_status st;
+	struct ap_diag diag;
+	struct ap_figure_times t;    /* a PNG's drawing and encoding, CPU s */
+	double cpu;                  /* the whole job, CPU s */
+};
+
+struct pool {
+	const struct ap_campaign *c;
+	const struct ap_report_opts *o;
+	const struct ap_report_summary *s;
+	const struct ap_figure *fig;
+	size_t nfig;
+	const char *tmp;
+	const char *create_date;     /* ap_writer_create_date, read once */
+	struct job *job;
+	size_t njobs;
+	atomic_size_t next;          /* the next job to take */
+	atomic_int stop;             /* a job failed: take no more */
+};
+
+static double thread_cpu(void)
 {
-	struct ap_writer_meta meta = { o->software, NULL, ap_writer_create_date() };
-	char path[4300], desc[1100];
+	struct timespec ts;
+
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static enum ap_status run_job(struct pool *p, struct job *j)
+{
+	const struct ap_figure *f = &p->fig[j->fig];
+	struct ap_writer_meta meta = { p->o->software, f->caption, p->create_date };
+	char path[4300];
+
+	switch (j->kind) {
+	case JOB_REPORT_PDF:
+		snprintf(path, sizeof path, "%s/report.pdf", p->tmp);
+		return ap_report_pdf_write(path, p->c, p->o, p->s, p->fig, p->nfig, &j->diag);
+	case JOB_DATA:
+		return write_data(p->c, p->tmp, &j->diag);
+	case JOB_PNG:
+		snprintf(path, sizeof path, "%s/figures/%s.png", p->tmp, f->id);
+		return ap_figure_write_png_timed(f, path, p->o->png_scale, 0, &meta, &j->t, &j->diag);
+	case JOB_PNG_NARROW:
+		/* the phone-sized variant the page offers below 40rem: one panel a row, the same type
+		 * size at 360 pt */
+		snprintf(path, sizeof path, "%s/figures/%s-narrow.png", p->tmp, f->id);
+		return ap_figure_write_png_timed(f, path, p->o->png_scale, AP_PNG_NARROW, &meta, &j->t, &j->diag);
+	case JOB_FIG_PDF:
+		snprintf(path, sizeof path, "%s/figures/%s.pdf", p->tmp, f->id);
+		return ap_figure_write_pdf(f, path, &meta, &j->diag);
+	case JOB_FIG_SVG:
+		snprintf(path, sizeof path, "%s/figures/%s.svg", p->tmp, f->id);
+		return ap_figure_write_svg(f, path, &meta, &j->diag);
+	}
+	return AP_OK;
+}
+
+/* A thread's loop: take the next job until none is left, one failed or the run is
+ * cancelled (checked between jobs: a figure's file takes a few tens of milliseconds). */
+static void *worker(void *arg)
+{
+	struct pool *p = arg;
+	size_t i;
+
+	while (!atomic_load(&p->stop) && !cancelled(p->o) && (i = atomic_fetch_add(&p->next, 1)) < p->njobs) {
+		struct job *j = &p->job[i];
+		double t0 = thread_cpu();
+
+		j->st = run_job(p, j);
+		j->cpu = thread_cpu() - t0;
+		if (j->st != AP_OK)
+			atomic_store(&p->stop, 1);
+	}
+	return NULL;
+}
+
+/* Run the pool's jobs on 'threads' threads, this one among them. Helper threads that
+ * cannot be started are done without. They block every signal, so that a signal reaches
+ * the thread that handles it as before (the jobs check the cancel flag it sets). */
+static void run_pool(struct pool *p, unsigned threads)
+{
+	pthread_t tid[AP_REPORT_MAX_THREADS];
+	sigset_t all, old;
+	unsigned n = 0, k;
+
+	if (threads > p->njobs)
+		threads = (unsigned)p->njobs;
+	if (threads > AP_REPORT_MAX_THREADS)
+		threads = AP_REPORT_MAX_THREADS;
+	sigfillset(&all);
+	pthread_sigmask(SIG_BLOCK, &all, &old);
+	for (k = 1; k < threads; k++)
+		if (pthread_create(&tid[n], NULL, worker, p) == 0)
+			n++;
+	pthread_sigmask(SIG_SETMASK, &old, NULL);
+	worker(p);
+	for (k = 0; k < n; k++)
+		pthread_join(tid[k], NULL);
+}
+
+static void add_job(struct job *job, size_t *n, enum job_kind kind, size_t fig)
+{
+	job[*n].kind = kind;
+	job[(*n)++].fig = fig;
+}
+
+/* The jobs of a report, in the order they are taken (at most 2 + 4 x nfig). Returns
+ * their count. */
+static size_t list_jobs(const struct ap_report_opts *o, size_t nfig, struct job *job)
+{
+	size_t n = 0, i;
+
+	if (!o->self_contained) /* a self-contained page is one file: no report.pdf beside it */
+		add_job(job, &n, JOB_REPORT_PDF, 0);
+	add_job(job, &n, JOB_DATA, 0);
+	for (i = 0; i < nfig; i++) {
+		add_job(job, &n, JOB_PNG, i);
+		add_job(job, &n, JOB_PNG_NARROW, i);
+		if (o->pdf)
+			add_job(job, &n, JOB_FIG_PDF, i);
+		if (o->svg)
+			add_job(job, &n, JOB_FIG_SVG, i);
+	}
+	return n;
+}
+
+/* Add the jobs' CPU times to 't'. */
+static void add_times(const struct job *job, size_t n, struct ap_report_times *t)
+{
+	size_t i;
+
+	for (i = 0; i < n; i++) {
+		const struct job *j = &job[i];
+
+		if (j->kind == JOB_PNG || j->kind == JOB_PNG_NARROW) {
+			t->draw += j->t.draw;
+			t->encode += j->cpu - j->t.draw;
+		} else if (j->kind == JOB_DATA) {
+			t->files += j->cpu;
+		} else {
+			t->vector += j->cpu;
+		}
+	}
+}
+
+/* Every file of the report but index.html, into 'tmp', on o->threads threads. The first
+ * failed job in the list (if any) is the error; AP_OK when cancelled (the caller checks). */
+static enum ap_status write_files(const struct ap_campaign *c, const struct ap_report_opts *o,
+                                  const struct ap_report_summary *s, const struct ap_figure *fig, size_t nfig,
+                                  const char *tmp, struct ap_diag *diag)
+{
+	struct pool p = { c, o, s, fig, nfig, tmp, ap_writer_create_date(), NULL, 0, 0, 0 };
+	struct ap_figure_fonts fonts = { { NULL, NULL } };
+	char path[4300];
 	enum ap_status st;
 	size_t i;
 
+	/* the folders first: no thread creates one while another may create a file */
 	snprintf(path, sizeof path, "%s/figures", tmp);
 	if ((st = ap_report_mkdir_p(path, diag)) != AP_OK)
 		return st;
-	for (i = 0; i < nfig && !cancelled(o); i++) {
-		snprintf(desc, sizeof desc, "%s", fig[i].caption);
-		meta.description = desc;
-		snprintf(path, sizeof path, "%s/figures/%s.png", tmp, fig[i].id);
-		if ((st = ap_figure_write_png(&fig[i], path, o->png_scale, &meta, diag)) != AP_OK)
-			return st;
-		/* the phone-sized variant the page offers below 40rem: one panel a row, the same type
-		 * size at 360 pt */
-		snprintf(path, sizeof path, "%s/figures/%s-narrow.png", tmp, fig[i].id);
-		if (!cancelled(o) &&
-		    (st = ap_figure_write_png_variant(&fig[i], path, o->png_scale, AP_PNG_NARROW, &meta, diag)) != AP_OK)
-			return st;
-		/* a figure's three files take up to half a second: check between them too */
-		snprintf(path, sizeof path, "%s/figures/%s.pdf", tmp, fig[i].id);
-		if (o->pdf && !cancelled(o) && (st = ap_figure_write_pdf(&fig[i], path, &meta, diag)) != AP_OK)
-			return st;
-		snprintf(path, sizeof path, "%s/figures/%s.svg", tmp, fig[i].id);
-		if (o->svg && !cancelled(o) && (st = ap_figure_write_svg(&fig[i], path, &meta, diag)) != AP_OK)
-			return st;
+	snprintf(path, sizeof path, "%s/data", tmp);
+	if ((st = ap_report_mkdir_p(path, diag)) != AP_OK)
+		return st;
+	if (!(p.job = calloc(2 + 4 * nfig, sizeof *p.job)))
+		return ap_diag_set(diag, AP_ENOMEM, "out of memory");
+	p.njobs = list_jobs(o, nfig, p.job);
+	atomic_init(&p.next, 0);
+	atomic_init(&p.stop, 0);
+	ap_figure_fonts_hold(&fonts, o->png_scale); /* how the text renders: not a race */
+	run_pool(&p, o->threads ? o->threads : 1);
+	ap_figure_fonts_release(&fonts);
+	for (i = 0; i < p.njobs && p.job[i].st == AP_OK; i++)
+		;
+	if (i < p.njobs) {
+		*diag = p.job[i].diag;
+		st = p.job[i].st;
 	}
-	return AP_OK;
+	if (o->times)
+		add_times(p.job, p.njobs, o->times);
+	free(p.job);
+	return st;
 }
 
 /* Put 'tmp' where 'dir' is: an atomic exchange when 'dir' exists (the old report ends up
@@ -299,22 +465,19 @@ static enum ap_status write_all(const struct ap_campaign *c, const struct ap_rep
                                 struct ap_figure *fig, size_t nfig, struct ap_diag *diag)
 {
 	struct ap_report_summary *s = malloc(sizeof *s);
-	char path[4300];
 	enum ap_status st;
+	double t0;
 
 	if (!s)
 		return ap_diag_set(diag, AP_ENOMEM, "out of memory");
 	ap_report_summary_build(c, o->def, o->reference, s);
-	if ((st = write_figures(fig, nfig, o, tmp, diag)) != AP_OK || cancelled(o))
+	if ((st = write_files(c, o, s, fig, nfig, tmp, diag)) != AP_OK || cancelled(o))
 		goto out;
-	snprintf(path, sizeof path, "%s/report.pdf", tmp);
-	/* a self-contained page is one file: no report.pdf beside it */
-	if (!o->self_contained && ((st = ap_report_pdf_write(path, c, o, s, fig, nfig, diag)) != AP_OK || cancelled(o)))
-		goto out;
-	if ((st = write_data(c, tmp, diag)) != AP_OK || cancelled(o))
-		goto out;
+	t0 = thread_cpu();
 	if ((st = ap_report_html_write(c, o, s, fig, nfig, tmp, diag)) == AP_OK && o->self_contained)
 		st = drop_embedded(fig, nfig, o, tmp, diag);
+	if (o->times)
+		o->times->files += thread_cpu() - t0;
 out:
 	free(s);
 	return st;
@@ -327,10 +490,15 @@ enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_repo
 	char tmp[4200] = "", target[4096];
 	size_t nfig = 0, i;
 	enum ap_status st;
+	struct timespec w0, w1;
+	double t0 = thread_cpu();
 
+	clock_gettime(CLOCK_MONOTONIC, &w0);
 	if (!fig)
 		return ap_diag_set(diag, AP_ENOMEM, "out of memory");
 	nfig = ap_figures_build(c, fig, diag);
+	if (o->times)
+		o->times->build += thread_cpu() - t0;
 	if (nfig == 0) {
 		st = AP_ENOMEM;
 		goto out;
@@ -351,5 +519,8 @@ out:
 	for (i = 0; i < nfig; i++)
 		ap_figure_free(&fig[i]);
 	free(fig);
+	clock_gettime(CLOCK_MONOTONIC, &w1);
+	if (o->times)
+		o->times->wall += (double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec);
 	return st;
 }

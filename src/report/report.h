@@ -10,6 +10,17 @@
 #include "campaign.h"
 #include "reference.h"
 
+/* Where ap_report_write's time went (for benchmarks): CPU seconds summed over its
+ * threads, and the wall time of the whole call. Each call adds to the fields. */
+struct ap_report_times {
+	double build;    /* the figures built from the results (ap_figures_build) */
+	double draw;     /* Cairo drawing of the PNGs */
+	double encode;   /* PNG encoding (libpng, zlib) and writing those files */
+	double vector;   /* report.pdf and the figures' PDF and SVG files (drawing and writing) */
+	double files;    /* the data files, index.html and report.css */
+	double wall;     /* ap_report_write from start to end */
+};
+
 struct ap_report_opts {
 	const char *out_dir;         /* the report's folder, e.g. reports/out/paper */
 	const char *template_dir;    /* holds report.html and report.css */
@@ -21,9 +32,14 @@ struct ap_report_opts {
 	const struct ap_campaign_def *def;
 	const struct ap_reference *reference; /* may be NULL */
 	volatile sig_atomic_t *cancel;        /* set by a signal handler to stop; may be NULL */
+	unsigned threads;                     /* files written at once (0: one); the output is
+	                                         the same whatever the number */
+	struct ap_report_times *times;        /* filled when not NULL */
 };
 
-/* Write the report of 'c'. On success 'index' (size 'isize') holds the path of the new
+/* Write the report of 'c': the figures' files, report.pdf and the data files on
+ * o->threads threads (every file is made by one thread alone, from the same inputs, so
+ * the bytes never depend on the threads), then index.html. On success 'index' (size 'isize') holds the path of the new
  * index.html. On failure nothing replaces the previous report; AP_EIO names the file,
  * AP_ECANCEL says '*cancel' was set. An 'out_dir' that is a symbolic link is followed:
  * the folder it leads to is replaced and the link stays. The temporary folder beside it
