@@ -183,8 +183,7 @@ static enum ap_status write_data(const struct ap_campaign *c, const char *tmp, s
 /* --- the files, written on several threads ----------------------------------------------- */
 
 /* Every file but index.html is one job, made by one thread from the campaign and the
- * figures alone, so the bytes are the same whatever thread runs it and whenever. The
- * longest (report.pdf) goes first so that the others fill the second thread meanwhile. */
+ * figures alone, so the bytes are the same whatever thread runs it and whenever. */
 enum job_kind { JOB_REPORT_PDF, JOB_DATA, JOB_PNG, JOB_PNG_NARROW, JOB_FIG_PDF, JOB_FIG_SVG };
 
 struct job {
@@ -297,18 +296,22 @@ static void add_job(struct job *job, size_t *n, enum job_kind kind, size_t fig)
 	job[(*n)++].fig = fig;
 }
 
-/* The jobs of a report, in the order they are taken (at most 2 + 4 x nfig). Returns
- * their count. */
+/* The jobs of a report, in the order they are taken (at most 2 + 4 x nfig): roughly the
+ * longest first, so the threads end together: report.pdf (every figure drawn again,
+ * and the tables), the full-width PNGs, the data files, the narrow PNGs, then the
+ * figures' PDF and SVG. Returns their count. */
 static size_t list_jobs(const struct ap_report_opts *o, size_t nfig, struct job *job)
 {
 	size_t n = 0, i;
 
 	if (!o->self_contained) /* a self-contained page is one file: no report.pdf beside it */
 		add_job(job, &n, JOB_REPORT_PDF, 0);
-	add_job(job, &n, JOB_DATA, 0);
-	for (i = 0; i < nfig; i++) {
+	for (i = 0; i < nfig; i++)
 		add_job(job, &n, JOB_PNG, i);
+	add_job(job, &n, JOB_DATA, 0);
+	for (i = 0; i < nfig; i++)
 		add_job(job, &n, JOB_PNG_NARROW, i);
+	for (i = 0; i < nfig; i++) {
 		if (o->pdf)
 			add_job(job, &n, JOB_FIG_PDF, i);
 		if (o->svg)
