@@ -522,33 +522,43 @@ static void svg_text(const struct ap_chart_text *t, void *user)
 	buf_put(b, "</text>\n", 8);
 }
 
-/* 'n' bytes of Cairo's SVG at 'p' with every "surfaceN" renumbered 1, 2 ... in the order
- * they first appear. Cairo names a surface by its id, a count of the surfaces the whole
- * process made so far: with the figures written on several threads that count differs
- * from run to run, and the file must not. */
-static void buf_put_renumbered(struct buf *b, const char *p, size_t n)
+/* Cairo names an SVG surface by its id, a count of the surfaces the whole process has
+ * made: with the figures written on several threads that count differs from run to run,
+ * and the file must not. So the ids are renumbered 1, 2 ... in the order they first
+ * appear in the file (one table for the whole file); ids past the table's 16 keep
+ * their number (none of our figures has more than one). */
+struct renumber {
+	unsigned long id[16];
+	size_t n;
+};
+
+/* 'n' bytes of Cairo's SVG at 'p' (inside a NUL-terminated buffer) with every "surfaceN"
+ * renumbered through 'r'. */
+static void buf_put_renumbered(struct buf *b, const char *p, size_t n, struct renumber *r)
 {
-	unsigned long seen[64];
-	size_t nseen = 0, k;
 	const char *end = p + n, *q;
+	unsigned long id;
+	char *stop;
+	size_t k;
 
 	while (p < end) {
-		char *stop;
-		unsigned long id;
-
-		if (!(q = memmem(p, (size_t)(end - p), "surface", 7)) || q + 7 >= end || q[7] < '0' || q[7] > '9') {
-			q = q ? q + 7 : end;
-			buf_put(b, p, (size_t)(q - p));
-			p = q;
-			continue;
+		if (!(q = memmem(p, (size_t)(end - p), "surface", 7))) {
+			buf_put(b, p, (size_t)(end - p));
+			return;
 		}
-		id = strtoul(q + 7, &stop, 10);
-		for (k = 0; k < nseen && seen[k] != id; k++)
-			;
-		if (k == nseen && nseen < sizeof seen / sizeof seen[0])
-			seen[nseen++] = id;
 		buf_put(b, p, (size_t)(q + 7 - p));
-		buf_printf(b, "%zu", k + 1); /* past 64 ids, 65 for them all: none of ours has two */
+		p = q + 7;
+		if (p >= end || *p < '0' || *p > '9')
+			continue;
+		id = strtoul(p, &stop, 10);
+		for (k = 0; k < r->n && r->id[k] != id; k++)
+			;
+		if (k == r->n && r->n < sizeof r->id / sizeof r->id[0])
+			r->id[r->n++] = id;
+		if (k < r->n)
+			buf_printf(b, "%zu", k + 1);
+		else
+			buf_printf(b, "%lu", id);
 		p = stop;
 	}
 }
@@ -559,6 +569,7 @@ static void buf_put_renumbered(struct buf *b, const char *p, size_t n)
 static int svg_assemble(const struct ap_figure *f, const struct buf *svg, const struct buf *text, struct buf *out)
 {
 	const char *open = strstr(svg->p, "<svg"), *body, *close, *p;
+	struct renumber r = { { 0 }, 0 };
 
 	if (!open || !(body = strchr(open, '>')))
 		return -1;
@@ -567,13 +578,13 @@ static int svg_assemble(const struct ap_figure *f, const struct buf *svg, const 
 		close = p;
 	if (!close)
 		return -1;
-	buf_put_renumbered(out, svg->p, (size_t)(body - svg->p));
+	buf_put_renumbered(out, svg->p, (size_t)(body - svg->p), &r);
 	buf_put(out, "\n<title>", 8);
 	buf_escaped(out, f->title);
 	buf_put(out, "</title>\n<desc>", 15);
 	buf_escaped(out, f->alt);
 	buf_put(out, "</desc>", 7);
-	buf_put_renumbered(out, body, (size_t)(close - body));
+	buf_put_renumbered(out, body, (size_t)(close - body), &r);
 	buf_printf(out, "<g font-family=\"%s, sans-serif\">\n", AP_CHART_FONT);
 	if (text->len)
 		buf_put(out, text->p, text->len);
