@@ -109,10 +109,7 @@ static void bench_methods(const struct ap_vehicle *v, const struct ap_atmos *atm
 	bench_dopri5_tolerances(v, atm, aero, ref.apogee);
 }
 
-/* One end-to-end run of `apogee report` as the CLI does it: the studies and the
- * verification (simulation), then the files on 'threads' threads (PNGs and report.pdf;
- * with 'all', every figure's PDF and SVG too). Phase times in '*t', simulation wall in
- * '*sim'; returns the wall time of the whole. */
+/* What every run of the paper's report reads (loaded once). */
 struct report_inputs {
 	const char *src;
 	const struct ap_vehicle *v;
@@ -122,6 +119,10 @@ struct report_inputs {
 	struct ap_reference ref;
 };
 
+/* One end-to-end run of `apogee report` as the CLI does it: the studies and the
+ * verification (simulation), then the files on 'threads' threads (PNGs and report.pdf;
+ * with 'all', every figure's PDF and SVG too). Phase times in '*t', simulation wall in
+ * '*sim'; returns the wall time of the whole. */
 static double report_once(const struct report_inputs *in, unsigned threads, int all, double *sim,
                           struct ap_report_times *t)
 {
