@@ -13,6 +13,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "accuracy.h"
 #include "atmos.h"
 #include "campaign.h"
 #include "bench.h"
@@ -326,6 +327,33 @@ int main(int argc, char **argv)
 		       threads, threads == 1 ? "" : "s", t0, (double)s.n / t0, s.point[s.worst].apogee / 1e3,
 		       s.point[s.best].apogee / 1e3);
 		ap_sweep_free(&s);
+	}
+	{ /* issue 10: the 3-D sweep at step 0.1 with dopri5 at 1 m (ap_flight_tolerances_for, as --accuracy 1) */
+		struct ap_flight_opts od = o;
+		struct ap_accuracy acc;
+		double t1 = NAN;
+
+		if (ap_flight_tolerances_for(&v, &atm, &aero, &o, 1.0, &acc, &d) != AP_OK)
+			bench_die("bench", &d);
+		od.method = AP_METHOD_DOPRI5, od.rtol = acc.rtol, od.atol = acc.atol;
+		for (k = 0; k < 3; k++)
+			if (ap_range_parse(&ranges[k], "half:max:0.1", v.stage[k].mr_max, k + 1, &d) != AP_OK)
+				bench_die("bench", &d);
+		for (threads = 1; threads <= 2; threads++) { /* the target is on 2 threads; 1 beside it */
+			t0 = bench_wall();
+			if (ap_sweep_stream(&v, &atm, &aero, &od, ranges, threads, 0, NULL, NULL, NULL, NULL, &s, &d) != AP_OK)
+				bench_die("bench", &d);
+			t0 = bench_wall() - t0;
+			if (threads == 1)
+				t1 = t0;
+			printf("3-D sweep at step 0.1 (%zu flights), dopri5 at 1 m (rtol %g, atol %g), %u thread%s: %.2f s, "
+			       "%.1f us per flight%s", s.n, od.rtol, od.atol, threads, threads == 1 ? "" : "s", t0,
+			       t0 * threads / (double)s.n * 1e6, threads == 1 ? "\n" : "");
+			if (threads > 1)
+				printf(" (target <= 3 s on 2 threads: %s; %.2fx the 1-thread run, %.2f s)\n",
+				       t0 <= 3.0 ? "met" : "NOT met", t1 / t0, t1);
+			ap_sweep_free(&s);
+		}
 	}
 	bench_methods(&v, &atm, &aero);
 	bench_report(src, &v, &atm, &aero, (unsigned)(ncpu > 1 ? ncpu : 1));

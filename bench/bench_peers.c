@@ -471,10 +471,14 @@ static void summary(const struct ladder *L, int n, int have_gsl)
 		} else if (have_gsl) {
 			printf("  GSL:    no setting reaches it\n");
 		}
-		if (a && g)
+		if (a && g) {
 			printf("  apogee's speed-up over GSL's best, both to the apogee (GSL's time / apogee's): median "
 			       "%.2fx, best %.2fx (>= %gx: %s)\n", g->med / a->med, g->best / a->best, target_ratio[k],
 			       verdict(g->med / a->med >= target_ratio[k]));
+			if (k == 0) /* bench_flight flies it: 3 s on 2 threads is the target */
+				printf("  the 3-D sweep's 188,328 flights at these times on 2 threads: apogee %.2f s, GSL %.2f s\n",
+				       188328 * a->med / 2, 188328 * g->med / 2);
+		}
 		else
 			printf("  ratio to GSL: n/a (%s)\n", have_gsl ? "one side reaches no setting" : "GSL peer skipped");
 	}
