@@ -221,18 +221,20 @@ END_TEST
  * same result to the bit, every field of it but the count of right-hand-side evaluations
  * (memcmp of the whole struct), over grid
  * corners, no drag, uniform gravity, a t_max, and the atmospheres the fast path hunts
- * (log density) or holds (the paper's table). */
+ * (log density) or holds (the paper's table, and the 1976 standard's knots). */
 START_TEST(test_fast_generic_agree)
 {
 	static const char *const mrs[] = { "max", "half" };
 	struct ap_flight_opts o;
 	struct ap_flight_result r, rt;
 	struct ap_trace tr;
+	struct ap_atmos us;
 	struct ap_diag d;
 	int k, c;
 
 	ap_trace_init(&tr);
-	for (c = 0; c < 5; c++)
+	ck_assert_msg(ap_atmos_load_us1976(&us, tu_path("data"), &d) == AP_OK, "%s", d.msg);
+	for (c = 0; c < 6; c++)
 		for (k = 0; k < 4; k++) {
 			struct ap_vehicle vl = m.v;
 			double mr[3];
@@ -246,15 +248,16 @@ START_TEST(test_fast_generic_agree)
 			o.gravity = c == 2 ? AP_GRAVITY_UNIFORM : AP_GRAVITY_INVERSE_SQUARE;
 			o.t_max = c == 3 ? 600 : INFINITY;
 			ck_assert_int_eq(ap_atmos_set_log_density(&m.atm, c == 4, &d), AP_OK);
-			ck_assert_int_eq(ap_flight_run(&vl, &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);
+			ck_assert_int_eq(ap_flight_run(&vl, c == 5 ? &us : &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);
 			o.trace_interval = 10.0;
-			ck_assert_int_eq(ap_flight_run(&vl, &m.atm, &m.aero, &o, &rt, &tr, &d), AP_OK);
+			ck_assert_int_eq(ap_flight_run(&vl, c == 5 ? &us : &m.atm, &m.aero, &o, &rt, &tr, &d), AP_OK);
 			rt.rhs_evals = r.rhs_evals; /* the event searches' evaluations differ (as before the held
 			                               segments: 120,837 against 120,591 on the paper's flight) */
 			ck_assert_msg(memcmp(&r, &rt, sizeof r) == 0, "case %d, corner %d: apogee %.17g / %.17g, steps %llu / %llu",
 			              c, k, r.apogee, rt.apogee, r.steps, rt.steps);
 		}
 	ck_assert_int_eq(ap_atmos_set_log_density(&m.atm, 0, &d), AP_OK);
+	ap_atmos_free(&us);
 	ap_trace_free(&tr);
 }
 END_TEST

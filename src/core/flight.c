@@ -1291,11 +1291,14 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 	int n, rc = 0, karman = d->karman, airborne = d->airborne, down = d->side == SIDE_DOWN;
 	size_t ia_end = d->ia_end, ic_end = d->ic_end;
 	struct aux xx = *x;
-	struct hold ha, hc; /* the segments of the atmosphere (when 'held') and of the drag table */
+	struct hold ha, hc; /* the segments of the atmosphere (when 'held' 1) and of the drag table */
+	struct hold_us hu;  /* the 1976 standard's knot (when 'held' 2) */
 
 	md.cd_tab = &d->md.cd; /* hold_find's, so the loop's own copy never leaves registers */
-	if (held)
+	if (held == 1)
 		hold_at(&ha, &md.atm->t, md.ia < md.atm->t.n ? md.ia : 0, AP_ATMOS_TEMP, AP_ATMOS_RHO);
+	if (held == 2)
+		hold_us_at(&hu, md.atm, md.ia < md.atm->nknot ? md.ia : 0);
 	hold_at(&hc, md.cd_tab, md.ic < md.cd.n ? md.ic : 0, 0, 0);
 	memcpy(yy, y, sizeof yy);
 	memcpy(ff, f, sizeof ff);
@@ -1317,7 +1320,7 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 		yy[Y_LD] += ff[Y_LD] * hh;
 		if (!simple)
 			yy[Y_LP] += ff[Y_LP] * hh;
-		rhs_core(&md, held ? &ha : NULL, &hc, p, t1, yy, ff, &xx, NULL, simple);
+		rhs_core(&md, held == 1 ? &ha : NULL, held == 2 ? &hu : NULL, &hc, p, t1, yy, ff, &xx, NULL, simple);
 		k++;
 		if (!isfinite(yy[Y_H])) { /* h takes in v, so a non-finite v shows here too */
 			rc = RC_NONFINITE;
@@ -1354,8 +1357,10 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 			karman = d->karman, airborne = d->airborne, h_max = d->h_max, t_h_max = d->t_h_max;
 			down = d->side == SIDE_DOWN, ia_end = d->ia_end, ic_end = d->ic_end;
 			n = d->tr[0].n;
-			if (held && md.ia != ha.i) /* the hints moved: the holds follow */
+			if (held == 1 && md.ia != ha.i) /* the hints moved: the holds follow */
 				hold_at(&ha, &md.atm->t, md.ia, AP_ATMOS_TEMP, AP_ATMOS_RHO);
+			if (held == 2 && md.ia != hu.i)
+				hold_us_at(&hu, md.atm, md.ia);
 			if (md.ic != hc.i)
 				hold_at(&hc, md.cd_tab, md.ic, 0, 0);
 			if (rc)
@@ -1393,7 +1398,8 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 
 /* euler_loop, specialised for a constant piece without back-pressure (the paper's every
  * burn and the coast: no thrust slope, no mass curvature) or any other piece, and for a
- * held atmosphere or a hunted one. Built without GCC's SLP vectoriser: it packs h and v
+ * held atmosphere (a linear table, 1; the 1976 standard's knots, 2) or a hunted one (a
+ * log-density table, 0). Built without GCC's SLP vectoriser: it packs h and v
  * with the losses into vectors through the stack, on the step's critical path (measured:
  * 0.96-1.00 s against 0.82 s for 300 default flights, the floor 0.86 s). */
 static __attribute__((optimize("no-tree-slp-vectorize"))) int run_phase_euler(struct drive *d, size_t i, double *t,
@@ -1401,11 +1407,13 @@ static __attribute__((optimize("no-tree-slp-vectorize"))) int run_phase_euler(st
                                                                               double t_stop)
 {
 	const struct phase *p = &d->ph[i];
-	const int held = hold_atmos_ok(d->md.atm);
+	const int held = hold_atmos_ok(d->md.atm) ? 1 : d->md.atm->kind == AP_ATMOS_US1976 ? 2 : 0;
 
 	if (p->slope == 0 && p->mcurve == 0 && !(p->exit_area > 0))
-		return held ? euler_loop(d, i, t, y, f, x, t_stop, 1, 1) : euler_loop(d, i, t, y, f, x, t_stop, 1, 0);
-	return held ? euler_loop(d, i, t, y, f, x, t_stop, 0, 1) : euler_loop(d, i, t, y, f, x, t_stop, 0, 0);
+		return held == 1 ? euler_loop(d, i, t, y, f, x, t_stop, 1, 1)
+		       : held == 2 ? euler_loop(d, i, t, y, f, x, t_stop, 1, 2) : euler_loop(d, i, t, y, f, x, t_stop, 1, 0);
+	return held == 1 ? euler_loop(d, i, t, y, f, x, t_stop, 0, 1)
+	       : held == 2 ? euler_loop(d, i, t, y, f, x, t_stop, 0, 2) : euler_loop(d, i, t, y, f, x, t_stop, 0, 0);
 }
 
 /* The unclamped net thrust T_vac - p_a A_e (N) of piece 'p' at time 't' and altitude

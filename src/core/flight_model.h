@@ -7,6 +7,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #include "atmos.h"
 #include "flight.h"
@@ -180,6 +181,54 @@ static inline __attribute__((always_inline)) double hold_dx(struct hold *hd, con
 	return x > hd->x0 ? x - hd->x0 : 0.0;
 }
 
+/* A held knot of the 1976 standard: its run [lo, hi) and ap_us1976_eval's polynomials
+ * there (temperature linear, density cubic), so a flight in it does not hunt. */
+struct hold_us {
+	double lo, hi, x0;
+	double t, st, r[4];
+	size_t i;
+};
+
+/* Hold knot 'i' of the 1976 standard 'a'. */
+static inline void hold_us_at(struct hold_us *hu, const struct ap_atmos *a, size_t i)
+{
+	const struct ap_us1976_knot *k = &a->knot[i];
+	const int last = i + 1 >= a->nknot;
+
+	hu->lo = i == 0 ? -INFINITY : a->kx[i];
+	hu->hi = last ? INFINITY : a->kx[i + 1];
+	hu->x0 = last ? INFINITY : k->x; /* ap_us1976_eval's dx: h - x above it, 0 below and at the top */
+	hu->t = k->t, hu->st = k->st;
+	memcpy(hu->r, k->r, sizeof hu->r);
+	hu->i = i;
+}
+
+/* Hold the knot holding 'h' (ap_us1976_eval's search from the one held). Out of line. */
+static __attribute__((noinline)) void hold_us_find(struct hold_us *hu, const struct ap_atmos *a, double h)
+{
+	size_t i = hu->i;
+	double rho, temp;
+
+	ap_us1976_eval(a, h, &i, &rho, &temp, NULL);
+	hold_us_at(hu, a, i);
+}
+
+/* Density and temperature at 'h' from the held knot, moved (with '*hint') if 'h' left
+ * it: ap_us1976_eval's arithmetic to the bit. */
+static inline __attribute__((always_inline)) void hold_us_eval(struct hold_us *hu, const struct ap_atmos *a,
+                                                              double h, size_t *hint, double *rho, double *temp)
+{
+	double dx;
+
+	if (__builtin_expect(!(h >= hu->lo && h < hu->hi), 0)) {
+		hold_us_find(hu, a, h);
+		*hint = hu->i;
+	}
+	dx = h > hu->x0 ? h - hu->x0 : 0.0;
+	*temp = hu->t + hu->st * dx;
+	*rho = hu->r[0] + dx * (hu->r[1] + dx * (hu->r[2] + dx * hu->r[3]));
+}
+
 /* Can the atmosphere be held (a linearly interpolated table)? */
 static inline int hold_atmos_ok(const struct ap_atmos *atm)
 {
@@ -261,11 +310,12 @@ static inline __attribute__((always_inline)) int model_escaping(double h, double
 /* f = y' at (t, y) in phase 'p'; 'x' receives Mach, q, a and m, and 'fo' (NULL in the
  * integrators, so the work folds away) the forces. Always inlined: the Euler loop keeps
  * 'md' in registers only if nothing takes its address. 'simple': see model_mass; it also
- * leaves out the exit area's test. 'ha' and 'hc' (constants NULL, or the Euler loop's
- * held segments of a held atmosphere, hold_atmos_ok, and of the drag table) replace the
- * hunts of the atmosphere and the drag table for the same numbers; never 'ha' for a
- * piece with an exit area. */
-static inline __attribute__((always_inline)) void rhs_core(struct model *md, struct hold *ha, struct hold *hc,
+ * leaves out the exit area's test. 'ha', 'hu' and 'hc' (constants NULL, or the Euler
+ * loop's held segments of a held table atmosphere, hold_atmos_ok, or of the 1976
+ * standard, and of the drag table) replace the hunts of the atmosphere and the drag
+ * table for the same numbers; never 'ha' or 'hu' for a piece with an exit area. */
+static inline __attribute__((always_inline)) void rhs_core(struct model *md, struct hold *ha, struct hold_us *hu,
+                                                           struct hold *hc,
                                                            const struct phase *p, double t, const double *y,
                                                            double *f, struct aux *x, struct forces *fo,
                                                            const int simple)
@@ -287,6 +337,9 @@ static inline __attribute__((always_inline)) void rhs_core(struct model *md, str
 		dx = hold_dx(ha, &md->atm->t, y[Y_H], AP_ATMOS_TEMP, AP_ATMOS_RHO, &md->ia);
 		temp = ha->c[0] + ha->s[0] * dx;
 		rho = ha->c[1] + ha->s[1] * dx;
+		tnet = tvac;
+	} else if (hu) {
+		hold_us_eval(hu, md->atm, y[Y_H], &md->ia, &rho, &temp);
 		tnet = tvac;
 	} else {
 		ap_atmos_eval(md->atm, y[Y_H], &md->ia, &rho, &temp);
@@ -330,7 +383,7 @@ static inline __attribute__((always_inline)) void rhs_k(struct model *md, const 
                                                         const double *y, double *f, struct aux *x,
                                                         struct forces *fo, const int simple)
 {
-	rhs_core(md, NULL, NULL, p, t, y, f, x, fo, simple);
+	rhs_core(md, NULL, NULL, NULL, p, t, y, f, x, fo, simple);
 }
 
 /* rhs_k for any piece. */
