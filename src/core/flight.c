@@ -23,6 +23,8 @@
  * of that cost, so the control alone lets it through). As an event: predicted before
  * the step (knot_ahead), and cut at on the dense output after it (knot_cut, taking the
  * step again to the knot).
+ * DOPRI5's stages fly held table segments (flight_model.h: no hunt while the state stays
+ * in a segment), as Euler's loop does; the event searches hunt.
  * AP_UNTIL_APOGEE (a sweep's point) integrates h and v alone, with the same arithmetic
  * for them as the whole flight, and stops at the apogee: no maxima, no losses.
  * Euler keeps its fixed step, landing only on the pieces' ends: the paper's numbers.
@@ -219,15 +221,38 @@ static const double DP_D[7] = { -12715105075.0 / 11282082432.0, 0, 87487479700.0
 	                        -10690763975.0 / 1880347072.0, 701980252875.0 / 199316789632.0,
 	                        -1453857185.0 / 822651844.0, 69997945.0 / 29380423.0 };
 
+/* The integrators' held table segments (flight_model.h): the drag table's, and the
+ * atmosphere's when it can be held ('kind' 1: a linear table, 2: the 1976 standard). */
+struct holds {
+	struct hold a, c;
+	struct hold_us u;
+	int kind;
+};
+
+/* Hold the first segments of the tables of 'md' (whose cd_tab is set). */
+static void holds_init(struct holds *hs, const struct model *md)
+{
+	hs->kind = hold_atmos_ok(md->atm) ? 1 : md->atm->kind == AP_ATMOS_US1976 ? 2 : 0;
+	if (hs->kind == 1)
+		hold_at(&hs->a, &md->atm->t, 0, AP_ATMOS_TEMP, AP_ATMOS_RHO);
+	if (hs->kind == 2)
+		hold_us_at(&hs->u, md->atm, 0);
+	hold_at(&hs->c, md->cd_tab, 0, 0, 0);
+}
+
 /* One DOPRI5 attempt from (t, y) with y' = f, integrating the first 'ny' components (a
  * constant); writes y1, f1 (at t + h, FSAL) and the dense coefficients; returns the
- * scaled error norm over h and v. */
-static inline __attribute__((always_inline)) double dopri5_try_n(struct model *md, const struct phase *p, double t,
+ * scaled error norm over h and v. The right-hand side flies the held segments 'hs' (the
+ * same numbers as hunting the tables). */
+static inline __attribute__((always_inline)) double dopri5_try_n(struct model *md, struct holds *hs,
+                                                                 const struct phase *p, double t,
                                                                  const double *y, const double *f, double h,
                                                                  const struct ap_flight_opts *o, double *y1,
                                                                  double *f1, struct aux *x1, struct seg *sg,
                                                                  const int ny, const int simple)
 {
+	struct hold *ha = hs->kind == 1 && !(p->exit_area > 0) ? &hs->a : NULL;
+	struct hold_us *hu = hs->kind == 2 && !(p->exit_area > 0) ? &hs->u : NULL;
 	double k[7][NY], yt[NY], err = 0;
 	int s, j, c;
 
@@ -247,7 +272,7 @@ static inline __attribute__((always_inline)) double dopri5_try_n(struct model *m
 				acc += DP_A[s][j] * k[j][c];
 			yt[c] = y[c] + h * acc;
 		}
-		rhs_k(md, p, t + DP_C[s] * h, yt, k[s], x1, NULL, simple);
+		rhs_core(md, ha, hu, &hs->c, p, t + DP_C[s] * h, yt, k[s], x1, NULL, simple);
 	}
 	memcpy(y1, yt, sizeof yt); /* stage 7 is at the 5th-order solution */
 	memcpy(f1, k[6], sizeof k[6]);
@@ -275,19 +300,19 @@ static inline __attribute__((always_inline)) double dopri5_try_n(struct model *m
 /* dopri5_try_n over every component with an exit area, else without the pressure loss
  * (0 throughout): the stage sums keep the paper's four lanes, which the compiler unrolls;
  * a constant piece also with the simple right-hand side. */
-static double dopri5_try(struct model *md, const struct phase *p, double t, const double *y, const double *f,
-                         double h, const struct ap_flight_opts *o, double *y1, double *f1, struct aux *x1,
-                         struct seg *sg, int losses)
+static double dopri5_try(struct model *md, struct holds *hs, const struct phase *p, double t, const double *y,
+                         const double *f, double h, const struct ap_flight_opts *o, double *y1, double *f1,
+                         struct aux *x1, struct seg *sg, int losses)
 {
 	if (!losses) /* h and v alone: the same arithmetic for them, to the bit */
 		return p->exit_area > 0 || p->slope != 0 || p->mcurve != 0
-		           ? dopri5_try_n(md, p, t, y, f, h, o, y1, f1, x1, sg, Y_LG, 0)
-		           : dopri5_try_n(md, p, t, y, f, h, o, y1, f1, x1, sg, Y_LG, 1);
+		           ? dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LG, 0)
+		           : dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LG, 1);
 	if (p->exit_area > 0)
-		return dopri5_try_n(md, p, t, y, f, h, o, y1, f1, x1, sg, NY, 0);
+		return dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, NY, 0);
 	if (p->slope == 0 && p->mcurve == 0)
-		return dopri5_try_n(md, p, t, y, f, h, o, y1, f1, x1, sg, Y_LP, 1);
-	return dopri5_try_n(md, p, t, y, f, h, o, y1, f1, x1, sg, Y_LP, 0);
+		return dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LP, 1);
+	return dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LP, 0);
 }
 
 /* Hairer's starting step for DOPRI5 from (t, y, f) in phase 'p'. */
@@ -342,6 +367,7 @@ struct extreme {
 
 struct drive {
 	struct model md;
+	struct holds hs;          /* dopri5's held table segments */
 	const struct phase *ph;
 	size_t n;                 /* stages */
 	const struct ap_vehicle *v;
@@ -1143,7 +1169,7 @@ static int take_step(struct drive *d, const struct phase *p, double *t, double *
 			hh = min2(*h, t_lim - *t);
 			if (t_lim - (*t + hh) < 1e-9 * hh) /* do not leave a sliver before the boundary */
 				hh = t_lim - *t;
-			err = dopri5_try(&d->md, p, *t, y, f, hh, d->o, y1, f1, x, s, d->full);
+			err = dopri5_try(&d->md, &d->hs, p, *t, y, f, hh, d->o, y1, f1, x, s, d->full);
 			if (!isfinite(err))
 				return -1;
 			/* 0.9 err^-0.2 within [0.2, 5]: 5 below err 1.9e-4, 0.2 above 1845 */
@@ -1746,6 +1772,8 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 	np = build_phases(v, ph, d.m_ign, d.peak);
 	d.md = (struct model){ atm, aero->cd, opts->drag ? 0.5 * v->ref_area : 0.0, opts->gravity != AP_GRAVITY_INVERSE_SQUARE,
 	                       opts->gravity == AP_GRAVITY_NONE ? 0.0 : AP_G0, 1, 0, 0, 0, NULL };
+	d.md.cd_tab = &d.md.cd;
+	holds_init(&d.hs, &d.md);
 	d.ph = ph, d.n = v->nstages, d.v = v, d.o = opts, d.r = r, d.trace = trace;
 	d.t_stop = t_stop;
 	d.budget = opts->max_steps ? opts->max_steps : AP_FLIGHT_MAX_STEPS;
