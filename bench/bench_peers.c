@@ -429,14 +429,20 @@ static void print_matrix(const struct ladder *L, int from, int n, const char *ti
 }
 
 /* The loosest tolerance of ladder 'l' from which its error never grows as the tolerance
- * tightens (each setting's |error| at most the looser one's), to the end of the ladder. */
-static double monotone_from(const struct ladder *l)
+ * tightens (each setting's |error| at most the looser one's), to the end of the ladder;
+ * comparing settings 'by' apart (1: every half decade, 2: every decade, from the last). */
+static double monotone_from_by(const struct ladder *l, int by)
 {
 	int i = l->n - 1;
 
-	while (i > 0 && fabs(l->s[i].err) <= fabs(l->s[i - 1].err))
-		i--;
+	while (i - by >= 0 && fabs(l->s[i].err) <= fabs(l->s[i - by].err))
+		i -= by;
 	return l->s[i].rtol;
+}
+
+static double monotone_from(const struct ladder *l)
+{
+	return monotone_from_by(l, 1);
 }
 
 static void summary(const struct ladder *L, int n, int have_gsl)
@@ -484,9 +490,9 @@ static void summary(const struct ladder *L, int n, int have_gsl)
 	}
 	for (j = 0; j < n; j++)
 		if (L[j].kind == K_APOGEE && L[j].s[0].method == AP_METHOD_DOPRI5)
-			printf("%s, %s: the error falls monotonically from rtol %.1e to %.1e\n", L[j].name,
-			       L[j].s[0].atol == L[j].s[0].rtol ? "atol = rtol" : "atol 1e-6", monotone_from(&L[j]),
-			       L[j].s[L[j].n - 1].rtol);
+			printf("%s, %s: the error falls monotonically from rtol %.1e to %.1e (by decades: from %.1e)\n",
+			       L[j].name, L[j].s[0].atol == L[j].s[0].rtol ? "atol = rtol" : "atol 1e-6", monotone_from(&L[j]),
+			       L[j].s[L[j].n - 1].rtol, monotone_from_by(&L[j], 2));
 }
 
 /* The converged apogee: apogee's RK4 at dt = 0.001 s; cross-checked against apogee's
@@ -617,8 +623,8 @@ static void bench_vehicle(const char *what, const struct ap_vehicle *v, const st
 	printf("  %s: reference %.3f m (rk4 dt 0.001 s; dopri5 rtol 1e-12: %+.1e m)\n", what, ref, ad - ref);
 	printf("    defaults (dopri5 rtol 1e-9, atol 1e-6, whole flight): error %+.2e m (within 1 m: %s)\n", a - ref,
 	       fabs(a - ref) <= 1 ? "yes" : "NO");
-	printf("    to the apogee, atol = rtol: the error falls monotonically from rtol %.1e to %.1e", monotone_from(&l),
-	       l.s[l.n - 1].rtol);
+	printf("    to the apogee, atol = rtol: the error falls monotonically from rtol %.1e to %.1e (by decades: from "
+	       "%.1e)", monotone_from(&l), l.s[l.n - 1].rtol, monotone_from_by(&l, 2));
 	for (k = 0; k < 2; k++) {
 		const struct setting *s = ladder_reach(&l, levels[k]);
 
