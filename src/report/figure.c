@@ -9,6 +9,7 @@
 #include <errno.h>
 #include <math.h>
 #include <png.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -148,9 +149,14 @@ void ap_figure_fonts_release(struct ap_figure_fonts *h)
 	}
 }
 
-const char *ap_writer_create_date(void)
+/* SOURCE_DATE_EPOCH as an ISO 8601 date, read once for the process: the report's writer
+ * threads all read the one string (a per-thread buffer handed from one thread to another
+ * was a race). */
+static char create_date[32];
+static pthread_once_t create_date_once = PTHREAD_ONCE_INIT;
+
+static void create_date_read(void)
 {
-	static _Thread_local char buf[32]; /* the report's writers run on several threads */
 	const char *env = getenv("SOURCE_DATE_EPOCH");
 	char *end;
 	long long v;
@@ -158,16 +164,20 @@ const char *ap_writer_create_date(void)
 	struct tm tm;
 
 	if (!env || !*env)
-		return "";
+		return;
 	errno = 0;
 	v = strtoll(env, &end, 10);
 	if (*end || errno || v < 0)
-		return "";
+		return;
 	t = (time_t)v;
-	if (!gmtime_r(&t, &tm))
-		return "";
-	strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
-	return buf;
+	if (gmtime_r(&t, &tm))
+		strftime(create_date, sizeof create_date, "%Y-%m-%dT%H:%M:%S", &tm);
+}
+
+const char *ap_writer_create_date(void)
+{
+	pthread_once(&create_date_once, create_date_read);
+	return create_date;
 }
 
 /* --- PNG through libpng ------------------------------------------------------------- */

@@ -64,7 +64,7 @@ struct ap_writer_meta {
 
 /* The creation date the writers put in PDF metadata: SOURCE_DATE_EPOCH as ISO 8601 when
  * it is set (and a valid number), otherwise "" (none), so reruns are byte-identical.
- * The string is the calling thread's own, valid until its next call. */
+ * Read once for the process (thread-safe); the string stays valid. */
 const char *ap_writer_create_date(void);
 
 /* Write 'f' as a PNG at 'scale' x its size in points, through libpng, with Title,
