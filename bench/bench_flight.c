@@ -13,7 +13,6 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "accuracy.h"
 #include "atmos.h"
 #include "campaign.h"
 #include "bench.h"
@@ -328,14 +327,20 @@ int main(int argc, char **argv)
 		       s.point[s.best].apogee / 1e3);
 		ap_sweep_free(&s);
 	}
-	{ /* issue 10: the 3-D sweep at step 0.1 with dopri5 at 1 m (ap_flight_tolerances_for, as --accuracy 1) */
-		struct ap_flight_opts od = o;
-		struct ap_accuracy acc;
+	{ /* issue 10: the 3-D sweep at step 0.1 with dopri5 at 1 m: rtol = atol = 1e-6, where the
+	   * default vehicle's apogee is within 1 m of the converged one and stays so at every
+	   * tighter tolerance (bench_peers' ladder); checked here against RK4 at dt 0.001 s */
+		struct ap_flight_opts od = o, ork = o;
+		struct ap_flight_result rr, rd;
 		double t1 = NAN;
 
-		if (ap_flight_tolerances_for(&v, &atm, &aero, &o, 1.0, &acc, &d) != AP_OK)
+		od.method = AP_METHOD_DOPRI5, od.rtol = od.atol = 1e-6;
+		ork.method = AP_METHOD_RK4, ork.dt = 0.001;
+		if (ap_flight_run(&v, &atm, &aero, &ork, &rr, NULL, &d) != AP_OK ||
+		    ap_flight_run(&v, &atm, &aero, &od, &rd, NULL, &d) != AP_OK)
 			bench_die("bench", &d);
-		od.method = AP_METHOD_DOPRI5, od.rtol = acc.rtol, od.atol = acc.atol;
+		printf("dopri5 at rtol = atol = 1e-6 on the default vehicle: apogee %+.3f m from RK4 at dt 0.001 s\n",
+		       rd.apogee - rr.apogee);
 		for (k = 0; k < 3; k++)
 			if (ap_range_parse(&ranges[k], "half:max:0.1", v.stage[k].mr_max, k + 1, &d) != AP_OK)
 				bench_die("bench", &d);

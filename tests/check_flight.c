@@ -1023,44 +1023,78 @@ START_TEST(test_pow_m02)
 }
 END_TEST
 
-/* ap_flight_tolerances_for: the tolerances it picks for 1 m and for 1 mm put the apogee
- * within that of an independent converged reference (RK4 at dt 0.001 s, the whole
- * flight), on the paper's vehicle and on the same vehicle with a 1000 kg payload (a
- * 3,365 km apogee, a longer coast); 1 mm needs a tighter rtol than 1 m. A target that is
- * not a positive distance is refused. */
+/* ap_flight_tolerances_for: the tolerances it picks put the apogee within the target of
+ * an independent converged reference (RK4 at dt 0.001 s, the whole flight): 1 m and 1 mm
+ * on the paper's vehicle and with a 1000 kg payload (a 3,365 km apogee, a longer coast);
+ * and the cases review found its first rule (stop where two neighbouring tolerances
+ * agree to half the target) getting wrong, where the error stays level over a decade:
+ * 0.1 m in uniform gravity and at half mass fractions, 1 m and 0.1 m on the vehicle with
+ * shaped thrust curves and back-pressure, 1 mm in the 1976 standard. A tighter target
+ * never gets a looser tolerance; a target that is not a positive distance is refused. */
 START_TEST(test_tolerances_for_accuracy)
 {
-	static const double targets[2] = { 1.0, 1e-3 };
+	static const struct {
+		const char *vehicle;
+		double payload;            /* kg, 0: the vehicle's */
+		const char *mr;            /* NULL: the vehicle's */
+		enum ap_gravity gravity;
+		int us1976;
+		double target[2];          /* m; 0: none */
+	} cases[] = {
+		{ "data/vehicles/pegasus-xl.ini", 0, NULL, AP_GRAVITY_INVERSE_SQUARE, 0, { 1.0, 1e-3 } },
+		{ "data/vehicles/pegasus-xl.ini", 1000, NULL, AP_GRAVITY_INVERSE_SQUARE, 0, { 1.0, 1e-3 } },
+		{ "data/vehicles/pegasus-xl.ini", 0, NULL, AP_GRAVITY_UNIFORM, 0, { 0.1, 0 } },
+		{ "data/vehicles/pegasus-xl.ini", 0, "half,half,half", AP_GRAVITY_INVERSE_SQUARE, 0, { 0.1, 0 } },
+		{ "data/vehicles/pegasus-xl-nozzles.ini", 0, NULL, AP_GRAVITY_INVERSE_SQUARE, 0, { 1.0, 0.1 } },
+		{ "data/vehicles/pegasus-xl.ini", 0, NULL, AP_GRAVITY_INVERSE_SQUARE, 1, { 1e-3, 0 } },
+	};
 	struct tu_model m;
+	struct ap_atmos us;
 	struct ap_flight_result ref, r;
 	struct ap_flight_opts o;
 	struct ap_accuracy a[2];
 	struct ap_diag d;
-	int vi, k;
+	size_t ci;
+	int k;
 
-	tu_model_load(&m, "data/vehicles/pegasus-xl.ini");
-	for (vi = 0; vi < 2; vi++) {
-		if (vi)
-			ck_assert_int_eq(ap_vehicle_set_payload(&m.v, 1000, &d), AP_OK);
+	ck_assert_msg(ap_atmos_load_us1976(&us, tu_path("data"), &d) == AP_OK, "%s", d.msg);
+	for (ci = 0; ci < sizeof cases / sizeof cases[0]; ci++) {
+		const struct ap_atmos *atm;
+
+		tu_model_load(&m, cases[ci].vehicle);
+		atm = cases[ci].us1976 ? &us : &m.atm;
+		if (cases[ci].payload > 0)
+			ck_assert_int_eq(ap_vehicle_set_payload(&m.v, cases[ci].payload, &d), AP_OK);
+		if (cases[ci].mr)
+			ck_assert_int_eq(ap_vehicle_set_mr_text(&m.v, cases[ci].mr, &d), AP_OK);
 		ap_flight_opts_default(&o);
 		o.method = AP_METHOD_RK4;
 		o.dt = 0.001;
-		ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &ref, NULL, &d), AP_OK);
-		for (k = 0; k < 2; k++) {
+		o.gravity = cases[ci].gravity;
+		ck_assert_int_eq(ap_flight_run(&m.v, atm, &m.aero, &o, &ref, NULL, &d), AP_OK);
+		for (k = 0; k < 2 && cases[ci].target[k] > 0; k++) {
 			ap_flight_opts_default(&o);
-			ck_assert_int_eq(ap_flight_tolerances_for(&m.v, &m.atm, &m.aero, &o, targets[k], &a[k], &d), AP_OK);
-			ck_assert(a[k].estimate <= 0.5 * targets[k] && a[k].flights >= 2);
+			o.gravity = cases[ci].gravity;
+			ck_assert_int_eq(ap_flight_tolerances_for(&m.v, atm, &m.aero, &o, cases[ci].target[k], &a[k], &d),
+			                 AP_OK);
+			ck_assert(a[k].estimate <= cases[ci].target[k] / AP_ACCURACY_MARGIN && a[k].flights >= 2);
 			o.method = AP_METHOD_DOPRI5;
 			o.rtol = a[k].rtol, o.atol = a[k].atol;
-			ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);
-			ck_assert_msg(fabs(r.apogee - ref.apogee) <= targets[k], "payload %g kg, %g m: rtol %g gives %g m off",
-			              m.v.payload, targets[k], a[k].rtol, r.apogee - ref.apogee);
+			ck_assert_int_eq(ap_flight_run(&m.v, atm, &m.aero, &o, &r, NULL, &d), AP_OK);
+			ck_assert_msg(fabs(r.apogee - ref.apogee) <= cases[ci].target[k], "case %zu, %g m: rtol %g gives %g m off",
+			              ci, cases[ci].target[k], a[k].rtol, r.apogee - ref.apogee);
 		}
-		ck_assert(a[1].rtol < a[0].rtol);
+		if (k == 2)
+			ck_assert(a[1].rtol <= a[0].rtol);
+		tu_model_free(&m);
 	}
+	ap_atmos_free(&us);
+	tu_model_load(&m, "data/vehicles/pegasus-xl.ini");
 	ap_flight_opts_default(&o);
 	ck_assert_int_eq(ap_flight_tolerances_for(&m.v, &m.atm, &m.aero, &o, 0, &a[0], &d), AP_EINVAL);
 	ck_assert_int_eq(ap_flight_tolerances_for(&m.v, &m.atm, &m.aero, &o, NAN, &a[0], &d), AP_EINVAL);
+	o.gravity = AP_GRAVITY_NONE; /* no apogee before the time cap */
+	ck_assert_int_eq(ap_flight_tolerances_for(&m.v, &m.atm, &m.aero, &o, 1, &a[0], &d), AP_EINVAL);
 	tu_model_free(&m);
 }
 END_TEST

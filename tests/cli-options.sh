@@ -48,9 +48,10 @@ expect 0 "" "$APOGEE" sweep --mr3 half:max:4 --accuracy 10 --json --quiet
 json_check "len(j['flights']) == 3"
 expect 2 "--accuracy picks dopri5's tolerances; euler steps at a fixed --dt" "$APOGEE" fly --accuracy 1 --method euler
 expect 2 "--accuracy and --rtol/--atol both set dopri5's tolerances" "$APOGEE" sweep --accuracy 1 --atol 1e-3
-expect 2 "--accuracy: 0 m must be a positive distance in metres" "$APOGEE" fly --accuracy 0
-expect 2 "--accuracy: 'm' is not a finite number" "$APOGEE" fly --accuracy m
-expect 1 "no tolerance puts the apogee within 1e-09 m" "$APOGEE" fly --accuracy 1e-9
+expect 2 "--accuracy: '0' is not a distance in metres (a positive number without a unit" "$APOGEE" fly --accuracy 0
+expect 2 "--accuracy: '1m' is not a distance in metres" "$APOGEE" fly --accuracy 1m
+expect 2 "no tolerance puts the apogee within 1e-09 m: the finest, rtol 1e-13 and 1e-14" "$APOGEE" fly --accuracy 1e-9
+expect 2 "the flight reaches no apogee before the 1000000 s cap (gravity: none)" "$APOGEE" fly --gravity none --accuracy 1
 expect 2 "the vehicle escapes" "$APOGEE" fly --accuracy 1 --payload 1
 
 # --- unit suffixes in any case; a bad one names the file, the line, the key and the valid keys

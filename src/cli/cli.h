@@ -146,7 +146,7 @@ int cli_model_load(struct cli_model *m, const struct cli_common *c);
 /* The help line of --accuracy (fly, sweep). */
 #define CLI_HELP_ACCURACY \
 	"  --accuracy M      fly dopri5 with tolerances that put the apogee within M metres\n" \
-	"                    (found by tightening rtol by tens until two flights agree to M/2;\n" \
+	"                    (found by tightening rtol by tens until two flights agree to M/10;\n" \
 	"                    not with --rtol or --atol, nor another --method)\n"
 
 /* Parse --accuracy M into c->accuracy; prints the error and returns -1 if bad. */

@@ -347,10 +347,9 @@ int cli_accuracy(struct cli_common *c, const char *arg)
 {
 	double x;
 
-	if (cli_number("--accuracy", arg, &x) != 0)
-		return -1;
-	if (!(x > 0)) {
-		cli_usage_error("--accuracy: %s m must be a positive distance in metres", arg);
+	if (ap_parse_double(arg, &x) != 0 || !(x > 0)) {
+		cli_usage_error("--accuracy: '%s' is not a distance in metres (a positive number without a unit: 1, "
+		                "0.001, 1e-3)", arg);
 		return -1;
 	}
 	c->accuracy = x;

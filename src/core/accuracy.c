@@ -25,6 +25,10 @@ static enum ap_status apogee_at(const struct ap_vehicle *v, const struct ap_atmo
 		return ap_diag_set(diag, AP_EINVAL, "the vehicle escapes (faster than the escape speed at %.0f km, "
 		                   "t = %.1f s): it has no apogee to aim at; give --rtol and --atol instead",
 		                   r.h_max / 1000, r.t_end);
+	if (r.end == AP_END_T_CAP) /* no gravity, say: the highest altitude is wherever the cap falls */
+		return ap_diag_set(diag, AP_EINVAL, "the flight reaches no apogee before the %.0f s cap (gravity: %s): "
+		                   "it has no apogee to aim at; give --t-max, or --rtol and --atol",
+		                   AP_FLIGHT_T_CAP, ap_gravity_name(o.gravity));
 	*apogee = isfinite(r.apogee) ? r.apogee : r.h_max;
 	return AP_OK;
 }
@@ -50,11 +54,12 @@ enum ap_status ap_flight_tolerances_for(const struct ap_vehicle *v, const struct
 			return st;
 		out->flights++;
 		diff = fabs(a - a10);
-		if (diff <= 0.5 * metres)
+		if (diff <= metres / AP_ACCURACY_MARGIN)
 			break;
 		if (rtol / 10 < 10 * AP_FLIGHT_RTOL_MIN * (1 - 1e-9))
-			return ap_diag_set(diag, AP_ESIM, "no tolerance puts the apogee within %g m: at rtol %g and %g "
-			                   "it still differs by %g m", metres, rtol, rtol / 10, diff);
+			return ap_diag_set(diag, AP_EINVAL, "no tolerance puts the apogee within %g m: the finest, rtol %g "
+			                   "and %g, still differ by %g m, about as fine as this flight resolves (ask for "
+			                   "%.1g m or more)", metres, rtol, rtol / 10, diff, diff * AP_ACCURACY_MARGIN);
 		rtol /= 10, a = a10;
 	}
 	out->rtol = out->atol = rtol;
