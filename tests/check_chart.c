@@ -6,6 +6,7 @@
  * writer's text, parsed as XML by Python. */
 #include <config.h>
 
+#include <limits.h>
 #include <math.h>
 #include <png.h>
 #include <stdlib.h>
@@ -872,6 +873,121 @@ START_TEST(test_svg_text)
 }
 END_TEST
 
+/* --- the occupancy grid's queries against brute force on random grids ---------------------- */
+
+static uint64_t rng_state = 0x9e3779b97f4a7c15u;
+
+static double rnd(void) /* xorshift64*, uniform in [0, 1) */
+{
+	rng_state ^= rng_state >> 12;
+	rng_state ^= rng_state << 25;
+	rng_state ^= rng_state >> 27;
+	return (double)((rng_state * 0x2545f4914f6cdd1du) >> 11) / 9007199254740992.0;
+}
+
+static int clip(double v, int hi) { return v < 0 ? 0 : v > hi ? hi : (int)v; }
+
+/* Occupied cells of 'mask' in [x0, x1] x [y0, y1], cell by cell, as chart.h defines them. */
+static unsigned brute_count(const unsigned char *mask, int w, int h, double left, double top, double x0, double y0,
+                            double x1, double y1)
+{
+	int i, j, i0 = clip(floor(x0 - left), w), i1 = clip(ceil(x1 - left), w);
+	int j0 = clip(floor(y0 - top), h), j1 = clip(ceil(y1 - top), h);
+	unsigned n = 0;
+
+	for (j = j0; j < j1; j++)
+		for (i = i0; i < i1; i++)
+			n += mask[(size_t)j * (size_t)w + (size_t)i] != 0;
+	return n;
+}
+
+/* The samples of a leader near data, one by one, as chart.h defines them. */
+static unsigned brute_leader(const unsigned char *mask, int w, int h, double left, double top, double x0, double y0,
+                             double x1, double y1)
+{
+	double len = hypot(x1 - x0, y1 - y0), t;
+	unsigned n = 0;
+
+	for (t = 2.5; t < len; t += 1) {
+		double x = x0 + (x1 - x0) * t / len, y = y0 + (y1 - y0) * t / len;
+
+		n += brute_count(mask, w, h, left, top, x - 1, y - 1, x + 1, y + 1) != 0;
+	}
+	return n;
+}
+
+/* A random mask like a chart's: scattered cells and a few strokes of random width. */
+static void random_mask(unsigned char *mask, int w, int h, double density, int strokes)
+{
+	int i, k;
+
+	for (i = 0; i < w * h; i++)
+		mask[i] = rnd() < density ? (unsigned char)(1 + rnd() * 254) : 0;
+	for (k = 0; k < strokes; k++) {
+		double x = rnd() * w, y = rnd() * h, a = rnd() * 2 * M_PI, r = 0.5 + rnd() * 2;
+		int step, n = (int)(rnd() * 3 * (w + h));
+
+		for (step = 0; step < n; step++, x += cos(a), y += sin(a), a += (rnd() - 0.5) * 0.3) {
+			int cx, cy;
+
+			for (cy = (int)(y - r); cy <= (int)(y + r); cy++)
+				for (cx = (int)(x - r); cx <= (int)(x + r); cx++)
+					if (cx >= 0 && cy >= 0 && cx < w && cy < h)
+						mask[cy * w + cx] = 255;
+		}
+	}
+}
+
+/* A coordinate for a query: anywhere around the grid, sometimes on a cell's edge. */
+static double coord(double origin, int size)
+{
+	double v = origin - 20 + rnd() * (size + 40);
+
+	return rnd() < 0.2 ? floor(v) : rnd() < 0.1 ? floor(v) + 0.5 : v;
+}
+
+START_TEST(test_grid_queries)
+{
+	static const double density[] = { 0, 0.0005, 0.01, 0.2, 0.9 };
+	unsigned char *mask;
+	int round, q;
+
+	mask = malloc(300 * 200 + 64);
+	ck_assert_ptr_nonnull(mask);
+	for (round = 0; round < 60; round++) {
+		int w = 1 + (int)(rnd() * 299), h = 1 + (int)(rnd() * 199);
+		double left = rnd() < 0.5 ? floor(rnd() * 100) : rnd() * 100, top = rnd() * 60;
+		struct ap_chart_grid g;
+
+		random_mask(mask, w, h, density[round % 5], (int)(rnd() * 4));
+		ck_assert_int_eq(ap_chart_grid_init(&g, mask, w, w, h, left, top), 0);
+		for (q = 0; q < 400; q++) {
+			double x0 = coord(left, w), y0 = coord(top, h), x1 = coord(left, w), y1 = coord(top, h);
+			unsigned want = brute_leader(mask, w, h, left, top, x0, y0, x1, y1), cap, got;
+
+			if (q % 4 == 0) { /* short leaders too, where sample counting starts */
+				x1 = x0 + (rnd() - 0.5) * 12;
+				y1 = y0 + (rnd() - 0.5) * 12;
+				want = brute_leader(mask, w, h, left, top, x0, y0, x1, y1);
+			}
+			ck_assert_uint_eq(ap_chart_grid_count(&g, fmin(x0, x1), fmin(y0, y1), fmax(x0, x1), fmax(y0, y1)),
+			                  brute_count(mask, w, h, left, top, fmin(x0, x1), fmin(y0, y1), fmax(x0, x1),
+			                              fmax(y0, y1)));
+			ck_assert_uint_eq(ap_chart_grid_leader(&g, x0, y0, x1, y1, UINT_MAX), want);
+			cap = (unsigned)(rnd() * 8);
+			got = ap_chart_grid_leader(&g, x0, y0, x1, y1, cap);
+			if (want < cap)
+				ck_assert_uint_eq(got, want);
+			else
+				ck_assert_uint_ge(got, cap);
+		}
+		ap_chart_grid_free(&g);
+	}
+	ap_chart_grid_free(NULL);
+	free(mask);
+}
+END_TEST
+
 static Suite *chart_suite(void)
 {
 	Suite *s = suite_create("chart");
@@ -892,6 +1008,7 @@ static Suite *chart_suite(void)
 	tcase_add_test(core, test_text_minus_and_utf8);
 	tcase_add_test(core, test_tick_labels_apart);
 	tcase_add_test(core, test_svg_text);
+	tcase_add_test(core, test_grid_queries);
 	tcase_add_test(limits, test_no_data);
 	tcase_add_test(limits, test_nan_and_log);
 	suite_add_tcase(s, core);

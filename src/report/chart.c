@@ -7,6 +7,7 @@
 
 #include "chart.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -273,8 +274,7 @@ struct draw {
 	const struct ap_chart_style *style;
 	double size;                /* the current font */
 	int bold;
-	unsigned *sat;              /* the occupancy grid's summed-area table, or NULL */
-	int gw, gh;                 /* its cells: one per user unit over the plot area */
+	struct ap_chart_grid grid;  /* the occupancy grid: one cell per user unit over the plot */
 	int soft;                   /* the fallback search: covering data costs, not forbids */
 };
 
@@ -547,21 +547,19 @@ static void draw_marker_shape(cairo_t *cr, const struct draw *d, const struct ap
 
 /* Rasterise the series and marker shapes into an A8 mask over the plot area and keep its
  * summed-area table, so that how much data a rectangle covers is four look-ups. On
- * failure the grid stays NULL and labels are placed as if the plot were empty. */
+ * failure the grid stays empty and labels are placed as if the plot were empty. */
 static void grid_build(struct draw *d)
 {
 	const struct ap_chart_layout *l = d->l;
+	int gw = (int)ceil(l->right - l->left), gh = (int)ceil(l->bottom - l->top);
 	cairo_surface_t *s;
 	cairo_t *g;
-	const unsigned char *px;
-	int stride, i, j;
-	size_t k, row;
+	size_t k;
 
-	d->gw = (int)ceil(l->right - l->left);
-	d->gh = (int)ceil(l->bottom - l->top);
-	if (d->gw <= 0 || d->gh <= 0 || d->gw > 20000 || d->gh > 20000)
+	d->grid = (struct ap_chart_grid){ NULL, gw, gh, l->left, l->top };
+	if (gw <= 0 || gh <= 0 || gw > 20000 || gh > 20000)
 		return;
-	s = cairo_image_surface_create(CAIRO_FORMAT_A8, d->gw, d->gh);
+	s = cairo_image_surface_create(CAIRO_FORMAT_A8, gw, gh);
 	g = cairo_create(s);
 	cairo_translate(g, -l->left, -l->top);
 	for (k = 0; k < d->c->nseries; k++)
@@ -570,40 +568,122 @@ static void grid_build(struct draw *d)
 		draw_marker_shape(g, d, &d->c->marker[k], 1);
 	cairo_destroy(g);
 	cairo_surface_flush(s);
-	row = (size_t)d->gw + 1;
-	if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS && (d->sat = calloc(row * ((size_t)d->gh + 1), sizeof *d->sat))) {
-		px = cairo_image_surface_get_data(s);
-		stride = cairo_image_surface_get_stride(s);
-		for (j = 0; j < d->gh; j++) {
-			unsigned run = 0;
+	if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS)
+		ap_chart_grid_init(&d->grid, cairo_image_surface_get_data(s), cairo_image_surface_get_stride(s), gw, gh,
+		                   l->left, l->top);
+	cairo_surface_destroy(s);
+}
 
-			for (i = 0; i < d->gw; i++) {
-				run += px[(size_t)j * (size_t)stride + (size_t)i] != 0;
-				d->sat[(size_t)(j + 1) * row + (size_t)i + 1] = d->sat[(size_t)j * row + (size_t)i + 1] + run;
-			}
+/* --- the occupancy grid ------------------------------------------------------------------------ */
+
+int ap_chart_grid_init(struct ap_chart_grid *g, const unsigned char *mask, int stride, int w, int h, double left,
+                       double top)
+{
+	size_t row = (size_t)w + 1;
+	int i, j;
+
+	*g = (struct ap_chart_grid){ NULL, w, h, left, top };
+	if (w <= 0 || h <= 0 || !(g->sat = calloc(row * ((size_t)h + 1), sizeof *g->sat)))
+		return -1;
+	for (j = 0; j < h; j++) {
+		const unsigned char *p = mask + (size_t)j * (size_t)stride;
+		const unsigned *above = g->sat + (size_t)j * row + 1;
+		unsigned *out = g->sat + (size_t)(j + 1) * row + 1;
+		unsigned run = 0;
+
+		for (i = 0; i < w; i++) {
+			run += p[i] != 0;
+			out[i] = above[i] + run;
 		}
 	}
-	cairo_surface_destroy(s);
+	return 0;
+}
+
+void ap_chart_grid_free(struct ap_chart_grid *g)
+{
+	if (!g)
+		return;
+	free(g->sat);
+	g->sat = NULL;
 }
 
 static int clampi(double v, int hi) { return v < 0 ? 0 : v > hi ? hi : (int)v; }
 
-/* Occupied cells in the rectangle [x0, x1] x [y0, y1] (user units, clipped to the plot). */
-static unsigned grid_count(const struct draw *d, double x0, double y0, double x1, double y1)
+unsigned ap_chart_grid_count(const struct ap_chart_grid *g, double x0, double y0, double x1, double y1)
 {
-	size_t row = (size_t)d->gw + 1;
+	size_t row = (size_t)g->w + 1;
 	int i0, i1, j0, j1;
 
-	if (!d->sat)
+	if (!g->sat)
 		return 0;
-	i0 = clampi(floor(x0 - d->l->left), d->gw);
-	i1 = clampi(ceil(x1 - d->l->left), d->gw);
-	j0 = clampi(floor(y0 - d->l->top), d->gh);
-	j1 = clampi(ceil(y1 - d->l->top), d->gh);
+	i0 = clampi(floor(x0 - g->left), g->w);
+	i1 = clampi(ceil(x1 - g->left), g->w);
+	j0 = clampi(floor(y0 - g->top), g->h);
+	j1 = clampi(ceil(y1 - g->top), g->h);
 	if (i1 <= i0 || j1 <= j0)
 		return 0;
-	return d->sat[(size_t)j1 * row + (size_t)i1] - d->sat[(size_t)j0 * row + (size_t)i1] -
-	       d->sat[(size_t)j1 * row + (size_t)i0] + d->sat[(size_t)j0 * row + (size_t)i0];
+	return g->sat[(size_t)j1 * row + (size_t)i1] - g->sat[(size_t)j0 * row + (size_t)i1] -
+	       g->sat[(size_t)j1 * row + (size_t)i0] + g->sat[(size_t)j0 * row + (size_t)i0];
+}
+
+/* A leader line's samples: sample k is 2.5 + k units from (x0, y0) towards (x1, y1). */
+struct leader {
+	double x0, y0, dx, dy, len;
+};
+
+static void leader_at(const struct leader *s, unsigned k, double *x, double *y)
+{
+	double t = 2.5 + k;
+
+	*x = s->x0 + s->dx * t / s->len;
+	*y = s->y0 + s->dy * t / s->len;
+}
+
+/* Samples a..b-1 of 's' that have data within a unit, counted up to 'cap'. Each step of
+ * a sample's position is a rounded monotone operation, so the samples between a and b-1
+ * lie between theirs and the box spanning those two, grown by a unit, holds every
+ * sample's unit box: when it is empty, no sample there is near data (one query instead
+ * of one per sample; a long leader through empty space costs a few dozen look-ups). */
+static unsigned leader_span(const struct ap_chart_grid *g, const struct leader *s, unsigned a, unsigned b,
+                            unsigned cap)
+{
+	double xa, ya, xb, yb;
+	unsigned n = 0, m;
+
+	if (b - a <= 4) {
+		for (; a < b && n < cap; a++) {
+			leader_at(s, a, &xa, &ya);
+			n += ap_chart_grid_count(g, xa - 1, ya - 1, xa + 1, ya + 1) != 0;
+		}
+		return n;
+	}
+	leader_at(s, a, &xa, &ya);
+	leader_at(s, b - 1, &xb, &yb);
+	if (ap_chart_grid_count(g, fmin(xa, xb) - 1, fmin(ya, yb) - 1, fmax(xa, xb) + 1, fmax(ya, yb) + 1) == 0)
+		return 0;
+	m = a + (b - a) / 2;
+	n = leader_span(g, s, a, m, cap);
+	return n >= cap ? n : n + leader_span(g, s, m, b, cap - n);
+}
+
+unsigned ap_chart_grid_leader(const struct ap_chart_grid *g, double x0, double y0, double x1, double y1,
+                              unsigned cap)
+{
+	struct leader s = { x0, y0, x1 - x0, y1 - y0, hypot(x1 - x0, y1 - y0) };
+	double k;
+
+	if (!g->sat || cap == 0 || !(s.len > 2.5))
+		return 0;
+	/* the samples are at t = 2.5, 3.5, ... < len; len - 2.5 is exact (both are multiples
+	 * of len's last place) and the loops only guard the count against a rounding slip */
+	k = ceil(s.len - 2.5);
+	if (!(k < 4e9))
+		k = 4e9;
+	while (k > 0 && !(2.5 + (k - 1) < s.len))
+		k--;
+	while (k < 4e9 && 2.5 + k < s.len)
+		k++;
+	return leader_span(g, &s, 0, (unsigned)k, cap);
 }
 
 /* --- placing labels in free space ------------------------------------------------------------ */
@@ -630,26 +710,27 @@ static int box_ok(const struct draw *d, double x, double y, double w, double h, 
 		if (x < b->x + b->w + APART && b->x < x + w + APART && y < b->y + b->h + APART && b->y < y + h + APART)
 			return 0;
 	}
-	n = grid_count(d, x - CLEAR, y - CLEAR, x + w + CLEAR, y + h + CLEAR);
+	n = ap_chart_grid_count(&d->grid, x - CLEAR, y - CLEAR, x + w + CLEAR, y + h + CLEAR);
 	if (n && !d->soft)
 		return 0;
 	*cost += 4.0 * n;
 	return 1;
 }
 
-/* Places a leader line from (x0, y0) to (x1, y1) passes within a unit of data, sampled
- * every unit from 2.5 units past its start (which touches what it labels). */
-static unsigned leader_crossings(const struct draw *d, double x0, double y0, double x1, double y1)
+/* The least number of leader crossings that makes 'cost' no better than 'best': the
+ * search need not count past it. */
+static unsigned crossings_cap(double cost, double best)
 {
-	double len = hypot(x1 - x0, y1 - y0), t;
-	unsigned n = 0;
+	double n;
 
-	for (t = 2.5; t < len; t += 1) {
-		double x = x0 + (x1 - x0) * t / len, y = y0 + (y1 - y0) * t / len;
-
-		n += grid_count(d, x - 1, y - 1, x + 1, y + 1) != 0;
-	}
-	return n;
+	if (!isfinite(best) || !((best - cost) / 4 < 4e9))
+		return UINT_MAX;
+	n = fmax(0, floor((best - cost) / 4));
+	while (n > 0 && cost + 4.0 * (n - 1) >= best)
+		n--;
+	while (cost + 4.0 * n < best)
+		n++;
+	return (unsigned)n;
 }
 
 /* Try a box at (x, y) for 'cost'; 'lead' draws a leader from (ax, ay) to the box. */
@@ -662,8 +743,15 @@ static void try_box(const struct draw *d, struct cand *best, double x, double y,
 		return;
 	ex = fmax(x, fmin(ax, x + w));
 	ey = fmax(y, fmin(ay, y + h));
-	if (lead) /* a leader may pass behind data, at a price: it is drawn under it */
-		cost += 4.0 * leader_crossings(d, ax, ay, ex, ey);
+	if (lead) { /* a leader may pass behind data, at a price: it is drawn under it */
+		/* the places it passes within a unit of data, sampled every unit from 2.5 units
+		 * past its start (which touches what it labels), counted while they matter */
+		unsigned cap = crossings_cap(cost, best->cost), n = ap_chart_grid_leader(&d->grid, ax, ay, ex, ey, cap);
+
+		if (n >= cap)
+			return;
+		cost += 4.0 * n;
+	}
 	if (cost >= best->cost)
 		return;
 	*best = (struct cand){ cost, x, y, w, h, rotated, lead, ax, ay, ex, ey };
@@ -1017,8 +1105,7 @@ static void draw_plot(struct draw *d)
 	for (i = 0; i < c->nmarkers; i++)
 		if (lab[i].placed)
 			draw_label(d, &lab[i]);
-	free(d->sat);
-	d->sat = NULL;
+	ap_chart_grid_free(&d->grid);
 }
 
 void ap_chart_draw_styled(cairo_t *cr, const struct ap_chart *c, double x, double y, double w, double h,
@@ -1028,7 +1115,7 @@ void ap_chart_draw_styled(cairo_t *cr, const struct ap_chart *c, double x, doubl
 	struct draw d;
 
 	memset(&l, 0, sizeof l);
-	d = (struct draw){ cr, c, &l, style && style->dark ? &dark_theme : &light_theme, style, 0, 0, NULL, 0, 0, 0 };
+	d = (struct draw){ cr, c, &l, style && style->dark ? &dark_theme : &light_theme, style, 0, 0, { NULL, 0, 0, 0, 0 }, 0 };
 	cairo_save(cr);
 	l.empty = axis_ticks(c, 0, &l.xt) != 0 || axis_ticks(c, 1, &l.yt) != 0;
 	l.left = x + PAD + LABEL_SIZE + 10 + (l.empty ? 20 : ylabel_width(&d, &l.yt));

@@ -150,4 +150,32 @@ void ap_chart_draw_styled(cairo_t *cr, const struct ap_chart *c, double x, doubl
 double ap_chart_px(const struct ap_chart_layout *l, double x);
 double ap_chart_py(const struct ap_chart_layout *l, double y);
 
+/* The occupancy grid labels are placed against (public for its tests): w x h cells of one
+ * user unit, cell (0, 0) at (left, top), kept as a summed-area table of (w + 1) x (h + 1)
+ * counts so that a rectangle's occupied cells are four look-ups. */
+struct ap_chart_grid {
+	unsigned *sat;              /* owned; NULL: an empty grid (every count is 0) */
+	int w, h;
+	double left, top;           /* user units */
+};
+
+/* Build 'g' from a w x h 'mask' (a byte per cell, nonzero: occupied; 'stride' bytes a row).
+ * Returns 0, or -1 (with g->sat NULL) when w or h is not positive or memory runs out.
+ * ap_chart_grid_free(g) releases it; a NULL 'g' is fine. */
+int ap_chart_grid_init(struct ap_chart_grid *g, const unsigned char *mask, int stride, int w, int h, double left,
+                       double top);
+void ap_chart_grid_free(struct ap_chart_grid *g);
+
+/* Occupied cells in the rectangle [x0, x1] x [y0, y1] in user units: the cells from
+ * floor(x0 - left) to ceil(x1 - left) (exclusive) and the same for y, clipped to the grid. */
+unsigned ap_chart_grid_count(const struct ap_chart_grid *g, double x0, double y0, double x1, double y1);
+
+/* How many samples of the segment from (x0, y0) to (x1, y1) lie near data: the samples
+ * are at distances t = 2.5, 3.5, ... < its length from (x0, y0), at
+ * x0 + (x1 - x0) * t / length (and the same for y), and one is near data when
+ * ap_chart_grid_count() of the box 1 unit around it is not 0. The count stops at 'cap':
+ * the result is exact below 'cap' and only known to be >= 'cap' otherwise. */
+unsigned ap_chart_grid_leader(const struct ap_chart_grid *g, double x0, double y0, double x1, double y1,
+                              unsigned cap);
+
 #endif
