@@ -275,6 +275,10 @@ struct draw {
 	double size;                /* the current font */
 	int bold;
 	struct ap_chart_grid grid;  /* the occupancy grid: one cell per user unit over the plot */
+	struct memo {               /* the last leader counted: neighbouring candidates share it */
+		double x0, y0, x1, y1;
+		unsigned n, cap;        /* its count, exact below 'cap' */
+	} memo;
 	int soft;                   /* the fallback search: covering data costs, not forbids */
 };
 
@@ -670,6 +674,7 @@ unsigned ap_chart_grid_leader(const struct ap_chart_grid *g, double x0, double y
                               unsigned cap)
 {
 	struct leader s = { x0, y0, x1 - x0, y1 - y0, hypot(x1 - x0, y1 - y0) };
+	unsigned head, n;
 	double k;
 
 	if (!g->sat || cap == 0 || !(s.len > 2.5))
@@ -683,7 +688,11 @@ unsigned ap_chart_grid_leader(const struct ap_chart_grid *g, double x0, double y
 		k--;
 	while (k < 4e9 && 2.5 + k < s.len)
 		k++;
-	return leader_span(g, &s, 0, (unsigned)k, cap);
+	/* a leader mostly meets data, if at all, within a few units of what it labels (a
+	 * curve through a marked point): those samples one by one, then the rest by halves */
+	head = k < 8 ? (unsigned)k : 8;
+	n = leader_span(g, &s, 0, head, cap);
+	return n >= cap ? n : n + leader_span(g, &s, head, (unsigned)k, cap - n);
 }
 
 /* --- placing labels in free space ------------------------------------------------------------ */
@@ -696,7 +705,7 @@ struct cand {
 
 /* Whether a box may go at (x, y): inside the plot, apart from the boxes placed so far and
  * clear of the data (in the soft search, data it covers adds to '*cost'). */
-static int box_ok(const struct draw *d, double x, double y, double w, double h, double *cost)
+static int box_ok(struct draw *d, double x, double y, double w, double h, double *cost)
 {
 	const struct ap_chart_layout *l = d->l;
 	unsigned n;
@@ -733,8 +742,19 @@ static unsigned crossings_cap(double cost, double best)
 	return (unsigned)n;
 }
 
+/* ap_chart_grid_leader(), remembered: the boxes of a row that span what they label share
+ * their leader, and a count known to reach a larger cap reaches 'cap' too. */
+static unsigned leader_count(struct draw *d, double x0, double y0, double x1, double y1, unsigned cap)
+{
+	struct memo *m = &d->memo;
+
+	if (x0 != m->x0 || y0 != m->y0 || x1 != m->x1 || y1 != m->y1 || (m->n >= m->cap && m->cap < cap))
+		*m = (struct memo){ x0, y0, x1, y1, ap_chart_grid_leader(&d->grid, x0, y0, x1, y1, cap), cap };
+	return m->n;
+}
+
 /* Try a box at (x, y) for 'cost'; 'lead' draws a leader from (ax, ay) to the box. */
-static void try_box(const struct draw *d, struct cand *best, double x, double y, double w, double h, int rotated,
+static void try_box(struct draw *d, struct cand *best, double x, double y, double w, double h, int rotated,
                     double cost, int lead, double ax, double ay)
 {
 	double ex, ey;
@@ -746,7 +766,7 @@ static void try_box(const struct draw *d, struct cand *best, double x, double y,
 	if (lead) { /* a leader may pass behind data, at a price: it is drawn under it */
 		/* the places it passes within a unit of data, sampled every unit from 2.5 units
 		 * past its start (which touches what it labels), counted while they matter */
-		unsigned cap = crossings_cap(cost, best->cost), n = ap_chart_grid_leader(&d->grid, ax, ay, ex, ey, cap);
+		unsigned cap = crossings_cap(cost, best->cost), n = leader_count(d, ax, ay, ex, ey, cap);
 
 		if (n >= cap)
 			return;
@@ -761,18 +781,28 @@ static void try_box(const struct draw *d, struct cand *best, double x, double y,
  * labels: the point (ax, ay), the vertical line x = ax (kind 1), the horizontal line
  * y = ay (kind 2), or for a legend (kind 3) the box's corner nearest (ax, ay). Beyond
  * 'lead' units away it gets a leader line. */
-static void scan(const struct draw *d, struct cand *best, double w, double h, int rotated, int kind, double ax,
+static void scan(struct draw *d, struct cand *best, double w, double h, int rotated, int kind, double ax,
                  double ay, double base, double lead)
 {
 	const struct ap_chart_layout *l = d->l;
 	double x, y, H = l->bottom - l->top, W = l->right - l->left;
+	int right = ax >= (l->left + l->right) / 2, below = ay >= (l->top + l->bottom) / 2;
 
-	for (y = l->top + INSET; y + h <= l->bottom - INSET; y += SCAN)
+	for (y = l->top + INSET; y + h <= l->bottom - INSET; y += SCAN) {
+		double dy = y > ay ? y - ay : ay > y + h ? ay - y - h : 0;
+		double cy = fabs((below ? y + h : y) - ay); /* kind 3 */
+
+		/* a row whose every cost is already too high: the cost below is a bound from
+		 * below, taken with the same rounded operations (hypot(a, b) >= |a|, |b|) */
+		if ((kind == 0 || kind == 2 ? base + dy : kind == 1 ? base + 10 * (y - l->top) / H : base + cy) >=
+		    best->cost)
+			continue;
 		for (x = l->left + INSET; x + w <= l->right - INSET; x += SCAN) {
 			double dx = x > ax ? x - ax : ax > x + w ? ax - x - w : 0;
-			double dy = y > ay ? y - ay : ay > y + h ? ay - y - h : 0;
 			double dist, cost, lx = ax, ly = ay;
 
+			if (kind == 0 && base + fmax(dx, dy) >= best->cost)
+				continue; /* before its hypot */
 			if (kind == 1) { /* along the line: a little for the height, from the top */
 				dist = dx;
 				ly = fmax(y, fmin(y + h / 2, y + h));
@@ -782,8 +812,11 @@ static void scan(const struct draw *d, struct cand *best, double w, double h, in
 				lx = x + w / 2;
 				cost = base + dist + 10 * (l->right - x - w) / W;
 			} else if (kind == 3) {
-				dist = hypot((ax < (l->left + l->right) / 2 ? x : x + w) - ax,
-				             (ay < (l->top + l->bottom) / 2 ? y : y + h) - ay);
+				double cx = (right ? x + w : x) - ax;
+
+				if (base + fmax(fabs(cx), cy) >= best->cost)
+					continue;
+				dist = hypot(cx, (below ? y + h : y) - ay);
 				cost = base + dist;
 			} else {
 				dist = hypot(dx, dy);
@@ -799,10 +832,11 @@ static void scan(const struct draw *d, struct cand *best, double w, double h, in
 			}
 			try_box(d, best, x, y, w, h, rotated, cost, dist > lead, lx, ly);
 		}
+	}
 }
 
 /* The candidates for the label of a marked point: beside it first, then anywhere. */
-static void place_point(const struct draw *d, struct cand *best, double px, double py, double w, double h)
+static void place_point(struct draw *d, struct cand *best, double px, double py, double w, double h)
 {
 	const double r = POINT_R + CLEAR + 2, q = r * 0.75;
 	const struct { double x, y; } at[] = {
@@ -817,7 +851,7 @@ static void place_point(const struct draw *d, struct cand *best, double px, doub
 }
 
 /* Along a vertical line: beside it, level or running upwards, nearest the top first. */
-static void place_vline(const struct draw *d, struct cand *best, double px, double w, double h)
+static void place_vline(struct draw *d, struct cand *best, double px, double w, double h)
 {
 	const struct ap_chart_layout *l = d->l;
 	const double gap = 0.6 + CLEAR + 1, H = l->bottom - l->top;
@@ -836,7 +870,7 @@ static void place_vline(const struct draw *d, struct cand *best, double px, doub
 }
 
 /* Along a horizontal line: above it, then below, nearest the right end first. */
-static void place_hline(const struct draw *d, struct cand *best, double py, double w, double h)
+static void place_hline(struct draw *d, struct cand *best, double py, double w, double h)
 {
 	const struct ap_chart_layout *l = d->l;
 	const double gap = 0.6 + CLEAR + 1, W = l->right - l->left;
@@ -1115,7 +1149,7 @@ void ap_chart_draw_styled(cairo_t *cr, const struct ap_chart *c, double x, doubl
 	struct draw d;
 
 	memset(&l, 0, sizeof l);
-	d = (struct draw){ cr, c, &l, style && style->dark ? &dark_theme : &light_theme, style, 0, 0, { NULL, 0, 0, 0, 0 }, 0 };
+	d = (struct draw){ cr, c, &l, style && style->dark ? &dark_theme : &light_theme, style, 0, 0, { NULL, 0, 0, 0, 0 }, { NAN, NAN, NAN, NAN, 0, 0 }, 0 };
 	cairo_save(cr);
 	l.empty = axis_ticks(c, 0, &l.xt) != 0 || axis_ticks(c, 1, &l.yt) != 0;
 	l.left = x + PAD + LABEL_SIZE + 10 + (l.empty ? 20 : ylabel_width(&d, &l.yt));
