@@ -3,7 +3,8 @@
  * that cover no drawn data and no other label; axis ranges that fit their data; text in
  * WCAG AA contrast, with minus signs and UTF-8 whole; the PNG writer read back through
  * libpng's reader (size, colour type, text chunks, byte-identical reruns); and the SVG
- * writer's text, parsed as XML by Python. */
+ * writer's text, parsed as XML by Python; and the occupancy grid's box and leader
+ * queries against cell-by-cell counts on random grids. */
 #include <config.h>
 
 #include <limits.h>
@@ -888,8 +889,8 @@ static double rnd(void) /* xorshift64*, uniform in [0, 1) */
 static int clip(double v, int hi) { return v < 0 ? 0 : v > hi ? hi : (int)v; }
 
 /* Occupied cells of 'mask' in [x0, x1] x [y0, y1], cell by cell, as chart.h defines them. */
-static unsigned brute_count(const unsigned char *mask, int w, int h, double left, double top, double x0, double y0,
-                            double x1, double y1)
+static unsigned brute_count(const unsigned char *mask, int w, int h, int stride, double left, double top,
+                            double x0, double y0, double x1, double y1)
 {
 	int i, j, i0 = clip(floor(x0 - left), w), i1 = clip(ceil(x1 - left), w);
 	int j0 = clip(floor(y0 - top), h), j1 = clip(ceil(y1 - top), h);
@@ -897,13 +898,13 @@ static unsigned brute_count(const unsigned char *mask, int w, int h, double left
 
 	for (j = j0; j < j1; j++)
 		for (i = i0; i < i1; i++)
-			n += mask[(size_t)j * (size_t)w + (size_t)i] != 0;
+			n += mask[(size_t)j * (size_t)stride + (size_t)i] != 0;
 	return n;
 }
 
 /* The samples of a leader near data, one by one, as chart.h defines them. */
-static unsigned brute_leader(const unsigned char *mask, int w, int h, double left, double top, double x0, double y0,
-                             double x1, double y1)
+static unsigned brute_leader(const unsigned char *mask, int w, int h, int stride, double left, double top,
+                             double x0, double y0, double x1, double y1)
 {
 	double len = hypot(x1 - x0, y1 - y0), t;
 	unsigned n = 0;
@@ -911,18 +912,19 @@ static unsigned brute_leader(const unsigned char *mask, int w, int h, double lef
 	for (t = 2.5; t < len; t += 1) {
 		double x = x0 + (x1 - x0) * t / len, y = y0 + (y1 - y0) * t / len;
 
-		n += brute_count(mask, w, h, left, top, x - 1, y - 1, x + 1, y + 1) != 0;
+		n += brute_count(mask, w, h, stride, left, top, x - 1, y - 1, x + 1, y + 1) != 0;
 	}
 	return n;
 }
 
-/* A random mask like a chart's: scattered cells and a few strokes of random width. */
-static void random_mask(unsigned char *mask, int w, int h, double density, int strokes)
+/* A random mask like a chart's: scattered cells and a few strokes of random width; the
+ * bytes past each row's end are set, and must not count. */
+static void random_mask(unsigned char *mask, int w, int h, int stride, double density, int strokes)
 {
 	int i, k;
 
-	for (i = 0; i < w * h; i++)
-		mask[i] = rnd() < density ? (unsigned char)(1 + rnd() * 254) : 0;
+	for (i = 0; i < stride * h; i++)
+		mask[i] = i % stride >= w ? 255 : rnd() < density ? (unsigned char)(1 + rnd() * 254) : 0;
 	for (k = 0; k < strokes; k++) {
 		double x = rnd() * w, y = rnd() * h, a = rnd() * 2 * M_PI, r = 0.5 + rnd() * 2;
 		int step, n = (int)(rnd() * 3 * (w + h));
@@ -933,7 +935,7 @@ static void random_mask(unsigned char *mask, int w, int h, double density, int s
 			for (cy = (int)(y - r); cy <= (int)(y + r); cy++)
 				for (cx = (int)(x - r); cx <= (int)(x + r); cx++)
 					if (cx >= 0 && cy >= 0 && cx < w && cy < h)
-						mask[cy * w + cx] = 255;
+						mask[cy * stride + cx] = 255;
 		}
 	}
 }
@@ -952,26 +954,26 @@ START_TEST(test_grid_queries)
 	unsigned char *mask;
 	int round, q;
 
-	mask = malloc(300 * 200 + 64);
+	mask = malloc(308 * 200);
 	ck_assert_ptr_nonnull(mask);
 	for (round = 0; round < 60; round++) {
-		int w = 1 + (int)(rnd() * 299), h = 1 + (int)(rnd() * 199);
+		int w = 1 + (int)(rnd() * 299), h = 1 + (int)(rnd() * 199), stride = w + 4 * (round % 3);
 		double left = rnd() < 0.5 ? floor(rnd() * 100) : rnd() * 100, top = rnd() * 60;
 		struct ap_chart_grid g;
 
-		random_mask(mask, w, h, density[round % 5], (int)(rnd() * 4));
-		ck_assert_int_eq(ap_chart_grid_init(&g, mask, w, w, h, left, top), 0);
+		random_mask(mask, w, h, stride, density[round % 5], (int)(rnd() * 4));
+		ck_assert_int_eq(ap_chart_grid_init(&g, mask, stride, w, h, left, top), 0);
 		for (q = 0; q < 400; q++) {
 			double x0 = coord(left, w), y0 = coord(top, h), x1 = coord(left, w), y1 = coord(top, h);
-			unsigned want = brute_leader(mask, w, h, left, top, x0, y0, x1, y1), cap, got;
+			unsigned want = brute_leader(mask, w, h, stride, left, top, x0, y0, x1, y1), cap, got;
 
 			if (q % 4 == 0) { /* short leaders too, where sample counting starts */
 				x1 = x0 + (rnd() - 0.5) * 12;
 				y1 = y0 + (rnd() - 0.5) * 12;
-				want = brute_leader(mask, w, h, left, top, x0, y0, x1, y1);
+				want = brute_leader(mask, w, h, stride, left, top, x0, y0, x1, y1);
 			}
 			ck_assert_uint_eq(ap_chart_grid_count(&g, fmin(x0, x1), fmin(y0, y1), fmax(x0, x1), fmax(y0, y1)),
-			                  brute_count(mask, w, h, left, top, fmin(x0, x1), fmin(y0, y1), fmax(x0, x1),
+			                  brute_count(mask, w, h, stride, left, top, fmin(x0, x1), fmin(y0, y1), fmax(x0, x1),
 			                              fmax(y0, y1)));
 			ck_assert_uint_eq(ap_chart_grid_leader(&g, x0, y0, x1, y1, UINT_MAX), want);
 			cap = (unsigned)(rnd() * 8);

@@ -587,14 +587,16 @@ int ap_chart_grid_init(struct ap_chart_grid *g, const unsigned char *mask, int s
 	int i, j;
 
 	*g = (struct ap_chart_grid){ NULL, w, h, left, top };
-	if (w <= 0 || h <= 0 || !(g->sat = calloc(row * ((size_t)h + 1), sizeof *g->sat)))
+	if (w <= 0 || h <= 0 || !(g->sat = malloc(row * ((size_t)h + 1) * sizeof *g->sat)))
 		return -1;
+	memset(g->sat, 0, row * sizeof *g->sat); /* the first row and column are 0, the rest is written */
 	for (j = 0; j < h; j++) {
 		const unsigned char *p = mask + (size_t)j * (size_t)stride;
 		const unsigned *above = g->sat + (size_t)j * row + 1;
 		unsigned *out = g->sat + (size_t)(j + 1) * row + 1;
 		unsigned run = 0;
 
+		out[-1] = 0;
 		for (i = 0; i < w; i++) {
 			run += p[i] != 0;
 			out[i] = above[i] + run;
@@ -792,8 +794,10 @@ static void scan(struct draw *d, struct cand *best, double w, double h, int rota
 		double dy = y > ay ? y - ay : ay > y + h ? ay - y - h : 0;
 		double cy = fabs((below ? y + h : y) - ay); /* kind 3 */
 
-		/* a row whose every cost is already too high: the cost below is a bound from
-		 * below, taken with the same rounded operations (hypot(a, b) >= |a|, |b|) */
+		/* skip a row (and below, a place before its hypot) whose cost cannot beat the
+		 * best: the bound leaves out terms that are >= 0 and is rounded the same way as
+		 * the cost, and libm's hypot is faithful, so hypot(a, b) >= |a|, |b| holds in
+		 * doubles too; nothing that could win is skipped and the choice is unchanged */
 		if ((kind == 0 || kind == 2 ? base + dy : kind == 1 ? base + 10 * (y - l->top) / H : base + cy) >=
 		    best->cost)
 			continue;
@@ -1149,7 +1153,8 @@ void ap_chart_draw_styled(cairo_t *cr, const struct ap_chart *c, double x, doubl
 	struct draw d;
 
 	memset(&l, 0, sizeof l);
-	d = (struct draw){ cr, c, &l, style && style->dark ? &dark_theme : &light_theme, style, 0, 0, { NULL, 0, 0, 0, 0 }, { NAN, NAN, NAN, NAN, 0, 0 }, 0 };
+	d = (struct draw){ cr, c, &l, style && style->dark ? &dark_theme : &light_theme, style, 0, 0,
+	                   { NULL, 0, 0, 0, 0 }, { NAN, NAN, NAN, NAN, 0, 0 }, 0 };
 	cairo_save(cr);
 	l.empty = axis_ticks(c, 0, &l.xt) != 0 || axis_ticks(c, 1, &l.yt) != 0;
 	l.left = x + PAD + LABEL_SIZE + 10 + (l.empty ? 20 : ylabel_width(&d, &l.yt));
