@@ -276,6 +276,10 @@ int main(int argc, char **argv)
 		bench_report(src, &v, &atm, &aero, (unsigned)(ncpu > 1 ? ncpu : 1));
 		return 0;
 	}
+	/* first, while this process is small: the forked child's peak RSS counts the pages it
+	 * shares with this one until it execs (run last, the report's and the sweeps' memory
+	 * made a 5 MB sweep read 32 MB) */
+	bench_sweep_rss();
 	ap_flight_opts_default(&o);
 
 	grid_make(&g5, &v, &atm, &aero, "half:max:1");
@@ -362,7 +366,6 @@ int main(int argc, char **argv)
 	}
 	bench_methods(&v, &atm, &aero);
 	bench_report(src, &v, &atm, &aero, (unsigned)(ncpu > 1 ? ncpu : 1));
-	bench_sweep_rss();
 	grid_free(&g5);
 	ap_atmos_free(&atm);
 	ap_aero_free(&aero);

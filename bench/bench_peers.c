@@ -29,6 +29,7 @@
 
 #define EULER_ROUNDS 51
 #define METHOD_ROUNDS 11
+#define TIMED_FLIGHTS 4   /* flights of a setting timed in a row within a round (after one untimed) */
 #define NTOL 19           /* tolerances 1e-3 .. 1e-12 in half decades */
 #define NDT 6             /* fixed steps of RK4 */
 #define T_CAP 1e5         /* s, a flight that has not come down by then is a bug */
@@ -554,21 +555,32 @@ static void bench_methods(const struct ap_vehicle *v, const struct ap_atmos *atm
 		}
 #endif
 	ref = reference(v, atm, aero, ctx, have_gsl, &gchk);
+	/* every setting once a round, so a slow spell of the machine hits all alike; within a
+	 * round a setting flies once untimed (its code and tables back in the caches, as in a
+	 * sweep: the first flight after another method's pays for their eviction), then
+	 * TIMED_FLIGHTS times in a row between two reads of the CPU clock, which here costs
+	 * 1.6 us a read (a system call in this VM), more than a tenth of a fast flight */
 	for (r = 0; r < METHOD_ROUNDS; r++)
 		for (j = 0; j < n; j++)
 			for (i = 0; i < L[j].n; i++) {
 				struct setting *s = &L[j].s[i];
+				int w;
 
-				t0 = bench_cpu();
 				a = fly(s, v, atm, aero, ctx);
-				s->t[r] = bench_cpu() - t0;
 				varied += r > 0 && a - ref != s->err;
 				s->err = a - ref;
+				t0 = bench_cpu();
+				for (w = 0; w < TIMED_FLIGHTS; w++) {
+					a = fly(s, v, atm, aero, ctx);
+					varied += a - ref != s->err;
+				}
+				s->t[r] = (bench_cpu() - t0) / TIMED_FLIGHTS;
 			}
 	for (j = 0; j < n; j++)
 		for (i = 0; i < L[j].n; i++)
 			L[j].s[i].med = median(L[j].s[i].t, METHOD_ROUNDS, &L[j].s[i].best);
-	printf("methods on the default vehicle, %d rounds (every setting once a round, CPU time)%s:\n", METHOD_ROUNDS,
+	printf("methods on the default vehicle, %d rounds (every setting once a round: one flight untimed, then %d in a "
+	       "row timed together, CPU time)%s:\n", METHOD_ROUNDS, TIMED_FLIGHTS,
 	       varied ? ", WARNING: some apogees differed between rounds" : "");
 	i = have_gsl ? 6 : 2;
 	print_matrix(L, 0, i, "atol = rtol");
