@@ -94,6 +94,18 @@ void ap_atmos_free(struct ap_atmos *a);
  * costs what a table's does (within 4e-5 of the equations), and density and pressure
  * cubic (within 1e-5). Below -5 km the -5 km values, above 1000 km the 1000 km values. This
  * function can't fail. */
+/* The 1976 standard 'dx' m above knot 'k' (0 below it and at the top knot): density,
+ * temperature and (when 'p' is not NULL) pressure from the knot's polynomials. The one
+ * arithmetic of ap_us1976_eval and of the flights' held knot (flight_model.h). */
+static inline void ap_us1976_at_knot(const struct ap_us1976_knot *k, double dx, double *rho, double *temp,
+                                     double *p)
+{
+	*temp = k->t + k->st * dx;
+	*rho = k->r[0] + dx * (k->r[1] + dx * (k->r[2] + dx * k->r[3]));
+	if (p)
+		*p = k->p[0] + dx * (k->p[1] + dx * (k->p[2] + dx * k->p[3]));
+}
+
 static inline void ap_us1976_eval(const struct ap_atmos *a, double h, size_t *hint, double *rho, double *temp,
                                   double *p)
 {
@@ -113,10 +125,7 @@ static inline void ap_us1976_eval(const struct ap_atmos *a, double h, size_t *hi
 	k = &a->knot[i];
 	dx = h - k->x;
 	dx = dx > 0 ? (i + 1 < a->nknot ? dx : 0) : 0;
-	*temp = k->t + k->st * dx;
-	*rho = k->r[0] + dx * (k->r[1] + dx * (k->r[2] + dx * k->r[3]));
-	if (p)
-		*p = k->p[0] + dx * (k->p[1] + dx * (k->p[2] + dx * k->p[3]));
+	ap_us1976_at_knot(k, dx, rho, temp, p);
 }
 
 /* The 1976 standard at 'h' (m, clamped to -5..1000 km) from its equations, with the

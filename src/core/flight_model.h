@@ -7,7 +7,6 @@
 
 #include <math.h>
 #include <stddef.h>
-#include <string.h>
 
 #include "atmos.h"
 #include "flight.h"
@@ -181,25 +180,22 @@ static inline __attribute__((always_inline)) double hold_dx(struct hold *hd, con
 	return x > hd->x0 ? x - hd->x0 : 0.0;
 }
 
-/* A held knot of the 1976 standard: its run [lo, hi) and ap_us1976_eval's polynomials
- * there (temperature linear, density cubic), so a flight in it does not hunt. */
+/* A held knot of the 1976 standard: its run [lo, hi), so a flight in it does not hunt. */
 struct hold_us {
 	double lo, hi, x0;
-	double t, st, r[4];
+	const struct ap_us1976_knot *k;
 	size_t i;
 };
 
 /* Hold knot 'i' of the 1976 standard 'a'. */
 static inline void hold_us_at(struct hold_us *hu, const struct ap_atmos *a, size_t i)
 {
-	const struct ap_us1976_knot *k = &a->knot[i];
 	const int last = i + 1 >= a->nknot;
 
 	hu->lo = i == 0 ? -INFINITY : a->kx[i];
 	hu->hi = last ? INFINITY : a->kx[i + 1];
-	hu->x0 = last ? INFINITY : k->x; /* ap_us1976_eval's dx: h - x above it, 0 below and at the top */
-	hu->t = k->t, hu->st = k->st;
-	memcpy(hu->r, k->r, sizeof hu->r);
+	hu->k = &a->knot[i];
+	hu->x0 = last ? INFINITY : hu->k->x; /* ap_us1976_eval's dx: h - x above it, 0 below and at the top */
 	hu->i = i;
 }
 
@@ -214,19 +210,15 @@ static __attribute__((noinline)) void hold_us_find(struct hold_us *hu, const str
 }
 
 /* Density and temperature at 'h' from the held knot, moved (with '*hint') if 'h' left
- * it: ap_us1976_eval's arithmetic to the bit. */
+ * it: ap_us1976_eval's numbers (the same ap_us1976_at_knot) without its search. */
 static inline __attribute__((always_inline)) void hold_us_eval(struct hold_us *hu, const struct ap_atmos *a,
                                                               double h, size_t *hint, double *rho, double *temp)
 {
-	double dx;
-
 	if (__builtin_expect(!(h >= hu->lo && h < hu->hi), 0)) {
 		hold_us_find(hu, a, h);
 		*hint = hu->i;
 	}
-	dx = h > hu->x0 ? h - hu->x0 : 0.0;
-	*temp = hu->t + hu->st * dx;
-	*rho = hu->r[0] + dx * (hu->r[1] + dx * (hu->r[2] + dx * hu->r[3]));
+	ap_us1976_at_knot(hu->k, h > hu->x0 ? h - hu->x0 : 0.0, rho, temp, NULL);
 }
 
 /* Can the atmosphere be held (a linearly interpolated table)? */
