@@ -6,7 +6,9 @@
 #include <stdlib.h>
 #include <time.h>
 
+#include "atmos.h"
 #include "status.h"
+#include "vehicle.h"
 
 /* Wall time (s), monotonic. */
 static inline double bench_wall(void)
@@ -41,5 +43,31 @@ static inline void bench_die(const char *name, const struct ap_diag *d)
 	fprintf(stderr, "%s: %s\n", name, d->msg);
 	exit(1);
 }
+
+#ifdef AP_SRCDIR
+/* The source tree the benchmarks read their data from: $top_srcdir (make bench sets it)
+ * or the one they were built from. */
+static inline const char *bench_srcdir(void)
+{
+	return getenv("top_srcdir") ? getenv("top_srcdir") : AP_SRCDIR;
+}
+
+/* Load the paper's default model from bench_srcdir(): the pegasus-xl vehicle, the
+ * paper's table atmosphere and the V-2 drag table; dies naming 'who' on an error. */
+static inline void bench_load_default(const char *who, struct ap_vehicle *v, struct ap_atmos *atm,
+                                      struct ap_aero *aero)
+{
+	const char *src = bench_srcdir();
+	char vpath[4096], mdir[4096], apath[4096], cpath[4096];
+	struct ap_diag d;
+
+	snprintf(vpath, sizeof vpath, "%s/data/vehicles/pegasus-xl.ini", src);
+	snprintf(mdir, sizeof mdir, "%s/data/motors", src);
+	snprintf(apath, sizeof apath, "%s/data/atmosphere/paper.csv", src);
+	snprintf(cpath, sizeof cpath, "%s/data/aero/v2.csv", src);
+	if (ap_vehicle_load(v, vpath, mdir, &d) || ap_atmos_load(atm, apath, &d) || ap_aero_load(aero, cpath, &d))
+		bench_die(who, &d);
+}
+#endif
 
 #endif

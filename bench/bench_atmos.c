@@ -34,8 +34,8 @@ static double fly(const struct ap_vehicle *v, const struct ap_atmos *atm, const 
 
 int main(void)
 {
-	const char *src = getenv("top_srcdir") ? getenv("top_srcdir") : AP_SRCDIR;
-	char vpath[4096], mdir[4096], apath[4096], cpath[4096], ddir[4096];
+	const char *src = bench_srcdir();
+	char ddir[4096];
 	struct ap_vehicle v;
 	struct ap_atmos paper, us;
 	struct ap_aero aero;
@@ -44,13 +44,8 @@ int main(void)
 	double tp[RUNS], tu[RUNS], tl[RUNS], t0;
 	int i;
 
-	snprintf(vpath, sizeof vpath, "%s/data/vehicles/pegasus-xl.ini", src);
-	snprintf(mdir, sizeof mdir, "%s/data/motors", src);
-	snprintf(apath, sizeof apath, "%s/data/atmosphere/paper.csv", src);
-	snprintf(cpath, sizeof cpath, "%s/data/aero/v2.csv", src);
 	snprintf(ddir, sizeof ddir, "%s/data", src);
-	if (ap_vehicle_load(&v, vpath, mdir, &d) || ap_atmos_load(&paper, apath, &d) || ap_aero_load(&aero, cpath, &d))
-		bench_die("bench_atmos", &d);
+	bench_load_default("bench_atmos", &v, &paper, &aero);
 	for (i = 0; i < RUNS; i++) {
 		t0 = bench_cpu();
 		if (ap_atmos_load_us1976(&us, ddir, &d) != AP_OK)

@@ -247,8 +247,7 @@ static void bench_sweep_rss(void)
 /* `bench_flight report` runs the report's part alone. */
 int main(int argc, char **argv)
 {
-	const char *src = getenv("top_srcdir") ? getenv("top_srcdir") : AP_SRCDIR;
-	char vpath[4096], mdir[4096], apath[4096], cpath[4096];
+	const char *src = bench_srcdir();
 	struct ap_vehicle v;
 	struct ap_atmos atm;
 	struct ap_aero aero;
@@ -266,12 +265,7 @@ int main(int argc, char **argv)
 	long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
 	int i, n = 41;
 
-	snprintf(vpath, sizeof vpath, "%s/data/vehicles/pegasus-xl.ini", src);
-	snprintf(mdir, sizeof mdir, "%s/data/motors", src);
-	snprintf(apath, sizeof apath, "%s/data/atmosphere/paper.csv", src);
-	snprintf(cpath, sizeof cpath, "%s/data/aero/v2.csv", src);
-	if (ap_vehicle_load(&v, vpath, mdir, &d) || ap_atmos_load(&atm, apath, &d) || ap_aero_load(&aero, cpath, &d))
-		bench_die("bench", &d);
+	bench_load_default("bench", &v, &atm, &aero);
 	if (argc > 1 && strcmp(argv[1], "report") == 0) {
 		bench_report(src, &v, &atm, &aero, (unsigned)(ncpu > 1 ? ncpu : 1));
 		return 0;
@@ -284,7 +278,7 @@ int main(int argc, char **argv)
 
 	grid_make(&g5, &v, &atm, &aero, "half:max:1");
 	if (peer_model_init(&pm, &v, &atm, &aero) != 0) {
-		fprintf(stderr, "bench: %s is not a linear table atmosphere\n", apath);
+		fprintf(stderr, "bench: %s is not a linear table atmosphere\n", atm.path);
 		return 1;
 	}
 	for (i = 0; i < n; i++) { /* apogee and the plain-C floor in turns, CPU time */

@@ -678,23 +678,16 @@ static void bench_vehicles(const char *src, const struct ap_vehicle *v, const st
 
 int main(void)
 {
-	const char *src = getenv("top_srcdir") ? getenv("top_srcdir") : AP_SRCDIR;
-	char vpath[4096], mdir[4096], apath[4096], cpath[4096];
+	const char *src = bench_srcdir();
 	struct ap_vehicle v;
 	struct ap_atmos atm;
 	struct ap_aero aero;
 	struct peer_model pm;
-	struct ap_diag d;
 	double load[3] = { NAN, NAN, NAN };
 
-	snprintf(vpath, sizeof vpath, "%s/data/vehicles/pegasus-xl.ini", src);
-	snprintf(mdir, sizeof mdir, "%s/data/motors", src);
-	snprintf(apath, sizeof apath, "%s/data/atmosphere/paper.csv", src);
-	snprintf(cpath, sizeof cpath, "%s/data/aero/v2.csv", src);
-	if (ap_vehicle_load(&v, vpath, mdir, &d) || ap_atmos_load(&atm, apath, &d) || ap_aero_load(&aero, cpath, &d))
-		bench_die("bench_peers", &d);
+	bench_load_default("bench_peers", &v, &atm, &aero);
 	if (peer_model_init(&pm, &v, &atm, &aero) != 0) {
-		fprintf(stderr, "bench_peers: %s is not a linear table atmosphere\n", apath);
+		fprintf(stderr, "bench_peers: %s is not a linear table atmosphere\n", atm.path);
 		return 1;
 	}
 	getloadavg(load, 3);
