@@ -18,7 +18,6 @@ static enum ap_status apogee_at(const struct ap_vehicle *v, const struct ap_atmo
 	o.method = AP_METHOD_DOPRI5;
 	o.rtol = o.atol = rtol;
 	o.until = AP_UNTIL_APOGEE;
-	o.trace_interval = 0;
 	if ((st = ap_flight_run(v, atm, aero, &o, &r, NULL, diag)) != AP_OK)
 		return st;
 	if (r.end == AP_END_ESCAPE) /* where it stops climbing is where the steps notice it escapes */

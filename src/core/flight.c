@@ -923,7 +923,7 @@ static double kink_jerk(const struct drive *d, int mach, size_t i, const double 
 	sc = fabs(cd->slope[0][d->md.ic]) / max2(cd->y[0][d->md.ic], 1e-9);
 	if (atm->kind == AP_ATMOS_US1976) /* band edges: T' jumps by a few K/km, 1e-5 /m of T; bound it by 1e-3 /m */
 		return v * (drag + back) * 1e-3;
-	if (i == 0 || i + 1 > atm->t.n)
+	if (i == 0 || i >= atm->t.n)
 		return INFINITY;
 	{
 		const struct ap_table *t = &atm->t;
@@ -1320,7 +1320,6 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 	struct hold ha, hc; /* the segments of the atmosphere (when 'held' 1) and of the drag table */
 	struct hold_us hu;  /* the 1976 standard's knot (when 'held' 2) */
 
-	md.cd_tab = &d->md.cd; /* hold_find's, so the loop's own copy never leaves registers */
 	if (held == 1)
 		hold_at(&ha, &md.atm->t, md.ia < md.atm->t.n ? md.ia : 0, AP_ATMOS_TEMP, AP_ATMOS_RHO);
 	if (held == 2)
@@ -1772,7 +1771,8 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 	np = build_phases(v, ph, d.m_ign, d.peak);
 	d.md = (struct model){ atm, aero->cd, opts->drag ? 0.5 * v->ref_area : 0.0, opts->gravity != AP_GRAVITY_INVERSE_SQUARE,
 	                       opts->gravity == AP_GRAVITY_NONE ? 0.0 : AP_G0, 1, 0, 0, 0, NULL };
-	d.md.cd_tab = &d.md.cd;
+	d.md.cd_tab = &d.md.cd; /* hold_find's: the Euler loop's copy of the model keeps it, so the copy's own
+	                           address is never taken and it stays in registers */
 	holds_init(&d.hs, &d.md);
 	d.ph = ph, d.n = v->nstages, d.v = v, d.o = opts, d.r = r, d.trace = trace;
 	d.t_stop = t_stop;
