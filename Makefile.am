@@ -22,7 +22,8 @@ src_core_libapcore_la_SOURCES = \
 	src/core/flight_batch.c src/core/flight_batch.h \
 	src/core/accuracy.c src/core/accuracy.h \
 	src/core/study.c src/core/study.h \
-	src/core/campaign.c src/core/campaign.h
+	src/core/campaign.c src/core/campaign.h \
+	src/core/geo.c src/core/geo.h
 # The core never reads errno after a math function, so sqrt and friends need not set it.
 src_core_libapcore_la_CFLAGS = $(AM_CFLAGS) $(INIH_CFLAGS) $(EXPAT_CFLAGS) -fno-math-errno -fno-trapping-math
 src_core_libapcore_la_LIBADD = $(INIH_LIBS) $(EXPAT_LIBS)
@@ -99,7 +100,8 @@ check_PROGRAMS = \
 	tests/check_verify \
 	tests/check_curve \
 	tests/check_dtoa \
-	tests/check_batch
+	tests/check_batch \
+	tests/check_geo
 tests_check_table_SOURCES = tests/check_table.c tests/testutil.h
 tests_check_table_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_table_LDADD = $(TEST_LIBS)
@@ -142,6 +144,9 @@ tests_check_dtoa_LDADD = $(TEST_LIBS)
 tests_check_batch_SOURCES = tests/check_batch.c tests/testutil.h
 tests_check_batch_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_batch_LDADD = $(TEST_LIBS)
+tests_check_geo_SOURCES = tests/check_geo.c tests/testutil.h
+tests_check_geo_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_geo_LDADD = $(TEST_LIBS)
 
 SHELL_TESTS = \
 	tests/cli-commands.sh \
