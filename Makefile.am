@@ -23,7 +23,9 @@ src_core_libapcore_la_SOURCES = \
 	src/core/accuracy.c src/core/accuracy.h \
 	src/core/ode.c src/core/ode.h \
 	src/core/study.c src/core/study.h \
-	src/core/campaign.c src/core/campaign.h
+	src/core/campaign.c src/core/campaign.h \
+	src/core/geo.c src/core/geo.h \
+	src/core/flight3.c src/core/flight3.h
 # The core never reads errno after a math function, so sqrt and friends need not set it.
 src_core_libapcore_la_CFLAGS = $(AM_CFLAGS) $(INIH_CFLAGS) $(EXPAT_CFLAGS) -fno-math-errno -fno-trapping-math
 src_core_libapcore_la_LIBADD = $(INIH_LIBS) $(EXPAT_LIBS)
@@ -101,7 +103,9 @@ check_PROGRAMS = \
 	tests/check_curve \
 	tests/check_dtoa \
 	tests/check_batch \
-	tests/check_ode
+	tests/check_ode \
+	tests/check_geo \
+	tests/check_flight3
 tests_check_table_SOURCES = tests/check_table.c tests/testutil.h
 tests_check_table_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_table_LDADD = $(TEST_LIBS)
@@ -147,6 +151,12 @@ tests_check_batch_LDADD = $(TEST_LIBS)
 tests_check_ode_SOURCES = tests/check_ode.c tests/testutil.h
 tests_check_ode_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_ode_LDADD = $(TEST_LIBS)
+tests_check_geo_SOURCES = tests/check_geo.c tests/testutil.h
+tests_check_geo_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_geo_LDADD = $(TEST_LIBS)
+tests_check_flight3_SOURCES = tests/check_flight3.c tests/testutil.h
+tests_check_flight3_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_flight3_LDADD = $(TEST_LIBS)
 
 SHELL_TESTS = \
 	tests/cli-commands.sh \
