@@ -48,7 +48,9 @@ enum ap_end {
 	AP_END_T_CAP,      /* reached AP_FLIGHT_T_CAP without an impact */
 	AP_END_ESCAPE,     /* coasting upward faster than the escape speed */
 	AP_END_NO_LIFTOFF, /* thrust never exceeded weight: the vehicle stayed on the pad */
-	AP_END_APOGEE      /* stopped at the apogee, as asked (AP_UNTIL_APOGEE) */
+	AP_END_APOGEE,     /* stopped at the apogee, as asked (AP_UNTIL_APOGEE) */
+	AP_END_ORBIT       /* 3-DOF: coasting on an orbit whose perigee is at or above
+	                      opts.orbit_altitude (nothing more happens) */
 };
 
 /* How far a flight is flown. */
@@ -82,6 +84,10 @@ struct ap_flight_opts {
 	unsigned long long max_steps;  /* step budget (accepted plus rejected steps); more is
 	                                  AP_ESIM naming it; 0: AP_FLIGHT_MAX_STEPS */
 	enum ap_until until;           /* AP_UNTIL_IMPACT (0, the default) or AP_UNTIL_APOGEE */
+	const struct ap_table *wind;   /* 3-DOF: wind against altitude (m): east and north
+	                                  components (m/s); NULL or empty: still air */
+	double orbit_altitude;         /* m, 3-DOF: the osculating perigee altitude at or above
+	                                  which the flight is in orbit (default AP_KARMAN) */
 };
 
 /* A stage's delta-v budget: ideal (Tsiolkovsky, v_e ln(m_ignition / m_burnout) with
@@ -123,6 +129,25 @@ struct ap_burnout {
 	double t; /* s   (NAN when the flight ended before this burnout) */
 	double h; /* m   */
 	double v; /* m/s */
+};
+
+/* An osculating orbit (two-body, the planet's mu); NAN where not flown. */
+struct ap_orbit_elems {
+	double sma_m;           /* semi-major axis (m); negative for a hyperbola */
+	double eccentricity;
+	double perigee_alt_m;   /* m above the planet's radius */
+	double apogee_alt_m;    /* m; INFINITY for an open orbit */
+	double inclination_deg; /* to the equator, 0..180 */
+};
+
+/* The flight's last state (at impact, the apogee it stopped at, or t_max). */
+struct ap_final_state {
+	double t_s;
+	double altitude_m;
+	double speed_mps;          /* air-relative */
+	double vertical_speed_mps;
+	double latitude_deg, longitude_deg;
+	double downrange_m;        /* great-circle distance from the launch point */
 };
 
 /* Every event below that did not happen in the flight (the flight ended first, or the
@@ -170,6 +195,19 @@ struct ap_flight_result {
 	                                   event locator's (not the trace's) */
 	enum ap_end end;
 	double t_end;           /* s, time of the last state */
+	struct ap_final_state final;
+	/* 3-DOF (three_dof 1; a 1-D flight leaves them NAN): the osculating orbit at each
+	 * burnout and at the end, the first time the perigee reached opts.orbit_altitude
+	 * (and that orbit), the impact point, each burn's steering loss (m/s: the integral of
+	 * (T_vac/m)(1 - cos) of the angle between thrust and velocity). For a 3-DOF flight
+	 * burnout[].v, the budgets and stage_dv are in inertial speed. */
+	int three_dof;
+	struct ap_orbit_elems orbit_burnout[AP_MAX_STAGES];
+	struct ap_orbit_elems orbit_final;
+	struct ap_orbit_elems orbit_reached;
+	double t_orbit;         /* s; NAN if never */
+	double impact_latitude_deg, impact_longitude_deg, impact_downrange_m;
+	double steering_loss[AP_MAX_STAGES];
 };
 
 struct ap_trace_point {
@@ -185,9 +223,17 @@ struct ap_trace_point {
 	double rho;   /* kg/m^3, air density */
 	double cd;    /* drag coefficient */
 	int stage;    /* burning stage 1..n, 0 once the last has burnt out */
+	/* 3-DOF only (0 in a 1-D trace): */
+	double speed;          /* m/s, air-relative speed */
+	double v_inertial;     /* m/s, inertial speed */
+	double latitude_deg, longitude_deg;
+	double downrange;      /* m, great-circle distance from the launch point */
+	double flight_path_angle_deg; /* of the ground-relative velocity, above the horizontal */
+	double heading_deg;    /* of the ground-relative velocity, from north clockwise */
 };
 
 struct ap_trace {
+	int three_dof;            /* the 3-DOF columns are filled */
 	size_t n, cap;
 	struct ap_trace_point *p; /* owned; ap_trace_free releases it */
 };

@@ -162,6 +162,48 @@ static void number_array(struct ap_json *j, const char *key, const double *x, si
 	ap_json_end(j, ']');
 }
 
+static void orbit_object(struct ap_json *j, const char *key, const struct ap_orbit_elems *e)
+{
+	ap_json_object(j, key);
+	ap_json_number(j, "sma_m", e->sma_m);
+	ap_json_number(j, "eccentricity", e->eccentricity);
+	ap_json_number(j, "perigee_alt_m", e->perigee_alt_m);
+	ap_json_number(j, "apogee_alt_m", e->apogee_alt_m); /* null for an open orbit too */
+	ap_json_number(j, "inclination_deg", e->inclination_deg);
+	ap_json_end(j, '}');
+}
+
+/* The 3-DOF flight's own members: the launch, the orbits, the impact point. */
+static void flight3_members(struct ap_json *j, const struct ap_vehicle *v, const struct ap_flight_opts *o,
+                            const struct ap_flight_result *r)
+{
+	const struct ap_launch *L = &v->launch;
+	size_t i;
+
+	ap_json_object(j, "launch");
+	ap_json_number(j, "latitude_deg", L->latitude_deg);
+	ap_json_number(j, "longitude_deg", L->longitude_deg);
+	ap_json_number(j, "altitude_m", L->altitude_m);
+	ap_json_number(j, "speed_mps", L->speed_mps);
+	ap_json_number(j, "mach", L->mach);
+	ap_json_number(j, "flight_path_angle_deg", L->flight_path_angle_deg);
+	ap_json_number(j, "heading_deg", L->heading_deg);
+	ap_json_number(j, "ignition_delay_s", L->ignition_delay_s);
+	ap_json_end(j, '}');
+	ap_json_number(j, "orbit_altitude_m", o->orbit_altitude);
+	ap_json_number(j, "t_orbit_s", r->t_orbit);
+	orbit_object(j, "orbit_reached", &r->orbit_reached);
+	ap_json_array(j, "orbit_burnout");
+	for (i = 0; i < r->nstages; i++)
+		orbit_object(j, NULL, &r->orbit_burnout[i]);
+	ap_json_end(j, ']');
+	orbit_object(j, "orbit_final", &r->orbit_final);
+	number_array(j, "steering_loss_mps", r->steering_loss, r->nstages);
+	ap_json_number(j, "impact_latitude_deg", r->impact_latitude_deg);
+	ap_json_number(j, "impact_longitude_deg", r->impact_longitude_deg);
+	ap_json_number(j, "impact_downrange_m", r->impact_downrange_m);
+}
+
 void ap_export_flight_members(struct ap_json *j, const struct ap_vehicle *v,
                               const struct ap_flight_opts *o, const struct ap_flight_result *r)
 {
@@ -238,6 +280,17 @@ void ap_export_flight_members(struct ap_json *j, const struct ap_vehicle *v,
 	ap_json_number(j, "h_accel_max_descent_m", r->h_accel_max_descent);
 	ap_json_string(j, "end", ap_flight_end_name(r->end));
 	ap_json_number(j, "t_end_s", r->t_end);
+	ap_json_object(j, "final");
+	ap_json_number(j, "t_s", r->final.t_s);
+	ap_json_number(j, "altitude_m", r->final.altitude_m);
+	ap_json_number(j, "speed_mps", r->final.speed_mps);
+	ap_json_number(j, "vertical_speed_mps", r->final.vertical_speed_mps);
+	ap_json_number(j, "latitude_deg", r->final.latitude_deg);
+	ap_json_number(j, "longitude_deg", r->final.longitude_deg);
+	ap_json_number(j, "downrange_m", r->final.downrange_m);
+	ap_json_end(j, '}');
+	if (r->three_dof)
+		flight3_members(j, v, o, r);
 	ap_json_uint(j, "steps", r->steps);
 	ap_json_uint(j, "rejected_steps", r->rejected);
 	ap_json_uint(j, "rhs_evals", r->rhs_evals);
@@ -391,7 +444,10 @@ void ap_export_trace_csv(FILE *f, const struct ap_trace *t)
 	/* the columns of the paper's quantities first, as before the forces were added, so a
 	 * reader by position keeps working */
 	fputs("time (s),altitude (m),velocity (m/s),acceleration (g0),mach (1),mass (kg),stage (1),thrust (N),drag (N),"
-	      "dynamic pressure (Pa),density (kg/m^3),cd (1)\n", f);
+	      "dynamic pressure (Pa),density (kg/m^3),cd (1)", f);
+	/* a 3-DOF flight's columns after them ('velocity' is then the vertical speed) */
+	fputs(t->three_dof ? ",speed (m/s),inertial speed (m/s),latitude (deg),longitude (deg),downrange (m),"
+	                     "flight path angle (deg),heading (deg)\n" : "\n", f);
 	for (i = 0; i < t->n; i++) {
 		const struct ap_trace_point *p = &t->p[i];
 
@@ -406,7 +462,16 @@ void ap_export_trace_csv(FILE *f, const struct ap_trace *t)
 		csv_number(f, p->drag, ',');
 		csv_number(f, p->q, ',');
 		csv_number(f, p->rho, ',');
-		csv_number(f, p->cd, '\n');
+		csv_number(f, p->cd, t->three_dof ? ',' : '\n');
+		if (t->three_dof) {
+			csv_number(f, p->speed, ',');
+			csv_number(f, p->v_inertial, ',');
+			csv_number(f, p->latitude_deg, ',');
+			csv_number(f, p->longitude_deg, ',');
+			csv_number(f, p->downrange, ',');
+			csv_number(f, p->flight_path_angle_deg, ',');
+			csv_number(f, p->heading_deg, '\n');
+		}
 	}
 }
 

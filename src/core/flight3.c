@@ -1,0 +1,884 @@
+/* flight3.c: the 3-DOF point-mass flight (flight3.h) on the generic integrators (ode.h).
+ *
+ * The model: position r and velocity v in the inertial frame, gravity from geo.h
+ * (inverse-square, with J2 if the planet has one; or the CLI's uniform or none), the
+ * atmosphere at the altitude |r| - R turning with the planet (the air moves at
+ * omega x r, plus the wind table's east and north components), drag against the
+ * air-relative velocity with Cd at its Mach number, thrust T_vac - p_a A_e (clamped at 0)
+ * along the stage's steering direction, the mass of the 1-D model's pieces
+ * (flight_model.h: the same arithmetic). Four loss integrals ride along outside the
+ * error norm: gravity -g.u, drag (D/m) u_air.u, pressure ((T_vac - T)/m) d.u and
+ * steering (T_vac/m)(1 - d.u), with u the inertial velocity's direction and d the
+ * thrust's, so ideal - losses = the change in inertial speed, exactly.
+ *
+ * Events, on each step's dense output: burnouts (piece ends), the Karman line both ways,
+ * apogees (the radial velocity turning down), impact (altitude 0), orbit (the osculating
+ * perigee at or above opts->orbit_altitude), and the ascent's and descent's maxima of
+ * Mach, q and acceleration. Steps end on the table knots that matter (rk4, dopri5) and on
+ * the steering's own boundaries through the integrator's cut hook. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "flight3.h"
+#include "flight_model.h"
+#include "geo.h"
+#include "ode.h"
+#include "table.h"
+
+enum { S_R = 0, S_V = 3, S_LG = 6, S_LD, S_LP, S_LS, NS };
+
+#define DEG (M_PI / 180.0)
+
+/* The pad's height (m): below it a vehicle that started on the ground is still on the
+ * pad, which holds it up (a rotating planet's ground is a circle the integrator follows
+ * only to its tolerance, so exactly 0 would let rounding drop the vehicle off it). */
+#define AP_PAD_H 1e-3
+
+struct f3 {
+	const struct ap_vehicle *v;
+	const struct ap_atmos *atm;
+	const struct ap_table *cd;
+	const struct ap_table *wind; /* NULL: still air */
+	const struct ap_flight_opts *o;
+	struct ap_planet pl;
+	const struct phase *p;       /* the piece flying */
+	const struct ap_steering *steer; /* the burning stage's; NULL while coasting */
+	double t_shift;              /* s, the ignition delay: the pieces' times are shifted by it */
+	double half_area;            /* m^2, 0 without drag */
+	double heading;              /* rad, the launch heading */
+	int on_pad;                  /* on the ground at rest: the pad holds the vehicle up */
+	size_t ia, ic, iw, ip;       /* table hints */
+};
+
+/* Everything one point of the flight shows. */
+struct pt3 {
+	struct ap_geo_state gs;
+	double h, rho, temp, mach, q, cd, drag, thrust, m, accel_g0;
+	double dir[3];
+};
+
+static double dot3(const double *a, const double *b)
+{
+	return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static double norm3(const double *a)
+{
+	return sqrt(dot3(a, a));
+}
+
+/* The local vertical, east and north at r (no trig: east = z x up, north = up x east;
+ * at a pole east is +y). */
+static void local_frame(const double *r, double *up, double *east, double *north)
+{
+	double rr = norm3(r), rxy;
+
+	up[0] = r[0] / rr, up[1] = r[1] / rr, up[2] = r[2] / rr;
+	rxy = hypot(up[0], up[1]);
+	if (rxy > 1e-12)
+		east[0] = -up[1] / rxy, east[1] = up[0] / rxy;
+	else
+		east[0] = 0, east[1] = 1;
+	east[2] = 0;
+	north[0] = -up[2] * east[1];
+	north[1] = up[2] * east[0];
+	north[2] = up[0] * east[1] - up[1] * east[0];
+}
+
+/* A direction at elevation 'el' above the horizontal and azimuth 'az' from north. */
+static void direction(const double *up, const double *east, const double *north, double el, double az, double *d)
+{
+	double ce = cos(el), se = sin(el), ca = cos(az), sa = sin(az);
+	int c;
+
+	for (c = 0; c < 3; c++)
+		d[c] = se * up[c] + ce * (ca * north[c] + sa * east[c]);
+}
+
+/* The pitch program's angle (rad above the horizontal) at flight time 't'. */
+static double pitch_at(struct f3 *c, const struct ap_table *tab, double t)
+{
+	return ap_table_eval(tab, 0, t, &c->ip) * DEG;
+}
+
+/* The thrust's direction for steering 's' at time 't' (flight time), with the local
+ * frame and the air-relative velocity. */
+static void steer_dir(struct f3 *c, const struct ap_steering *s, double t, double h, const double *up,
+                      const double *east, const double *north, const double *vair, double sair, double *d)
+{
+	double az = isnan(s->azimuth_deg) ? c->heading : s->azimuth_deg * DEG;
+
+	switch (s->kind) {
+	case AP_STEER_FIXED:
+		direction(up, east, north, s->elevation_deg * DEG, az, d);
+		return;
+	case AP_STEER_PITCH_PROGRAM:
+		direction(up, east, north, pitch_at(c, s->pitch, t), c->heading, d);
+		return;
+	case AP_STEER_GRAVITY_TURN: {
+		int rising = !isnan(s->turn_start_s) ? t < s->turn_start_s
+		             : !isnan(s->turn_start_altitude_m) ? h < s->turn_start_altitude_m : 0;
+		double kick = s->pitch_kick_deg * DEG;
+
+		if (rising || !(sair > 1e-6))
+			break;
+		/* pitched 'kick' from the vertical until the air-relative velocity has turned as
+		 * far, then along it */
+		if (dot3(vair, up) / sair > cos(kick)) {
+			direction(up, east, north, M_PI / 2 - kick, c->heading, d);
+			return;
+		}
+		d[0] = vair[0] / sair, d[1] = vair[1] / sair, d[2] = vair[2] / sair;
+		return;
+	}
+	case AP_STEER_VERTICAL:
+		break;
+	}
+	d[0] = up[0], d[1] = up[1], d[2] = up[2];
+}
+
+/* f = y' at flight time t, and the point's quantities into 'q' (may be NULL). */
+static void eval3(struct f3 *c, double t, const double *y, double *f, struct pt3 *q)
+{
+	const struct phase *p = c->p;
+	const double *r = y + S_R, *v = y + S_V;
+	const double w = c->pl.rotation_rad_s;
+	double up[3], east[3], north[3], vair[3], g[3], d[3], a[3], u[3];
+	double rr = norm3(r), h = rr - c->pl.radius_m, rho, temp, pa = 0, sair, mach, cd, drag, m, tvac, tnet, inv_m;
+	double we = 0, wn = 0, sp;
+	int k;
+
+	local_frame(r, up, east, north);
+	if (c->wind && c->wind->n > 0) {
+		we = ap_table_eval(c->wind, 0, h, &c->iw);
+		wn = ap_table_eval(c->wind, 1, h, &c->iw);
+	}
+	vair[0] = v[0] + w * r[1] - we * east[0] - wn * north[0];
+	vair[1] = v[1] - w * r[0] - we * east[1] - wn * north[1];
+	vair[2] = v[2] - we * east[2] - wn * north[2];
+	sair = norm3(vair);
+	if (p->exit_area > 0)
+		ap_atmos_eval_p(c->atm, h, &c->ia, &rho, &temp, &pa);
+	else
+		ap_atmos_eval(c->atm, h, &c->ia, &rho, &temp);
+	mach = model_mach(sair, temp);
+	cd = ap_table_eval(c->cd, 0, mach, &c->ic);
+	drag = c->half_area * rho * sair * sair * cd;
+	m = model_mass(p, t - c->t_shift - p->t_start, &tvac, 0);
+	inv_m = 1.0 / m;
+	tnet = tvac - pa * p->exit_area;
+	if (!(tnet > 0))
+		tnet = 0;
+	if (c->steer && tvac > 0)
+		steer_dir(c, c->steer, t, h, up, east, north, vair, sair, d);
+	else
+		d[0] = up[0], d[1] = up[1], d[2] = up[2];
+	if (c->o->gravity == AP_GRAVITY_INVERSE_SQUARE) {
+		ap_geo_gravity(&c->pl, r, g);
+	} else {
+		double g0 = c->o->gravity == AP_GRAVITY_NONE ? 0.0 : AP_G0;
+
+		g[0] = -g0 * up[0], g[1] = -g0 * up[1], g[2] = -g0 * up[2];
+	}
+	for (k = 0; k < 3; k++)
+		a[k] = tnet * inv_m * d[k] + g[k] - (sair > 0 ? drag * inv_m * vair[k] / sair : 0);
+	sp = norm3(v);
+	if (sp > 0)
+		u[0] = v[0] / sp, u[1] = v[1] / sp, u[2] = v[2] / sp;
+	else
+		u[0] = d[0], u[1] = d[1], u[2] = d[2];
+	f[S_LG] = -dot3(g, u);
+	if (c->on_pad && h <= AP_PAD_H && dot3(a, up) < 0) {
+		/* held on the pad, turning with the planet: the pad bears what the thrust does
+		 * not (the acceleration is the ground's own, omega x (omega x r)) */
+		f[S_LG] = tnet * inv_m * dot3(d, up);
+		a[0] = -w * w * r[0], a[1] = -w * w * r[1], a[2] = 0;
+	}
+	for (k = 0; k < 3; k++)
+		f[S_R + k] = v[k], f[S_V + k] = a[k];
+	f[S_LD] = sair > 0 ? drag * inv_m * dot3(vair, u) / sair : 0;
+	f[S_LP] = (tvac - tnet) * inv_m * dot3(d, u);
+	f[S_LS] = tvac * inv_m * (1 - dot3(d, u));
+	if (q) {
+		ap_geo_state(&c->pl, t, r, v, we, wn, &q->gs);
+		q->h = h, q->rho = rho, q->temp = temp, q->mach = mach, q->cd = cd;
+		q->q = 0.5 * rho * sair * sair;
+		q->drag = drag, q->thrust = tnet, q->m = m;
+		/* the acceleration felt: what is not gravity (thrust, drag, the pad) */
+		q->accel_g0 = sqrt((a[0] - g[0]) * (a[0] - g[0]) + (a[1] - g[1]) * (a[1] - g[1]) +
+		                   (a[2] - g[2]) * (a[2] - g[2])) / AP_G0;
+		memcpy(q->dir, d, sizeof q->dir);
+	}
+}
+
+static void rhs3(double t, const double *y, double *f, void *ctx)
+{
+	eval3(ctx, t, y, f, NULL);
+}
+
+static void point3(struct f3 *c, double t, const double *y, struct pt3 *q)
+{
+	double f[NS];
+
+	eval3(c, t, y, f, q);
+}
+
+/* --- the driver ------------------------------------------------------------------------ */
+
+enum { Q_MACH, Q_Q, Q_ACCEL, NQ };
+enum { SIDE_UP, SIDE_DOWN };
+
+struct max3 {
+	double best, t, h;
+};
+
+struct drive3 {
+	struct f3 c;
+	struct ap_ode e;
+	struct ap_ode_system sys;
+	struct ap_flight_result *r;
+	struct ap_trace *trace;
+	const struct ap_flight_opts *o;
+	double lat0, lon0;          /* rad, the launch point */
+	double trace_dt, trace_next;
+	unsigned long long trace_k;
+	struct max3 mx[2][NQ];      /* each side's maxima */
+	struct max3 win[NQ][2];     /* the last two samples of each quantity */
+	int nwin[NQ];
+	int side, descended, karman, airborne, orbit;
+	double apogee, t_apogee;
+	unsigned long long budget;
+	int knots;                  /* steps end on table knots (rk4, dopri5) */
+};
+
+/* The altitude of state y. */
+static double alt_of(const struct drive3 *d, const double *y)
+{
+	return norm3(y + S_R) - d->c.pl.radius_m;
+}
+
+static double g_alt(double t, const double *y, void *ctx)
+{
+	const double *lvl = ctx;
+
+	(void)t;
+	return norm3(y + S_R) - lvl[0] - lvl[1];
+}
+
+static double g_radial(double t, const double *y, void *ctx)
+{
+	(void)t, (void)ctx;
+	return dot3(y + S_R, y + S_V);
+}
+
+/* Fill a final-state block at time t from state y. */
+static void fill_final(struct drive3 *d, double t, const double *y, struct ap_final_state *fs)
+{
+	struct pt3 q;
+
+	point3(&d->c, t, y, &q);
+	fs->t_s = t;
+	fs->altitude_m = q.h;
+	fs->speed_mps = q.gs.v_air_mps;
+	fs->vertical_speed_mps = q.gs.vertical_speed_mps;
+	fs->latitude_deg = q.gs.latitude / DEG;
+	fs->longitude_deg = q.gs.longitude / DEG;
+	fs->downrange_m = ap_geo_downrange(&d->c.pl, d->lat0, d->lon0, q.gs.latitude, q.gs.longitude);
+}
+
+static void fill_orbit(const struct drive3 *d, const double *y, struct ap_orbit_elems *oe)
+{
+	struct ap_orbit o;
+
+	ap_orbit_from_state(&d->c.pl, y + S_R, y + S_V, &o);
+	oe->sma_m = o.sma_m;
+	oe->eccentricity = o.eccentricity;
+	oe->perigee_alt_m = o.perigee_alt_m;
+	oe->apogee_alt_m = o.apogee_alt_m;
+	oe->inclination_deg = o.inclination_rad / DEG;
+}
+
+/* The quantities tracked for maxima at (t, y). */
+static void quantities(struct drive3 *d, double t, const double *y, double *qv, double *h)
+{
+	struct pt3 q;
+
+	point3(&d->c, t, y, &q);
+	qv[Q_MACH] = q.mach, qv[Q_Q] = q.q, qv[Q_ACCEL] = q.accel_g0;
+	*h = q.h;
+}
+
+static void keep_max(struct drive3 *d, int which, double v, double t, double h)
+{
+	struct max3 *m = &d->mx[d->side][which];
+
+	if (v > m->best)
+		*m = (struct max3){ v, t, h };
+}
+
+/* A new sample (t, v, h) of quantity 'which': kept if the side's highest, and where the
+ * sample before it was a peak (above both neighbours), the vertex of the parabola
+ * through the three (the maximum between samples). */
+static void sample_q(struct drive3 *d, int which, double t, double v, double h)
+{
+	struct max3 *w = d->win[which];
+
+	keep_max(d, which, v, t, h);
+	if (d->nwin[which] >= 2 && w[1].best > w[0].best && w[1].best >= v) {
+		double t0 = w[0].t, t1 = w[1].t, t2 = t, f0 = w[0].best, f1 = w[1].best, f2 = v;
+		double den = (t0 - t1) * (t0 - t2) * (t1 - t2);
+
+		if (den != 0) {
+			double A = (t2 * (f1 - f0) + t1 * (f0 - f2) + t0 * (f2 - f1)) / den;
+			double B = (t2 * t2 * (f0 - f1) + t1 * t1 * (f2 - f0) + t0 * t0 * (f1 - f2)) / den;
+			double C = (t1 * t2 * (t1 - t2) * f0 + t2 * t0 * (t2 - t0) * f1 + t0 * t1 * (t0 - t1) * f2) / den;
+
+			if (A < 0) {
+				double tv = -B / (2 * A);
+
+				if (tv > t0 && tv < t2)
+					keep_max(d, which, C - B * B / (4 * A), tv, w[1].h);
+			}
+		}
+	}
+	w[0] = w[1];
+	w[1] = (struct max3){ v, t, h };
+	if (d->nwin[which] < 2)
+		d->nwin[which]++;
+}
+
+/* Sample the tracked quantities at 't' on the last step's dense output. */
+static void sample_all(struct drive3 *d, double t)
+{
+	double y[NS], qv[NQ], h;
+	int k;
+
+	ap_ode_dense(&d->e, t, y);
+	quantities(d, t, y, qv, &h);
+	for (k = 0; k < NQ; k++)
+		sample_q(d, k, t, qv[k], h);
+}
+
+/* Trace samples due inside the last step (and its end when 'last'). */
+static int trace3(struct drive3 *d, size_t stage, int last)
+{
+	struct ap_trace *tr = d->trace;
+
+	if (!tr)
+		return 0;
+	for (;;) {
+		double t = d->trace_next, y[NS];
+		struct pt3 q;
+		struct ap_trace_point pt;
+
+		if (!(t <= d->e.t1)) {
+			if (!last)
+				return 0;
+			t = d->e.t1;
+		}
+		if (tr->n >= AP_TRACE_MAX_POINTS)
+			return -3;
+		ap_ode_dense(&d->e, t, y);
+		point3(&d->c, t, y, &q);
+		pt = (struct ap_trace_point){ t, q.h, q.gs.vertical_speed_mps, q.accel_g0, q.mach, q.m, q.thrust,
+		                              q.drag, q.q, q.rho, q.cd, (int)stage };
+		pt.speed = q.gs.v_air_mps;
+		pt.v_inertial = q.gs.v_inertial_mps;
+		pt.latitude_deg = q.gs.latitude / DEG;
+		pt.longitude_deg = q.gs.longitude / DEG;
+		pt.downrange = ap_geo_downrange(&d->c.pl, d->lat0, d->lon0, q.gs.latitude, q.gs.longitude);
+		pt.flight_path_angle_deg = q.gs.flight_path_angle / DEG;
+		pt.heading_deg = q.gs.heading / DEG;
+		if (tr->n == tr->cap) {
+			size_t cap = tr->cap ? 2 * tr->cap : 1024;
+			struct ap_trace_point *np = realloc(tr->p, cap * sizeof *np);
+
+			if (!np)
+				return -2;
+			tr->p = np, tr->cap = cap;
+		}
+		tr->p[tr->n++] = pt;
+		if (t >= d->e.t1) {
+			if (t == d->trace_next)
+				d->trace_next = d->trace_dt * (double)++d->trace_k;
+			return 0;
+		}
+		d->trace_next = d->trace_dt * (double)++d->trace_k;
+	}
+}
+
+/* The event work after each step: Karman, apogee, impact, orbit, maxima. Returns 1 when
+ * the flight ends (impact), else 0. */
+static int events3(struct drive3 *d, int coast)
+{
+	struct ap_flight_result *r = d->r;
+	const double R = d->c.pl.radius_m;
+	const double t0 = d->e.t0, t1 = d->e.t1;
+	double h0 = alt_of(d, d->e.y0), h1 = alt_of(d, d->e.y1);
+	double rv0 = dot3(d->e.y0 + S_R, d->e.y0 + S_V), rv1 = dot3(d->e.y1 + S_R, d->e.y1 + S_V);
+	int k;
+
+	if (!d->airborne && h1 > AP_PAD_H)
+		d->airborne = 1, d->c.on_pad = 0;
+	if (h1 > r->h_max)
+		r->h_max = h1, r->t_h_max = t1;
+	/* the Karman line */
+	if (d->karman == 0 && h1 >= AP_KARMAN) {
+		double lvl[2] = { R, AP_KARMAN };
+
+		r->t_karman_up = h0 >= AP_KARMAN ? t0 : ap_ode_root(&d->e, g_alt, lvl, t0, h0 - AP_KARMAN, t1, h1 - AP_KARMAN);
+		d->karman = 1;
+	} else if (d->karman == 1 && h1 < AP_KARMAN) {
+		double lvl[2] = { R, AP_KARMAN };
+
+		r->t_karman_down = ap_ode_root(&d->e, g_alt, lvl, t0, h0 - AP_KARMAN, t1, h1 - AP_KARMAN);
+		d->karman = 2;
+	}
+	/* the maxima: samples at the step's end (and, for an adaptive step, a quarter,
+	 * half and three quarters through it), with a parabola through each peak */
+	if (d->airborne && d->o->until != AP_UNTIL_APOGEE) {
+		if (d->e.type->adaptive)
+			for (k = 1; k < 4; k++)
+				sample_all(d, t0 + 0.25 * k * (t1 - t0));
+		sample_all(d, t1);
+	}
+	/* an apogee: the radial velocity turning from up to down */
+	if (d->airborne && rv0 > 0 && rv1 <= 0) {
+		double ta = ap_ode_root(&d->e, g_radial, NULL, t0, rv0, t1, rv1), y[NS], ha;
+
+		ap_ode_dense(&d->e, ta, y);
+		ha = alt_of(d, y);
+		if (!(ha > d->apogee) && !isnan(d->apogee))
+			ha = d->apogee, ta = d->t_apogee;
+		d->apogee = ha, d->t_apogee = ta;
+		if (d->side == SIDE_UP)
+			d->side = SIDE_DOWN, d->descended = 1;
+		if (d->o->until == AP_UNTIL_APOGEE) {
+			r->end = AP_END_APOGEE;
+			r->t_end = ta;
+			return 1;
+		}
+	}
+	/* orbit: the osculating perigee above the chosen altitude */
+	if (!d->orbit) {
+		struct ap_orbit o;
+
+		ap_orbit_from_state(&d->c.pl, d->e.y1 + S_R, d->e.y1 + S_V, &o);
+		if (o.perigee_alt_m >= d->o->orbit_altitude && o.eccentricity < 1) {
+			d->orbit = 1;
+			r->t_orbit = t1;
+			fill_orbit(d, d->e.y1, &r->orbit_reached);
+		}
+	}
+	/* impact */
+	if (d->airborne && h1 <= 0) {
+		double lvl[2] = { R, 0 }, ti = h0 > 0 ? ap_ode_root(&d->e, g_alt, lvl, t0, h0, t1, h1) : t1, y[NS];
+		struct ap_final_state fs;
+		struct pt3 q;
+
+		ap_ode_dense(&d->e, ti, y);
+		point3(&d->c, ti, y, &q);
+		r->t_impact = ti;
+		r->v_impact = q.gs.v_air_mps;
+		fill_final(d, ti, y, &fs);
+		r->impact_latitude_deg = fs.latitude_deg;
+		r->impact_longitude_deg = fs.longitude_deg;
+		r->impact_downrange_m = fs.downrange_m;
+		r->end = AP_END_IMPACT;
+		r->t_end = ti;
+		return 1;
+	}
+	if (coast && !d->airborne && !isfinite(d->o->t_max)) { /* on the ground, nothing left to burn */
+		r->end = AP_END_NO_LIFTOFF;
+		r->t_end = t1;
+		return 1;
+	}
+	/* coasting on an orbit, or escaping: nothing more will happen */
+	if (coast && d->airborne) {
+		struct ap_orbit o;
+
+		ap_orbit_from_state(&d->c.pl, d->e.y1 + S_R, d->e.y1 + S_V, &o);
+		if (d->orbit && d->o->gravity == AP_GRAVITY_INVERSE_SQUARE && o.perigee_alt_m >= d->o->orbit_altitude) {
+			r->end = AP_END_ORBIT;
+			r->t_end = t1;
+			return 1;
+		}
+		if (d->o->gravity == AP_GRAVITY_INVERSE_SQUARE && o.energy_j_kg >= 0 && rv1 > 0) {
+			r->end = AP_END_ESCAPE;
+			r->t_end = t1;
+			return 1;
+		}
+	}
+	return 0;
+}
+
+struct mach_level {
+	struct drive3 *d;
+	double level;
+};
+
+static double g_mach_level(double t, const double *y, void *ctx)
+{
+	struct mach_level *m = ctx;
+	struct pt3 q;
+
+	point3(&m->d->c, t, y, &q);
+	return q.mach - m->level;
+}
+
+/* The first of the increasing knots 'x' (n) strictly between a and b (either order). */
+static double knot_between(const double *x, size_t n, double a, double b)
+{
+	size_t i;
+
+	if (b > a) {
+		for (i = 0; i < n; i++)
+			if (x[i] > a && x[i] < b)
+				return x[i];
+	} else {
+		for (i = n; i-- > 0;)
+			if (x[i] < a && x[i] > b)
+				return x[i];
+	}
+	return NAN;
+}
+
+/* The cut hook: the first knot the last step crossed whose kink matters (an atmosphere
+ * table's altitude knot or a drag-table Mach knot, where drag is not negligible), a
+ * pitch program's time knot, or a gravity turn's start. */
+static double cut3(const struct ap_ode *e, void *ctx)
+{
+	struct drive3 *d = ctx;
+	const double t0 = e->t0, t1 = e->t1, w = t1 - t0;
+	double best = NAN;
+	const struct ap_steering *s = d->c.steer;
+
+	/* the steering's boundaries: a pitch program's knots, a gravity turn's start */
+	if (s && s->kind == AP_STEER_PITCH_PROGRAM && s->pitch) {
+		double k = knot_between(s->pitch->x, s->pitch->n, t0, t1);
+
+		if (!isnan(k))
+			best = k;
+	}
+	if (s && s->kind == AP_STEER_GRAVITY_TURN) {
+		if (!isnan(s->turn_start_s) && s->turn_start_s > t0 && s->turn_start_s < t1 &&
+		    (isnan(best) || s->turn_start_s < best))
+			best = s->turn_start_s;
+		if (isnan(s->turn_start_s) && !isnan(s->turn_start_altitude_m)) {
+			double h0 = alt_of(d, e->y0) - s->turn_start_altitude_m, h1 = alt_of(d, e->y1) - s->turn_start_altitude_m;
+
+			if (h0 < 0 && h1 > 0) {
+				double lvl[2] = { d->c.pl.radius_m, s->turn_start_altitude_m };
+				double tc = ap_ode_root(e, g_alt, lvl, t0, h0, t1, h1);
+
+				if (isnan(best) || tc < best)
+					best = tc;
+			}
+		}
+	}
+	if (!d->knots || !(d->c.half_area > 0))
+		return best;
+	{
+		/* the table knots, where drag matters: D/m over the step above a tenth of the
+		 * velocity tolerance */
+		struct pt3 q0, q1;
+		double tol = 0.1 * (d->o->atol + d->o->rtol * norm3(e->y1 + S_V));
+
+		point3(&d->c, t0, e->y0, &q0);
+		point3(&d->c, t1, e->y1, &q1);
+		if (fmax(q0.drag / q0.m, q1.drag / q1.m) * w < tol)
+			return best;
+		if (d->atm->kind == AP_ATMOS_TABLE) {
+			double k = knot_between(d->atm->t.x, d->atm->t.n, q0.h, q1.h);
+
+			if (!isnan(k)) {
+				double lvl[2] = { d->c.pl.radius_m, k };
+				double tc = ap_ode_root(e, g_alt, lvl, t0, q0.h - k, t1, q1.h - k);
+
+				if (isnan(best) || tc < best)
+					best = tc;
+			}
+		}
+		{
+			double k = knot_between(d->cd->x, d->cd->n, q0.mach, q1.mach);
+
+			if (!isnan(k)) {
+				struct mach_level ml = { d, k };
+				double tc = ap_ode_root(e, g_mach_level, &ml, t0, q0.mach - k, t1, q1.mach - k);
+
+				if (isnan(best) || tc < best)
+					best = tc;
+			}
+		}
+	}
+	return best;
+}
+
+/* The flight's pieces with the ignition delay in front: a coast of the whole vehicle
+ * while it falls (or is carried) before stage 1 lights. */
+static size_t pieces(const struct ap_vehicle *v, struct phase *ph, double *m_ign, double *peak)
+{
+	size_t n;
+
+	if (v->nstages == 0) {
+		ph[0] = (struct phase){ 0, 0, v->payload, 0, 0, 0, INFINITY, 0, 0, 1 };
+		return 1;
+	}
+	n = build_phases(v, ph, m_ign, peak);
+	return n;
+}
+
+/* Steps between looks at the cancel flag and the budget. */
+#define POLL3 1024
+
+enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos *atm, const struct ap_aero *aero,
+                              const struct ap_flight_opts *opts, struct ap_flight_result *r,
+                              struct ap_trace *trace, struct ap_diag *diag)
+{
+	struct drive3 *d;
+	struct phase *ph;
+	double m_ign[AP_MAX_STAGES], peak[AP_MAX_STAGES], y[NS] = { 0 }, y_ign[NS] = { 0 }, speed, t = 0, t_stop;
+	const struct ap_launch *L = &v->launch;
+	const double delay = L->ignition_delay_s > 0 ? L->ignition_delay_s : 0;
+	const struct ap_ode_step_type *type = opts->method == AP_METHOD_EULER ? &ap_ode_euler
+	                                      : opts->method == AP_METHOD_RK4 ? &ap_ode_rk4 : &ap_ode_dopri5;
+	enum ap_status st = AP_OK;
+	size_t np, k, i, nst = v->nstages;
+	int rc = 0;
+
+	if ((st = ap_flight_opts_check(opts, diag)) != AP_OK)
+		return st;
+	if (nst > AP_MAX_STAGES)
+		return ap_diag_set(diag, AP_EINVAL, "a vehicle has at most %d stages", AP_MAX_STAGES);
+	if (opts->cancel && *opts->cancel)
+		return ap_diag_set(diag, AP_ECANCEL, "cancelled");
+	d = calloc(1, sizeof *d);
+	ph = malloc((count_phases(v) + 1) * sizeof *ph);
+	if (!d || !ph) {
+		free(d), free(ph);
+		return ap_diag_set(diag, AP_ENOMEM, "out of memory for a flight");
+	}
+	memset(r, 0, sizeof *r);
+	r->nstages = nst;
+	r->three_dof = 1;
+	r->apogee = r->t_apogee = r->t_karman_up = r->t_karman_down = r->t_impact = r->v_impact = NAN;
+	r->t_orbit = r->impact_latitude_deg = r->impact_longitude_deg = r->impact_downrange_m = NAN;
+	r->orbit_reached = r->orbit_final = (struct ap_orbit_elems){ NAN, NAN, NAN, NAN, NAN };
+	for (i = 0; i < AP_MAX_STAGES; i++) {
+		r->burnout[i].t = r->burnout[i].h = r->burnout[i].v = NAN;
+		r->stage_dv[i] = NAN;
+		r->budget[i] = (struct ap_dv_budget){ NAN, NAN, NAN, NAN, NAN };
+		r->backpressure[i] = (struct ap_backpressure){ NAN, NAN, NAN, 0, 0, NAN, NAN, 0, NAN, NAN, NAN };
+		r->orbit_burnout[i] = (struct ap_orbit_elems){ NAN, NAN, NAN, NAN, NAN };
+		r->steering_loss[i] = NAN;
+	}
+	np = pieces(v, ph, m_ign, peak);
+	if (nst > 0 && delay > 0) { /* the pieces fly 'delay' later, the vehicle falls first */
+		memmove(ph + 1, ph, np * sizeof *ph);
+		ph[0] = (struct phase){ 0, 0, ph[1].m_start, 0, 0, -delay, 0, 0, 0, 0 };
+		np++;
+	}
+	d->o = opts, d->r = r, d->trace = trace;
+	d->c = (struct f3){ v, atm, &aero->cd, opts->wind, opts, { 0 }, ph, NULL, delay,
+	                    opts->drag ? 0.5 * v->ref_area : 0.0, L->heading_deg * DEG, 0, 0, 0, 0, 0 };
+	ap_planet_default(&d->c.pl);
+	if (v->planet.set) {
+		d->c.pl.radius_m = v->planet.radius_m;
+		d->c.pl.mu_m3_s2 = v->planet.mu_m3_s2;
+		d->c.pl.rotation_rad_s = v->planet.rotation_rad_s;
+		d->c.pl.j2 = v->planet.j2;
+	}
+	d->knots = opts->method != AP_METHOD_EULER;
+	d->budget = opts->max_steps ? opts->max_steps : AP_FLIGHT_MAX_STEPS;
+	d->apogee = d->t_apogee = NAN;
+	for (k = 0; k < NQ; k++)
+		d->mx[0][k] = d->mx[1][k] = (struct max3){ -INFINITY, NAN, NAN };
+	d->lat0 = L->latitude_deg * DEG, d->lon0 = L->longitude_deg * DEG;
+	speed = L->speed_mps > 0 ? L->speed_mps : 0;
+	if (!isnan(L->mach) && L->mach > 0) {
+		double rho, temp;
+		size_t hint = 0;
+
+		ap_atmos_eval(atm, L->altitude_m, &hint, &rho, &temp);
+		speed = L->mach * sqrt(AP_GAMMA * AP_R_AIR * temp);
+	}
+	ap_geo_launch_state(&d->c.pl, 0, d->lat0, d->lon0, L->altitude_m, speed, L->flight_path_angle_deg * DEG,
+	                    L->heading_deg * DEG, y + S_R, y + S_V);
+	d->c.on_pad = !(L->altitude_m > 0) && !(speed > 0);
+	d->airborne = !d->c.on_pad;
+	d->sys = (struct ap_ode_system){ NS, 3, 6, rhs3, &d->c };
+	ap_ode_init(&d->e, type, &d->sys, opts->rtol, opts->atol);
+	d->e.cut = cut3, d->e.cut_ctx = d;
+	t_stop = fmin(opts->t_max, AP_FLIGHT_T_CAP);
+	/* flight time runs from the drop (t = 0 at the launch state); the pieces' own times
+	 * run from ignition, so the clock is shifted by 'delay' in the model */
+	if (trace) {
+		trace->n = 0;
+		trace->three_dof = 1;
+		d->trace_dt = opts->trace_interval > 0 ? opts->trace_interval
+		                                      : opts->method == AP_METHOD_DOPRI5 ? 0.1 : opts->dt;
+		d->trace_next = 0, d->trace_k = 0;
+	}
+	r->h_max = L->altitude_m, r->t_h_max = 0;
+	d->karman = L->altitude_m >= AP_KARMAN ? 1 : 0;
+	for (k = 0; k < np && rc == 0; k++) {
+		const struct phase *p = &ph[k];
+		const int coast = p->stage >= nst || (delay > 0 && k == 0);
+		const double t_end = fmin(p->t_end + delay, t_stop);
+		const int fresh = !coast && (k == 0 || ph[k - 1].stage != p->stage || (delay > 0 && k == 1));
+		double t_base;
+		unsigned long long n = 0;
+
+		if (fresh)
+			memcpy(y_ign, k == 0 ? y : d->e.y1, sizeof y_ign);
+		d->c.p = p;
+		d->c.steer = !coast ? &v->stage[p->stage].steer : NULL;
+		if (delay > 0 && k == 0) /* the pre-ignition coast: no thrust, the whole vehicle */
+			d->c.steer = NULL;
+		if (k == 0)
+			ap_ode_reset(&d->e, 0, y, 1);
+		else
+			ap_ode_reset(&d->e, d->e.t1, d->e.y1, 0);
+		t = t_base = d->e.t1; /* the fixed steps count from the piece's start */
+		while (t < t_end) {
+			int s;
+
+			if (type->adaptive) {
+				s = ap_ode_step(&d->e, t_end);
+			} else {
+				double t1 = t_base + (double)(n + 1) * opts->dt;
+
+				if (t1 > t_end - 1e-9 * opts->dt)
+					t1 = t_end;
+				s = ap_ode_step_to(&d->e, t1);
+				/* after a cut onto a knot, on from the grid point before it */
+				n = (unsigned long long)floor((d->e.t1 - t_base) / opts->dt + 1e-9);
+			}
+			if (s != 0) {
+				rc = -1;
+				break;
+			}
+			t = d->e.t1;
+			if ((rc = trace3(d, coast ? 0 : p->stage + 1, 0)) != 0)
+				break;
+			if (events3(d, coast && p->t_end == INFINITY)) {
+				rc = 1;
+				break;
+			}
+			if ((d->e.steps + d->e.rejected) % POLL3 == 0) {
+				if (opts->cancel && *opts->cancel) {
+					rc = -5;
+					break;
+				}
+			}
+			if (d->e.steps + d->e.rejected >= d->budget) {
+				rc = -4;
+				break;
+			}
+		}
+		if (rc == 0 && t >= t_stop) {
+			r->end = opts->t_max <= AP_FLIGHT_T_CAP ? AP_END_T_MAX : AP_END_T_CAP;
+			r->t_end = t;
+			rc = 1;
+		}
+		if (rc == 0 && !coast && p->last) { /* a burnout */
+			const size_t si = p->stage;
+			const double *y1 = d->e.y1;
+			struct ap_dv_budget *b = &r->budget[si];
+			const struct ap_stage *sg = &v->stage[si];
+			const struct ap_curve *cv = sg->motor.curve;
+			double v1 = norm3(y1 + S_V), v0 = norm3(y_ign + S_V);
+
+			r->burnout[si] = (struct ap_burnout){ t, alt_of(d, y1), v1 };
+			if (!cv || cv->constant) {
+				double m1 = p->m_start - p->mdot * (p->t_end - p->t_start);
+
+				b->ideal = p->thrust / p->mdot * log(p->m_start / m1);
+			} else {
+				b->ideal = cv->total_impulse / sg->motor.m_prop * log(m_ign[si] / (m_ign[si] - sg->motor.m_prop));
+			}
+			b->gravity_loss = y1[S_LG] - y_ign[S_LG];
+			b->drag_loss = y1[S_LD] - y_ign[S_LD];
+			b->pressure_loss = y1[S_LP] - y_ign[S_LP];
+			r->steering_loss[si] = y1[S_LS] - y_ign[S_LS];
+			b->achieved = v1 - v0;
+			fill_orbit(d, y1, &r->orbit_burnout[si]);
+		}
+	}
+	if (rc < 0) {
+		switch (rc) {
+		case -2:
+			st = ap_diag_set(diag, AP_ENOMEM, "out of memory growing the flight trace");
+			break;
+		case -3:
+			st = ap_diag_set(diag, AP_EINVAL, "the flight trace would hold more than %d samples (at t = %g s); "
+			                 "sample less often", AP_TRACE_MAX_POINTS, t);
+			break;
+		case -4:
+			st = ap_diag_set(diag, AP_ESIM, "the flight used its budget of %llu steps (--max-steps) at t = %g s "
+			                 "without ending; take a longer step or raise --max-steps", d->budget, t);
+			break;
+		case -5:
+			st = ap_diag_set(diag, AP_ECANCEL, "cancelled at t = %g s", t);
+			break;
+		default:
+			st = ap_diag_set(diag, AP_ESIM, "the state stopped being finite at t = %g s", t);
+		}
+		goto out;
+	}
+	if (d->trace && trace3(d, 0, 1) != 0) {
+		st = ap_diag_set(diag, AP_ENOMEM, "out of memory growing the flight trace");
+		goto out;
+	}
+	{
+		double yend[NS], prev = 0;
+
+		if (r->end == AP_END_IMPACT || r->end == AP_END_APOGEE)
+			ap_ode_dense(&d->e, r->t_end, yend);
+		else
+			memcpy(yend, d->e.y1, sizeof yend), r->t_end = d->e.t1;
+		fill_final(d, r->t_end, yend, &r->final);
+		fill_orbit(d, yend, &r->orbit_final);
+		if (!isnan(d->apogee)) {
+			r->apogee = d->apogee, r->t_apogee = d->t_apogee;
+		}
+		if (r->end == AP_END_ESCAPE)
+			r->apogee = r->t_apogee = NAN;
+		r->mach_max_up = d->mx[0][Q_MACH].best, r->t_mach_max_up = d->mx[0][Q_MACH].t, r->h_mach_max_up = d->mx[0][Q_MACH].h;
+		r->q_max_ascent = d->mx[0][Q_Q].best, r->t_q_max_ascent = d->mx[0][Q_Q].t, r->h_q_max_ascent = d->mx[0][Q_Q].h;
+		r->accel_max_ascent_g0 = d->mx[0][Q_ACCEL].best, r->t_accel_max_ascent = d->mx[0][Q_ACCEL].t,
+		r->h_accel_max_ascent = d->mx[0][Q_ACCEL].h;
+		r->mach_max_down = d->mx[1][Q_MACH].best, r->t_mach_max_down = d->mx[1][Q_MACH].t,
+		r->h_mach_max_down = d->mx[1][Q_MACH].h;
+		r->q_max_descent = d->mx[1][Q_Q].best, r->t_q_max_descent = d->mx[1][Q_Q].t, r->h_q_max_descent = d->mx[1][Q_Q].h;
+		r->accel_max_descent_g0 = d->mx[1][Q_ACCEL].best, r->t_accel_max_descent = d->mx[1][Q_ACCEL].t,
+		r->h_accel_max_descent = d->mx[1][Q_ACCEL].h;
+		if (!d->airborne) {
+			r->mach_max_up = r->t_mach_max_up = r->h_mach_max_up = NAN;
+			r->q_max_ascent = r->t_q_max_ascent = r->h_q_max_ascent = NAN;
+			r->accel_max_ascent_g0 = r->t_accel_max_ascent = r->h_accel_max_ascent = NAN;
+			if (r->end != AP_END_T_MAX)
+				r->end = AP_END_NO_LIFTOFF;
+		}
+		if (!d->descended || !isfinite(r->mach_max_down)) {
+			r->mach_max_down = r->t_mach_max_down = r->h_mach_max_down = NAN;
+			r->q_max_descent = r->t_q_max_descent = r->h_q_max_descent = NAN;
+			r->accel_max_descent_g0 = r->t_accel_max_descent = r->h_accel_max_descent = NAN;
+		}
+		for (i = 0; i < nst && !isnan(r->burnout[i].v); i++) {
+			r->stage_dv[i] = r->burnout[i].v - prev;
+			prev = r->burnout[i].v;
+		}
+	}
+	r->steps = d->e.steps;
+	r->rejected = d->e.rejected;
+	r->rhs_evals = d->e.evals;
+	if (opts->method != AP_METHOD_DOPRI5 && opts->dt > r->t_end + delay)
+		st = ap_diag_set(diag, AP_EINVAL, "time step %g s is longer than the whole flight (%g s): no step "
+		                 "of it is resolved", opts->dt, r->t_end);
+out:
+	free(ph);
+	free(d);
+	return st;
+}
