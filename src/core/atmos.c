@@ -214,6 +214,19 @@ enum ap_status ap_aero_load(struct ap_aero *a, const char *path, struct ap_diag 
 	return st;
 }
 
+enum ap_status ap_aero_constant(struct ap_aero *a, double cd, struct ap_diag *diag)
+{
+	static const double mach[2] = { 0.0, 1e6 };
+	const double col[2] = { cd, cd };
+	const double *cols[1] = { col };
+
+	memset(a, 0, sizeof *a);
+	if (!isfinite(cd) || !(cd >= 0))
+		return ap_diag_set(diag, AP_EINVAL, "drag coefficient %g must be a finite number >= 0", cd);
+	snprintf(a->path, sizeof a->path, "constant Cd %g", cd);
+	return ap_table_init(&a->cd, mach, cols, 1, 2, diag);
+}
+
 void ap_aero_free(struct ap_aero *a)
 {
 	if (a)

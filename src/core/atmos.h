@@ -169,6 +169,13 @@ void ap_atmos_eval_p(const struct ap_atmos *a, double h, size_t *hint, double *r
 
 /* Load 'path' (CSV: Mach number, Cd); the first Mach must be 0 and Cd non-negative. */
 enum ap_status ap_aero_load(struct ap_aero *a, const char *path, struct ap_diag *diag);
+
+/* A drag table with the constant drag coefficient 'cd' (finite, >= 0) at every Mach
+ * number (a [body]'s cd), for flights that read any table: two rows, Mach 0 and 1e6, both
+ * 'cd', so the slope is exactly 0 and an interpolated or clamped look-up gives exactly
+ * 'cd'. Its path is "constant Cd <cd>". AP_EINVAL for a bad 'cd', AP_ENOMEM; on error 'a'
+ * holds nothing (safe to free). Free it with ap_aero_free. */
+enum ap_status ap_aero_constant(struct ap_aero *a, double cd, struct ap_diag *diag);
 void ap_aero_free(struct ap_aero *a);
 
 #endif
