@@ -23,8 +23,13 @@ enum {
 	OPT_GRAVITY, OPT_JSON, OPT_CSV, OPT_QUIET, OPT_YES, OPT_THREADS, OPT_SAMPLE,
 	OPT_HELP, OPT_METHOD, OPT_RTOL, OPT_ATOL, OPT_ATMOSPHERE, OPT_DENSITY_INTERP,
 	OPT_MAX_STEPS, OPT_ASSUME_YES, OPT_ACCURACY,
+	/* the launch options, in the order of ap_launch_keys (OPT_LAUNCH + k is key k) */
+	OPT_LATITUDE_DEG, OPT_LONGITUDE_DEG, OPT_ALTITUDE_M, OPT_SPEED_MPS, OPT_MACH,
+	OPT_FLIGHT_PATH_ANGLE_DEG, OPT_HEADING_DEG, OPT_IGNITION_DELAY_S,
+	OPT_WIND,
 	OPT_MR_N /* OPT_MR_N + k is --mr<k+1> (sweep) */
 };
+#define OPT_LAUNCH OPT_LATITUDE_DEG
 
 /* The options every simulating command takes, to splice into a longopts table. */
 #define CLI_COMMON_LONGOPTS \
@@ -41,9 +46,30 @@ enum {
 	{ "atmosphere", required_argument, NULL, OPT_ATMOSPHERE }, \
 	{ "density-interp", required_argument, NULL, OPT_DENSITY_INTERP }, \
 	{ "max-steps", required_argument, NULL, OPT_MAX_STEPS }, \
+	CLI_LAUNCH_LONGOPTS, \
 	{ "help", no_argument, NULL, OPT_HELP }
 
-#define CLI_NCOMMON_OPTS 14
+/* The launch options under the [launch] keys' names, and hyphenated (--latitude-deg). */
+#define CLI_LAUNCH_LONGOPTS \
+	{ "latitude_deg", required_argument, NULL, OPT_LATITUDE_DEG }, \
+	{ "longitude_deg", required_argument, NULL, OPT_LONGITUDE_DEG }, \
+	{ "altitude_m", required_argument, NULL, OPT_ALTITUDE_M }, \
+	{ "speed_mps", required_argument, NULL, OPT_SPEED_MPS }, \
+	{ "mach", required_argument, NULL, OPT_MACH }, \
+	{ "flight_path_angle_deg", required_argument, NULL, OPT_FLIGHT_PATH_ANGLE_DEG }, \
+	{ "heading_deg", required_argument, NULL, OPT_HEADING_DEG }, \
+	{ "ignition_delay_s", required_argument, NULL, OPT_IGNITION_DELAY_S }, \
+	{ "latitude-deg", required_argument, NULL, OPT_LATITUDE_DEG }, \
+	{ "longitude-deg", required_argument, NULL, OPT_LONGITUDE_DEG }, \
+	{ "altitude-m", required_argument, NULL, OPT_ALTITUDE_M }, \
+	{ "speed-mps", required_argument, NULL, OPT_SPEED_MPS }, \
+	{ "flight-path-angle-deg", required_argument, NULL, OPT_FLIGHT_PATH_ANGLE_DEG }, \
+	{ "heading-deg", required_argument, NULL, OPT_HEADING_DEG }, \
+	{ "ignition-delay-s", required_argument, NULL, OPT_IGNITION_DELAY_S }, \
+	{ "wind", required_argument, NULL, OPT_WIND }
+
+/* The entries of CLI_COMMON_LONGOPTS (14 model options and 16 launch ones). */
+#define CLI_NCOMMON_OPTS 30
 
 /* The help text for CLI_COMMON_LONGOPTS, in parts a command may pick from when it takes
  * an option with another meaning (converge's --dt LIST and --rtol LIST). */
@@ -76,6 +102,20 @@ enum {
 #define CLI_HELP_MAX_STEPS \
 	"      --max-steps N     fail a flight that takes more than N steps (default 1e8;\n" \
 	"                        the paper's flight takes 119,828)\n"
+#define CLI_HELP_LAUNCH \
+	"      --latitude_deg D, --longitude_deg D  the launch site (-90..90; -180..360 east;\n" \
+	"                        default 0, 0)\n" \
+	"      --altitude_m M    launch altitude above the surface in m (>= 0; default 0)\n" \
+	"      --speed_mps V     launch speed relative to the ground in m/s (>= 0; default 0)\n" \
+	"      --mach M          the launch speed as a Mach number (>= 0; not with --speed_mps)\n" \
+	"      --flight_path_angle_deg D  above the local horizontal (-90..90; default 90,\n" \
+	"                        straight up)\n" \
+	"      --heading_deg D   from north, clockwise (0..360; default 0, north)\n" \
+	"      --ignition_delay_s S  seconds from the launch to stage 1's ignition (>= 0)\n" \
+	"      --wind FILE       wind table (altitude (m), east (m/s), north (m/s)): a path, or\n" \
+	"                        a name in the data folder's wind/\n" \
+	"                        The launch options override the vehicle's [launch] (and make\n" \
+	"                        the flight 3-DOF); --latitude-deg etc. work too.\n"
 #define CLI_HELP_HELP \
 	"      --help            show this help and exit\n"
 extern const char cli_common_help[];
@@ -90,6 +130,9 @@ struct cli_common {
 	double accuracy;        /* --accuracy, m (fly, sweep); NAN: not given */
 	int method_given;       /* --method was given */
 	int tol_given;          /* --rtol or --atol was given */
+	const char *launch[AP_LAUNCH_NKEYS]; /* --latitude_deg ... as given (checked), in the
+	                                        order of ap_launch_keys; NULL: the vehicle's */
+	const char *wind;       /* --wind FILE; NULL: the vehicle's wind (or none) */
 	struct ap_flight_opts opts;
 };
 
@@ -99,7 +142,9 @@ struct cli_model {
 	char vehicle_path[4096];
 	struct ap_vehicle vehicle;
 	struct ap_atmos atm;
-	struct ap_aero aero;
+	struct ap_aero aero;     /* the vehicle's table, or a body's constant cd (ap_aero_constant) */
+	struct ap_table wind;    /* x altitude (m); east, north (m/s); n = 0: no wind */
+	char wind_path[4200];    /* the wind table's file, "" without */
 };
 
 extern const char *cli_command; /* "fly", "sweep", ... for messages */
@@ -139,8 +184,10 @@ int cli_number_list(const char *name, const char *arg, double *out, int max);
  * Prints the error and returns -1 if it is not a folder. */
 int cli_data_dir(char *out, size_t size, const struct cli_common *c);
 
-/* Find the data folder, load the vehicle, its tables, and apply --payload and --mr.
- * Prints the error and returns EXIT_USAGE on failure, EXIT_OK on success. */
+/* Find the data folder, load the vehicle, its tables (atmosphere, drag or a body's
+ * constant cd, wind: --wind's, else the vehicle's), and apply --payload, --mr and the
+ * launch options (which set launch.set; --mach makes the speed 0, --speed_mps the Mach
+ * number NAN). Prints the error and returns EXIT_USAGE on failure, EXIT_OK on success. */
 int cli_model_load(struct cli_model *m, const struct cli_common *c);
 
 /* The help line of --accuracy (fly, sweep). */

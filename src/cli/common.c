@@ -21,7 +21,7 @@
 const char *cli_command = NULL;
 
 const char cli_common_help[] = CLI_HELP_HEAD CLI_HELP_VEHICLE CLI_HELP_DT CLI_HELP_T_MAX CLI_HELP_MODEL
-	CLI_HELP_METHOD CLI_HELP_TOL CLI_HELP_ATMOSPHERE CLI_HELP_MAX_STEPS CLI_HELP_HELP;
+	CLI_HELP_METHOD CLI_HELP_TOL CLI_HELP_ATMOSPHERE CLI_HELP_MAX_STEPS CLI_HELP_LAUNCH CLI_HELP_HELP;
 
 void cli_error(const char *fmt, ...)
 {
@@ -136,11 +136,41 @@ void cli_common_init(struct cli_common *c)
 	c->opts.cancel = &cli_cancel;
 }
 
+/* A launch option (OPT_LAUNCH + k): checked now, applied when the model loads. */
+static int launch_option(struct cli_common *c, int k, const char *arg)
+{
+	const int other = k == OPT_SPEED_MPS - OPT_LAUNCH ? OPT_MACH - OPT_LAUNCH : OPT_SPEED_MPS - OPT_LAUNCH;
+	struct ap_launch scratch;
+	struct ap_diag d;
+
+	ap_launch_default(&scratch);
+	if (ap_launch_set_key(&scratch, ap_launch_keys[k], arg, &d) != AP_OK) {
+		cli_usage_error("--%s", d.msg);
+		return -1;
+	}
+	if ((k == OPT_SPEED_MPS - OPT_LAUNCH || k == OPT_MACH - OPT_LAUNCH) && c->launch[other]) {
+		cli_usage_error("--%s and --%s both give the launch speed: give one of them", ap_launch_keys[k],
+		                ap_launch_keys[other]);
+		return -1;
+	}
+	c->launch[k] = arg;
+	return 1;
+}
+
 int cli_common_option(struct cli_common *c, int opt, const char *arg)
 {
 	double x;
 
+	if (opt >= OPT_LAUNCH && opt < OPT_LAUNCH + AP_LAUNCH_NKEYS)
+		return launch_option(c, opt - OPT_LAUNCH, arg);
 	switch (opt) {
+	case OPT_WIND:
+		if (!arg[0]) {
+			cli_usage_error("--wind: no file named");
+			return -1;
+		}
+		c->wind = arg;
+		return 1;
 	case OPT_VEHICLE: c->vehicle = arg; return 1;
 	case OPT_DATA_DIR: c->data_dir = arg; return 1;
 	case OPT_MR: c->mr = arg; return 1;
@@ -299,6 +329,41 @@ void cli_named_file(char *out, size_t size, const char *dir, const char *name)
 		snprintf(out, size, "%s/%s%s", dir, name, len > 4 && strcmp(name + len - 4, ".ini") == 0 ? "" : ".ini");
 }
 
+/* The wind table: --wind FILE (a path as it is when it has a '/' or names a file, else
+ * DATA/wind/FILE.csv), else the vehicle's 'wind' (ap_vehicle_table_path), else none. */
+static enum ap_status load_wind(struct cli_model *m, const struct cli_common *c, struct ap_diag *d)
+{
+	struct stat st;
+
+	if (c->wind && (strchr(c->wind, '/') || stat(c->wind, &st) == 0))
+		snprintf(m->wind_path, sizeof m->wind_path, "%s", c->wind);
+	else if (c->wind)
+		snprintf(m->wind_path, sizeof m->wind_path, "%s/wind/%s.csv", m->data_dir, c->wind);
+	else if (!m->vehicle.wind[0])
+		return AP_OK;
+	else if (ap_vehicle_table_path(m->wind_path, sizeof m->wind_path, m->vehicle_path, m->data_dir, "wind",
+	                               m->vehicle.wind, d) != AP_OK)
+		return AP_EDATA;
+	return ap_vehicle_wind_load(&m->wind, m->wind_path, d);
+}
+
+/* The launch options over the vehicle file's [launch]: each given one, and launch.set. */
+static void apply_launch(struct ap_launch *l, const struct cli_common *c)
+{
+	size_t k;
+
+	for (k = 0; k < AP_LAUNCH_NKEYS; k++) {
+		if (!c->launch[k])
+			continue;
+		(void)ap_launch_set_key(l, ap_launch_keys[k], c->launch[k], NULL); /* checked when parsed */
+		l->set = 1;
+		if (k == OPT_MACH - OPT_LAUNCH)
+			l->speed_mps = 0;
+		else if (k == OPT_SPEED_MPS - OPT_LAUNCH)
+			l->mach = NAN;
+	}
+}
+
 int cli_model_load(struct cli_model *m, const struct cli_common *c)
 {
 	char motors[4200], path[4200], vehicles[4200];
@@ -326,9 +391,14 @@ int cli_model_load(struct cli_model *m, const struct cli_common *c)
 	}
 	if (ap_atmos_set_log_density(&m->atm, c->log_density, &d) != AP_OK)
 		goto fail;
-	if (ap_vehicle_table_path(path, sizeof path, m->vehicle_path, m->data_dir, "aero", m->vehicle.aero, &d) != AP_OK ||
-	    ap_aero_load(&m->aero, path, &d) != AP_OK)
+	if (m->vehicle.body && !isnan(m->vehicle.body_cd)) {
+		if (ap_aero_constant(&m->aero, m->vehicle.body_cd, &d) != AP_OK)
+			goto fail;
+	} else if (ap_vehicle_table_path(path, sizeof path, m->vehicle_path, m->data_dir, "aero", m->vehicle.aero,
+	                                 &d) != AP_OK ||
+	           ap_aero_load(&m->aero, path, &d) != AP_OK) {
 		goto fail;
+	}
 	if (!isnan(c->payload) && ap_vehicle_set_payload(&m->vehicle, c->payload, &d) != AP_OK)
 		goto fail;
 	if (c->mr && ap_vehicle_set_mr_text(&m->vehicle, c->mr, &d) != AP_OK) {
@@ -336,6 +406,9 @@ int cli_model_load(struct cli_model *m, const struct cli_common *c)
 		cli_model_free(m);
 		return EXIT_USAGE;
 	}
+	if (load_wind(m, c, &d) != AP_OK)
+		goto fail;
+	apply_launch(&m->vehicle.launch, c);
 	return EXIT_OK;
 fail:
 	cli_error("%s", d.msg);
@@ -389,6 +462,7 @@ void cli_model_free(struct cli_model *m)
 	ap_vehicle_free(&m->vehicle);
 	ap_atmos_free(&m->atm);
 	ap_aero_free(&m->aero);
+	ap_table_free(&m->wind);
 }
 
 static void print_time(FILE *f, double t)
