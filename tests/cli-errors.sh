@@ -223,6 +223,60 @@ bad "no catalog motor" "no motor 'orion-38': $SCRATCH/data/motors/orion-38.ini d
 	"$APOGEE" motors --data-dir "$SCRATCH/data"
 grep -q "$(printf '\377')" "$SCRATCH/err" && fail "a motor file name that is not UTF-8 was listed"
 
+# --- launch options (issue 11): the [launch] keys' ranges, checked before anything loads;
+# the hyphenated spellings are the same options
+bad "--latitude_deg 95" "apogee: --latitude_deg 95 is outside -90..90" "$APOGEE" fly --csv "$K" --latitude_deg 95
+bad "--latitude-deg -91" "apogee: --latitude_deg -91 is outside -90..90" "$APOGEE" fly --csv "$K" --latitude-deg -91
+bad "--longitude_deg 400" "--longitude_deg 400 is outside -180..360" "$APOGEE" sweep --csv "$K" --longitude_deg 400
+bad "--altitude-m -1" "--altitude_m -1 is below 0" "$APOGEE" fly --csv "$K" --altitude-m -1
+bad "--mach with --speed_mps" "--speed_mps and --mach both give the launch speed: give one of them" \
+	"$APOGEE" fly --csv "$K" --mach 0.8 --speed_mps 240
+bad "--speed-mps with --mach" "--mach and --speed_mps both give the launch speed" \
+	"$APOGEE" converge --csv "$K" --speed-mps 240 --mach 0.8
+bad "--mach -0.5" "--mach -0.5 is below 0" "$APOGEE" fly --csv "$K" --mach -0.5
+bad "--flight_path_angle_deg 91" "--flight_path_angle_deg 91 is outside -90..90" \
+	"$APOGEE" fly --csv "$K" --flight_path_angle_deg 91
+bad "--heading_deg abc" "--heading_deg: 'abc' is not a finite number" "$APOGEE" fly --csv "$K" --heading_deg abc
+bad "--heading-deg 361" "--heading_deg 361 is outside 0..360" "$APOGEE" fly --csv "$K" --heading-deg 361
+bad "--ignition_delay_s -5" "--ignition_delay_s -5 is below 0" "$APOGEE" fly --csv "$K" --ignition_delay_s -5
+bad "--ignition-delay-s nan" "--ignition_delay_s: 'nan' is not a finite number" \
+	"$APOGEE" fly --csv "$K" --ignition-delay-s nan
+bad "launch option's hint" "Try 'apogee fly --help'" "$APOGEE" fly --csv "$K" --latitude_deg 95
+bad "--wind no file" "$SCRATCH/none.csv: cannot open" "$APOGEE" fly --csv "$K" --wind "$SCRATCH/none.csv"
+bad "--wind name not in the data folder" "wind/calm.csv: cannot open" "$APOGEE" fly --csv "$K" --wind calm
+printf '# km, not m\naltitude (km),east (m/s),north (m/s)\n0,1,1\n' >"$SCRATCH/wind-km.csv"
+bad "--wind in km" "wind-km.csv:2: the header is 'altitude (km),east (m/s),north (m/s)'; expected 3 columns in the units (m), (m/s), (m/s)" \
+	"$APOGEE" fly --csv "$K" --wind "$SCRATCH/wind-km.csv"
+expect 0 "" "$APOGEE" fly --latitude-deg 28.5 --longitude_deg 279.5 --mach 0.82 --wind "$FIX/wind-shear.csv"
+expect 0 "" "$APOGEE" fly --help
+out_has "--latitude_deg D"
+out_has "--wind FILE"
+
+# --- the vehicle file's [launch], [planet], [body] and steering: file, line and value
+printf '[vehicle]\npayload_kg = 3000\n[launch]\nlatitude_deg = 95\n[stage 1]\nmotor = orion-38\n' >"$SCRATCH/lat.ini"
+bad "[launch] latitude 95" "lat.ini:4: latitude_deg 95 is outside -90..90" "$APOGEE" fly --csv "$K" --vehicle "$SCRATCH/lat.ini"
+printf '[vehicle]\npayload_kg = 3000\n[launch]\nlattitude_deg = 9\n[stage 1]\nmotor = orion-38\n' >"$SCRATCH/lat2.ini"
+bad "[launch] unknown key" "lat2.ini:4: unknown key 'lattitude_deg' in [launch] (expected latitude_deg, longitude_deg," \
+	"$APOGEE" fly --csv "$K" --vehicle "$SCRATCH/lat2.ini"
+printf '[vehicle]\npayload_kg = 3000\n[launch]\nmach = 0.8\nspeed_mps = 240\n[stage 1]\nmotor = orion-38\n' >"$SCRATCH/speed.ini"
+bad "[launch] mach and speed_mps" "speed.ini:5: speed_mps and mach (line 4) both give the launch speed" \
+	"$APOGEE" fly --csv "$K" --vehicle "$SCRATCH/speed.ini"
+printf '[vehicle]\npayload_kg = 3000\n[planet]\nradius_m = -6e6\n[stage 1]\nmotor = orion-38\n' >"$SCRATCH/planet.ini"
+bad "[planet] radius" "planet.ini:4: radius_m -6e6 is not positive" "$APOGEE" fly --csv "$K" --vehicle "$SCRATCH/planet.ini"
+printf '[body]\nmass_kg = 10\nreference_area_m2 = 0.1\ncd = 0.5\n[stage 1]\nmotor = orion-38\n' >"$SCRATCH/body.ini"
+bad "[body] with stages" "body.ini:6: a file describes stages or a [body], not both" \
+	"$APOGEE" fly --csv "$K" --vehicle "$SCRATCH/body.ini"
+printf '[body]\nmass_kg = 10\nreference_area_m2 = 0.1\ncd = -1\n' >"$SCRATCH/body-cd.ini"
+bad "[body] cd negative" "body-cd.ini:4: cd -1 is below 0" "$APOGEE" fly --csv "$K" --vehicle "$SCRATCH/body-cd.ini"
+printf '[vehicle]\npayload_kg = 3000\n[stage 1]\nmotor = orion-38\nsteering = fixed\nelevation_deg = 5\npitch_kick_deg = 2\n' >"$SCRATCH/steer.ini"
+bad "a steering key of another steering" "steer.ini:7: [stage 1]: 'pitch_kick_deg' is a key of steering = gravity_turn, not of steering = fixed (its keys: elevation_deg, azimuth_deg)" \
+	"$APOGEE" fly --csv "$K" --vehicle "$SCRATCH/steer.ini"
+printf '[vehicle]\npayload_kg = 3000\n[stage 1]\nmotor = orion-38\nsteering = pitch_program\npitch_program = ./none.csv\n' >"$SCRATCH/prog.ini"
+bad "no pitch program" "prog.ini:6: [stage 1] pitch_program: $SCRATCH/./none.csv: cannot open" \
+	"$APOGEE" fly --csv "$K" --vehicle "$SCRATCH/prog.ini"
+printf '[vehicle]\npayload_kg = 3000\nwind = ./none.csv\n[stage 1]\nmotor = orion-38\n' >"$SCRATCH/wind.ini"
+bad "the vehicle's wind table missing" "$SCRATCH/./none.csv: cannot open" "$APOGEE" fly --csv "$K" --vehicle "$SCRATCH/wind.ini"
+
 # --- output that cannot be written: status 1, and nothing lost
 if [ -w /dev/full ]; then
 	"$APOGEE" fly >/dev/full 2>"$SCRATCH/err"
