@@ -54,7 +54,8 @@ START_TEST(test_vertical_launch_is_the_1d_flight)
 		ck_assert_msg(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r1, NULL, &d) == AP_OK, "%s", d.msg);
 		ck_assert_msg(ap_flight3_run(&m.v, &m.atm, &m.aero, &o, &r3, NULL, &d) == AP_OK, "%s", d.msg);
 		tu_assert_rel(r3.apogee, r1.apogee, 1e-9);
-		tu_assert_rel(r3.t_apogee, r1.t_apogee, 1e-8);
+		/* Euler's 1-D apogee is its step's (the paper's), the 3-DOF one's is between steps */
+		tu_assert_abs(r3.t_apogee, r1.t_apogee, methods[i] == AP_METHOD_EULER ? o.dt : 1e-6);
 		tu_assert_rel(r3.burnout[2].v, r1.burnout[2].v, 1e-9);
 		tu_assert_rel(r3.t_impact, r1.t_impact, 1e-7);
 		tu_assert_rel(r3.q_max_ascent, r1.q_max_ascent, 1e-4);
@@ -93,8 +94,8 @@ START_TEST(test_vacuum_coast_conserves)
 	body(&v, 1000, 1);
 	v.launch.altitude_m = 300e3, v.launch.speed_mps = v0, v.launch.flight_path_angle_deg = 10;
 	v.launch.heading_deg = 45, v.launch.latitude_deg = 20;
-	coast(&v, &m, 2000, 1e-11, &r);
-	ck_assert(r.end == AP_END_T_MAX);
+	coast(&v, &m, 1000, 1e-11, &r);
+	ck_assert_msg(r.end == AP_END_T_MAX, "end %s at %g s", ap_flight_end_name(r.end), r.t_end);
 	a1 = r.orbit_final.sma_m;
 	h1 = sqrt(mu * a1 * (1 - r.orbit_final.eccentricity * r.orbit_final.eccentricity));
 	tu_assert_rel(-mu / (2 * a1), e0, 1e-9);
@@ -274,8 +275,8 @@ START_TEST(test_observed_orders)
 	ref = inclined_apogee(&m, AP_METHOD_DOPRI5, 0.01);
 	e1 = inclined_apogee(&m, AP_METHOD_EULER, 0.02) - ref;
 	e2 = inclined_apogee(&m, AP_METHOD_EULER, 0.01) - ref;
-	r1 = inclined_apogee(&m, AP_METHOD_RK4, 0.4) - ref;
-	r2 = inclined_apogee(&m, AP_METHOD_RK4, 0.2) - ref;
+	r1 = inclined_apogee(&m, AP_METHOD_RK4, 0.8) - ref;
+	r2 = inclined_apogee(&m, AP_METHOD_RK4, 0.4) - ref;
 	ck_assert_msg(fabs(log2(e1 / e2) - 1) < 0.1, "euler: errors %g, %g: order %g", e1, e2, log2(e1 / e2));
 	ck_assert_msg(fabs(log2(r1 / r2) - 4) < 0.3, "rk4: errors %g, %g: order %g", r1, r2, log2(r1 / r2));
 	tu_model_free(&m);

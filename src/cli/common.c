@@ -546,6 +546,56 @@ void cli_warn_backpressure(const struct ap_vehicle *v, const struct ap_flight_re
 	}
 }
 
+static void print_orbit(FILE *f, const char *what, const struct ap_orbit_elems *e)
+{
+	if (isnan(e->eccentricity))
+		return;
+	if (isfinite(e->apogee_alt_m))
+		fprintf(f, " %-22s perigee %.1f km, apogee %.1f km, e %.5f, a %.1f km, inclination %.3f deg\n", what,
+		        e->perigee_alt_m / 1000, e->apogee_alt_m / 1000, e->eccentricity, e->sma_m / 1000,
+		        e->inclination_deg);
+	else
+		fprintf(f, " %-22s open (e %.5f): perigee %.1f km, inclination %.3f deg\n", what, e->eccentricity,
+		        e->perigee_alt_m / 1000, e->inclination_deg);
+}
+
+/* A 3-DOF flight's launch, orbits and impact point. */
+static void print_flight3(FILE *f, const struct ap_vehicle *v, const struct ap_flight_opts *o,
+                          const struct ap_flight_result *r)
+{
+	const struct ap_launch *L = &v->launch;
+	char what[32];
+	size_t i;
+
+	fputs("\nTrajectory (3-DOF):\n", f);
+	fprintf(f, " Launch:                %.4f deg, %.4f deg, %.3f km, ", L->latitude_deg, L->longitude_deg,
+	        L->altitude_m / 1000);
+	if (!isnan(L->mach))
+		fprintf(f, "Mach %.3g", L->mach);
+	else
+		fprintf(f, "%.1f m/s", L->speed_mps);
+	fprintf(f, ", flight path %.1f deg, heading %.1f deg", L->flight_path_angle_deg, L->heading_deg);
+	if (L->ignition_delay_s > 0)
+		fprintf(f, ", stage 1 lit after %.2f s", L->ignition_delay_s);
+	fputc('\n', f);
+	for (i = 0; i < v->nstages; i++) {
+		snprintf(what, sizeof what, "Orbit at burnout %zu:", i + 1);
+		print_orbit(f, what, &r->orbit_burnout[i]);
+	}
+	if (isnan(r->t_orbit))
+		fprintf(f, " Orbit:                 not reached (perigee above %.1f km)\n", o->orbit_altitude / 1000);
+	else
+		fprintf(f, " Orbit:                 reached at %.2f s (perigee above %.1f km)\n", r->t_orbit,
+		        o->orbit_altitude / 1000);
+	print_orbit(f, "Final orbit:", &r->orbit_final);
+	if (!isnan(r->impact_downrange_m))
+		fprintf(f, " Impact point:          %.4f deg, %.4f deg, %.3f km downrange\n", r->impact_latitude_deg,
+		        r->impact_longitude_deg, r->impact_downrange_m / 1000);
+	else
+		fprintf(f, " Downrange at the end:  %.3f km (%.4f deg, %.4f deg)\n", r->final.downrange_m / 1000,
+		        r->final.latitude_deg, r->final.longitude_deg);
+}
+
 void cli_print_flight(FILE *f, const char *title, const struct ap_vehicle *v,
                       const struct ap_flight_opts *o, const struct ap_flight_result *r)
 {
@@ -589,6 +639,13 @@ void cli_print_flight(FILE *f, const char *title, const struct ap_vehicle *v,
 		fprintf(f, "not reached (the flight ended at %.2f s: %s)\n", r->t_end, ap_flight_end_name(r->end));
 	else
 		fprintf(f, "%.2f s at %.1f m/s\n", r->t_impact, r->v_impact);
+	if (r->end == AP_END_T_MAX || r->end == AP_END_T_CAP)
+		fprintf(f, " Final state (%s):    %.2f s, %.3f km, %.1f m/s (vertical %.1f m/s), %.4f deg, %.4f deg, "
+		        "%.3f km downrange\n", ap_flight_end_name(r->end), r->final.t_s, r->final.altitude_m / 1000,
+		        r->final.speed_mps, r->final.vertical_speed_mps, r->final.latitude_deg, r->final.longitude_deg,
+		        r->final.downrange_m / 1000);
+	if (r->three_dof)
+		print_flight3(f, v, o, r);
 	fputs("\nVehicle Dynamics:\n", f);
 	for (i = 0; i < v->nstages; i++) {
 		if (isnan(r->stage_dv[i])) {
@@ -600,7 +657,14 @@ void cli_print_flight(FILE *f, const char *title, const struct ap_vehicle *v,
 	}
 	for (i = 0; i < v->nstages && !pressure; i++)
 		pressure = v->stage[i].motor.exit_area > 0;
-	if (pressure) {
+	if (r->three_dof) { /* inertial speeds, and the steering loss */
+		fprintf(f, "\nDelta-v budget (km/s):  ideal   gravity loss  drag loss  pressure loss  steering loss  "
+		        "achieved\n");
+		for (i = 0; i < v->nstages && !isnan(r->budget[i].ideal); i++)
+			fprintf(f, " Stage %zu %20.3f %14.3f %10.3f %14.3f %14.3f %9.3f\n", i + 1, r->budget[i].ideal / 1000,
+			        r->budget[i].gravity_loss / 1000, r->budget[i].drag_loss / 1000,
+			        r->budget[i].pressure_loss / 1000, r->steering_loss[i] / 1000, r->budget[i].achieved / 1000);
+	} else if (pressure) {
 		fprintf(f, "\nDelta-v budget (km/s):  ideal   gravity loss  drag loss  pressure loss  achieved\n");
 		for (i = 0; i < v->nstages && !isnan(r->budget[i].ideal); i++)
 			fprintf(f, " Stage %zu %20.3f %14.3f %10.3f %14.3f %9.3f\n", i + 1, r->budget[i].ideal / 1000,

@@ -39,6 +39,7 @@
 
 #include "flight.h"
 #include "fastmath.h"
+#include "flight3.h"
 #include "flight_model.h"
 
 #include <math.h>
@@ -69,6 +70,8 @@ void ap_flight_opts_default(struct ap_flight_opts *o)
 	o->cancel = NULL;
 	o->max_steps = AP_FLIGHT_MAX_STEPS;
 	o->until = AP_UNTIL_IMPACT;
+	o->wind = NULL;
+	o->orbit_altitude = AP_KARMAN;
 }
 
 enum ap_status ap_flight_opts_check(const struct ap_flight_opts *o, struct ap_diag *diag)
@@ -109,6 +112,7 @@ const char *ap_flight_end_name(enum ap_end end)
 	case AP_END_ESCAPE: return "escape";
 	case AP_END_NO_LIFTOFF: return "no_liftoff";
 	case AP_END_APOGEE: return "apogee";
+	case AP_END_ORBIT: return "orbit";
 	}
 	return "unknown";
 }
@@ -739,7 +743,8 @@ static int trace_at(struct drive *d, const struct seg *s, double t, size_t stage
 	rhs(&d->md, s->p, t, y, f, &x, &fo);
 	d->md.evals = evals; /* the trace is output, not integration */
 	pt = (struct ap_trace_point){ t, hv[0], hv[1], x.a / AP_G0, x.mach, x.m, fo.thrust, fo.drag, x.q, fo.rho, fo.cd,
-	                              stage < d->n ? (int)stage + 1 : 0 };
+	                              stage < d->n ? (int)stage + 1 : 0, fabs(hv[1]), fabs(hv[1]), 0, 0, 0,
+	                              hv[1] < 0 ? -90 : 90, 0 };
 	return trace_push(d->trace, &pt);
 }
 
@@ -1662,6 +1667,27 @@ static void result_finish(struct drive *d)
 		r->apogee = r->t_apogee = NAN;
 }
 
+/* The last state into r->final: the launch point's latitude and longitude (a vertical
+ * flight never leaves it), the impact's or the apogee's state where the flight stopped
+ * at one, else the last step's 'y'. */
+static void final_state(const struct drive *d, struct ap_flight_result *r, const double *y)
+{
+	const struct ap_launch *L = &d->v->launch;
+	double h = y[Y_H], v = y[Y_V];
+
+	if (r->end == AP_END_IMPACT)
+		h = 0, v = -r->v_impact;
+	else if (r->end == AP_END_APOGEE)
+		h = r->apogee, v = 0;
+	r->final = (struct ap_final_state){ r->t_end, h, fabs(v), v, L->latitude_deg, L->longitude_deg, 0 };
+	r->orbit_final = r->orbit_reached = (struct ap_orbit_elems){ NAN, NAN, NAN, NAN, NAN };
+	r->t_orbit = r->impact_latitude_deg = r->impact_longitude_deg = r->impact_downrange_m = NAN;
+	for (size_t i = 0; i < AP_MAX_STAGES; i++) {
+		r->orbit_burnout[i] = r->orbit_final;
+		r->steering_loss[i] = NAN;
+	}
+}
+
 /* The burnout at (t, y) that ends piece 'p': the stage's results and its delta-v budget.
  * The ideal delta-v is v_e ln(m_ignition / m_burnout): for a constant burn (one piece)
  * v_e = thrust / mass flow, the paper's arithmetic; for a curve v_e = I_total / m_prop. */
@@ -1759,6 +1785,8 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 
 	if ((st = ap_flight_opts_check(opts, diag)) != AP_OK)
 		return st;
+	if (ap_vehicle_is_3dof(v) || v->body || v->nstages == 0) /* the 3-DOF model's: flight3.c */
+		return ap_flight3_run(v, atm, aero, opts, r, trace, diag);
 	if (v->nstages < 1 || v->nstages > AP_MAX_STAGES)
 		return ap_diag_set(diag, AP_EINVAL, "a vehicle needs 1 to %d stages", AP_MAX_STAGES);
 	if (opts->cancel && *opts->cancel)
@@ -1788,6 +1816,7 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 	}
 	if (trace) {
 		trace->n = 0;
+		trace->three_dof = 0;
 		d.trace_dt = opts->trace_interval > 0 ? opts->trace_interval
 		                                      : opts->method == AP_METHOD_DOPRI5 ? 0.1 : opts->dt;
 	}
@@ -1806,6 +1835,7 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 	if (r->end != AP_END_IMPACT && r->end != AP_END_APOGEE)
 		r->t_end = t;
 	result_finish(&d);
+	final_state(&d, r, y);
 	if (opts->method != AP_METHOD_DOPRI5 && opts->dt > r->t_end)
 		st = ap_diag_set(diag, AP_EINVAL, "time step %g s is longer than the whole flight (%g s): no step "
 		                 "of it is resolved", opts->dt, r->t_end);

@@ -16,6 +16,8 @@
  * perigee at or above opts->orbit_altitude), and the ascent's and descent's maxima of
  * Mach, q and acceleration. Steps end on the table knots that matter (rk4, dopri5) and on
  * the steering's own boundaries through the integrator's cut hook. */
+#include <config.h>
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -247,6 +249,10 @@ struct drive3 {
 	struct max3 win[NQ][2];     /* the last two samples of each quantity */
 	int nwin[NQ];
 	int side, descended, karman, airborne, orbit;
+	int lit;                    /* stage 1 has ignited (or there is no stage): apogees count
+	                               from then on, not in the fall after an air launch's release */
+	double v_launch;            /* m/s, the inertial speed at the start (stage 1's delta-v is
+	                               counted from it) */
 	double apogee, t_apogee;
 	unsigned long long budget;
 	int knots;                  /* steps end on table knots (rk4, dopri5) */
@@ -381,8 +387,10 @@ static int trace3(struct drive3 *d, size_t stage, int last)
 			return -3;
 		ap_ode_dense(&d->e, t, y);
 		point3(&d->c, t, y, &q);
-		pt = (struct ap_trace_point){ t, q.h, q.gs.vertical_speed_mps, q.accel_g0, q.mach, q.m, q.thrust,
-		                              q.drag, q.q, q.rho, q.cd, (int)stage };
+		memset(&pt, 0, sizeof pt);
+		pt.t = t, pt.h = q.h, pt.v = q.gs.vertical_speed_mps, pt.a_g0 = q.accel_g0, pt.mach = q.mach;
+		pt.m = q.m, pt.thrust = q.thrust, pt.drag = q.drag, pt.q = q.q, pt.rho = q.rho, pt.cd = q.cd;
+		pt.stage = (int)stage;
 		pt.speed = q.gs.v_air_mps;
 		pt.v_inertial = q.gs.v_inertial_mps;
 		pt.latitude_deg = q.gs.latitude / DEG;
@@ -444,7 +452,7 @@ static int events3(struct drive3 *d, int coast)
 		sample_all(d, t1);
 	}
 	/* an apogee: the radial velocity turning from up to down */
-	if (d->airborne && rv0 > 0 && rv1 <= 0) {
+	if (d->airborne && d->lit && rv0 > 0 && rv1 <= 0) {
 		double ta = ap_ode_root(&d->e, g_radial, NULL, t0, rv0, t1, rv1), y[NS], ha;
 
 		ap_ode_dense(&d->e, ta, y);
@@ -452,9 +460,11 @@ static int events3(struct drive3 *d, int coast)
 		if (!(ha > d->apogee) && !isnan(d->apogee))
 			ha = d->apogee, ta = d->t_apogee;
 		d->apogee = ha, d->t_apogee = ta;
-		if (d->side == SIDE_UP)
+		/* the ascent ends at the first apogee of the final coast (an air launch falls
+		 * before it climbs: that is not the descent) */
+		if (d->side == SIDE_UP && coast)
 			d->side = SIDE_DOWN, d->descended = 1;
-		if (d->o->until == AP_UNTIL_APOGEE) {
+		if (d->o->until == AP_UNTIL_APOGEE && coast) {
 			r->end = AP_END_APOGEE;
 			r->t_end = ta;
 			return 1;
@@ -589,8 +599,8 @@ static double cut3(const struct ap_ode *e, void *ctx)
 		point3(&d->c, t1, e->y1, &q1);
 		if (fmax(q0.drag / q0.m, q1.drag / q1.m) * w < tol)
 			return best;
-		if (d->atm->kind == AP_ATMOS_TABLE) {
-			double k = knot_between(d->atm->t.x, d->atm->t.n, q0.h, q1.h);
+		if (d->c.atm->kind == AP_ATMOS_TABLE) {
+			double k = knot_between(d->c.atm->t.x, d->c.atm->t.n, q0.h, q1.h);
 
 			if (!isnan(k)) {
 				double lvl[2] = { d->c.pl.radius_m, k };
@@ -601,7 +611,7 @@ static double cut3(const struct ap_ode *e, void *ctx)
 			}
 		}
 		{
-			double k = knot_between(d->cd->x, d->cd->n, q0.mach, q1.mach);
+			double k = knot_between(d->c.cd->x, d->c.cd->n, q0.mach, q1.mach);
 
 			if (!isnan(k)) {
 				struct mach_level ml = { d, k };
@@ -680,7 +690,7 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 		np++;
 	}
 	d->o = opts, d->r = r, d->trace = trace;
-	d->c = (struct f3){ v, atm, &aero->cd, opts->wind, opts, { 0 }, ph, NULL, delay,
+	d->c = (struct f3){ v, atm, &aero->cd, opts->wind, opts, { 0, 0, 0, 0 }, ph, NULL, delay,
 	                    opts->drag ? 0.5 * v->ref_area : 0.0, L->heading_deg * DEG, 0, 0, 0, 0, 0 };
 	ap_planet_default(&d->c.pl);
 	if (v->planet.set) {
@@ -707,6 +717,7 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 	                    L->heading_deg * DEG, y + S_R, y + S_V);
 	d->c.on_pad = !(L->altitude_m > 0) && !(speed > 0);
 	d->airborne = !d->c.on_pad;
+	d->v_launch = norm3(y + S_V);
 	d->sys = (struct ap_ode_system){ NS, 3, 6, rhs3, &d->c };
 	ap_ode_init(&d->e, type, &d->sys, opts->rtol, opts->atol);
 	d->e.cut = cut3, d->e.cut_ctx = d;
@@ -733,6 +744,7 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 		if (fresh)
 			memcpy(y_ign, k == 0 ? y : d->e.y1, sizeof y_ign);
 		d->c.p = p;
+		d->lit = d->lit || !coast || nst == 0;
 		d->c.steer = !coast ? &v->stage[p->stage].steer : NULL;
 		if (delay > 0 && k == 0) /* the pre-ignition coast: no thrust, the whole vehicle */
 			d->c.steer = NULL;
@@ -832,7 +844,7 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 		goto out;
 	}
 	{
-		double yend[NS], prev = 0;
+		double yend[NS], prev = d->v_launch;
 
 		if (r->end == AP_END_IMPACT || r->end == AP_END_APOGEE)
 			ap_ode_dense(&d->e, r->t_end, yend);

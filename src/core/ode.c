@@ -1,4 +1,6 @@
 /* ode.c: the generic integrators of ode.h. */
+#include <config.h>
+
 #include <math.h>
 #include <string.h>
 

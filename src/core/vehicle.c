@@ -615,7 +615,7 @@ enum ap_status ap_vehicle_load(struct ap_vehicle *v, const char *path, const cha
 		return ap_diag_set(diag, AP_ENOMEM, "out of memory");
 	c->v = v;
 	ap_launch_default(&v->launch);
-	ap_planet_default(&v->planet);
+	ap_planet_def_default(&v->planet);
 	v->body_cd = NAN;
 	data_dir_of(data_dir, sizeof data_dir, motor_dir);
 	snprintf(v->name, sizeof v->name, "unnamed vehicle");
@@ -711,7 +711,7 @@ void ap_launch_default(struct ap_launch *l)
 	*l = (struct ap_launch){ 0, 0, 0, 0, 0, NAN, 90, 0, 0 };
 }
 
-void ap_planet_default(struct ap_planet_def *p)
+void ap_planet_def_default(struct ap_planet_def *p)
 {
 	*p = (struct ap_planet_def){ 0, AP_RE, AP_G0 * AP_RE * AP_RE, 0, 0 };
 }

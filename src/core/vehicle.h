@@ -147,7 +147,7 @@ int ap_vehicle_is_3dof(const struct ap_vehicle *v);
 
 /* The defaults: 'set' 0 and the values documented in the structs. */
 void ap_launch_default(struct ap_launch *l);
-void ap_planet_default(struct ap_planet_def *p);
+void ap_planet_def_default(struct ap_planet_def *p);
 
 /* Set launch key 'key' (one of ap_launch_keys) from the text 'value', checked against the
  * key's range (longitude_deg normalised to (-180, 180]); 'l->set' is not touched, nor is
