@@ -640,8 +640,9 @@ void cli_print_flight(FILE *f, const char *title, const struct ap_vehicle *v,
 	else
 		fprintf(f, "%.2f s at %.1f m/s\n", r->t_impact, r->v_impact);
 	if (r->end == AP_END_T_MAX || r->end == AP_END_T_CAP)
-		fprintf(f, " Final state (%s):    %.2f s, %.3f km, %.1f m/s (vertical %.1f m/s), %.4f deg, %.4f deg, "
-		        "%.3f km downrange\n", ap_flight_end_name(r->end), r->final.t_s, r->final.altitude_m / 1000,
+		fprintf(f, " Final state (%s):%*s%.2f s, %.3f km, %.1f m/s (vertical %.1f m/s), %.4f deg, %.4f deg, "
+		        "%.3f km downrange\n", ap_flight_end_name(r->end), (int)(8 - strlen(ap_flight_end_name(r->end))), "",
+		        r->final.t_s, r->final.altitude_m / 1000,
 		        r->final.speed_mps, r->final.vertical_speed_mps, r->final.latitude_deg, r->final.longitude_deg,
 		        r->final.downrange_m / 1000);
 	if (r->three_dof)

@@ -50,7 +50,8 @@ enum ap_end {
 	AP_END_NO_LIFTOFF, /* thrust never exceeded weight: the vehicle stayed on the pad */
 	AP_END_APOGEE,     /* stopped at the apogee, as asked (AP_UNTIL_APOGEE) */
 	AP_END_ORBIT       /* 3-DOF: coasting on an orbit whose perigee is at or above
-	                      opts.orbit_altitude (nothing more happens) */
+	                      opts.orbit_altitude, stopped at its first apogee (the apogee
+	                      and its time are that orbit's) */
 };
 
 /* How far a flight is flown. */

@@ -469,6 +469,11 @@ static int events3(struct drive3 *d, int coast)
 			r->t_end = ta;
 			return 1;
 		}
+		if (d->orbit && coast) { /* in orbit, at its apogee: nothing more will happen */
+			r->end = AP_END_ORBIT;
+			r->t_end = ta;
+			return 1;
+		}
 	}
 	/* orbit: the osculating perigee above the chosen altitude */
 	if (!d->orbit) {
@@ -509,11 +514,6 @@ static int events3(struct drive3 *d, int coast)
 		struct ap_orbit o;
 
 		ap_orbit_from_state(&d->c.pl, d->e.y1 + S_R, d->e.y1 + S_V, &o);
-		if (d->orbit && d->o->gravity == AP_GRAVITY_INVERSE_SQUARE && o.perigee_alt_m >= d->o->orbit_altitude) {
-			r->end = AP_END_ORBIT;
-			r->t_end = t1;
-			return 1;
-		}
 		if (d->o->gravity == AP_GRAVITY_INVERSE_SQUARE && o.energy_j_kg >= 0 && rv1 > 0) {
 			r->end = AP_END_ESCAPE;
 			r->t_end = t1;
@@ -846,7 +846,7 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 	{
 		double yend[NS], prev = d->v_launch;
 
-		if (r->end == AP_END_IMPACT || r->end == AP_END_APOGEE)
+		if (r->end == AP_END_IMPACT || r->end == AP_END_APOGEE || r->end == AP_END_ORBIT)
 			ap_ode_dense(&d->e, r->t_end, yend);
 		else
 			memcpy(yend, d->e.y1, sizeof yend), r->t_end = d->e.t1;
