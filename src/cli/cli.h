@@ -26,7 +26,7 @@ enum {
 	/* the launch options, in the order of ap_launch_keys (OPT_LAUNCH + k is key k) */
 	OPT_LATITUDE_DEG, OPT_LONGITUDE_DEG, OPT_ALTITUDE_M, OPT_SPEED_MPS, OPT_MACH,
 	OPT_FLIGHT_PATH_ANGLE_DEG, OPT_HEADING_DEG, OPT_IGNITION_DELAY_S,
-	OPT_WIND,
+	OPT_WIND, OPT_VARY, OPT_ORBIT_ALTITUDE,
 	OPT_MR_N /* OPT_MR_N + k is --mr<k+1> (sweep) */
 };
 #define OPT_LAUNCH OPT_LATITUDE_DEG

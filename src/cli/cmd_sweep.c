@@ -14,12 +14,13 @@
 /* Sweeps estimated above this ask for confirmation (or --yes without a terminal). */
 #define CONFIRM_SECONDS 180.0
 
-/* The named options before the --mrN ones: the common ones plus seven of sweep's own. */
-#define NFIXED_OPTS (CLI_NCOMMON_OPTS + 7)
+/* The named options before the --mrN ones: the common ones plus eight of sweep's own. */
+#define NFIXED_OPTS (CLI_NCOMMON_OPTS + 8)
 
 static int usage(void)
 {
 	printf("Usage: apogee sweep [--mr1 R] [--mr2 R] [--mr3 R] [OPTION]...\n"
+	       "       apogee sweep --vary KEY=MIN:MAX:STEP [OPTION]...\n"
 	       "Fly every combination of the stages' mass fractions and print the best flight and\n"
 	       "the range of apogees. R is MIN:MAX:STEP or a single value; MIN, MAX and the value\n"
 	       "may be 'half' or 'max' (of the motor's maximum mass fraction). A range includes\n"
@@ -28,6 +29,13 @@ static int usage(void)
 	       "  --mrN R           range of stage N's mass fraction (N = 1 .. number of stages)\n"
 	       "  --mr A,B,C        fixed mass fractions for the stages without a range (each a\n"
 	       "                    number, 'max' or 'half')\n"
+	       "  --vary KEY=R      instead of mass fractions, fly one input over R (MIN:MAX:STEP,\n"
+	       "                    MAX included): payload_kg, a [launch] key (latitude_deg,\n"
+	       "                    altitude_m, speed_mps, mach, flight_path_angle_deg, heading_deg,\n"
+	       "                    ignition_delay_s, ...) or a steering key (pitch_kick_deg,\n"
+	       "                    turn_start_s, turn_start_altitude_m, elevation_deg, azimuth_deg)\n"
+	       "                    for every stage that steers so, or stageN.KEY for one; prints\n"
+	       "                    each flight's apogee, perigee, end and downrange\n"
 	       "  --json            print JSON: every flight, the best flight, the apogee range\n"
 	       "  --csv FILE        write every flight (mass fractions, apogee) to FILE\n"
 	       "  --threads N       flights flown at once (default: the number of processors)\n"
@@ -36,7 +44,9 @@ static int usage(void)
 	       CLI_HELP_ACCURACY
 	       "                    (found once, on the vehicle as given, for every flight)\n\n"
 	       "Example, the paper's Fig. 5 grid:\n"
-	       "  apogee sweep --mr1 half:max:1 --mr2 half:max:1 --mr3 half:max:1\n\n%s",
+	       "  apogee sweep --mr1 half:max:1 --mr2 half:max:1 --mr3 half:max:1\n"
+	       "and the air launch's payload to orbit:\n"
+	       "  apogee sweep --vehicle pegasus-xl-air-launch --vary payload_kg=400:900:50\n\n%s",
 	       cli_common_help);
 	return cli_finish_stdout(EXIT_OK);
 }
@@ -224,6 +234,176 @@ unsigned cli_default_threads(void)
 	return n < 1 ? 1 : n > AP_SWEEP_MAX_THREADS ? AP_SWEEP_MAX_THREADS : (unsigned)n;
 }
 
+/* --vary KEY=MIN:MAX:STEP (or KEY=VALUE) into 'key' and 'r'; prints the error and
+ * returns -1 if malformed. */
+static int parse_vary(const char *text, char *key, size_t size, struct ap_range *r)
+{
+	const char *eq = strchr(text, '=');
+	char buf[256], *p[3], *save = NULL;
+	double x[3];
+	int n = 0, i;
+
+	if (!eq || eq == text || (size_t)(eq - text) >= size || strlen(eq + 1) >= sizeof buf) {
+		cli_usage_error("--vary '%s': write KEY=MIN:MAX:STEP (e.g. pitch_kick_deg=0:10:1)", text);
+		return -1;
+	}
+	memcpy(key, text, (size_t)(eq - text));
+	key[eq - text] = '\0';
+	strcpy(buf, eq + 1);
+	for (char *tok = strtok_r(buf, ":", &save); tok && n < 3; tok = strtok_r(NULL, ":", &save))
+		p[n++] = tok;
+	if (strtok_r(NULL, ":", &save) || (n != 1 && n != 3) || strstr(eq + 1, "::") || eq[1] == ':' ||
+	    eq[strlen(eq) - 1] == ':') {
+		cli_usage_error("--vary '%s': write KEY=MIN:MAX:STEP or KEY=VALUE", text);
+		return -1;
+	}
+	for (i = 0; i < n; i++)
+		if (cli_number("--vary", p[i], &x[i]) != 0)
+			return -1;
+	*r = n == 1 ? (struct ap_range){ x[0], x[0], 1 } : (struct ap_range){ x[0], x[1], x[2] };
+	if (n == 3 && !(x[1] >= x[0])) {
+		cli_usage_error("--vary %s: MIN %g is above MAX %g", key, x[0], x[1]);
+		return -1;
+	}
+	if (n == 3 && !(x[2] > 0)) {
+		cli_usage_error("--vary %s: STEP %g must be above 0", key, x[2]);
+		return -1;
+	}
+	if (ap_range_count(r) > 1000000) {
+		cli_usage_error("--vary %s: %zu points; at most 1000000", key, ap_range_count(r));
+		return -1;
+	}
+	return 0;
+}
+
+struct vary_out {
+	const char *key;
+	const struct ap_range *range;
+	const struct ap_vary_point *pt;
+	size_t n, best;
+	const struct ap_vehicle *v;
+	const struct ap_flight_opts *o;
+};
+
+static void vary_csv(FILE *f, const void *arg)
+{
+	const struct vary_out *w = arg;
+	size_t i;
+
+	fprintf(f, "%s,apogee (m),t_apogee (s),h_max (m),perigee (m),orbit apogee (m),downrange (m),t_orbit (s),end\n",
+	        w->key);
+	for (i = 0; i < w->n; i++) {
+		const struct ap_flight_result *r = &w->pt[i].result;
+		char b[9][40];
+
+		ap_format_double(b[0], sizeof b[0], w->pt[i].value);
+		ap_format_double(b[1], sizeof b[1], r->apogee);
+		ap_format_double(b[2], sizeof b[2], r->t_apogee);
+		ap_format_double(b[3], sizeof b[3], r->h_max);
+		ap_format_double(b[4], sizeof b[4], r->orbit_final.perigee_alt_m);
+		ap_format_double(b[5], sizeof b[5], r->orbit_final.apogee_alt_m);
+		ap_format_double(b[6], sizeof b[6], r->final.downrange_m);
+		ap_format_double(b[7], sizeof b[7], r->t_orbit);
+		fprintf(f, "%s,%s,%s,%s,%s,%s,%s,%s,%s\n", b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7],
+		        ap_flight_end_name(r->end));
+	}
+}
+
+static void vary_json(const struct vary_out *w)
+{
+	struct ap_json j;
+	size_t i;
+
+	ap_json_init(&j, stdout);
+	ap_json_object(&j, NULL);
+	ap_json_object(&j, "vary");
+	ap_json_string(&j, "key", w->key);
+	ap_json_number(&j, "min", w->range->min);
+	ap_json_number(&j, "max", w->range->max);
+	ap_json_number(&j, "step", w->range->max > w->range->min ? w->range->step : NAN);
+	ap_json_end(&j, '}');
+	ap_json_array(&j, "points");
+	for (i = 0; i < w->n; i++) {
+		const struct ap_flight_result *r = &w->pt[i].result;
+
+		ap_json_object(&j, NULL);
+		ap_json_number(&j, "value", w->pt[i].value);
+		ap_json_number(&j, "apogee_m", r->apogee);
+		ap_json_number(&j, "t_apogee_s", r->t_apogee);
+		ap_json_number(&j, "h_max_m", r->h_max);
+		ap_json_number(&j, "perigee_alt_m", r->orbit_final.perigee_alt_m);
+		ap_json_number(&j, "orbit_apogee_alt_m", r->orbit_final.apogee_alt_m);
+		ap_json_number(&j, "downrange_m", r->final.downrange_m);
+		ap_json_number(&j, "t_orbit_s", r->t_orbit);
+		ap_json_string(&j, "end", ap_flight_end_name(r->end));
+		ap_json_end(&j, '}');
+	}
+	ap_json_end(&j, ']');
+	ap_json_number(&j, "best_value", w->pt[w->best].value);
+	ap_json_object(&j, "best");
+	ap_export_flight_members(&j, w->v, w->o, &w->pt[w->best].result);
+	ap_json_end(&j, '}');
+	ap_json_end(&j, '}');
+	fputc('\n', stdout);
+}
+
+/* sweep --vary: one input over a range, each flight's headline numbers. */
+static int run_vary(struct cli_model *m, struct cli_common *c, const char *text, const struct cli_sweep_args *a)
+{
+	char key[64];
+	struct ap_range r;
+	struct ap_vary_point *pt = NULL;
+	struct ap_vehicle best_v;
+	struct ap_diag d = { "" };
+	size_t n = 0, i, best = 0;
+	enum ap_status st;
+	int rc = EXIT_OK;
+
+	if (parse_vary(text, key, sizeof key, &r) != 0)
+		return EXIT_USAGE;
+	c->opts.cancel = &cli_cancel;
+	cli_signals_poll(1);
+	st = ap_vary_run(&m->vehicle, &m->atm, &m->aero, &c->opts, key, &r, a->threads, &pt, &n, &d);
+	cli_signals_poll(0);
+	if (st != AP_OK) {
+		cli_error("%s", d.msg);
+		return cli_signals_exit(st == AP_EINVAL || st == AP_EDATA ? EXIT_USAGE : EXIT_FAIL);
+	}
+	for (i = 1; i < n; i++) /* the highest apogee; a flight without one ranks by its highest altitude */
+		if ((isnan(pt[best].result.apogee) ? pt[best].result.h_max : pt[best].result.apogee) <
+		    (isnan(pt[i].result.apogee) ? pt[i].result.h_max : pt[i].result.apogee))
+			best = i;
+	best_v = m->vehicle;
+	ap_vehicle_set_param(&best_v, key, pt[best].value, &d);
+	{
+		const struct vary_out w = { key, &r, pt, n, best, &best_v, &c->opts };
+
+		if (a->csv && cli_write_file(a->csv, vary_csv, &w) != EXIT_OK)
+			rc = EXIT_FAIL;
+		if (a->json) {
+			vary_json(&w);
+		} else {
+			printf("Simulation Data:\n Varied:               %s from %g to %g%s", key, r.min, r.max,
+			       r.max > r.min ? "" : "\n");
+			if (r.max > r.min)
+				printf(" by %g\n", r.step);
+			printf(" Flights:              %zu\n\n", n);
+			printf(" %14s  %12s  %12s  %12s  %12s  %-10s\n", key, "apogee (km)", "t_apogee (s)", "perigee (km)",
+			       "downrange km", "end");
+			for (i = 0; i < n; i++) {
+				const struct ap_flight_result *q = &pt[i].result;
+
+				printf(" %14g  %12.3f  %12.2f  %12.3f  %12.3f  %-10s\n", pt[i].value, q->apogee / 1000, q->t_apogee,
+				       q->orbit_final.perigee_alt_m / 1000, q->final.downrange_m / 1000, ap_flight_end_name(q->end));
+			}
+			printf("\n");
+			cli_print_flight(stdout, "Best Flight Data", &best_v, &c->opts, &pt[best].result);
+		}
+	}
+	free(pt);
+	return rc;
+}
+
 int cmd_sweep(int argc, char **argv)
 {
 	struct option longopts[] = {
@@ -235,10 +415,11 @@ int cmd_sweep(int argc, char **argv)
 		{ "quiet", no_argument, NULL, OPT_QUIET },
 		{ "yes", no_argument, NULL, OPT_YES },
 		{ "accuracy", required_argument, NULL, OPT_ACCURACY },
+		{ "vary", required_argument, NULL, OPT_VARY },
 		[NFIXED_OPTS + AP_MAX_STAGES] = { NULL, 0, NULL, 0 }
 	};
 	static char names[AP_MAX_STAGES][8];
-	const char *range_text[AP_MAX_STAGES] = { NULL };
+	const char *range_text[AP_MAX_STAGES] = { NULL }, *vary = NULL, *mr_opt = NULL;
 	struct ap_range ranges[AP_MAX_STAGES];
 	struct cli_common c;
 	struct cli_model m;
@@ -273,16 +454,28 @@ int cmd_sweep(int argc, char **argv)
 		} else if (opt == OPT_ACCURACY) {
 			if (cli_accuracy(&c, optarg) != 0)
 				return EXIT_USAGE;
+		} else if (opt == OPT_VARY) {
+			vary = optarg;
 		} else if (cli_common_option(&c, opt, optarg) != 1) {
 			return EXIT_USAGE;
 		}
 	}
 	if (optind < argc)
 		return cli_usage_error("sweep: unexpected argument '%s'", argv[optind]);
+	(void)mr_opt;
+	if (vary)
+		for (k = 0; k < AP_MAX_STAGES; k++)
+			if (range_text[k])
+				return cli_usage_error("--vary and --mr%d: vary one input or sweep the mass fractions, not both",
+				                       k + 1);
 	if ((st = cli_model_load(&m, &c)) != EXIT_OK)
 		return st;
 	if ((st = cli_apply_accuracy(&c, &m, !a.preamble)) != EXIT_OK)
 		goto out;
+	if (vary) {
+		st = cli_finish_stdout(run_vary(&m, &c, vary, &a));
+		goto out;
+	}
 	st = EXIT_USAGE;
 	for (k = (int)m.vehicle.nstages; k < AP_MAX_STAGES; k++)
 		if (range_text[k]) {

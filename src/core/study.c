@@ -454,3 +454,89 @@ enum ap_status ap_converge_run(const struct ap_vehicle *v, const struct ap_atmos
 	}
 	return AP_OK;
 }
+
+/* --- one input varied over a range ---------------------------------------------------- */
+
+struct vary_job {
+	const struct ap_vehicle *v;
+	const struct ap_atmos *atm;
+	const struct ap_aero *aero;
+	const struct ap_flight_opts *opts;
+	const char *key;
+	const struct ap_range *range;
+	struct ap_vary_point *pt;
+	size_t n;
+	atomic_size_t next;
+	atomic_int failed;
+	pthread_mutex_t lock;
+	size_t fail_index;       /* the first failing point's index (SIZE_MAX: none) */
+	struct ap_diag diag;     /* its message */
+	enum ap_status status;
+};
+
+static void *vary_work(void *arg)
+{
+	struct vary_job *j = arg;
+	size_t i;
+
+	while (!atomic_load(&j->failed) && (i = atomic_fetch_add(&j->next, 1)) < j->n) {
+		struct ap_vehicle v = *j->v; /* borrows the curves and pitch tables */
+		struct ap_flight_result r;
+		struct ap_diag d = { "" };
+		struct ap_vary_point *p = &j->pt[i];
+		enum ap_status st;
+
+		p->value = ap_range_value(j->range, i);
+		if ((st = ap_vehicle_set_param(&v, j->key, p->value, &d)) == AP_OK)
+			st = ap_flight_run(&v, j->atm, j->aero, j->opts, &r, NULL, &d);
+		if (st != AP_OK) {
+			pthread_mutex_lock(&j->lock);
+			if (i < j->fail_index)
+				j->fail_index = i, j->diag = d, j->status = st;
+			pthread_mutex_unlock(&j->lock);
+			atomic_store(&j->failed, 1);
+			break;
+		}
+		p->result = r;
+	}
+	return NULL;
+}
+
+enum ap_status ap_vary_run(const struct ap_vehicle *v, const struct ap_atmos *atm, const struct ap_aero *aero,
+                           const struct ap_flight_opts *opts, const char *key, const struct ap_range *range,
+                           unsigned threads, struct ap_vary_point **out, size_t *n_out, struct ap_diag *diag)
+{
+	struct vary_job j = { v, atm, aero, opts, key, range, NULL, ap_range_count(range), 0, 0,
+	                      PTHREAD_MUTEX_INITIALIZER, SIZE_MAX, { "" }, AP_OK };
+	pthread_t tid[AP_SWEEP_MAX_THREADS];
+	struct ap_vehicle probe = *v;
+	unsigned k, started = 0;
+	enum ap_status st;
+
+	*out = NULL, *n_out = 0;
+	if ((st = ap_vehicle_set_param(&probe, key, range->min, diag)) != AP_OK) /* the key, once, up front */
+		return st;
+	if (j.n > AP_SWEEP_MAX_FLIGHTS || !(j.pt = calloc(j.n, sizeof *j.pt)))
+		return ap_diag_set(diag, AP_ENOMEM, "out of memory for %zu points", j.n);
+	if (threads < 1)
+		threads = 1;
+	if (threads > j.n)
+		threads = (unsigned)j.n;
+	for (k = 1; k < threads; k++)
+		if (pthread_create(&tid[k], NULL, vary_work, &j) == 0)
+			started++;
+	vary_work(&j);
+	for (k = 1; k <= started; k++)
+		pthread_join(tid[k], NULL);
+	pthread_mutex_destroy(&j.lock);
+	if (opts->cancel && *opts->cancel && j.status == AP_OK)
+		j.status = ap_diag_set(&j.diag, AP_ECANCEL, "cancelled"), j.fail_index = 0;
+	if (j.fail_index != SIZE_MAX) {
+		free(j.pt);
+		if (j.status == AP_ECANCEL)
+			return ap_diag_set(diag, AP_ECANCEL, "%s", j.diag.msg);
+		return ap_diag_set(diag, j.status, "%s = %g: %s", key, ap_range_value(range, j.fail_index), j.diag.msg);
+	}
+	*out = j.pt, *n_out = j.n;
+	return AP_OK;
+}

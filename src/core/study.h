@@ -103,4 +103,19 @@ enum ap_status ap_converge_run(const struct ap_vehicle *v, const struct ap_atmos
                                const double *dts, size_t n, struct ap_converge_point *out,
                                struct ap_diag *diag);
 
+/* One flight of a study that varies one input (ap_vary_run). */
+struct ap_vary_point {
+	double value;                 /* the input's value */
+	struct ap_flight_result result;
+};
+
+/* Fly 'v' once for each value of 'range' (ap_range_count points, MIN:MAX:STEP with MAX
+ * included) of the input 'key', set by ap_vehicle_set_param (payload_kg, a [launch] key,
+ * a steering key such as pitch_kick_deg or stage2.elevation_deg), 'threads' flights at
+ * once. '*out' (free() it) receives the points in range order. The first failing point's
+ * error names the key and value. */
+enum ap_status ap_vary_run(const struct ap_vehicle *v, const struct ap_atmos *atm, const struct ap_aero *aero,
+                           const struct ap_flight_opts *opts, const char *key, const struct ap_range *range,
+                           unsigned threads, struct ap_vary_point **out, size_t *n_out, struct ap_diag *diag);
+
 #endif

@@ -948,3 +948,69 @@ double ap_vehicle_mr_overall(const struct ap_vehicle *v)
 {
 	return ap_vehicle_mass0(v) / v->payload;
 }
+
+/* --- one input set by name (studies that vary it) ------------------------------------- */
+
+enum ap_status ap_vehicle_set_param(struct ap_vehicle *v, const char *key, double value, struct ap_diag *diag)
+{
+	const char *name = key;
+	size_t i, first = 0, last = v->nstages, hits = 0;
+	int k;
+
+	if (!isfinite(value))
+		return ap_diag_set(diag, AP_EINVAL, "%s: %g is not a finite number", key, value);
+	if (strcmp(key, "payload_kg") == 0)
+		return ap_vehicle_set_payload(v, value, diag);
+	for (k = 0; k < AP_LAUNCH_NKEYS; k++)
+		if (strcmp(key, ap_launch_keys[k]) == 0) {
+			char text[40];
+			enum ap_status st;
+
+			snprintf(text, sizeof text, "%.17g", value);
+			if ((st = ap_launch_set_key(&v->launch, key, text, diag)) != AP_OK)
+				return st;
+			if (strcmp(key, "speed_mps") == 0)
+				v->launch.mach = NAN;
+			else if (strcmp(key, "mach") == 0)
+				v->launch.speed_mps = 0;
+			v->launch.set = 1;
+			return AP_OK;
+		}
+	if (strncmp(key, "stage", 5) == 0 && isdigit((unsigned char)key[5])) { /* stageN.KEY */
+		char *end;
+		unsigned long n = strtoul(key + 5, &end, 10);
+
+		if (*end != '.' || n < 1 || n > v->nstages)
+			return ap_diag_set(diag, AP_EINVAL, "%s: write a stage's key as stageN.KEY with N from 1 to %zu", key,
+			                   v->nstages);
+		first = n - 1, last = n, name = end + 1;
+	}
+	for (k = 0; k < K_PITCH; k++) {
+		const struct steer_key *sk = &steer_keys[k];
+
+		if (strcmp(name, sk->key) != 0)
+			continue;
+		if (!(value >= sk->lo && value <= sk->hi))
+			return ap_diag_set(diag, AP_EINVAL, "%s %g is outside %g..%g", key, value, sk->lo, sk->hi);
+		for (i = first; i < last; i++) {
+			struct ap_steering *s = &v->stage[i].steer;
+
+			if (s->kind != sk->kind)
+				continue;
+			*(double *)((char *)s + sk->off) = value;
+			if (k == K_TURN_S) /* one trigger for the turn: the one being set */
+				s->turn_start_altitude_m = NAN;
+			else if (k == K_TURN_ALT)
+				s->turn_start_s = NAN;
+			hits++;
+		}
+		if (!hits)
+			return ap_diag_set(diag, AP_EINVAL, "%s: no stage%s steers by %s", key, last - first > 1 ? "" : " there",
+			                   ap_steer_name(sk->kind));
+		return AP_OK;
+	}
+	return ap_diag_set(diag, AP_EINVAL, "unknown input '%s' (expected payload_kg, a [launch] key: latitude_deg, "
+	                   "longitude_deg, altitude_m, speed_mps, mach, flight_path_angle_deg, heading_deg, "
+	                   "ignition_delay_s; or a steering key, for every stage or as stageN.KEY: elevation_deg, "
+	                   "azimuth_deg, turn_start_s, turn_start_altitude_m, pitch_kick_deg)", key);
+}

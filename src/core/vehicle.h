@@ -220,4 +220,12 @@ double ap_vehicle_mr_overall(const struct ap_vehicle *v);
 static inline double ap_stage_m0(double mr, double mp) { return mr / (mr - 1.0) * mp; }
 static inline double ap_stage_mf(double mr, double mp) { return mp / (mr - 1.0); }
 
+/* Set the input named 'key' to 'value', as a study that varies it does: payload_kg, a
+ * [launch] key (ap_launch_keys; launch.set becomes 1; speed_mps drops a mach and the
+ * other way round), or a steering key (elevation_deg, azimuth_deg, turn_start_s,
+ * turn_start_altitude_m, pitch_kick_deg) for every stage steering that way, or for stage
+ * N alone as "stageN.KEY". Range errors as in the vehicle file; AP_EINVAL for an unknown
+ * key (the message lists them) or one no stage uses; 'v' is then unchanged. */
+enum ap_status ap_vehicle_set_param(struct ap_vehicle *v, const char *key, double value, struct ap_diag *diag);
+
 #endif
