@@ -841,10 +841,11 @@ static int step_events(struct drive *d, const double *y1, const struct aux *x1)
 
 /* --- table knots as step boundaries ---------------------------------------------------- */
 
-/* The first of the 'n' increasing knots 'x' strictly between 'a' and 'b', going from 'a'
- * towards 'b', other than 'skip'; NAN if there is none. The search starts at 'from' (a
- * table hint near 'a'; any index works, a near one is quick). */
-static double first_knot_from(const double *x, size_t n, size_t from, double a, double b, double skip)
+/* The index of the first of the 'n' increasing knots 'x' strictly between 'a' and 'b',
+ * going from 'a' towards 'b', other than 'skip'; 'n' if there is none. The search starts
+ * at 'from' (a table hint near 'a'; any index works, a near one is quick: the index of
+ * the knot 'a' itself, so the next knot from one found costs a step or two). */
+static inline size_t first_knot_from(const double *x, size_t n, size_t from, double a, double b, double skip)
 {
 	size_t k;
 
@@ -855,15 +856,15 @@ static double first_knot_from(const double *x, size_t n, size_t from, double a, 
 			from--;
 		for (k = from; k < n && x[k] < b; k++)
 			if (x[k] > a && x[k] != skip)
-				return x[k];
+				return k;
 	} else {
 		while (from + 1 < n && x[from] < a)
 			from++;
 		for (k = from + 1; k-- > 0 && x[k] > b;)
 			if (x[k] < a && x[k] != skip)
-				return x[k];
+				return k;
 	}
-	return NAN;
+	return n;
 }
 
 /* The temperature (K) and its slope with altitude (K/m) at altitude 'h' (table hint 'ia'
@@ -882,22 +883,6 @@ static void temp_slope(const struct ap_atmos *atm, double h, size_t ia, double *
 /* A kink left inside a step may cost at most this share of the step's velocity tolerance
  * (atol + rtol |v|); a larger one is a step boundary. */
 #define KINK_SHARE 0.1
-
-/* The index of knot 'k' (one of the values) in the 'n' increasing knots 'x'. */
-static size_t knot_index(const double *x, size_t n, double k)
-{
-	size_t lo = 0, hi = n - 1;
-
-	while (lo < hi) {
-		size_t mid = lo + (hi - lo) / 2;
-
-		if (x[mid] < k)
-			lo = mid + 1;
-		else
-			hi = mid;
-	}
-	return lo;
-}
 
 /* The size of the kink a table knot puts in the right-hand side: the jump J (m/s^3) in
  * the rate of the acceleration where the trajectory crosses it, from the state (y, f, x;
@@ -956,12 +941,14 @@ static double first_cut(struct drive *d, const struct seg *s, seg_fn fn, const d
 {
 	const double w = s->t1 - s->t0;
 	double k = fa, t, jerk, temp = 0, st = 0;
+	size_t ki = from;
 	int i;
 
 	if (mach)
 		temp_slope(d->md.atm, y[Y_H], d->md.ia, &temp, &st);
-	for (i = 0; i < 4 && !isnan(k = first_knot_from(x, n, from, k, fb, NAN)); i++) {
-		jerk = kink_jerk(d, mach, knot_index(x, n, k) + off, y, f, xs, temp, st);
+	for (i = 0; i < 4 && (ki = first_knot_from(x, n, ki, k, fb, NAN)) < n; i++) {
+		k = x[ki];
+		jerk = kink_jerk(d, mach, ki + off, y, f, xs, temp, st);
 		if (!(kink_error(jerk, w, 0.5 * w) > tol))
 			continue; /* too small a kink to matter anywhere in the step */
 		if ((k == skip0 && kink_error(jerk, w, 2 * w * fabs((k - fa) / (fb - fa))) <= tol) ||
@@ -1068,6 +1055,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 	const double atol = d->o->method == AP_METHOD_DOPRI5 ? d->o->atol : 1e-9;
 	const double h = y[Y_H], v = y[Y_V], a = f[Y_V], tol = KINK_SHARE * (atol + rtol * fabs(v));
 	double best = INFINITY, k, from, tau, temp, st, m0, jerk = 0;
+	size_t ki;
 	int dir, j, it, n;
 
 	if (!(w > 0) || (fabs(f[Y_LD]) + fabs(f[Y_LP])) * w < atol + rtol * fabs(v))
@@ -1078,13 +1066,14 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 	/* the altitude knots ahead, nearest first, until one whose kink matters (or the end
 	 * of the step): a knot whose kink costs less than its share of the tolerance is
 	 * stepped over */
-	for (n = 0, from = h; n < 4; n++, from = k) {
+	for (n = 0, from = h, ki = atm->kind == AP_ATMOS_US1976 ? 0 : d->md.ia; n < 4; n++, from = k) {
 		double inv;
 
-		k = first_knot_from(at->x, at->n, atm->kind == AP_ATMOS_US1976 ? 0 : d->md.ia, from, dir * INFINITY,
-		                    d->skip_h);
-		if (isnan(k) || !((tau = first_root(0.5 * a, v, h - k)) < 2 * w))
-			break; /* none, or far beyond the step */
+		if ((ki = first_knot_from(at->x, at->n, ki, from, dir * INFINITY, d->skip_h)) >= at->n)
+			break; /* none */
+		k = at->x[ki];
+		if (!((tau = first_root(0.5 * a, v, h - k)) < 2 * w))
+			break; /* far beyond the step */
 		/* the cubic with the jerk, by the chord method from the quadratic's root (one
 		 * division: the jerk's term is small, so the slope hardly moves) */
 		inv = 1 / (v + tau * (a + 0.5 * tau * jerk));
@@ -1092,7 +1081,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 			tau -= (h - k + tau * (v + tau * (0.5 * a + tau * jerk / 6))) * inv;
 		if (!(tau < w))
 			break;
-		if (kink_error(kink_jerk(d, 0, knot_index(at->x, at->n, k), y, f, x, 0, 0), w, 0.5 * w) > tol) {
+		if (kink_error(kink_jerk(d, 0, ki, y, f, x, 0, 0), w, 0.5 * w) > tol) {
 			if (tau > 0)
 				best = tau, *knot = k, *mach = 0;
 			break;
@@ -1104,13 +1093,12 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 		/* the Mach knots ahead (not Mach 0): M^2 ~ v^2 / T moves as 2 v a T - v^2 T' v */
 		j = 2 * v * a * temp - v * v * st * v >= 0 ? 1 : -1;
 		for (; j <= 1; j += 2) { /* and, when it falls, the ones above too: it may turn */
-			for (n = 0, from = m0; n < 4; n++, from = k) {
+			for (n = 0, from = m0, ki = d->md.ic ? d->md.ic - 1 : 0; n < 4; n++, from = k) {
 				double kk = AP_GAMMA * AP_R_AIR;
 
-				k = first_knot_from(cd->x + 1, cd->n - 1, d->md.ic ? d->md.ic - 1 : 0, from, j * INFINITY,
-				                    d->skip_m);
-				if (isnan(k))
+				if ((ki = first_knot_from(cd->x + 1, cd->n - 1, ki, from, j * INFINITY, d->skip_m)) >= cd->n - 1)
 					break;
+				k = cd->x[ki + 1];
 				kk *= k * k;
 				tau = first_root(a * a - 0.5 * kk * st * a, 2 * v * a - kk * st * v, v * v - kk * temp);
 				if (!(tau < 2 * w))
@@ -1128,7 +1116,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 				}
 				if (!(tau < w) || !(tau < best))
 					break;
-				if (kink_error(kink_jerk(d, 1, knot_index(cd->x, cd->n, k), y, f, x, temp, st), w, 0.5 * w) > tol) {
+				if (kink_error(kink_jerk(d, 1, ki + 1, y, f, x, temp, st), w, 0.5 * w) > tol) {
 					if (tau > 0)
 						best = tau, *knot = k, *mach = 1;
 					break;
