@@ -880,6 +880,23 @@ static void temp_slope(const struct ap_atmos *atm, double h, size_t ia, double *
 		*st = ia + 1 < atm->t.n && h > atm->t.x[ia] ? atm->t.slope[AP_ATMOS_TEMP][ia] : 0;
 }
 
+/* temp_slope at 'h' from the integrators' held atmosphere segment when it holds 'h' (the
+ * same numbers: what ap_atmos_eval computes there, without its search), else by it. */
+static inline void temp_slope_held(const struct drive *d, double h, double *temp, double *st)
+{
+	const struct holds *hs = &d->hs;
+
+	if (hs->kind == 1 && h >= hs->a.lo && h < hs->a.hi) {
+		*temp = hs->a.c[0] + hs->a.s[0] * (h > hs->a.x0 ? h - hs->a.x0 : 0.0);
+		*st = h > hs->a.x0 ? hs->a.s[0] : 0;
+	} else if (hs->kind == 2 && h >= hs->u.lo && h < hs->u.hi) {
+		*temp = hs->u.k->t + hs->u.k->st * (h > hs->u.x0 ? h - hs->u.x0 : 0.0);
+		*st = h > hs->u.x0 ? hs->u.k->st : 0;
+	} else {
+		temp_slope(d->md.atm, h, d->md.ia, temp, st);
+	}
+}
+
 /* A kink left inside a step may cost at most this share of the step's velocity tolerance
  * (atol + rtol |v|); a larger one is a step boundary. */
 #define KINK_SHARE 0.1
@@ -945,7 +962,7 @@ static double first_cut(struct drive *d, const struct seg *s, seg_fn fn, const d
 	int i;
 
 	if (mach)
-		temp_slope(d->md.atm, y[Y_H], d->md.ia, &temp, &st);
+		temp_slope_held(d, y[Y_H], &temp, &st);
 	for (i = 0; i < 4 && (ki = first_knot_from(x, n, ki, k, fb, NAN)) < n; i++) {
 		k = x[ki];
 		jerk = kink_jerk(d, mach, ki + off, y, f, xs, temp, st);
@@ -1088,7 +1105,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 		}
 	}
 	if (d->md.half_area > 0 && cd->n > 1) {
-		temp_slope(atm, h, d->md.ia, &temp, &st);
+		temp_slope_held(d, h, &temp, &st);
 		m0 = fabs(v) / sqrt(AP_GAMMA * AP_R_AIR * temp);
 		/* the Mach knots ahead (not Mach 0): M^2 ~ v^2 / T moves as 2 v a T - v^2 T' v */
 		j = 2 * v * a * temp - v * v * st * v >= 0 ? 1 : -1;
