@@ -18,7 +18,7 @@
  * RK4 and DOPRI5 also end their steps on the table knots the trajectory crosses where
  * the kink matters (atmosphere knots, the 1976 standard's band edges, Cd Mach knots:
  * kinks of the right-hand side): where the jump in the acceleration's rate that the knot
- * puts in drag or back-pressure (kink_jerk) would cost a step over it more than a tenth
+ * puts in drag or back-pressure (kink_jerk_atm, kink_jerk_mach) would cost a step over it more than a tenth
  * of its velocity tolerance (kink_error; the embedded error estimate sees only a twelfth
  * of that cost, so the control alone lets it through). As an event: predicted before
  * the step (knot_ahead), and cut at on the dense output after it (knot_cut, taking the
@@ -908,34 +908,54 @@ static inline void temp_slope_held(const struct drive *d, double h, double *temp
  * an atmosphere knot, |v| times the jumps in the density's and the temperature's
  * logarithmic slopes, through drag (density, and Mach in Cd) and back-pressure (the
  * pressure); at the 1976 standard's band edges (where only the temperature's gradient
- * jumps) a bound. */
-static double kink_jerk(const struct drive *d, int mach, size_t i, const double *y, const double *f,
-                        const struct aux *x, double temp, double st)
+ * jumps) a bound. What the state gives every knot is taken once (kink_at), each knot's
+ * own jumps then (kink_jerk_mach, kink_jerk_atm): the same numbers as one expression. */
+struct kink_at {
+	double drag, back, v, mach; /* |Ld'|, |Lp'|, |v|, Mach */
+	double rate;                /* Mach knots: |v'| / |v| + |T' v| / (2 T), dM/dt over M */
+	double sm;                  /* atmosphere knots: |dCd/dM| / Cd M / 2 in the drag table's segment */
+};
+
+/* kink_at's state part (its 'rate' for Mach knots: kink_at_rate). */
+static inline void kink_at_init(struct kink_at *ka, const struct drive *d, const double *y, const double *f,
+                                const struct aux *x)
 {
-	const struct ap_atmos *atm = d->md.atm;
-	const double drag = fabs(f[Y_LD]), back = fabs(f[Y_LP]), v = fabs(y[Y_V]);
 	const struct ap_table *cd = &d->md.cd;
-	double sc;
 
-	if (mach) { /* dM/dt = d(|v| / c)/dt: the speed's and the sound speed's (temperature's) change */
-		double ds = fabs(cd->slope[0][i] - cd->slope[0][i - 1]) / max2(cd->y[0][i], 1e-9);
+	ka->drag = fabs(f[Y_LD]), ka->back = fabs(f[Y_LP]), ka->v = fabs(y[Y_V]), ka->mach = x->mach;
+	ka->sm = fabs(cd->slope[0][d->md.ic]) / max2(cd->y[0][d->md.ic], 1e-9) * x->mach * 0.5;
+}
 
-		return drag * ds * x->mach * (fabs(f[Y_V]) / max2(v, 1e-9) + 0.5 * fabs(st * y[Y_V]) / temp);
-	}
-	sc = fabs(cd->slope[0][d->md.ic]) / max2(cd->y[0][d->md.ic], 1e-9);
+/* dM/dt = d(|v| / c)/dt over M: the speed's and the sound speed's (temperature's) change,
+ * at the temperature 'temp' and its slope 'st'. */
+static inline double kink_at_rate(const double *y, const double *f, double temp, double st)
+{
+	return fabs(f[Y_V]) / max2(fabs(y[Y_V]), 1e-9) + 0.5 * fabs(st * y[Y_V]) / temp;
+}
+
+/* The jerk of drag-table Mach knot i (of the whole table). */
+static inline double kink_jerk_mach(const struct ap_table *cd, size_t i, const struct kink_at *ka)
+{
+	double ds = fabs(cd->slope[0][i] - cd->slope[0][i - 1]) / max2(cd->y[0][i], 1e-9);
+
+	return ka->drag * ds * ka->mach * ka->rate;
+}
+
+/* The jerk of atmosphere knot i (of the 1976 standard's band edges, 'upper', for it). */
+static inline double kink_jerk_atm(const struct ap_atmos *atm, size_t i, const struct kink_at *ka)
+{
+	const struct ap_table *t = &atm->t;
+	double dr, dt_;
+
 	if (atm->kind == AP_ATMOS_US1976) /* band edges: T' jumps by a few K/km, 1e-5 /m of T; bound it by 1e-3 /m */
-		return v * (drag + back) * 1e-3;
-	if (i == 0 || i >= atm->t.n)
+		return ka->v * (ka->drag + ka->back) * 1e-3;
+	if (i == 0 || i >= t->n)
 		return INFINITY;
-	{
-		const struct ap_table *t = &atm->t;
-		double dr, dt_, r0 = t->y[AP_ATMOS_RHO][i], t0 = t->y[AP_ATMOS_TEMP][i];
-
-		dr = atm->log_density ? fabs(t->slope[AP_ATMOS_LNRHO][i] - t->slope[AP_ATMOS_LNRHO][i - 1])
-		                      : fabs(t->slope[AP_ATMOS_RHO][i] - t->slope[AP_ATMOS_RHO][i - 1]) / max2(r0, 1e-300);
-		dt_ = fabs(t->slope[AP_ATMOS_TEMP][i] - t->slope[AP_ATMOS_TEMP][i - 1]) / t0;
-		return v * (drag * (dr + sc * x->mach * 0.5 * dt_) + back * (dr + dt_));
-	}
+	dr = atm->log_density ? fabs(t->slope[AP_ATMOS_LNRHO][i] - t->slope[AP_ATMOS_LNRHO][i - 1])
+	                      : fabs(t->slope[AP_ATMOS_RHO][i] - t->slope[AP_ATMOS_RHO][i - 1]) /
+	                            max2(t->y[AP_ATMOS_RHO][i], 1e-300);
+	dt_ = fabs(t->slope[AP_ATMOS_TEMP][i] - t->slope[AP_ATMOS_TEMP][i - 1]) / t->y[AP_ATMOS_TEMP][i];
+	return ka->v * (ka->drag * (dr + ka->sm * dt_) + ka->back * (dr + dt_));
 }
 
 /* The velocity error (m/s) of DOPRI5 across a kink of jerk J inside a step of 'w' at a
@@ -952,20 +972,28 @@ static double kink_error(double jerk, double w, double delta)
  * would cost more than 'tol' of velocity, 'rate' times its distance from the nearer end
  * of the step (a kink at a distance delta from an end costs DOPRI5 about 0.1 delta w
  * times the jump in the acceleration's rate; RK4 like it). NAN if none. */
-static double first_cut(struct drive *d, const struct seg *s, seg_fn fn, const double *x, size_t n, size_t off,
-                        size_t from, int mach, double fa, double fb, const double *y, const double *f, const struct aux *xs,
-                        double tol, double skip0, double skip1, double *knot)
+static inline __attribute__((always_inline)) double first_cut(struct drive *d, const struct seg *s, seg_fn fn,
+                                                              const double *x, size_t n, size_t off, size_t from,
+                                                              const int mach, double fa, double fb, const double *y,
+                                                              const double *f, const struct aux *xs, double tol,
+                                                              double skip0, double skip1, double *knot)
 {
 	const double w = s->t1 - s->t0;
-	double k = fa, t, jerk, temp = 0, st = 0;
+	double k = fa, t, jerk;
+	struct kink_at ka;
 	size_t ki = from;
 	int i;
 
-	if (mach)
+	kink_at_init(&ka, d, y, f, xs);
+	if (mach) {
+		double temp, st;
+
 		temp_slope_held(d, y[Y_H], &temp, &st);
+		ka.rate = kink_at_rate(y, f, temp, st);
+	}
 	for (i = 0; i < 4 && (ki = first_knot_from(x, n, ki, k, fb, NAN)) < n; i++) {
 		k = x[ki];
-		jerk = kink_jerk(d, mach, ki + off, y, f, xs, temp, st);
+		jerk = mach ? kink_jerk_mach(&d->md.cd, ki + off, &ka) : kink_jerk_atm(d->md.atm, ki + off, &ka);
 		if (!(kink_error(jerk, w, 0.5 * w) > tol))
 			continue; /* too small a kink to matter anywhere in the step */
 		if ((k == skip0 && kink_error(jerk, w, 2 * w * fabs((k - fa) / (fb - fa))) <= tol) ||
@@ -988,7 +1016,7 @@ static double first_cut(struct drive *d, const struct seg *s, seg_fn fn, const d
  * DOPRI5 accuracy its error estimate does not see, and RK4 its order; a step that ends
  * on it costs neither. A knot is left inside the step where the kink costs less than
  * KINK_SHARE of the velocity's tolerance (dopri5's; for rk4 a 1e-12 relative one), its
- * cost from kink_jerk at the end of the step with more drag and the crossing's distance
+ * cost from kink_jerk_atm or kink_jerk_mach at the end of the step with more drag and the crossing's distance
  * from the step's nearer end (kink_error): so knots where drag is negligible are
  * skipped without a search, and a crossing a hair from an end (a landing on the knot,
  * 'end_h' or 'end_m', or the knot the step started on) is not cut again. Returns NAN when there is nothing to
@@ -1072,11 +1100,13 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 	const double atol = d->o->method == AP_METHOD_DOPRI5 ? d->o->atol : 1e-9;
 	const double h = y[Y_H], v = y[Y_V], a = f[Y_V], tol = KINK_SHARE * (atol + rtol * fabs(v));
 	double best = INFINITY, k, from, tau, temp, st, m0, jerk = 0;
+	struct kink_at ka;
 	size_t ki;
 	int dir, j, it, n;
 
 	if (!(w > 0) || (fabs(f[Y_LD]) + fabs(f[Y_LP])) * w < atol + rtol * fabs(v))
 		return INFINITY; /* drag and back-pressure are below the tolerance: their kinks too */
+	kink_at_init(&ka, d, y, f, x);
 	dir = v != 0 ? (v > 0 ? 1 : -1) : (a > 0 ? 1 : -1);
 	if (prev->p == p && prev->t1 == t && prev->t1 > prev->t0)
 		jerk = (prev->f1[1] - prev->f0[1]) / (prev->t1 - prev->t0); /* a' from the last step */
@@ -1098,7 +1128,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 			tau -= (h - k + tau * (v + tau * (0.5 * a + tau * jerk / 6))) * inv;
 		if (!(tau < w))
 			break;
-		if (kink_error(kink_jerk(d, 0, ki, y, f, x, 0, 0), w, 0.5 * w) > tol) {
+		if (kink_error(kink_jerk_atm(atm, ki, &ka), w, 0.5 * w) > tol) {
 			if (tau > 0)
 				best = tau, *knot = k, *mach = 0;
 			break;
@@ -1107,6 +1137,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 	if (d->md.half_area > 0 && cd->n > 1) {
 		temp_slope_held(d, h, &temp, &st);
 		m0 = fabs(v) / sqrt(AP_GAMMA * AP_R_AIR * temp);
+		ka.rate = kink_at_rate(y, f, temp, st);
 		/* the Mach knots ahead (not Mach 0): M^2 ~ v^2 / T moves as 2 v a T - v^2 T' v */
 		j = 2 * v * a * temp - v * v * st * v >= 0 ? 1 : -1;
 		for (; j <= 1; j += 2) { /* and, when it falls, the ones above too: it may turn */
@@ -1133,7 +1164,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 				}
 				if (!(tau < w) || !(tau < best))
 					break;
-				if (kink_error(kink_jerk(d, 1, ki + 1, y, f, x, temp, st), w, 0.5 * w) > tol) {
+				if (kink_error(kink_jerk_mach(cd, ki + 1, &ka), w, 0.5 * w) > tol) {
 					if (tau > 0)
 						best = tau, *knot = k, *mach = 1;
 					break;
