@@ -558,6 +558,24 @@ static void side_switch(struct drive *d, int side)
 }
 
 /* A function of time on one step's dense output, for root_in. */
+/* The temperature (K) at altitude 'h' and its slope with altitude (K/m; 0 at and below a
+ * segment's knot, as ap_atmos_eval's dx) from the integrators' held atmosphere segment
+ * 'hs', if it holds 'h' (1; the same numbers as ap_atmos_eval there); else 0. */
+static inline int held_temp(const struct holds *hs, double h, double *temp, double *st)
+{
+	if (hs->kind == 1 && h >= hs->a.lo && h < hs->a.hi) {
+		*temp = hs->a.c[0] + hs->a.s[0] * (h > hs->a.x0 ? h - hs->a.x0 : 0.0);
+		*st = h > hs->a.x0 ? hs->a.s[0] : 0;
+		return 1;
+	}
+	if (hs->kind == 2 && h >= hs->u.lo && h < hs->u.hi) {
+		*temp = hs->u.k->t + hs->u.k->st * (h > hs->u.x0 ? h - hs->u.x0 : 0.0);
+		*st = h > hs->u.x0 ? hs->u.k->st : 0;
+		return 1;
+	}
+	return 0;
+}
+
 typedef double (*seg_fn)(struct drive *d, const struct seg *s, double t);
 
 static double fn_h(struct drive *d, const struct seg *s, double t)
@@ -571,9 +589,11 @@ static double fn_h(struct drive *d, const struct seg *s, double t)
 
 static double fn_mach(struct drive *d, const struct seg *s, double t)
 {
-	double hv[2], mach, q;
+	double hv[2], mach, q, temp, st;
 
 	seg_eval(s, t, hv);
+	if (held_temp(&d->hs, hv[0], &temp, &st)) /* mach_q's number without its search */
+		return model_mach(fabs(hv[1]), temp);
 	mach_q(&d->md, hv[0], hv[1], &mach, &q);
 	return mach;
 }
@@ -880,21 +900,12 @@ static void temp_slope(const struct ap_atmos *atm, double h, size_t ia, double *
 		*st = ia + 1 < atm->t.n && h > atm->t.x[ia] ? atm->t.slope[AP_ATMOS_TEMP][ia] : 0;
 }
 
-/* temp_slope at 'h' from the integrators' held atmosphere segment when it holds 'h' (the
- * same numbers: what ap_atmos_eval computes there, without its search), else by it. */
+/* temp_slope at 'h' from the integrators' held atmosphere segment when it holds 'h'
+ * (held_temp: the same numbers, without ap_atmos_eval's search), else by it. */
 static inline void temp_slope_held(const struct drive *d, double h, double *temp, double *st)
 {
-	const struct holds *hs = &d->hs;
-
-	if (hs->kind == 1 && h >= hs->a.lo && h < hs->a.hi) {
-		*temp = hs->a.c[0] + hs->a.s[0] * (h > hs->a.x0 ? h - hs->a.x0 : 0.0);
-		*st = h > hs->a.x0 ? hs->a.s[0] : 0;
-	} else if (hs->kind == 2 && h >= hs->u.lo && h < hs->u.hi) {
-		*temp = hs->u.k->t + hs->u.k->st * (h > hs->u.x0 ? h - hs->u.x0 : 0.0);
-		*st = h > hs->u.x0 ? hs->u.k->st : 0;
-	} else {
+	if (!held_temp(&d->hs, h, temp, st))
 		temp_slope(d->md.atm, h, d->md.ia, temp, st);
-	}
 }
 
 /* A kink left inside a step may cost at most this share of the step's velocity tolerance
@@ -1059,7 +1070,7 @@ static __attribute__((noinline)) double knot_cut(struct drive *d, const double *
 }
 
 /* The smallest root above 0 of c2 x^2 + c1 x + c0; INFINITY if there is none. */
-static double first_root(double c2, double c1, double c0)
+static inline double first_root(double c2, double c1, double c0)
 {
 	double disc, q, r1, r2, best = INFINITY;
 
@@ -1124,6 +1135,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 		/* the cubic with the jerk, by the chord method from the quadratic's root (one
 		 * division: the jerk's term is small, so the slope hardly moves) */
 		inv = 1 / (v + tau * (a + 0.5 * tau * jerk));
+#pragma GCC unroll 3
 		for (it = 0; it < 3; it++)
 			tau -= (h - k + tau * (v + tau * (0.5 * a + tau * jerk / 6))) * inv;
 		if (!(tau < w))
@@ -1154,6 +1166,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 				{ /* with the jerk: the chord method again */
 					double vt = v + tau * (a + 0.5 * tau * jerk), inv = 1 / (2 * vt * (a + tau * jerk) - kk * st * vt);
 
+#pragma GCC unroll 3
 					for (it = 0; it < 3; it++) {
 						double g;
 
