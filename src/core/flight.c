@@ -183,7 +183,7 @@ struct seg {
 };
 
 /* h and v at 't' in [t0, t1]. */
-static void seg_eval(const struct seg *s, double t, double *hv)
+static inline void seg_eval(const struct seg *s, double t, double *hv)
 {
 	double dt = s->t1 - s->t0, th = dt > 0 ? (t - s->t0) / dt : 1;
 	int c;
@@ -1620,8 +1620,10 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 			return RC_NONFINITE;
 		if (t_to < t_lim && *t == t_to)
 			k = k0; /* on the predicted knot; rk4: the fixed step's grid point is still ahead */
-		if (d->knots && !isnan(tk = knot_cut(d, f0, f, &x0, x, *t == t_to && !mp ? kp : NAN,
-		                                     *t == t_to && mp ? kp : NAN, &knot, &mach))) {
+		/* knot_cut only when the step left a table segment (else it has nothing to cut at) */
+		if (d->knots && (d->md.ia != d->ia_end || d->md.ic != d->ic_end) &&
+		    !isnan(tk = knot_cut(d, f0, f, &x0, x, *t == t_to && !mp ? kp : NAN, *t == t_to && mp ? kp : NAN,
+		                         &knot, &mach))) {
 			/* take the step again, to the knot: its state there is the integrator's own */
 			memcpy(y, y0, sizeof y0), memcpy(f, f0, sizeof f0), *x = x0;
 			*t = t0, *h = h0, k = k0;
