@@ -18,7 +18,7 @@
  * RK4 and DOPRI5 also end their steps on the table knots the trajectory crosses where
  * the kink matters (atmosphere knots, the 1976 standard's band edges, Cd Mach knots:
  * kinks of the right-hand side): where the jump in the acceleration's rate that the knot
- * puts in drag or back-pressure (kink_jerk) would cost a step over it more than a tenth
+ * puts in drag or back-pressure (kink_jerk_atm, kink_jerk_mach) would cost a step over it more than a tenth
  * of its velocity tolerance (kink_error; the embedded error estimate sees only a twelfth
  * of that cost, so the control alone lets it through). As an event: predicted before
  * the step (knot_ahead), and cut at on the dense output after it (knot_cut, taking the
@@ -187,7 +187,7 @@ struct seg {
 };
 
 /* h and v at 't' in [t0, t1]. */
-static void seg_eval(const struct seg *s, double t, double *hv)
+static inline void seg_eval(const struct seg *s, double t, double *hv)
 {
 	double dt = s->t1 - s->t0, th = dt > 0 ? (t - s->t0) / dt : 1;
 	int c;
@@ -562,6 +562,24 @@ static void side_switch(struct drive *d, int side)
 }
 
 /* A function of time on one step's dense output, for root_in. */
+/* The temperature (K) at altitude 'h' and its slope with altitude (K/m; 0 at and below a
+ * segment's knot, as ap_atmos_eval's dx) from the integrators' held atmosphere segment
+ * 'hs', if it holds 'h' (1; the same numbers as ap_atmos_eval there); else 0. */
+static inline int held_temp(const struct holds *hs, double h, double *temp, double *st)
+{
+	if (hs->kind == 1 && h >= hs->a.lo && h < hs->a.hi) {
+		*temp = hs->a.c[0] + hs->a.s[0] * (h > hs->a.x0 ? h - hs->a.x0 : 0.0);
+		*st = h > hs->a.x0 ? hs->a.s[0] : 0;
+		return 1;
+	}
+	if (hs->kind == 2 && h >= hs->u.lo && h < hs->u.hi) {
+		*temp = hs->u.k->t + hs->u.k->st * (h > hs->u.x0 ? h - hs->u.x0 : 0.0);
+		*st = h > hs->u.x0 ? hs->u.k->st : 0;
+		return 1;
+	}
+	return 0;
+}
+
 typedef double (*seg_fn)(struct drive *d, const struct seg *s, double t);
 
 static double fn_h(struct drive *d, const struct seg *s, double t)
@@ -575,9 +593,11 @@ static double fn_h(struct drive *d, const struct seg *s, double t)
 
 static double fn_mach(struct drive *d, const struct seg *s, double t)
 {
-	double hv[2], mach, q;
+	double hv[2], mach, q, temp, st;
 
 	seg_eval(s, t, hv);
+	if (held_temp(&d->hs, hv[0], &temp, &st)) /* mach_q's number without its search */
+		return model_mach(fabs(hv[1]), temp);
 	mach_q(&d->md, hv[0], hv[1], &mach, &q);
 	return mach;
 }
@@ -846,10 +866,11 @@ static int step_events(struct drive *d, const double *y1, const struct aux *x1)
 
 /* --- table knots as step boundaries ---------------------------------------------------- */
 
-/* The first of the 'n' increasing knots 'x' strictly between 'a' and 'b', going from 'a'
- * towards 'b', other than 'skip'; NAN if there is none. The search starts at 'from' (a
- * table hint near 'a'; any index works, a near one is quick). */
-static double first_knot_from(const double *x, size_t n, size_t from, double a, double b, double skip)
+/* The index of the first of the 'n' increasing knots 'x' strictly between 'a' and 'b',
+ * going from 'a' towards 'b', other than 'skip'; 'n' if there is none. The search starts
+ * at 'from' (a table hint near 'a'; any index works, a near one is quick: the index of
+ * the knot 'a' itself, so the next knot from one found costs a step or two). */
+static inline size_t first_knot_from(const double *x, size_t n, size_t from, double a, double b, double skip)
 {
 	size_t k;
 
@@ -860,15 +881,15 @@ static double first_knot_from(const double *x, size_t n, size_t from, double a, 
 			from--;
 		for (k = from; k < n && x[k] < b; k++)
 			if (x[k] > a && x[k] != skip)
-				return x[k];
+				return k;
 	} else {
 		while (from + 1 < n && x[from] < a)
 			from++;
 		for (k = from + 1; k-- > 0 && x[k] > b;)
 			if (x[k] < a && x[k] != skip)
-				return x[k];
+				return k;
 	}
-	return NAN;
+	return n;
 }
 
 /* The temperature (K) and its slope with altitude (K/m) at altitude 'h' (table hint 'ia'
@@ -884,25 +905,17 @@ static void temp_slope(const struct ap_atmos *atm, double h, size_t ia, double *
 		*st = ia + 1 < atm->t.n && h > atm->t.x[ia] ? atm->t.slope[AP_ATMOS_TEMP][ia] : 0;
 }
 
+/* temp_slope at 'h' from the integrators' held atmosphere segment when it holds 'h'
+ * (held_temp: the same numbers, without ap_atmos_eval's search), else by it. */
+static inline void temp_slope_held(const struct drive *d, double h, double *temp, double *st)
+{
+	if (!held_temp(&d->hs, h, temp, st))
+		temp_slope(d->md.atm, h, d->md.ia, temp, st);
+}
+
 /* A kink left inside a step may cost at most this share of the step's velocity tolerance
  * (atol + rtol |v|); a larger one is a step boundary. */
 #define KINK_SHARE 0.1
-
-/* The index of knot 'k' (one of the values) in the 'n' increasing knots 'x'. */
-static size_t knot_index(const double *x, size_t n, double k)
-{
-	size_t lo = 0, hi = n - 1;
-
-	while (lo < hi) {
-		size_t mid = lo + (hi - lo) / 2;
-
-		if (x[mid] < k)
-			lo = mid + 1;
-		else
-			hi = mid;
-	}
-	return lo;
-}
 
 /* The size of the kink a table knot puts in the right-hand side: the jump J (m/s^3) in
  * the rate of the acceleration where the trajectory crosses it, from the state (y, f, x;
@@ -911,34 +924,54 @@ static size_t knot_index(const double *x, size_t n, double k)
  * an atmosphere knot, |v| times the jumps in the density's and the temperature's
  * logarithmic slopes, through drag (density, and Mach in Cd) and back-pressure (the
  * pressure); at the 1976 standard's band edges (where only the temperature's gradient
- * jumps) a bound. */
-static double kink_jerk(const struct drive *d, int mach, size_t i, const double *y, const double *f,
-                        const struct aux *x, double temp, double st)
+ * jumps) a bound. What the state gives every knot is taken once (kink_at), each knot's
+ * own jumps then (kink_jerk_mach, kink_jerk_atm): the same numbers as one expression. */
+struct kink_at {
+	double drag, back, v, mach; /* |Ld'|, |Lp'|, |v|, Mach */
+	double rate;                /* Mach knots: |v'| / |v| + |T' v| / (2 T), dM/dt over M */
+	double sm;                  /* atmosphere knots: |dCd/dM| / Cd M / 2 in the drag table's segment */
+};
+
+/* kink_at's state part (its 'rate' for Mach knots: kink_at_rate). */
+static inline void kink_at_init(struct kink_at *ka, const struct drive *d, const double *y, const double *f,
+                                const struct aux *x)
 {
-	const struct ap_atmos *atm = d->md.atm;
-	const double drag = fabs(f[Y_LD]), back = fabs(f[Y_LP]), v = fabs(y[Y_V]);
 	const struct ap_table *cd = &d->md.cd;
-	double sc;
 
-	if (mach) { /* dM/dt = d(|v| / c)/dt: the speed's and the sound speed's (temperature's) change */
-		double ds = fabs(cd->slope[0][i] - cd->slope[0][i - 1]) / max2(cd->y[0][i], 1e-9);
+	ka->drag = fabs(f[Y_LD]), ka->back = fabs(f[Y_LP]), ka->v = fabs(y[Y_V]), ka->mach = x->mach;
+	ka->sm = fabs(cd->slope[0][d->md.ic]) / max2(cd->y[0][d->md.ic], 1e-9) * x->mach * 0.5;
+}
 
-		return drag * ds * x->mach * (fabs(f[Y_V]) / max2(v, 1e-9) + 0.5 * fabs(st * y[Y_V]) / temp);
-	}
-	sc = fabs(cd->slope[0][d->md.ic]) / max2(cd->y[0][d->md.ic], 1e-9);
+/* dM/dt = d(|v| / c)/dt over M: the speed's and the sound speed's (temperature's) change,
+ * at the temperature 'temp' and its slope 'st'. */
+static inline double kink_at_rate(const double *y, const double *f, double temp, double st)
+{
+	return fabs(f[Y_V]) / max2(fabs(y[Y_V]), 1e-9) + 0.5 * fabs(st * y[Y_V]) / temp;
+}
+
+/* The jerk of drag-table Mach knot i (of the whole table). */
+static inline double kink_jerk_mach(const struct ap_table *cd, size_t i, const struct kink_at *ka)
+{
+	double ds = fabs(cd->slope[0][i] - cd->slope[0][i - 1]) / max2(cd->y[0][i], 1e-9);
+
+	return ka->drag * ds * ka->mach * ka->rate;
+}
+
+/* The jerk of atmosphere knot i (of the 1976 standard's band edges, 'upper', for it). */
+static inline double kink_jerk_atm(const struct ap_atmos *atm, size_t i, const struct kink_at *ka)
+{
+	const struct ap_table *t = &atm->t;
+	double dr, dt_;
+
 	if (atm->kind == AP_ATMOS_US1976) /* band edges: T' jumps by a few K/km, 1e-5 /m of T; bound it by 1e-3 /m */
-		return v * (drag + back) * 1e-3;
-	if (i == 0 || i >= atm->t.n)
+		return ka->v * (ka->drag + ka->back) * 1e-3;
+	if (i == 0 || i >= t->n)
 		return INFINITY;
-	{
-		const struct ap_table *t = &atm->t;
-		double dr, dt_, r0 = t->y[AP_ATMOS_RHO][i], t0 = t->y[AP_ATMOS_TEMP][i];
-
-		dr = atm->log_density ? fabs(t->slope[AP_ATMOS_LNRHO][i] - t->slope[AP_ATMOS_LNRHO][i - 1])
-		                      : fabs(t->slope[AP_ATMOS_RHO][i] - t->slope[AP_ATMOS_RHO][i - 1]) / max2(r0, 1e-300);
-		dt_ = fabs(t->slope[AP_ATMOS_TEMP][i] - t->slope[AP_ATMOS_TEMP][i - 1]) / t0;
-		return v * (drag * (dr + sc * x->mach * 0.5 * dt_) + back * (dr + dt_));
-	}
+	dr = atm->log_density ? fabs(t->slope[AP_ATMOS_LNRHO][i] - t->slope[AP_ATMOS_LNRHO][i - 1])
+	                      : fabs(t->slope[AP_ATMOS_RHO][i] - t->slope[AP_ATMOS_RHO][i - 1]) /
+	                            max2(t->y[AP_ATMOS_RHO][i], 1e-300);
+	dt_ = fabs(t->slope[AP_ATMOS_TEMP][i] - t->slope[AP_ATMOS_TEMP][i - 1]) / t->y[AP_ATMOS_TEMP][i];
+	return ka->v * (ka->drag * (dr + ka->sm * dt_) + ka->back * (dr + dt_));
 }
 
 /* The velocity error (m/s) of DOPRI5 across a kink of jerk J inside a step of 'w' at a
@@ -955,18 +988,28 @@ static double kink_error(double jerk, double w, double delta)
  * would cost more than 'tol' of velocity, 'rate' times its distance from the nearer end
  * of the step (a kink at a distance delta from an end costs DOPRI5 about 0.1 delta w
  * times the jump in the acceleration's rate; RK4 like it). NAN if none. */
-static double first_cut(struct drive *d, const struct seg *s, seg_fn fn, const double *x, size_t n, size_t off,
-                        size_t from, int mach, double fa, double fb, const double *y, const double *f, const struct aux *xs,
-                        double tol, double skip0, double skip1, double *knot)
+static inline __attribute__((always_inline)) double first_cut(struct drive *d, const struct seg *s, seg_fn fn,
+                                                              const double *x, size_t n, size_t off, size_t from,
+                                                              const int mach, double fa, double fb, const double *y,
+                                                              const double *f, const struct aux *xs, double tol,
+                                                              double skip0, double skip1, double *knot)
 {
 	const double w = s->t1 - s->t0;
-	double k = fa, t, jerk, temp = 0, st = 0;
+	double k = fa, t, jerk;
+	struct kink_at ka;
+	size_t ki = from;
 	int i;
 
-	if (mach)
-		temp_slope(d->md.atm, y[Y_H], d->md.ia, &temp, &st);
-	for (i = 0; i < 4 && !isnan(k = first_knot_from(x, n, from, k, fb, NAN)); i++) {
-		jerk = kink_jerk(d, mach, knot_index(x, n, k) + off, y, f, xs, temp, st);
+	kink_at_init(&ka, d, y, f, xs);
+	if (mach) {
+		double temp, st;
+
+		temp_slope_held(d, y[Y_H], &temp, &st);
+		ka.rate = kink_at_rate(y, f, temp, st);
+	}
+	for (i = 0; i < 4 && (ki = first_knot_from(x, n, ki, k, fb, NAN)) < n; i++) {
+		k = x[ki];
+		jerk = mach ? kink_jerk_mach(&d->md.cd, ki + off, &ka) : kink_jerk_atm(d->md.atm, ki + off, &ka);
 		if (!(kink_error(jerk, w, 0.5 * w) > tol))
 			continue; /* too small a kink to matter anywhere in the step */
 		if ((k == skip0 && kink_error(jerk, w, 2 * w * fabs((k - fa) / (fb - fa))) <= tol) ||
@@ -989,7 +1032,7 @@ static double first_cut(struct drive *d, const struct seg *s, seg_fn fn, const d
  * DOPRI5 accuracy its error estimate does not see, and RK4 its order; a step that ends
  * on it costs neither. A knot is left inside the step where the kink costs less than
  * KINK_SHARE of the velocity's tolerance (dopri5's; for rk4 a 1e-12 relative one), its
- * cost from kink_jerk at the end of the step with more drag and the crossing's distance
+ * cost from kink_jerk_atm or kink_jerk_mach at the end of the step with more drag and the crossing's distance
  * from the step's nearer end (kink_error): so knots where drag is negligible are
  * skipped without a search, and a crossing a hair from an end (a landing on the knot,
  * 'end_h' or 'end_m', or the knot the step started on) is not cut again. Returns NAN when there is nothing to
@@ -1032,7 +1075,7 @@ static __attribute__((noinline)) double knot_cut(struct drive *d, const double *
 }
 
 /* The smallest root above 0 of c2 x^2 + c1 x + c0; INFINITY if there is none. */
-static double first_root(double c2, double c1, double c0)
+static inline double first_root(double c2, double c1, double c0)
 {
 	double disc, q, r1, r2, best = INFINITY;
 
@@ -1073,49 +1116,54 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 	const double atol = d->o->method == AP_METHOD_DOPRI5 ? d->o->atol : 1e-9;
 	const double h = y[Y_H], v = y[Y_V], a = f[Y_V], tol = KINK_SHARE * (atol + rtol * fabs(v));
 	double best = INFINITY, k, from, tau, temp, st, m0, jerk = 0;
+	struct kink_at ka;
+	size_t ki;
 	int dir, j, it, n;
 
 	if (!(w > 0) || (fabs(f[Y_LD]) + fabs(f[Y_LP])) * w < atol + rtol * fabs(v))
 		return INFINITY; /* drag and back-pressure are below the tolerance: their kinks too */
+	kink_at_init(&ka, d, y, f, x);
 	dir = v != 0 ? (v > 0 ? 1 : -1) : (a > 0 ? 1 : -1);
 	if (prev->p == p && prev->t1 == t && prev->t1 > prev->t0)
 		jerk = (prev->f1[1] - prev->f0[1]) / (prev->t1 - prev->t0); /* a' from the last step */
 	/* the altitude knots ahead, nearest first, until one whose kink matters (or the end
 	 * of the step): a knot whose kink costs less than its share of the tolerance is
 	 * stepped over */
-	for (n = 0, from = h; n < 4; n++, from = k) {
+	for (n = 0, from = h, ki = atm->kind == AP_ATMOS_US1976 ? 0 : d->md.ia; n < 4; n++, from = k) {
 		double inv;
 
-		k = first_knot_from(at->x, at->n, atm->kind == AP_ATMOS_US1976 ? 0 : d->md.ia, from, dir * INFINITY,
-		                    d->skip_h);
-		if (isnan(k) || !((tau = first_root(0.5 * a, v, h - k)) < 2 * w))
-			break; /* none, or far beyond the step */
+		if ((ki = first_knot_from(at->x, at->n, ki, from, dir * INFINITY, d->skip_h)) >= at->n)
+			break; /* none */
+		k = at->x[ki];
+		if (!((tau = first_root(0.5 * a, v, h - k)) < 2 * w))
+			break; /* far beyond the step */
 		/* the cubic with the jerk, by the chord method from the quadratic's root (one
 		 * division: the jerk's term is small, so the slope hardly moves) */
 		inv = 1 / (v + tau * (a + 0.5 * tau * jerk));
+#pragma GCC unroll 3
 		for (it = 0; it < 3; it++)
 			tau -= (h - k + tau * (v + tau * (0.5 * a + tau * jerk / 6))) * inv;
 		if (!(tau < w))
 			break;
-		if (kink_error(kink_jerk(d, 0, knot_index(at->x, at->n, k), y, f, x, 0, 0), w, 0.5 * w) > tol) {
+		if (kink_error(kink_jerk_atm(atm, ki, &ka), w, 0.5 * w) > tol) {
 			if (tau > 0)
 				best = tau, *knot = k, *mach = 0;
 			break;
 		}
 	}
 	if (d->md.half_area > 0 && cd->n > 1) {
-		temp_slope(atm, h, d->md.ia, &temp, &st);
+		temp_slope_held(d, h, &temp, &st);
 		m0 = fabs(v) / sqrt(AP_GAMMA * AP_R_AIR * temp);
+		ka.rate = kink_at_rate(y, f, temp, st);
 		/* the Mach knots ahead (not Mach 0): M^2 ~ v^2 / T moves as 2 v a T - v^2 T' v */
 		j = 2 * v * a * temp - v * v * st * v >= 0 ? 1 : -1;
 		for (; j <= 1; j += 2) { /* and, when it falls, the ones above too: it may turn */
-			for (n = 0, from = m0; n < 4; n++, from = k) {
+			for (n = 0, from = m0, ki = d->md.ic ? d->md.ic - 1 : 0; n < 4; n++, from = k) {
 				double kk = AP_GAMMA * AP_R_AIR;
 
-				k = first_knot_from(cd->x + 1, cd->n - 1, d->md.ic ? d->md.ic - 1 : 0, from, j * INFINITY,
-				                    d->skip_m);
-				if (isnan(k))
+				if ((ki = first_knot_from(cd->x + 1, cd->n - 1, ki, from, j * INFINITY, d->skip_m)) >= cd->n - 1)
 					break;
+				k = cd->x[ki + 1];
 				kk *= k * k;
 				tau = first_root(a * a - 0.5 * kk * st * a, 2 * v * a - kk * st * v, v * v - kk * temp);
 				if (!(tau < 2 * w))
@@ -1123,6 +1171,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 				{ /* with the jerk: the chord method again */
 					double vt = v + tau * (a + 0.5 * tau * jerk), inv = 1 / (2 * vt * (a + tau * jerk) - kk * st * vt);
 
+#pragma GCC unroll 3
 					for (it = 0; it < 3; it++) {
 						double g;
 
@@ -1133,7 +1182,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 				}
 				if (!(tau < w) || !(tau < best))
 					break;
-				if (kink_error(kink_jerk(d, 1, knot_index(cd->x, cd->n, k), y, f, x, temp, st), w, 0.5 * w) > tol) {
+				if (kink_error(kink_jerk_mach(cd, ki + 1, &ka), w, 0.5 * w) > tol) {
 					if (tau > 0)
 						best = tau, *knot = k, *mach = 1;
 					break;
@@ -1576,8 +1625,10 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 			return RC_NONFINITE;
 		if (t_to < t_lim && *t == t_to)
 			k = k0; /* on the predicted knot; rk4: the fixed step's grid point is still ahead */
-		if (d->knots && !isnan(tk = knot_cut(d, f0, f, &x0, x, *t == t_to && !mp ? kp : NAN,
-		                                     *t == t_to && mp ? kp : NAN, &knot, &mach))) {
+		/* knot_cut only when the step left a table segment (else it has nothing to cut at) */
+		if (d->knots && (d->md.ia != d->ia_end || d->md.ic != d->ic_end) &&
+		    !isnan(tk = knot_cut(d, f0, f, &x0, x, *t == t_to && !mp ? kp : NAN, *t == t_to && mp ? kp : NAN,
+		                         &knot, &mach))) {
 			/* take the step again, to the knot: its state there is the integrator's own */
 			memcpy(y, y0, sizeof y0), memcpy(f, f0, sizeof f0), *x = x0;
 			*t = t0, *h = h0, k = k0;
