@@ -242,6 +242,54 @@ START_TEST(test_terminal_speed)
 }
 END_TEST
 
+START_TEST(test_drift_with_the_wind)
+{
+	/* the same drop in a wind of 10 m/s east and 5 m/s south at every altitude: at
+	 * terminal speed the body moves with the air sideways, so its ground velocity's
+	 * horizontal part is the wind's, sqrt(10^2 + 5^2) m/s towards atan2(10, -5) =
+	 * 116.565 degrees, and its air-relative speed is the still air's terminal speed */
+	struct ap_vehicle v;
+	struct ap_atmos atm;
+	struct ap_aero aero;
+	struct ap_table wind;
+	struct ap_flight_result r;
+	struct ap_flight_opts o = opts_for(AP_METHOD_DOPRI5);
+	struct ap_trace tr;
+	struct ap_diag d = { "" };
+	const double vt = sqrt(2 * 10 * AP_G0 / (1.0 * 0.3 * 0.1));
+	const struct ap_trace_point *p;
+	double vh;
+
+	ck_assert_msg(ap_atmos_load(&atm, tu_path("tests/fixtures/const-atmos.csv"), &d) == AP_OK, "%s", d.msg);
+	ck_assert_msg(ap_aero_load(&aero, tu_path("tests/fixtures/const-cd.csv"), &d) == AP_OK, "%s", d.msg);
+	ck_assert_msg(ap_vehicle_wind_load(&wind, tu_path("tests/fixtures/wind-const.csv"), &d) == AP_OK, "%s", d.msg);
+	body(&v, 10, 0.1);
+	v.launch.altitude_m = 50e3, v.launch.flight_path_angle_deg = -90;
+	o.gravity = AP_GRAVITY_UNIFORM;
+	o.rtol = o.atol = 1e-10;
+	o.t_max = 300;
+	o.wind = &wind;
+	o.trace_interval = 100;
+	ap_trace_init(&tr);
+	ck_assert_msg(ap_flight3_run(&v, &atm, &aero, &o, &r, &tr, &d) == AP_OK, "%s", d.msg);
+	p = &tr.p[tr.n - 1];
+	tu_assert_abs(p->t, 300, 1e-9);
+	/* within 1e-5, not 1e-9: the drift (3.4 km) turns the local vertical by 5e-4 rad on
+	 * the sphere, and the body lags the wind that turns with it */
+	tu_assert_rel(p->speed, vt, 1e-5);
+	tu_assert_rel(r.final.speed_mps, vt, 1e-5);
+	/* the ground speed sideways: the wind's, plus the lag the turning vertical costs, its
+	 * rate v_t v_h / R = 1.4e-4 m/s^2 against sideways drag's g / v_t = 0.12 /s: 1.2 mm/s */
+	vh = fabs(p->v) / tan(-p->flight_path_angle_deg * M_PI / 180);
+	tu_assert_rel(vh, sqrt(125.0), 2e-4);
+	tu_assert_abs(p->heading_deg, atan2(10, -5) * 180 / M_PI, 1e-2);
+	ap_trace_free(&tr);
+	ap_table_free(&wind);
+	ap_atmos_free(&atm);
+	ap_aero_free(&aero);
+}
+END_TEST
+
 /* The apogee of a fixed-elevation burn in vacuum (no kinks but the burnouts, on which
  * every method lands) with 'm' at step 'dt'. */
 static double inclined_apogee(struct tu_model *m, enum ap_method meth, double dt)
@@ -296,6 +344,7 @@ static Suite *flight3_suite(void)
 	tcase_add_test(c, test_rest_on_rotating_ground);
 	tcase_add_test(c, test_vertical_launch_at_equator_moves_east);
 	tcase_add_test(c, test_terminal_speed);
+	tcase_add_test(c, test_drift_with_the_wind);
 	tcase_add_test(c, test_observed_orders);
 	suite_add_tcase(s, c);
 	return s;

@@ -66,10 +66,11 @@ enum {
 	{ "flight-path-angle-deg", required_argument, NULL, OPT_FLIGHT_PATH_ANGLE_DEG }, \
 	{ "heading-deg", required_argument, NULL, OPT_HEADING_DEG }, \
 	{ "ignition-delay-s", required_argument, NULL, OPT_IGNITION_DELAY_S }, \
-	{ "wind", required_argument, NULL, OPT_WIND }
+	{ "wind", required_argument, NULL, OPT_WIND }, \
+	{ "orbit-altitude", required_argument, NULL, OPT_ORBIT_ALTITUDE }
 
-/* The entries of CLI_COMMON_LONGOPTS (14 model options and 16 launch ones). */
-#define CLI_NCOMMON_OPTS 30
+/* The entries of CLI_COMMON_LONGOPTS (14 model options and 17 launch ones). */
+#define CLI_NCOMMON_OPTS 31
 
 /* The help text for CLI_COMMON_LONGOPTS, in parts a command may pick from when it takes
  * an option with another meaning (converge's --dt LIST and --rtol LIST). */
@@ -115,7 +116,9 @@ enum {
 	"      --wind FILE       wind table (altitude (m), east (m/s), north (m/s)): a path, or\n" \
 	"                        a name in the data folder's wind/\n" \
 	"                        The launch options override the vehicle's [launch] (and make\n" \
-	"                        the flight 3-DOF); --latitude-deg etc. work too.\n"
+	"                        the flight 3-DOF); --latitude-deg etc. work too.\n" \
+	"      --orbit-altitude M  a 3-DOF flight is in orbit once its perigee is at least M\n" \
+	"                        metres up (default 100000); it then stops at that orbit's apogee\n"
 #define CLI_HELP_HELP \
 	"      --help            show this help and exit\n"
 extern const char cli_common_help[];

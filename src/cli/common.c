@@ -171,6 +171,15 @@ int cli_common_option(struct cli_common *c, int opt, const char *arg)
 		}
 		c->wind = arg;
 		return 1;
+	case OPT_ORBIT_ALTITUDE:
+		if (cli_number("--orbit-altitude", arg, &x) != 0)
+			return -1;
+		if (!(x >= 0 && x <= 1e12)) {
+			cli_usage_error("--orbit-altitude %s: write an altitude in metres, 0 to 1e12", arg);
+			return -1;
+		}
+		c->opts.orbit_altitude = x;
+		return 1;
 	case OPT_VEHICLE: c->vehicle = arg; return 1;
 	case OPT_DATA_DIR: c->data_dir = arg; return 1;
 	case OPT_MR: c->mr = arg; return 1;

@@ -113,6 +113,7 @@ const char *ap_flight_end_name(enum ap_end end)
 	case AP_END_NO_LIFTOFF: return "no_liftoff";
 	case AP_END_APOGEE: return "apogee";
 	case AP_END_ORBIT: return "orbit";
+	case AP_END_ORBIT_LOW: return "orbit_low";
 	}
 	return "unknown";
 }

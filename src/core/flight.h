@@ -49,9 +49,13 @@ enum ap_end {
 	AP_END_ESCAPE,     /* coasting upward faster than the escape speed */
 	AP_END_NO_LIFTOFF, /* thrust never exceeded weight: the vehicle stayed on the pad */
 	AP_END_APOGEE,     /* stopped at the apogee, as asked (AP_UNTIL_APOGEE) */
-	AP_END_ORBIT       /* 3-DOF: coasting on an orbit whose perigee is at or above
+	AP_END_ORBIT,      /* 3-DOF: coasting on an orbit whose perigee is at or above
 	                      opts.orbit_altitude, stopped at its first apogee (the apogee
-	                      and its time are that orbit's) */
+	                      and its time are that orbit's); with a t_max the flight flies on */
+	AP_END_ORBIT_LOW   /* 3-DOF: coasting on a closed orbit clear of the ground whose
+	                      perigee is below opts.orbit_altitude, stopped at its first apogee
+	                      (drag may bring it down, over more orbits than a flight flies);
+	                      with a t_max the flight flies on */
 };
 
 /* How far a flight is flown. */

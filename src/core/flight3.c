@@ -469,10 +469,21 @@ static int events3(struct drive3 *d, int coast)
 			r->t_end = ta;
 			return 1;
 		}
-		if (d->orbit && coast) { /* in orbit, at its apogee: nothing more will happen */
+		if (d->orbit && coast && !isfinite(d->o->t_max)) { /* in orbit, at its apogee: nothing
+		                                                       more will happen (a t_max flies on) */
 			r->end = AP_END_ORBIT;
 			r->t_end = ta;
 			return 1;
+		}
+		if (coast && d->o->gravity == AP_GRAVITY_INVERSE_SQUARE && !isfinite(d->o->t_max)) {
+			struct ap_orbit o;
+
+			ap_orbit_from_state(&d->c.pl, y + S_R, y + S_V, &o);
+			if (o.perigee_alt_m > 0 && o.eccentricity < 1) { /* round again, and again */
+				r->end = AP_END_ORBIT_LOW;
+				r->t_end = ta;
+				return 1;
+			}
 		}
 	}
 	/* orbit: the osculating perigee above the chosen altitude */
@@ -846,7 +857,7 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 	{
 		double yend[NS], prev = d->v_launch;
 
-		if (r->end == AP_END_IMPACT || r->end == AP_END_APOGEE || r->end == AP_END_ORBIT)
+		if (r->end == AP_END_IMPACT || r->end == AP_END_APOGEE || r->end == AP_END_ORBIT || r->end == AP_END_ORBIT_LOW)
 			ap_ode_dense(&d->e, r->t_end, yend);
 		else
 			memcpy(yend, d->e.y1, sizeof yend), r->t_end = d->e.t1;

@@ -18,7 +18,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
 	if (ap_vehicle_load(&v, path, AP_SRCDIR "/data/motors", &diag) != AP_OK)
 		return 0;
-	if (v.nstages < 1 || v.nstages > AP_MAX_STAGES || !(v.payload > 0))
+	if ((v.body ? v.nstages != 0 : v.nstages < 1 || v.nstages > AP_MAX_STAGES) || !(v.payload > 0))
 		abort();
 	for (i = 0; i < v.nstages; i++)
 		if (!isfinite(v.stage[i].m0) || !isfinite(v.stage[i].mf) || !(v.stage[i].t_burnout > v.stage[i].t_ignite))
