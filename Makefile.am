@@ -314,6 +314,7 @@ clean-local:
 bench: bench/bench_flight$(EXEEXT) bench/bench_atmos$(EXEEXT) bench/bench_peers$(EXEEXT) bench/bench_format$(EXEEXT) \
 	src/apogee$(EXEEXT)
 	bench/bench_flight$(EXEEXT)
+	bench/bench_flight$(EXEEXT) 3dof
 	bench/bench_atmos$(EXEEXT)
 	bench/bench_peers$(EXEEXT)
 	bench/bench_format$(EXEEXT)

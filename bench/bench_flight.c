@@ -245,6 +245,48 @@ static void bench_sweep_rss(void)
 }
 
 /* `bench_flight report` runs the report's part alone. */
+/* The 3-DOF flight's cost against the 1-D one's (issue 11): the default vehicle launched
+ * vertically through flight3.c (the same numbers within 1e-9, check_flight3) and the
+ * air-launch vehicle to orbit, each method at its default settings. */
+static void bench_3dof(const char *src, const struct ap_vehicle *v, const struct ap_atmos *atm,
+                       const struct ap_aero *aero)
+{
+	static const enum ap_method methods[3] = { AP_METHOD_EULER, AP_METHOD_RK4, AP_METHOD_DOPRI5 };
+	struct ap_vehicle v3 = *v, air;
+	struct ap_flight_opts o;
+	struct ap_flight_result r1, r3;
+	struct ap_diag d;
+	char path[4096], mdir[4096];
+	double m1, m3, best;
+	int i;
+
+	v3.launch.set = 1; /* vertical from lat 0, lon 0 at rest: the 3-DOF model of the same flight */
+	printf("3-DOF against 1-D (the default vehicle launched vertically, median of 9 flights, wall):\n");
+	for (i = 0; i < 3; i++) {
+		ap_flight_opts_default(&o);
+		o.method = methods[i];
+		time_flights2(v, atm, aero, &o, 9, &r1, &m1, &best);
+		time_flights2(&v3, atm, aero, &o, 9, &r3, &m3, &best);
+		printf("  %-6s: 1-D %8.3f ms (%7llu rhs), 3-DOF %8.3f ms (%7llu rhs): %.1fx per flight, %.1fx per rhs "
+		       "evaluation; apogees differ by %.1e relative\n", ap_method_name(o.method), m1 * 1e3, r1.rhs_evals,
+		       m3 * 1e3, r3.rhs_evals, m3 / m1, (m3 / (double)r3.rhs_evals) / (m1 / (double)r1.rhs_evals),
+		       fabs(r3.apogee - r1.apogee) / r1.apogee);
+	}
+	snprintf(path, sizeof path, "%s/data/vehicles/pegasus-xl-air-launch.ini", src);
+	snprintf(mdir, sizeof mdir, "%s/data/motors", src);
+	if (ap_vehicle_load(&air, path, mdir, &d) != AP_OK)
+		bench_die("bench", &d);
+	for (i = 0; i < 3; i += 2) {
+		ap_flight_opts_default(&o);
+		o.method = methods[i];
+		time_flights2(&air, atm, aero, &o, 9, &r3, &m3, &best);
+		printf("  air launch to orbit (%s): %.3f ms, %llu steps, end %s, perigee %.1f km, apogee %.1f km\n",
+		       ap_method_name(o.method), m3 * 1e3, r3.steps, ap_flight_end_name(r3.end),
+		       r3.orbit_final.perigee_alt_m / 1e3, r3.orbit_final.apogee_alt_m / 1e3);
+	}
+	ap_vehicle_free(&air);
+}
+
 int main(int argc, char **argv)
 {
 	const char *src = bench_srcdir();
@@ -273,6 +315,10 @@ int main(int argc, char **argv)
 	/* first, while this process is small: the forked child's peak RSS counts the pages it
 	 * shares with this one until it execs (run last, the report's and the sweeps' memory
 	 * made a 5 MB sweep read 32 MB) */
+	if (argc > 1 && strcmp(argv[1], "3dof") == 0) {
+		bench_3dof(src, &v, &atm, &aero);
+		return 0;
+	}
 	bench_sweep_rss();
 	ap_flight_opts_default(&o);
 

@@ -51,6 +51,9 @@ struct f3 {
 	double heading;              /* rad, the launch heading */
 	int on_pad;                  /* on the ground at rest: the pad holds the vehicle up */
 	size_t ia, ic, iw, ip;       /* table hints */
+	/* the last evaluation's point (the integrators' last is at the step's end), so the
+	 * events need not evaluate it again */
+	double last_t, last_y[6], last_h, last_mach, last_q, last_drag_m, last_felt[3];
 };
 
 /* Everything one point of the flight shows. */
@@ -72,16 +75,21 @@ static double norm3(const double *a)
 
 /* The local vertical, east and north at r (no trig: east = z x up, north = up x east;
  * at a pole east is +y). */
-static void local_frame(const double *r, double *up, double *east, double *north)
+static void local_frame(const double *r, double *up, double *east, double *north, double *rr)
 {
-	double rr = norm3(r), rxy;
+	double inv, rxy;
 
-	up[0] = r[0] / rr, up[1] = r[1] / rr, up[2] = r[2] / rr;
-	rxy = hypot(up[0], up[1]);
-	if (rxy > 1e-12)
-		east[0] = -up[1] / rxy, east[1] = up[0] / rxy;
-	else
+	*rr = norm3(r);
+	inv = 1 / *rr;
+	up[0] = r[0] * inv, up[1] = r[1] * inv, up[2] = r[2] * inv;
+	rxy = sqrt(up[0] * up[0] + up[1] * up[1]);
+	if (rxy > 1e-12) {
+		double ix = 1 / rxy;
+
+		east[0] = -up[1] * ix, east[1] = up[0] * ix;
+	} else {
 		east[0] = 0, east[1] = 1;
+	}
 	east[2] = 0;
 	north[0] = -up[2] * east[1];
 	north[1] = up[2] * east[0];
@@ -147,11 +155,12 @@ static void eval3(struct f3 *c, double t, const double *y, double *f, struct pt3
 	const double *r = y + S_R, *v = y + S_V;
 	const double w = c->pl.rotation_rad_s;
 	double up[3], east[3], north[3], vair[3], g[3], d[3], a[3], u[3];
-	double rr = norm3(r), h = rr - c->pl.radius_m, rho, temp, pa = 0, sair, mach, cd, drag, m, tvac, tnet, inv_m;
+	double rr, h, rho, temp, pa = 0, sair, mach, cd, drag, m, tvac, tnet, inv_m, kd;
 	double we = 0, wn = 0, sp;
 	int k;
 
-	local_frame(r, up, east, north);
+	local_frame(r, up, east, north, &rr);
+	h = rr - c->pl.radius_m;
 	if (c->wind && c->wind->n > 0) {
 		we = ap_table_eval(c->wind, 0, h, &c->iw);
 		wn = ap_table_eval(c->wind, 1, h, &c->iw);
@@ -176,20 +185,28 @@ static void eval3(struct f3 *c, double t, const double *y, double *f, struct pt3
 		steer_dir(c, c->steer, t, h, up, east, north, vair, sair, d);
 	else
 		d[0] = up[0], d[1] = up[1], d[2] = up[2];
-	if (c->o->gravity == AP_GRAVITY_INVERSE_SQUARE) {
+	if (c->o->gravity == AP_GRAVITY_INVERSE_SQUARE && c->pl.j2 != 0) {
 		ap_geo_gravity(&c->pl, r, g);
+	} else if (c->o->gravity == AP_GRAVITY_INVERSE_SQUARE) { /* -mu / r^2 along up: geo.c's, from 'up' */
+		double gk = -c->pl.mu_m3_s2 / (rr * rr);
+
+		g[0] = gk * up[0], g[1] = gk * up[1], g[2] = gk * up[2];
 	} else {
 		double g0 = c->o->gravity == AP_GRAVITY_NONE ? 0.0 : AP_G0;
 
 		g[0] = -g0 * up[0], g[1] = -g0 * up[1], g[2] = -g0 * up[2];
 	}
+	kd = sair > 0 ? drag * inv_m / sair : 0;
 	for (k = 0; k < 3; k++)
-		a[k] = tnet * inv_m * d[k] + g[k] - (sair > 0 ? drag * inv_m * vair[k] / sair : 0);
+		a[k] = tnet * inv_m * d[k] + g[k] - kd * vair[k];
 	sp = norm3(v);
-	if (sp > 0)
-		u[0] = v[0] / sp, u[1] = v[1] / sp, u[2] = v[2] / sp;
-	else
+	if (sp > 0) {
+		double is = 1 / sp;
+
+		u[0] = v[0] * is, u[1] = v[1] * is, u[2] = v[2] * is;
+	} else {
 		u[0] = d[0], u[1] = d[1], u[2] = d[2];
+	}
 	f[S_LG] = -dot3(g, u);
 	if (c->on_pad && h <= AP_PAD_H && dot3(a, up) < 0) {
 		/* held on the pad, turning with the planet: the pad bears what the thrust does
@@ -199,17 +216,20 @@ static void eval3(struct f3 *c, double t, const double *y, double *f, struct pt3
 	}
 	for (k = 0; k < 3; k++)
 		f[S_R + k] = v[k], f[S_V + k] = a[k];
-	f[S_LD] = sair > 0 ? drag * inv_m * dot3(vair, u) / sair : 0;
+	f[S_LD] = kd * dot3(vair, u);
 	f[S_LP] = (tvac - tnet) * inv_m * dot3(d, u);
 	f[S_LS] = tvac * inv_m * (1 - dot3(d, u));
+	c->last_t = t;
+	memcpy(c->last_y, y, sizeof c->last_y);
+	c->last_h = h, c->last_mach = mach, c->last_q = 0.5 * rho * sair * sair, c->last_drag_m = drag * inv_m;
+	for (k = 0; k < 3; k++) /* the acceleration felt: what is not gravity (thrust, drag, the pad) */
+		c->last_felt[k] = f[S_V + k] - g[k];
 	if (q) {
 		ap_geo_state(&c->pl, t, r, v, we, wn, &q->gs);
 		q->h = h, q->rho = rho, q->temp = temp, q->mach = mach, q->cd = cd;
 		q->q = 0.5 * rho * sair * sair;
 		q->drag = drag, q->thrust = tnet, q->m = m;
-		/* the acceleration felt: what is not gravity (thrust, drag, the pad) */
-		q->accel_g0 = sqrt((a[0] - g[0]) * (a[0] - g[0]) + (a[1] - g[1]) * (a[1] - g[1]) +
-		                   (a[2] - g[2]) * (a[2] - g[2])) / AP_G0;
+		q->accel_g0 = norm3(c->last_felt) / AP_G0;
 		memcpy(q->dir, d, sizeof q->dir);
 	}
 }
@@ -247,6 +267,7 @@ struct drive3 {
 	unsigned long long trace_k;
 	struct max3 mx[2][NQ];      /* each side's maxima */
 	struct max3 win[NQ][2];     /* the last two samples of each quantity */
+	double sc_t, sc_y[6], sc_h, sc_mach, sc_dm; /* the last step end's altitude, Mach, D/m */
 	int nwin[NQ];
 	int side, descended, karman, airborne, orbit;
 	int lit;                    /* stage 1 has ignited (or there is no stage): apogees count
@@ -308,11 +329,29 @@ static void fill_orbit(const struct drive3 *d, const double *y, struct ap_orbit_
 /* The quantities tracked for maxima at (t, y). */
 static void quantities(struct drive3 *d, double t, const double *y, double *qv, double *h)
 {
-	struct pt3 q;
+	struct f3 *c = &d->c;
 
-	point3(&d->c, t, y, &q);
-	qv[Q_MACH] = q.mach, qv[Q_Q] = q.q, qv[Q_ACCEL] = q.accel_g0;
-	*h = q.h;
+	if (!(c->last_t == t && memcmp(c->last_y, y, sizeof c->last_y) == 0)) {
+		double f[NS];
+
+		eval3(c, t, y, f, NULL);
+	}
+	qv[Q_MACH] = c->last_mach, qv[Q_Q] = c->last_q, qv[Q_ACCEL] = norm3(c->last_felt) / AP_G0;
+	*h = c->last_h;
+}
+
+/* The altitude, Mach number and drag per mass at (t, y), from the cache when the last
+ * evaluation was there. */
+static void hmd(struct drive3 *d, double t, const double *y, double *h, double *mach, double *drag_m)
+{
+	struct f3 *c = &d->c;
+
+	if (!(c->last_t == t && memcmp(c->last_y, y, sizeof c->last_y) == 0)) {
+		double f[NS];
+
+		eval3(c, t, y, f, NULL);
+	}
+	*h = c->last_h, *mach = c->last_mach, *drag_m = c->last_drag_m;
 }
 
 static void keep_max(struct drive3 *d, int which, double v, double t, double h)
@@ -360,7 +399,10 @@ static void sample_all(struct drive3 *d, double t)
 	double y[NS], qv[NQ], h;
 	int k;
 
-	ap_ode_dense(&d->e, t, y);
+	if (t >= d->e.t1)
+		memcpy(y, d->e.y1, sizeof y);
+	else
+		ap_ode_dense(&d->e, t, y);
 	quantities(d, t, y, qv, &h);
 	for (k = 0; k < NQ; k++)
 		sample_q(d, k, t, qv[k], h);
@@ -414,6 +456,17 @@ static int trace3(struct drive3 *d, size_t stage, int last)
 		}
 		d->trace_next = d->trace_dt * (double)++d->trace_k;
 	}
+}
+
+/* Could state y be on an orbit with its perigee at the orbit altitude? Only if its
+ * semi-major axis reaches that far (the perigee is at most a): the energy decides,
+ * without the orbit's elements. */
+static int orbit_possible(const struct drive3 *d, const double *y)
+{
+	const double mu = d->c.pl.mu_m3_s2, r = norm3(y + S_R), v2 = dot3(y + S_V, y + S_V);
+	const double e = 0.5 * v2 - mu / r, rp = d->c.pl.radius_m + d->o->orbit_altitude;
+
+	return e >= 0 || -mu / (2 * e) >= rp;
 }
 
 /* The event work after each step: Karman, apogee, impact, orbit, maxima. Returns 1 when
@@ -487,7 +540,7 @@ static int events3(struct drive3 *d, int coast)
 		}
 	}
 	/* orbit: the osculating perigee above the chosen altitude */
-	if (!d->orbit) {
+	if (!d->orbit && orbit_possible(d, d->e.y1)) {
 		struct ap_orbit o;
 
 		ap_orbit_from_state(&d->c.pl, d->e.y1 + S_R, d->e.y1 + S_V, &o);
@@ -603,12 +656,15 @@ static double cut3(const struct ap_ode *e, void *ctx)
 	{
 		/* the table knots, where drag matters: D/m over the step above a tenth of the
 		 * velocity tolerance */
-		struct pt3 q0, q1;
+		struct { double h, mach, dm; } q0, q1;
 		double tol = 0.1 * (d->o->atol + d->o->rtol * norm3(e->y1 + S_V));
 
-		point3(&d->c, t0, e->y0, &q0);
-		point3(&d->c, t1, e->y1, &q1);
-		if (fmax(q0.drag / q0.m, q1.drag / q1.m) * w < tol)
+		if (d->sc_t == t0 && memcmp(d->sc_y, e->y0, sizeof d->sc_y) == 0) /* the last step's end */
+			q0.h = d->sc_h, q0.mach = d->sc_mach, q0.dm = d->sc_dm;
+		else
+			hmd(d, t0, e->y0, &q0.h, &q0.mach, &q0.dm);
+		hmd(d, t1, e->y1, &q1.h, &q1.mach, &q1.dm);
+		if (fmax(q0.dm, q1.dm) * w < tol)
 			return best;
 		if (d->c.atm->kind == AP_ATMOS_TABLE) {
 			double k = knot_between(d->c.atm->t.x, d->c.atm->t.n, q0.h, q1.h);
@@ -702,7 +758,7 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 	}
 	d->o = opts, d->r = r, d->trace = trace;
 	d->c = (struct f3){ v, atm, &aero->cd, opts->wind, opts, { 0, 0, 0, 0 }, ph, NULL, delay,
-	                    opts->drag ? 0.5 * v->ref_area : 0.0, L->heading_deg * DEG, 0, 0, 0, 0, 0 };
+	                    opts->drag ? 0.5 * v->ref_area : 0.0, L->heading_deg * DEG, 0, 0, 0, 0, 0, NAN, { 0 }, 0, 0, 0, 0, { 0 } };
 	ap_planet_default(&d->c.pl);
 	if (v->planet.set) {
 		d->c.pl.radius_m = v->planet.radius_m;
@@ -713,6 +769,7 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 	d->knots = opts->method != AP_METHOD_EULER;
 	d->budget = opts->max_steps ? opts->max_steps : AP_FLIGHT_MAX_STEPS;
 	d->apogee = d->t_apogee = NAN;
+	d->sc_t = NAN;
 	for (k = 0; k < NQ; k++)
 		d->mx[0][k] = d->mx[1][k] = (struct max3){ -INFINITY, NAN, NAN };
 	d->lat0 = L->latitude_deg * DEG, d->lon0 = L->longitude_deg * DEG;
@@ -788,6 +845,11 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 			if (events3(d, coast && p->t_end == INFINITY)) {
 				rc = 1;
 				break;
+			}
+			if (d->knots) { /* for the next step's cut: its start */
+				hmd(d, d->e.t1, d->e.y1, &d->sc_h, &d->sc_mach, &d->sc_dm);
+				d->sc_t = d->e.t1;
+				memcpy(d->sc_y, d->e.y1, sizeof d->sc_y);
 			}
 			if ((d->e.steps + d->e.rejected) % POLL3 == 0) {
 				if (opts->cancel && *opts->cancel) {
