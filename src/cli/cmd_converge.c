@@ -30,7 +30,7 @@ static int usage(void)
 	       "  --csv FILE        also write the points to FILE\n"
 	       "  --yes             run a study estimated to take over three minutes without asking\n\n%s",
 	       CLI_HELP_HEAD CLI_HELP_VEHICLE CLI_HELP_T_MAX CLI_HELP_MODEL CLI_HELP_METHOD CLI_HELP_ATMOSPHERE
-	       CLI_HELP_MAX_STEPS CLI_HELP_HELP);
+	       CLI_HELP_MAX_STEPS CLI_HELP_LAUNCH CLI_HELP_HELP);
 	return cli_finish_stdout(EXIT_OK);
 }
 

@@ -20,7 +20,7 @@ static int usage(void)
 	       "An empty max time runs each flight to impact. The time step and the maximum time are\n"
 	       "asked, so there is no --dt or --t-max here.\n\n%s",
 	       CLI_HELP_HEAD CLI_HELP_VEHICLE CLI_HELP_MODEL CLI_HELP_METHOD CLI_HELP_TOL CLI_HELP_ATMOSPHERE
-	       CLI_HELP_HELP);
+	       CLI_HELP_LAUNCH CLI_HELP_HELP);
 	return cli_finish_stdout(EXIT_OK);
 }
 
