@@ -25,7 +25,8 @@ src_core_libapcore_la_SOURCES = \
 	src/core/study.c src/core/study.h \
 	src/core/campaign.c src/core/campaign.h \
 	src/core/geo.c src/core/geo.h \
-	src/core/flight3.c src/core/flight3.h
+	src/core/flight3.c src/core/flight3.h \
+	src/core/inputs.c src/core/inputs.h
 # The core never reads errno after a math function, so sqrt and friends need not set it.
 src_core_libapcore_la_CFLAGS = $(AM_CFLAGS) $(INIH_CFLAGS) $(EXPAT_CFLAGS) -fno-math-errno -fno-trapping-math
 src_core_libapcore_la_LIBADD = $(INIH_LIBS) $(EXPAT_LIBS)
@@ -105,7 +106,8 @@ check_PROGRAMS = \
 	tests/check_batch \
 	tests/check_ode \
 	tests/check_geo \
-	tests/check_flight3
+	tests/check_flight3 \
+	tests/check_inputs
 tests_check_table_SOURCES = tests/check_table.c tests/testutil.h
 tests_check_table_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_table_LDADD = $(TEST_LIBS)
@@ -157,6 +159,9 @@ tests_check_geo_LDADD = $(TEST_LIBS)
 tests_check_flight3_SOURCES = tests/check_flight3.c tests/testutil.h
 tests_check_flight3_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_flight3_LDADD = $(TEST_LIBS)
+tests_check_inputs_SOURCES = tests/check_inputs.c tests/testutil.h
+tests_check_inputs_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_inputs_LDADD = $(TEST_LIBS)
 
 SHELL_TESTS = \
 	tests/cli-commands.sh \

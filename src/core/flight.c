@@ -72,6 +72,7 @@ void ap_flight_opts_default(struct ap_flight_opts *o)
 	o->until = AP_UNTIL_IMPACT;
 	o->wind = NULL;
 	o->orbit_altitude = AP_KARMAN;
+	o->drag_scale = 1;
 }
 
 enum ap_status ap_flight_opts_check(const struct ap_flight_opts *o, struct ap_diag *diag)
@@ -86,6 +87,10 @@ enum ap_status ap_flight_opts_check(const struct ap_flight_opts *o, struct ap_di
 	if (o->method == AP_METHOD_DOPRI5 && o->rtol < AP_FLIGHT_RTOL_MIN)
 		return ap_diag_set(diag, AP_EINVAL, "relative tolerance %g is below %g, the tightest double precision "
 		                   "can deliver", o->rtol, AP_FLIGHT_RTOL_MIN);
+	if (!isfinite(o->drag_scale) || !(o->drag_scale > 0))
+		return ap_diag_set(diag, AP_EINVAL, "drag scale %g must be a positive number", o->drag_scale);
+	if (isnan(o->orbit_altitude))
+		return ap_diag_set(diag, AP_EINVAL, "the orbit altitude is not a number");
 	if (isnan(o->t_max) || !(o->t_max > 0))
 		return ap_diag_set(diag, AP_EINVAL, "t_max %g s must be a positive number", o->t_max);
 	if (o->method != AP_METHOD_DOPRI5 && o->dt > fmin(o->t_max, AP_FLIGHT_T_CAP))
@@ -1849,7 +1854,7 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 	result_init(r, v->nstages);
 	memset(&d, 0, sizeof d);
 	np = build_phases(v, ph, d.m_ign, d.peak);
-	d.md = (struct model){ atm, aero->cd, opts->drag ? 0.5 * v->ref_area : 0.0, opts->gravity != AP_GRAVITY_INVERSE_SQUARE,
+	d.md = (struct model){ atm, aero->cd, opts->drag ? 0.5 * v->ref_area * opts->drag_scale : 0.0, opts->gravity != AP_GRAVITY_INVERSE_SQUARE,
 	                       opts->gravity == AP_GRAVITY_NONE ? 0.0 : AP_G0, 1, 0, 0, 0, NULL };
 	d.md.cd_tab = &d.md.cd; /* hold_find's: the Euler loop's copy of the model keeps it, so the copy's own
 	                           address is never taken and it stays in registers */

@@ -91,6 +91,8 @@ struct ap_flight_opts {
 	enum ap_until until;           /* AP_UNTIL_IMPACT (0, the default) or AP_UNTIL_APOGEE */
 	const struct ap_table *wind;   /* 3-DOF: wind against altitude (m): east and north
 	                                  components (m/s); NULL or empty: still air */
+	double drag_scale;             /* drag x this (a dispersion's cd_scale x density_scale);
+	                                  default 1 */
 	double orbit_altitude;         /* m, 3-DOF: the osculating perigee altitude at or above
 	                                  which the flight is in orbit (default AP_KARMAN) */
 };

@@ -758,7 +758,7 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 	}
 	d->o = opts, d->r = r, d->trace = trace;
 	d->c = (struct f3){ v, atm, &aero->cd, opts->wind, opts, { 0, 0, 0, 0 }, ph, NULL, delay,
-	                    opts->drag ? 0.5 * v->ref_area : 0.0, L->heading_deg * DEG, 0, 0, 0, 0, 0, NAN, { 0 }, 0, 0, 0, 0, { 0 } };
+	                    opts->drag ? 0.5 * v->ref_area * opts->drag_scale : 0.0, L->heading_deg * DEG, 0, 0, 0, 0, 0, NAN, { 0 }, 0, 0, 0, 0, { 0 } };
 	ap_planet_default(&d->c.pl);
 	if (v->planet.set) {
 		d->c.pl.radius_m = v->planet.radius_m;

@@ -386,7 +386,7 @@ int ap_batch_supported(const struct ap_vehicle *v, const struct ap_atmos *atm, c
 	size_t i;
 
 	if (o->method != AP_METHOD_EULER || !hold_atmos_ok(atm) || v->nstages < 1 || v->nstages > AP_MAX_STAGES ||
-	    ap_vehicle_is_3dof(v) || v->body)
+	    ap_vehicle_is_3dof(v) || v->body || o->drag_scale != 1)
 		return 0; /* a 3-DOF flight (flight3.c) flies one at a time */
 	for (i = 0; i < v->nstages; i++) {
 		const struct ap_curve *c = v->stage[i].motor.curve;

@@ -1,0 +1,61 @@
+/* stats.h: the statistics a dispersion reports (issue 12): sample moments, percentiles
+ * with bootstrap confidence intervals, distribution-free one-sided tolerance bounds
+ * (Wilks), and binomial proportion intervals (Wilson, Clopper-Pearson), with the sample
+ * sizes they need. Pure functions; no I/O. */
+#ifndef AP_STATS_H
+#define AP_STATS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* The percentiles a summary gives, in this order. */
+#define AP_STATS_NP 5
+extern const double ap_stats_p[AP_STATS_NP]; /* 0.01, 0.05, 0.50, 0.95, 0.99 */
+
+/* The p-quantile (p in [0, 1]) of the 'n' sorted values (Hyndman & Fan type 7, R's
+ * default: linear between order statistics); NAN for n = 0. */
+double ap_quantile_sorted(const double *sorted, size_t n, double p);
+
+struct ap_summary {
+	size_t n;                         /* finite values summarised */
+	double mean, sd, min, max;        /* sd with n - 1 */
+	double q[AP_STATS_NP];            /* the percentiles ap_stats_p */
+	double q_lo[AP_STATS_NP], q_hi[AP_STATS_NP]; /* their 95 % bootstrap intervals
+	                                     (percentile method, 'boot' resamples drawn with
+	                                     Philox keyed by 'seed': reproducible) */
+	double wilks_lo5, wilks_hi95;     /* one-sided 95 %-confidence bounds on P5 (below it)
+	                                     and P95 (above it) from order statistics; NAN when
+	                                     n < 59 (too few samples for any) */
+	size_t wilks_lo5_rank;            /* the 1-based order statistic used for wilks_lo5 */
+};
+
+/* Summarise 'x' ('n' values; NANs skipped), 'boot' bootstrap resamples (0: no intervals,
+ * NAN), keyed by 'seed'. 'work' holds n doubles of scratch (or NULL: allocated). Returns
+ * 0, -1 out of memory. */
+int ap_summary_compute(const double *x, size_t n, size_t boot, uint64_t seed, double *work, struct ap_summary *s);
+
+/* Wilks: the smallest n whose r-th smallest value bounds the q-quantile from below with
+ * confidence 'conf': P(Binomial(n, q) >= r) >= conf (r = 1: n >= log(1 - conf) / log(1 - q):
+ * 59 for q = 0.05, conf 0.95; r = 2: 93). 0 if none below 10^9. */
+size_t ap_wilks_n(double q, double conf, unsigned r);
+
+/* The largest rank r (1-based) such that the r-th smallest of n values bounds the
+ * q-quantile from below with confidence 'conf'; 0 if n is too small for any. */
+size_t ap_wilks_rank(size_t n, double q, double conf);
+
+/* The binomial proportion k / n's two-sided interval at confidence 'conf': Wilson's score
+ * interval and the exact Clopper-Pearson one (beta quantiles). n = 0: [0, 1]. */
+void ap_wilson(size_t k, size_t n, double conf, double *lo, double *hi);
+void ap_clopper_pearson(size_t k, size_t n, double conf, double *lo, double *hi);
+
+/* The sample size planner: how many samples for the q-quantile's lower Wilks bound at
+ * 'conf' (ap_wilks_n with r = 1), and for a proportion near 'p' known to +-'half_width' at
+ * 'conf' (the normal approximation, z^2 p (1 - p) / w^2, rounded up). */
+size_t ap_plan_proportion(double p, double half_width, double conf);
+
+/* The regularised incomplete beta function I_x(a, b) (continued fraction, Lentz), and
+ * its inverse in x: what Clopper-Pearson needs. */
+double ap_beta_inc(double a, double b, double x);
+double ap_beta_inc_inv(double a, double b, double p);
+
+#endif
