@@ -327,6 +327,21 @@ START_TEST(test_observed_orders)
 	r2 = inclined_apogee(&m, AP_METHOD_RK4, 0.4) - ref;
 	ck_assert_msg(fabs(log2(e1 / e2) - 1) < 0.1, "euler: errors %g, %g: order %g", e1, e2, log2(e1 / e2));
 	ck_assert_msg(fabs(log2(r1 / r2) - 4) < 0.3, "rk4: errors %g, %g: order %g", r1, r2, log2(r1 / r2));
+	{ /* and DOPRI5's error falls as its tolerance tightens, as for the 1-D flight */
+		struct ap_flight_opts o = opts_for(AP_METHOD_DOPRI5);
+		struct ap_flight_result r;
+		struct ap_diag d = { "" };
+		double prev = INFINITY, err;
+
+		o.drag = 0;
+		for (i = 0; i < 3; i++) {
+			o.rtol = o.atol = pow(10.0, -5 - 2 * (double)i);
+			ck_assert(ap_flight3_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d) == AP_OK);
+			err = fabs(r.apogee - ref);
+			ck_assert_msg(err < prev, "dopri5 rtol %g: error %g after %g", o.rtol, err, prev);
+			prev = err;
+		}
+	}
 	tu_model_free(&m);
 }
 END_TEST
