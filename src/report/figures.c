@@ -207,6 +207,9 @@ static const char *end_text(char *buf, size_t size, const struct ap_flight_resul
 {
 	if (r->end == AP_END_IMPACT && !isnan(r->t_impact))
 		snprintf(buf, size, "returns to the ground at %.2f s", r->t_impact);
+	else if (r->end == AP_END_ORBIT)
+		snprintf(buf, size, "is in orbit (perigee %.1f km) from %.2f s; the run stops at the orbit's first "
+		         "apogee, %.2f s", r->orbit_reached.perigee_alt_m / 1000, r->t_orbit, r->t_end);
 	else
 		snprintf(buf, size, "is still flying when the run stops at %.2f s (%s)", r->t_end,
 		         ap_flight_end_name(r->end));
@@ -251,8 +254,8 @@ static int fig_trajectory(struct ap_figure *f, const struct ap_campaign *c, cons
 	end_text(end, sizeof end, r);
 	if (!isnan(r->apogee)) {
 		snprintf(apo, sizeof apo, " reaches its apogee of %.3f km at %.2f s and", r->apogee / 1000, r->t_apogee);
-		snprintf(apo_alt, sizeof apo_alt, " to the apogee, %.3f km at %.2f s, and falls back", r->apogee / 1000,
-		         r->t_apogee);
+		snprintf(apo_alt, sizeof apo_alt, " to the apogee, %.3f km at %.2f s%s", r->apogee / 1000,
+		         r->t_apogee, r->three_dof && r->end != AP_END_IMPACT ? "" : ", and falls back");
 	}
 	snprintf(f->title, sizeof f->title, "Trajectory: altitude against time (paper Fig. 4 (a))");
 	snprintf(f->caption, sizeof f->caption,
@@ -262,6 +265,28 @@ static int fig_trajectory(struct ap_figure *f, const struct ap_campaign *c, cons
 	snprintf(f->alt, sizeof f->alt, "Trajectory: altitude rises through the burns (burnouts %s)%s; the vehicle %s.", bl,
 	         apo_alt, end);
 	return 0;
+}
+
+/* The speed figure's words for a 3-DOF flight: its 'v' is the vertical speed (the climb
+ * rate), which a flight to orbit takes back to zero while it speeds up along its path. */
+static void speed_3dof_text(struct ap_figure *f, const struct ap_flight_result *r, double *col[], size_t n, size_t hi,
+                            size_t lo, const char *method)
+{
+	char end[160], fall[128] = "";
+
+	end_text(end, sizeof end, r);
+	if (n && col[COL_V][lo] < 0)
+		snprintf(fall, sizeof fall, "; it sinks fastest, at %.1f m/s, at %.2f s", -col[COL_V][lo], col[COL_T][lo]);
+	snprintf(f->title, sizeof f->title, "Vertical speed: the rate of climb against time");
+	snprintf(f->caption, sizeof f->caption,
+	         "The rate of climb, positive up (%s): the vertical component of the velocity, not the speed along "
+	         "the path (see the flight-path angle and speed figure). It peaks at %.1f m/s at %.2f s%s; the vehicle %s. "
+	         "Dashed lines mark the burnouts, the K\u00e1rm\u00e1n-line crossings and the apogee.", method,
+	         n ? col[COL_V][hi] : 0.0,
+	         n ? col[COL_T][hi] : 0.0, fall, end);
+	snprintf(f->alt, sizeof f->alt, "Vertical speed: the climb rate peaks at %.1f m/s at %.2f s%s%s.",
+	         n ? col[COL_V][hi] : 0.0, n ? col[COL_T][hi] : 0.0,
+	         isnan(r->apogee) ? "" : " and comes back to zero at the apogee", fall);
 }
 
 /* Paper Fig. 4 (b): vertical velocity against time. */
@@ -278,14 +303,18 @@ static int fig_speed(struct ap_figure *f, const struct ap_campaign *c, const cha
 	if (trace_columns(f, &c->trace, col) != 0)
 		return -1;
 	ch = &f->panel[0];
-	ap_chart_init(ch, "Speed", "Time (s)", "Vertical velocity (m/s)");
+	/* a 3-DOF trace's 'v' is the climb rate, not the speed: the path speeds have their own figure */
+	if (r->three_dof)
+		ap_chart_init(ch, "Vertical speed", "Time (s)", "Vertical speed (m/s)");
+	else
+		ap_chart_init(ch, "Speed", "Time (s)", "Vertical velocity (m/s)");
 	ch->x.min = 0;
 	ap_chart_add_series(ch, AP_SERIES_LINE, NULL, col[COL_T], col[COL_V], n, AP_BLUE);
 	time_markers(f, ch, r, TM_BURNOUTS | TM_EVENTS, INFINITY);
 	hi = extreme_sample(col[COL_V], n, 1);
 	lo = extreme_sample(col[COL_V], n, -1);
 	/* the mean deceleration of the coast from the last burnout to the apogee, in g0 */
-	coast = b && !isnan(r->apogee) && r->t_apogee > b->t ? b->v / (r->t_apogee - b->t) / AP_G0 : NAN;
+	coast = b && !isnan(r->apogee) && r->t_apogee > b->t && !r->three_dof ? b->v / (r->t_apogee - b->t) / AP_G0 : NAN;
 	end_text(end, sizeof end, r);
 	imp[0] = '\0';
 	if (!isnan(r->v_impact))
@@ -300,6 +329,10 @@ static int fig_speed(struct ap_figure *f, const struct ap_campaign *c, const cha
 		         col[COL_T][lo]);
 		snprintf(fall_alt, sizeof fall_alt, " and falls at up to %.1f m/s at %.2f s", -col[COL_V][lo],
 		         col[COL_T][lo]);
+	}
+	if (r->three_dof) {
+		speed_3dof_text(f, r, col, n, hi, lo, method);
+		return 0;
 	}
 	snprintf(f->title, sizeof f->title, "Speed: vertical velocity against time (paper Fig. 4 (b))");
 	snprintf(f->caption, sizeof f->caption,
@@ -330,8 +363,10 @@ static int fig_acceleration(struct ap_figure *f, const struct ap_campaign *c, co
 		snprintf(win, sizeof win, "the whole flight");
 	else
 		snprintf(win, sizeof win, "0 to %.0f s", tw);
-	ap_chart_init(a, ap_figure_label(f, "(a) Acceleration during the burns"), "Time (s)", "Acceleration (g\u2080)");
-	ap_chart_init(w, "(b) Acceleration over the whole flight", "Time (s)", "Acceleration (g\u2080)");
+	ap_chart_init(a, ap_figure_label(f, "(a) Acceleration during the burns"), "Time (s)",
+	              r->three_dof ? "Sensed acceleration (g\u2080)" : "Acceleration (g\u2080)");
+	ap_chart_init(w, "(b) Acceleration over the whole flight", "Time (s)",
+	              r->three_dof ? "Sensed acceleration (g\u2080)" : "Acceleration (g\u2080)");
 	a->x.min = w->x.min = 0;
 	if (!isnan(tw))
 		a->x.max = tw;
@@ -352,7 +387,12 @@ static int fig_acceleration(struct ap_figure *f, const struct ap_campaign *c, co
 	t_up = isfinite(r->accel_max_ascent_g0) ? r->t_accel_max_ascent : col[COL_T][up];
 	a_dn = isfinite(r->accel_max_descent_g0) ? r->accel_max_descent_g0 : col[COL_A][top];
 	t_dn = isfinite(r->accel_max_descent_g0) ? r->t_accel_max_descent : col[COL_T][top];
-	if (b && col[COL_T][coast] > b->t)
+	if (!isfinite(r->accel_max_descent_g0) && a_up >= a_dn) /* no descent: the ascent's located peak is the flight's */
+		a_dn = a_up, t_dn = t_up;
+	if (b && col[COL_T][coast] > b->t && r->three_dof)
+		snprintf(coast_s, sizeof coast_s, "; on the coast after the last burnout only drag is felt, %.3f g\u2080",
+		         fabs(col[COL_A][coast]));
+	else if (b && col[COL_T][coast] > b->t)
 		snprintf(coast_s, sizeof coast_s, "; the coast after the last burnout %s at %.3f g\u2080",
 		         col[COL_A][coast] < 0 ? "decelerates" : "accelerates", fabs(col[COL_A][coast]));
 	if (!isnan(r->apogee) && isfinite(r->accel_max_descent_g0))
@@ -362,9 +402,13 @@ static int fig_acceleration(struct ap_figure *f, const struct ap_campaign *c, co
 	else
 		snprintf(whole, sizeof whole, "the peak is %.3f g\u2080 at %.2f s", a_dn, t_dn);
 	snprintf(f->caption, sizeof f->caption,
-	         "Acceleration in units of g\u2080 = %.3f m/s\u00b2 (%s). (a) The burns, %s: %s, to %.3f g\u2080 at "
-	         "%.2f s, and drops at each burnout%s. (b) The whole flight: %s.", AP_G0, method, win,
-	         shaped_thrust(&c->vehicle) ? "the acceleration follows the thrust curves (Figure 10) as the mass falls"
+	         "%s in units of g\u2080 = %.3f m/s\u00b2 (%s). (a) The burns, %s: %s, to %.3f g\u2080 at "
+	         "%.2f s, and drops at each burnout%s. (b) The whole flight: %s.",
+	         r->three_dof ? "The sensed acceleration (thrust and drag over the mass: gravity is not felt)" : "Acceleration",
+	         AP_G0, method, win,
+	         shaped_thrust(&c->vehicle) ? (r->three_dof ? "the acceleration follows the thrust curves (see the thrust "
+	                                       "figure) as the mass falls" : "the acceleration follows the thrust curves "
+	                                       "(Figure 10) as the mass falls")
 	                                    : "as propellant burns at a constant thrust the acceleration grows",
 	         a_up, t_up, coast_s, whole);
 	snprintf(f->alt, sizeof f->alt, "Acceleration: during the burns it peaks at %.3f g\u2080 at %.2f s%s; over the "
@@ -803,6 +847,224 @@ static int fig_atmosphere(struct ap_figure *f, const struct ap_campaign *c)
 	return 0;
 }
 
+/* --- the 3-DOF flight's figures (only for a flight that is not vertical) ------------------ */
+
+/* "28.50° N, 79.50° W" */
+static const char *latlon_text(char *buf, size_t size, double lat, double lon)
+{
+	snprintf(buf, size, "%.2f\u00b0 %c, %.2f\u00b0 %c", fabs(lat), lat < 0 ? 'S' : 'N', fabs(lon), lon < 0 ? 'W' : 'E');
+	return buf;
+}
+
+/* Where the flight ends on its path, for a marker: the orbit insertion (the sample at
+ * t_orbit), or the impact; '*k' the trace sample, or n when neither happened. */
+static const char *path_end(struct ap_figure *f, const struct ap_flight_result *r, const struct ap_trace *tr, size_t *k)
+{
+	*k = tr->n;
+	if (!tr->n)
+		return NULL;
+	if (!isnan(r->t_orbit)) {
+		*k = nearest_sample(tr, r->t_orbit);
+		return ap_figure_label(f, "orbit insertion %.2f s", r->t_orbit);
+	}
+	if (!isnan(r->t_impact)) {
+		*k = tr->n - 1;
+		return ap_figure_label(f, "impact %.2f s", r->t_impact);
+	}
+	return NULL;
+}
+
+/* Altitude against downrange: the flight's path in its plane. */
+static int fig_path(struct ap_figure *f, const struct ap_campaign *c, const char *method)
+{
+	const struct ap_flight_result *r = &c->flight;
+	const struct ap_trace *tr = &c->trace;
+	double *x, *y;
+	size_t i, n = tr->n, k;
+	const char *end;
+	char bl[160] = "", endc[192] = "", e[160];
+	struct ap_chart *ch = &f->panel[0];
+
+	ap_figure_init(f, "path", 1, 1, FIG_W, FIG_H1);
+	if (!(x = ap_figure_alloc(f, n ? n : 1)) || !(y = ap_figure_alloc(f, n ? n : 1)))
+		return -1;
+	for (i = 0; i < n; i++) {
+		x[i] = tr->p[i].downrange / 1000;
+		y[i] = tr->p[i].h / 1000;
+	}
+	ap_chart_init(ch, "Flight path", "Downrange (km)", "Altitude (km)");
+	ch->x.min = ch->y.min = 0;
+	ap_chart_add_series(ch, AP_SERIES_LINE, NULL, x, y, n, AP_BLUE);
+	ap_chart_add_marker(ch, AP_MARK_HLINE, 0, AP_KARMAN / 1000, "K\u00e1rm\u00e1n line 100 km", AP_SKY);
+	for (i = 0; n && i < r->nstages; i++)
+		if (!isnan(r->burnout[i].t)) {
+			size_t j = nearest_sample(tr, r->burnout[i].t);
+			size_t used = strlen(bl);
+
+			ap_chart_add_marker(ch, AP_MARK_POINT, x[j], r->burnout[i].h / 1000,
+			                    ap_figure_label(f, "stage %zu burnout", i + 1), AP_GREY);
+			snprintf(bl + used, sizeof bl - used, "%s%.1f km", used ? ", " : "", x[j]);
+		}
+	if ((end = path_end(f, r, tr, &k)) && k < n) {
+		ap_chart_add_marker(ch, AP_MARK_POINT, x[k], y[k], end, AP_VERMILLION);
+		snprintf(endc, sizeof endc, " %s at %.1f km downrange, %.3f km up.", isnan(r->t_orbit) ? "It comes down"
+		         : "It is in orbit", x[k], y[k]);
+	}
+	if (!isnan(r->apogee) && n)
+		ap_chart_add_marker(ch, AP_MARK_POINT, x[extreme_sample(y, n, 1)], r->apogee / 1000,
+		                    ap_figure_label(f, "apogee %.3f km", r->apogee / 1000), AP_ORANGE);
+	snprintf(f->title, sizeof f->title, "Flight path: altitude against downrange distance");
+	if (!n)
+		return 0;
+	end_text(e, sizeof e, r);
+	snprintf(f->caption, sizeof f->caption,
+	         "The reference flight's path (%s): altitude against the great-circle distance from the launch point "
+	         "over the rotating planet, from %.3f km up at the launch. The stages burn out %s downrange (marked);"
+	         "%s The run ends %.1f km downrange: the vehicle %s. The axes are not to the same scale.", method,
+	         y[0], bl[0] ? bl : "nowhere", endc, x[n - 1], e);
+	snprintf(f->alt, sizeof f->alt, "Flight path: the altitude climbs from %.3f km to %.3f km over %.1f km of "
+	         "downrange; the stages burn out at %s downrange.", y[0], y[extreme_sample(y, n, 1)], x[n - 1],
+	         bl[0] ? bl : "none");
+	return 0;
+}
+
+/* The ground track: latitude against longitude. A jump across the antimeridian breaks
+ * the line (the sample before it is left out) instead of drawing across the map. */
+static int fig_ground_track(struct ap_figure *f, const struct ap_campaign *c, const char *method)
+{
+	const struct ap_flight_result *r = &c->flight;
+	const struct ap_trace *tr = &c->trace;
+	const struct ap_launch *l = &c->vehicle.launch;
+	double *x, *y;
+	size_t i, n = tr->n, k;
+	const char *end;
+	char a[64], b[64], endc[192] = "";
+	struct ap_chart *ch = &f->panel[0];
+
+	ap_figure_init(f, "ground-track", 1, 1, FIG_W, FIG_H1);
+	if (!(x = ap_figure_alloc(f, n ? n : 1)) || !(y = ap_figure_alloc(f, n ? n : 1)))
+		return -1;
+	for (i = 0; i < n; i++) {
+		x[i] = tr->p[i].longitude_deg;
+		y[i] = tr->p[i].latitude_deg;
+		if (i && fabs(x[i] - x[i - 1]) > 180)
+			y[i - 1] = NAN;
+	}
+	ap_chart_init(ch, "Ground track", "Longitude (\u00b0 east)", "Latitude (\u00b0 north)");
+	ap_chart_add_series(ch, AP_SERIES_LINE, NULL, x, y, n, AP_BLUE);
+	ap_chart_add_marker(ch, AP_MARK_POINT, l->longitude_deg, l->latitude_deg, "launch", AP_BLACK);
+	end = path_end(f, r, tr, &k);
+	for (i = 0; n && i < r->nstages; i++)
+		if (!isnan(r->burnout[i].t)) {
+			size_t j = nearest_sample(tr, r->burnout[i].t);
+
+			/* a burnout within a few seconds of the orbit insertion is the same point on
+			 * this map: one marker says both */
+			if (end && !isnan(r->t_orbit) && fabs(r->burnout[i].t - r->t_orbit) < 5) {
+				end = ap_figure_label(f, "stage %zu burnout, in orbit", i + 1);
+				continue;
+			}
+			ap_chart_add_marker(ch, AP_MARK_POINT, tr->p[j].longitude_deg, tr->p[j].latitude_deg,
+			                    ap_figure_label(f, "stage %zu burnout", i + 1), AP_GREY);
+		}
+	if (n)
+		ap_chart_add_marker(ch, AP_MARK_POINT, x[n - 1], tr->p[n - 1].latitude_deg,
+		                    ap_figure_label(f, "end %.2f s", tr->p[n - 1].t), AP_BLUE);
+	if (end && k < n) {
+		double lat = isnan(r->t_orbit) ? r->impact_latitude_deg : tr->p[k].latitude_deg;
+		double lon = isnan(r->t_orbit) ? r->impact_longitude_deg : tr->p[k].longitude_deg;
+
+		ap_chart_add_marker(ch, AP_MARK_POINT, lon, lat, end, AP_VERMILLION);
+		snprintf(endc, sizeof endc, " %s at %s.", isnan(r->t_orbit) ? "It comes down" : "It reaches orbit",
+		         latlon_text(b, sizeof b, lat, lon));
+	}
+	snprintf(f->title, sizeof f->title, "Ground track: latitude against longitude");
+	if (!n)
+		return 0;
+	snprintf(f->caption, sizeof f->caption,
+	         "The point under the vehicle (%s) on the rotating planet, from the launch at %s, heading %.1f\u00b0, to "
+	         "the end of the run at %s, %.1f km downrange; the stage burnouts are marked.%s The degrees of longitude "
+	         "and latitude are not drawn to the same scale.", method, latlon_text(a, sizeof a, l->latitude_deg,
+	         l->longitude_deg), l->heading_deg, latlon_text(b, sizeof b, tr->p[n - 1].latitude_deg,
+	         tr->p[n - 1].longitude_deg), tr->p[n - 1].downrange / 1000, endc);
+	snprintf(f->alt, sizeof f->alt, "Ground track from %s to %s, %.1f km of great-circle distance.",
+	         latlon_text(a, sizeof a, l->latitude_deg, l->longitude_deg),
+	         latlon_text(b, sizeof b, tr->p[n - 1].latitude_deg, tr->p[n - 1].longitude_deg),
+	         tr->p[n - 1].downrange / 1000);
+	return 0;
+}
+
+/* (a) The flight-path angle and (b) the air-relative and inertial speeds against time. */
+static int fig_path_speed(struct ap_figure *f, const struct ap_campaign *c, const char *method)
+{
+	const struct ap_flight_result *r = &c->flight;
+	const struct ap_trace *tr = &c->trace;
+	struct ap_chart *a = &f->panel[0], *b = &f->panel[1];
+	const struct ap_burnout *lb;
+	double *t, *fpa, *va, *vi, tw;
+	size_t i, n = tr->n, hi, nw;
+	char orbit[160] = "", win[256] = "";
+
+	ap_figure_init(f, "path-speed", 2, 2, FIG_W, FIG_HN);
+	if (!(t = ap_figure_alloc(f, n ? n : 1)) || !(fpa = ap_figure_alloc(f, n ? n : 1)) ||
+	    !(va = ap_figure_alloc(f, n ? n : 1)) || !(vi = ap_figure_alloc(f, n ? n : 1)))
+		return -1;
+	for (i = 0; i < n; i++) {
+		t[i] = tr->p[i].t;
+		fpa[i] = tr->p[i].flight_path_angle_deg;
+		va[i] = tr->p[i].speed;
+		vi[i] = tr->p[i].v_inertial;
+	}
+	ap_chart_init(a, "(a) Flight-path angle", "Time (s)", "Flight-path angle (\u00b0)");
+	ap_chart_init(b, "(b) Speed", "Time (s)", "Speed (m/s)");
+	a->x.min = b->x.min = 0;
+	b->y.min = 0;
+	/* the burns' window, as the acceleration's panel (a): after it both barely change */
+	tw = burn_window(c, &nw);
+	if (!isnan(tw))
+		a->x.max = b->x.max = tw;
+	else if (n)
+		a->x.max = b->x.max = t[n - 1];
+	ap_chart_add_series(a, AP_SERIES_LINE, NULL, t, fpa, nw, AP_BLUE);
+	ap_chart_add_series(b, AP_SERIES_LINE, NULL, t, vi, nw, AP_VERMILLION);
+	ap_chart_add_series(b, AP_SERIES_LINE, NULL, t, va, nw, AP_BLUE);
+	time_markers(f, a, r, TM_BURNOUTS, isnan(tw) ? INFINITY : tw);
+	time_markers(f, b, r, TM_BURNOUTS, isnan(tw) ? INFINITY : tw);
+	/* the two lines named where they end their burns (a legend finds no room between
+	 * the burnouts' lines) */
+	if ((lb = last_burnout(r)) && n) {
+		size_t j = nearest_sample(tr, lb->t);
+
+		ap_chart_add_marker(b, AP_MARK_POINT, t[j], vi[j], ap_figure_label(f, "inertial %.1f m/s", vi[j]),
+		                    AP_VERMILLION);
+		ap_chart_add_marker(b, AP_MARK_POINT, t[j], va[j], ap_figure_label(f, "air-relative %.1f m/s", va[j]),
+		                    AP_BLUE);
+	}
+	if (!isnan(tw) && n)
+		snprintf(win, sizeof win, " The axes end at %.0f s; at the end of the run, %.2f s, the angle is %.2f\u00b0 "
+		         "and the speeds %.1f m/s (air-relative) and %.1f m/s (inertial).", tw, t[n - 1], fpa[n - 1],
+		         va[n - 1], vi[n - 1]);
+	if (!isnan(r->t_orbit) && !(r->t_orbit > tw)) {
+		ap_chart_add_marker(b, AP_MARK_VLINE, r->t_orbit, 0, ap_figure_label(f, "in orbit %.2f s", r->t_orbit),
+		                    AP_GREEN);
+		snprintf(orbit, sizeof orbit, " The perigee reaches %.0f km at %.2f s: the vehicle is in orbit from there on.",
+		         c->opts.orbit_altitude / 1000, r->t_orbit);
+	}
+	snprintf(f->title, sizeof f->title, "Flight-path angle and speed against time");
+	if (!n)
+		return 0;
+	hi = extreme_sample(fpa, n, 1);
+	snprintf(f->caption, sizeof f->caption,
+	         "(a) The angle of the ground-relative velocity above the local horizontal (%s): %.2f\u00b0 at the "
+	         "launch, steepest, %.2f\u00b0, at %.2f s. (b) The speed relative to the air and in the inertial frame "
+	         "(vermillion and blue; the planet's rotation makes them differ by %.1f m/s at the launch). Dashed "
+	         "lines mark the burnouts.%s%s", method, fpa[0], fpa[hi], t[hi], vi[0] - va[0], orbit, win);
+	snprintf(f->alt, sizeof f->alt, "Two charts: the flight-path angle, from %.2f\u00b0 up to %.2f\u00b0 and back "
+	         "to %.2f\u00b0; and the speed, inertial and air-relative, rising through the burns to %.1f m/s "
+	         "inertial.", fpa[0], fpa[hi], fpa[n - 1], vi[extreme_sample(vi, n, 1)]);
+	return 0;
+}
+
 size_t ap_figures_build(const struct ap_campaign *c, struct ap_figure *out, struct ap_diag *diag)
 {
 	char inputs[512], method[96];
@@ -816,6 +1078,14 @@ size_t ap_figures_build(const struct ap_campaign *c, struct ap_figure *out, stru
 		bad |= fig_convergence(&out[n++], c, inputs);
 	if (!bad)
 		bad |= fig_trajectory(&out[n++], c, method, c->nconv ? NULL : inputs);
+	/* a flight that is not vertical: its path, its ground track, its angle and speeds */
+	if (!bad && c->flight.three_dof && c->trace.three_dof) {
+		bad |= fig_path(&out[n++], c, method);
+		if (!bad)
+			bad |= fig_ground_track(&out[n++], c, method);
+		if (!bad)
+			bad |= fig_path_speed(&out[n++], c, method);
+	}
 	if (!bad)
 		bad |= fig_speed(&out[n++], c, method);
 	if (!bad)

@@ -1,5 +1,6 @@
 /* figures.h: the report's figures (all of the paper's, then each stage's thrust from
- * fig_thrust.h), built from a campaign's results. Each figure gets its title, caption
+ * fig_thrust.h; for a flight that is not vertical, a 3-DOF flight, also its path, its
+ * ground track and its flight-path angle and speeds), built from a campaign's results. Each figure gets its title, caption
  * and alt text from the inputs that made it. */
 #ifndef AP_FIGURES_H
 #define AP_FIGURES_H
@@ -7,7 +8,7 @@
 #include "campaign.h"
 #include "figure.h"
 
-#define AP_FIGURES_MAX 10
+#define AP_FIGURES_MAX 13
 
 /* Build every figure the campaign has results for into 'out' (AP_FIGURES_MAX of them);
  * returns how many, or 0 with 'diag' set when out of memory. Free each with
