@@ -235,9 +235,9 @@ static size_t net_thrust(struct ap_figure *f, const struct ap_trace *tr, size_t 
 
 /* Put the time axis of 'ch' around the burns of stages 'from' to 'to' (exclusive), with
  * room on both sides so the steps at ignition and burnout stay clear of the frame. */
-static void burn_axis(struct ap_chart *ch, const struct ap_vehicle *v, size_t from, size_t to)
+static void burn_axis(struct ap_chart *ch, const struct ap_vehicle *v, size_t from, size_t to, double delay)
 {
-	double lo = v->stage[from].t_ignite, hi = v->stage[to - 1].t_burnout, pad = 0.04 * (hi - lo);
+	double lo = v->stage[from].t_ignite + delay, hi = v->stage[to - 1].t_burnout + delay, pad = 0.04 * (hi - lo);
 	struct ap_ticks t;
 
 	if (!(hi > lo) || ap_ticks_linear(fmax(0, lo - pad), hi + pad, 6, &t) != 0)
@@ -262,6 +262,13 @@ static double panel_peak(const struct ap_vehicle *v, size_t from, size_t to)
 	return peak;
 }
 
+/* The time from the launch to stage 1's ignition: a 3-DOF flight's ignition delay (an
+ * air launch falls before it lights), which the stages' own times do not count. */
+static double launch_delay(const struct ap_campaign *c)
+{
+	return c->flight.three_dof && c->vehicle.launch.ignition_delay_s > 0 ? c->vehicle.launch.ignition_delay_s : 0;
+}
+
 /* Draw stage 'k' into panel 'ch': its vacuum curve from its ignition, and its net thrust
  * at altitude when its motor has a nozzle exit area. Appends to 'cap' what it shows. */
 static int stage_panel(struct ap_figure *f, struct ap_chart *ch, const struct ap_campaign *c, size_t k, double s,
@@ -271,7 +278,7 @@ static int stage_panel(struct ap_figure *f, struct ap_chart *ch, const struct ap
 	const struct ap_stage *st = &c->vehicle.stage[k];
 	const struct ap_curve *cv;
 	struct ap_curve tmp;
-	double *x, *y, t_ign = st->t_ignite, isp;
+	double *x, *y, t_ign = st->t_ignite + launch_delay(c), isp;
 	size_t n, used = strlen(cap), aused = strlen(alt);
 	enum ap_colour col = shared ? colour[k % 4] : AP_BLUE;
 	int oom = 0, back = st->motor.exit_area > 0;
@@ -317,6 +324,9 @@ int ap_fig_thrust_stages(struct ap_figure *f, const struct ap_campaign *c, const
 	size_t np = v->nstages < AP_FIGURE_MAX_PANELS ? v->nstages : AP_FIGURE_MAX_PANELS, p, k, from, to;
 	char cap[768] = "", alt[384] = "";
 	int back = 0, curves = 0;
+	/* a 3-DOF flight starts at its launch (a drop, say), not at a lift-off */
+	const char *since = c->flight.three_dof ? "Time since launch (s)" : "Time since lift-off (s)";
+	const char *from_s = c->flight.three_dof ? "launch" : "lift-off";
 
 	ap_figure_init(f, "thrust", np, (int)np, AP_FIGURE_WIDTH, np > 1 ? FIG_HN : FIG_H1);
 	for (k = 0; k < v->nstages; k++) {
@@ -333,30 +343,30 @@ int ap_fig_thrust_stages(struct ap_figure *f, const struct ap_campaign *c, const
 		s = thrust_scale(panel_peak(v, from, to), &unit);
 		if (to - from > 1)
 			ap_chart_init(ch, ap_figure_label(f, "(%c) Stages %zu\u2013%zu", (int)('a' + p), from + 1, to),
-			              "Time since lift-off (s)", ap_figure_label(f, "Thrust (%s)", unit));
+			              since, ap_figure_label(f, "Thrust (%s)", unit));
 		else
 			ap_chart_init(ch, ap_figure_label(f, "%s%s%s", np > 1 ? ap_figure_label(f, "(%c) ", (int)('a' + p)) : "",
 			                                  np > 1 ? "" : "Stage 1, ", v->stage[from].motor.name),
-			              "Time since lift-off (s)", ap_figure_label(f, "Thrust (%s)", unit));
+			              since, ap_figure_label(f, "Thrust (%s)", unit));
 		ch->y.min = 0;
 		ch->y.max = headroom(panel_peak(v, from, to) * s);
-		burn_axis(ch, v, from, to);
+		burn_axis(ch, v, from, to, launch_delay(c));
 		ch->legend = AP_LEGEND_BOTTOM_RIGHT;
 		for (k = from; k < to; k++)
 			if (stage_panel(f, ch, c, k, s, unit, to - from > 1, cap, sizeof cap, alt, sizeof alt) != 0)
 				return -1;
 	}
-	snprintf(f->title, sizeof f->title, "Thrust: each stage's thrust against time since lift-off");
+	snprintf(f->title, sizeof f->title, "Thrust: each stage's thrust against time since %s", from_s);
 	snprintf(f->caption, sizeof f->caption,
-	         "The thrust each stage flew with in the reference flight (%s), against time since lift-off: %s. %s",
-	         method, cap,
+	         "The thrust each stage flew with in the reference flight (%s), against time since %s: %s. %s",
+	         method, from_s, cap,
 	         back ? "The solid lines are the vacuum thrust of the motor's curve; the dashed ones the net thrust the "
 	                "flight integrated, vacuum thrust less the ambient pressure times the nozzle exit area."
 	              : curves ? "No motor has a nozzle exit area, so the flight used the vacuum thrust as drawn (no "
 	                         "back-pressure term)."
 	                       : "No motor has a thrust curve or a nozzle exit area: each burns at its catalog "
 	                         "average thrust, as in the paper, with no back-pressure term.");
-	snprintf(f->alt, sizeof f->alt, "Thrust of each stage against time since lift-off: %s%s.", alt,
+	snprintf(f->alt, sizeof f->alt, "Thrust of each stage against time since %s: %s%s.", from_s, alt,
 	         back ? "; the net thrust at altitude is below the vacuum thrust" : "");
 	return 0;
 }

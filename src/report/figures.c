@@ -208,8 +208,9 @@ static const char *end_text(char *buf, size_t size, const struct ap_flight_resul
 	if (r->end == AP_END_IMPACT && !isnan(r->t_impact))
 		snprintf(buf, size, "returns to the ground at %.2f s", r->t_impact);
 	else if (r->end == AP_END_ORBIT)
-		snprintf(buf, size, "is in orbit (perigee %.1f km) from %.2f s; the run stops at the orbit's first "
-		         "apogee, %.2f s", r->orbit_reached.perigee_alt_m / 1000, r->t_orbit, r->t_end);
+		snprintf(buf, size, "reaches orbit at %.2f s and coasts on a %.1f \u00d7 %.1f km orbit; the run stops at "
+		         "its first apogee, %.2f s", r->t_orbit, r->orbit_final.perigee_alt_m / 1000,
+		         r->orbit_final.apogee_alt_m / 1000, r->t_end);
 	else
 		snprintf(buf, size, "is still flying when the run stops at %.2f s (%s)", r->t_end,
 		         ap_flight_end_name(r->end));
@@ -498,14 +499,14 @@ static int fig_mass(struct ap_figure *f, const struct ap_campaign *c, const char
 		         "(%.2f s) the mass stays %.1f kg.", tw, col[COL_T][n - 1], col[COL_M][n - 1]);
 	snprintf(f->title, sizeof f->title, "Mass: vehicle mass during the burns (paper Fig. 4 (e))");
 	snprintf(f->caption, sizeof f->caption,
-	         "The vehicle's mass (%s): %.1f kg at lift-off, falling %s and "
+	         "The vehicle's mass (%s): %.1f kg at %s, falling %s and "
 	         "dropping each spent stage at its burnout (%s, dashed), to the payload and the spent last stage, "
-	         "%.1f kg.%s", method, ap_vehicle_mass0(&c->vehicle),
+	         "%.1f kg.%s", method, ap_vehicle_mass0(&c->vehicle), r->three_dof ? "the launch" : "lift-off",
 	         shaped ? "as each stage's propellant flow follows its thrust curve" : "at each stage's constant propellant flow",
 	         bl, n ? col[COL_M][n - 1] : NAN, after);
 	snprintf(f->alt, sizeof f->alt,
-	         "Mass: from %.1f kg at lift-off the mass falls %s, with a drop at each burnout (%s), to "
-	         "%.1f kg, and stays there.", ap_vehicle_mass0(&c->vehicle),
+	         "Mass: from %.1f kg at %s the mass falls %s, with a drop at each burnout (%s), to "
+	         "%.1f kg, and stays there.", ap_vehicle_mass0(&c->vehicle), r->three_dof ? "the launch" : "lift-off",
 	         shaped ? "with the impulse delivered" : "in straight lines", bl, n ? col[COL_M][n - 1] : NAN);
 	return 0;
 }
@@ -919,7 +920,7 @@ static int fig_path(struct ap_figure *f, const struct ap_campaign *c, const char
 	end_text(e, sizeof e, r);
 	snprintf(f->caption, sizeof f->caption,
 	         "The reference flight's path (%s): altitude against the great-circle distance from the launch point "
-	         "over the rotating planet, from %.3f km up at the launch. The stages burn out %s downrange (marked);"
+	         "over the rotating planet, from %.3f km up at the launch. The stages burn out %s downrange (marked)."
 	         "%s The run ends %.1f km downrange: the vehicle %s. The axes are not to the same scale.", method,
 	         y[0], bl[0] ? bl : "nowhere", endc, x[n - 1], e);
 	snprintf(f->alt, sizeof f->alt, "Flight path: the altitude climbs from %.3f km to %.3f km over %.1f km of "
@@ -1054,6 +1055,8 @@ static int fig_path_speed(struct ap_figure *f, const struct ap_campaign *c, cons
 	if (!n)
 		return 0;
 	hi = extreme_sample(fpa, n, 1);
+	if (fabs(fpa[n - 1]) < 0.005)
+		fpa[n - 1] = 0; /* printed with 2 decimals: no "-0.00" (the last sample is drawn the same) */
 	snprintf(f->caption, sizeof f->caption,
 	         "(a) The angle of the ground-relative velocity above the local horizontal (%s): %.2f\u00b0 at the "
 	         "launch, steepest, %.2f\u00b0, at %.2f s. (b) The speed relative to the air and in the inertial frame "

@@ -197,6 +197,12 @@ static void tpl_sections(struct ap_tpl *t, const struct ap_campaign *c, const st
 	tpl_table(t, "verify", &s->verify);
 	tpl_table(t, "budget", &s->budget);
 	tpl_table(t, "atmos", &s->atmos);
+	ap_tpl_set(t, "flown", "%s", s->flown);
+	if (s->three_dof) {
+		tpl_table(t, "orbit", &s->orbit);
+		ap_tpl_set(t, "orbit_note", "%s", s->orbit_note);
+		ap_tpl_set(t, "orbit_lede", "%s", s->orbit_lede);
+	}
 }
 
 static void tpl_verification(struct ap_tpl *t, const struct ap_campaign *c, const struct ap_report_summary *s)

@@ -319,6 +319,13 @@ static void pdf_tables(struct pdf *p)
 
 	pdf_section(p, "Stages", 60, 0);
 	pdf_table(p, &s->stages);
+	if (s->three_dof) {
+		pdf_section(p, "Orbit", 60, 0);
+		snprintf(b, sizeof b, "The osculating orbit (two bodies, the planet's gravitational parameter) at each "
+		         "burnout, where the flight reached orbit and at the end of the run. %s", s->orbit_note);
+		pdf_para(p, b);
+		pdf_table(p, &s->orbit);
+	}
 	pdf_section(p, "Motors (catalog figures in SI units)", 60, 0);
 	pdf_table(p, &s->motors);
 	if (s->motors_note[0])

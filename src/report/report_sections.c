@@ -540,6 +540,101 @@ static void build_inputs(const struct ap_campaign *c, const struct ap_campaign_d
 		          s->conv_values);
 }
 
+/* --- the 3-DOF flight's orbit ---------------------------------------------------------- */
+
+/* An apogee altitude in km: "unbound" for an open orbit. */
+static const char *apogee_cell(char *buf, double apo_m)
+{
+	if (isinf(apo_m) && apo_m > 0)
+		snprintf(buf, AP_REPORT_CELL, "unbound");
+	else
+		ap_report_num(buf, AP_REPORT_CELL, apo_m / 1000, 1);
+	return buf;
+}
+
+static void orbit_row(struct ap_report_table *t, const char *event, double time, const struct ap_orbit_elems *o)
+{
+	struct cells x;
+
+	table_row(t, event, ap_report_num(x.c[1], AP_REPORT_CELL, time, 2),
+	          ap_report_num(x.c[2], AP_REPORT_CELL, o->perigee_alt_m / 1000, 1), apogee_cell(x.c[3], o->apogee_alt_m),
+	          ap_report_num(x.c[4], AP_REPORT_CELL, o->eccentricity, 5),
+	          ap_report_num(x.c[5], AP_REPORT_CELL, o->sma_m / 1000, 1),
+	          ap_report_num(x.c[6], AP_REPORT_CELL, o->inclination_deg, 2));
+}
+
+/* "28.50\u00b0 N, 79.50\u00b0 W" */
+static const char *latlon(char *buf, size_t size, double lat, double lon)
+{
+	snprintf(buf, size, "%.2f\u00b0 %c, %.2f\u00b0 %c", fabs(lat), lat < 0 ? 'S' : 'N', fabs(lon), lon < 0 ? 'W' : 'E');
+	return buf;
+}
+
+static void build_launch(const struct ap_vehicle *v, struct ap_report_summary *s)
+{
+	const struct ap_launch *l = &v->launch;
+	char speed[64], at[96], ll[64];
+
+	if (!isnan(l->mach))
+		snprintf(speed, sizeof speed, "Mach %.2f", l->mach);
+	else
+		snprintf(speed, sizeof speed, "%.1f m/s", l->speed_mps);
+	if (l->altitude_m > 0)
+		snprintf(at, sizeof at, "%.1f km up at ", l->altitude_m / 1000);
+	else
+		at[0] = '\0';
+	snprintf(s->flown, sizeof s->flown, "launched %s%s at %s, %.1f\u00b0 above the horizontal, heading %.1f\u00b0, "
+	         "and flown in three degrees of freedom over a %s planet", at,
+	         latlon(ll, sizeof ll, l->latitude_deg, l->longitude_deg), speed, l->flight_path_angle_deg,
+	         l->heading_deg, v->planet.rotation_rad_s != 0 ? "rotating" : "non-rotating");
+}
+
+static void build_orbit(const struct ap_campaign *c, struct ap_report_summary *s)
+{
+	static const char *const cols[] = { "name:Event", "num:Time (s)", "num:Perigee altitude (km)",
+		                            "num:Apogee altitude (km)", "num:Eccentricity", "num:Semi-major axis (km)",
+		                            "num:Inclination (\u00b0)" };
+	const struct ap_flight_result *r = &c->flight;
+	char b[64], ll[64];
+	size_t i, used;
+	int reached_done = 0;
+
+	s->three_dof = 1;
+	build_launch(&c->vehicle, s);
+	table_init(&s->orbit, 7, cols);
+	/* in time order: the orbit may be reached during the last burn */
+	for (i = 0; i < r->nstages; i++)
+		if (!isnan(r->burnout[i].t)) {
+			if (!isnan(r->t_orbit) && r->t_orbit <= r->burnout[i].t && !reached_done++)
+				orbit_row(&s->orbit, "Orbit reached", r->t_orbit, &r->orbit_reached);
+			snprintf(b, sizeof b, "Stage %zu burnout", i + 1);
+			orbit_row(&s->orbit, b, r->burnout[i].t, &r->orbit_burnout[i]);
+		}
+	if (!isnan(r->t_orbit) && !reached_done)
+		orbit_row(&s->orbit, "Orbit reached", r->t_orbit, &r->orbit_reached);
+	orbit_row(&s->orbit, "End of the run", r->t_end, &r->orbit_final);
+	if (!isnan(r->t_orbit)) {
+		snprintf(s->orbit_note, sizeof s->orbit_note, "Orbit reached at %.2f s, where the osculating perigee "
+		         "rose to %.0f km: %.1f \u00d7 %.1f km, inclination %.2f\u00b0.", r->t_orbit,
+		         c->opts.orbit_altitude / 1000, r->orbit_reached.perigee_alt_m / 1000,
+		         r->orbit_reached.apogee_alt_m / 1000, r->orbit_reached.inclination_deg);
+		snprintf(s->orbit_lede, sizeof s->orbit_lede, "In orbit from %.2f s: %.1f \u00d7 %.1f km, inclination "
+		         "%.2f\u00b0.", r->t_orbit, r->orbit_reached.perigee_alt_m / 1000,
+		         r->orbit_reached.apogee_alt_m / 1000, r->orbit_reached.inclination_deg);
+	} else {
+		snprintf(s->orbit_note, sizeof s->orbit_note, "Orbit: not reached (the osculating perigee never rose to "
+		         "%.0f km).", c->opts.orbit_altitude / 1000);
+	}
+	used = strlen(s->orbit_note);
+	if (!isnan(r->t_impact))
+		snprintf(s->orbit_note + used, sizeof s->orbit_note - used, " Impact at %.2f s at %s, %.1f km downrange "
+		         "of the launch.", r->t_impact, latlon(ll, sizeof ll, r->impact_latitude_deg,
+		         r->impact_longitude_deg), r->impact_downrange_m / 1000);
+	else
+		snprintf(s->orbit_note + used, sizeof s->orbit_note - used, " Impact: none (the run ends: %s, at %.2f s, "
+		         "%.1f km downrange).", ap_flight_end_name(r->end), r->t_end, r->final.downrange_m / 1000);
+}
+
 void ap_report_summary_build(const struct ap_campaign *c, const struct ap_campaign_def *def,
                              const struct ap_reference *ref, struct ap_report_summary *s)
 {
@@ -554,4 +649,7 @@ void ap_report_summary_build(const struct ap_campaign *c, const struct ap_campai
 	build_verification(c, s);
 	build_inputs(c, def, s);
 	build_thrust(&c->vehicle, s);
+	snprintf(s->flown, sizeof s->flown, "flown straight up");
+	if (c->flight.three_dof)
+		build_orbit(c, s);
 }

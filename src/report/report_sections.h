@@ -55,6 +55,15 @@ struct ap_report_summary {
 	char conv_text[768];              /* how it was flown and where the converged value comes from */
 	struct ap_report_table convergence;
 	struct ap_report_table verify, budget, atmos;
+	/* a flight that is not vertical (3-DOF): how it was launched, in words ("flown
+	 * straight up" for the paper's), the osculating orbit at each burnout, where the
+	 * orbit was reached and at the end, and what became of it (the orbit's time or "not
+	 * reached", the impact point) */
+	int three_dof;
+	char flown[256];
+	char orbit_lede[256];             /* "" or "In orbit from 210.34 s: ..." */
+	struct ap_report_table orbit;
+	char orbit_note[512];
 };
 
 /* 'x' with 'dec' decimals into 'buf' (returned), or an em dash when it is not a number. */
