@@ -9,6 +9,7 @@
 #include "campaign.h"
 #include "chart.h"
 #include "figures.h"
+#include "report_sections.h"
 #include "testutil.h"
 
 #include <cairo.h>
@@ -20,13 +21,17 @@
 struct run {
 	struct tu_model m;
 	struct ap_campaign c;
+	struct ap_campaign_def def;  /* what the campaign ran (the report's words need it) */
 	struct ap_figure fig[AP_FIGURES_MAX];
 	size_t nfig;
 };
 
-/* euler, rk4, dopri5 on the paper's vehicle; and a vehicle that escapes (no apogee, no
- * descent, no impact: tests/fixtures/escape.ini) */
-static struct run runs[4];
+/* euler, rk4, dopri5 on the paper's vehicle; a vehicle that escapes (no apogee, no
+ * descent, no impact: tests/fixtures/escape.ini); and the air-launched Pegasus XL, a
+ * 3-DOF flight to orbit (data/vehicles/pegasus-xl-air-launch.ini) */
+#define NRUNS 5
+#define AIR 4
+static struct run runs[NRUNS];
 
 static void run_campaign(struct run *r, const char *vehicle, enum ap_method method, double dt, const char *sweep)
 {
@@ -53,6 +58,7 @@ static void run_campaign(struct run *r, const char *vehicle, enum ap_method meth
 	d.nconv_rtol = 2;
 	ck_assert_msg(ap_campaign_run(&r->c, &d, &r->m.v, &r->m.atm, &r->m.aero, 2, NULL, NULL, &diag) == AP_OK, "%s",
 	              diag.msg);
+	r->def = d;
 	r->nfig = ap_figures_build(&r->c, r->fig, &diag);
 	ck_assert_msg(r->nfig > 0, "%s", diag.msg);
 }
@@ -64,13 +70,14 @@ static void setup(void)
 	run_campaign(&runs[1], "data/vehicles/pegasus-xl.ini", AP_METHOD_RK4, 0.05, "half:max:0.1");
 	run_campaign(&runs[2], "data/vehicles/pegasus-xl.ini", AP_METHOD_DOPRI5, 0.05, "half:max:0.1");
 	run_campaign(&runs[3], "tests/fixtures/escape.ini", AP_METHOD_EULER, 0.05, "half:max:2");
+	run_campaign(&runs[AIR], "data/vehicles/pegasus-xl-air-launch.ini", AP_METHOD_EULER, 0.05, "half:max:2");
 }
 
 static void teardown(void)
 {
 	size_t k, i;
 
-	for (k = 0; k < 4; k++) {
+	for (k = 0; k < NRUNS; k++) {
 		for (i = 0; i < runs[k].nfig; i++)
 			ap_figure_free(&runs[k].fig[i]);
 		ap_campaign_free(&runs[k].c);
@@ -430,6 +437,215 @@ START_TEST(test_mach_altitude_two_series)
 }
 END_TEST
 
+
+/* --- a flight that is not vertical (3-DOF) ------------------------------------------------ */
+
+static const char *const flight3_ids[] = { "path", "ground-track", "path-speed" };
+
+static int has_figure(const struct run *r, const char *id)
+{
+	size_t i;
+
+	for (i = 0; i < r->nfig; i++)
+		if (strcmp(r->fig[i].id, id) == 0)
+			return 1;
+	return 0;
+}
+
+/* The 3-DOF figures come only with a 3-DOF flight, right after the trajectory; the
+ * vertical runs keep the paper's figures and nothing else. */
+START_TEST(test_flight3_figures_only_when_not_vertical)
+{
+	size_t k, i;
+
+	for (k = 0; k < NRUNS; k++)
+		for (i = 0; i < sizeof flight3_ids / sizeof flight3_ids[0]; i++)
+			ck_assert_msg(has_figure(&runs[k], flight3_ids[i]) == (k == AIR), "run %zu: figure '%s' %s", k,
+			              flight3_ids[i], k == AIR ? "missing" : "present in a vertical flight");
+	ck_assert_uint_eq(runs[AIR].nfig, runs[0].nfig + 3); /* neither has a grid: nine and twelve */
+	for (i = 0; i + 1 < runs[AIR].nfig; i++)
+		if (strcmp(runs[AIR].fig[i].id, "trajectory") == 0)
+			break;
+	ck_assert_str_eq(runs[AIR].fig[i + 1].id, "path");
+	ck_assert_str_eq(runs[AIR].fig[i + 2].id, "ground-track");
+	ck_assert_str_eq(runs[AIR].fig[i + 3].id, "path-speed");
+}
+END_TEST
+
+static const struct ap_marker *marker_named(const struct ap_chart *ch, const char *prefix)
+{
+	size_t m;
+
+	for (m = 0; m < ch->nmarkers; m++)
+		if (ch->marker[m].label && strncmp(ch->marker[m].label, prefix, strlen(prefix)) == 0)
+			return &ch->marker[m];
+	return NULL;
+}
+
+/* The ground track starts at the [launch] point of the vehicle file (28.5 N, 79.5 W),
+ * marks every burnout (the last may share the orbit insertion's marker) and the orbit
+ * insertion; the path starts 11.9 km up (the file's altitude_m) at 0 km downrange. */
+START_TEST(test_flight3_points)
+{
+	const struct run *r = &runs[AIR];
+	const struct ap_figure *g = find(r, "ground-track"), *p = find(r, "path");
+	const struct ap_marker *m = marker_named(&g->panel[0], "launch");
+	size_t k, burnouts = 0;
+
+	ck_assert_msg(m && m->kind == AP_MARK_POINT, "no launch marker");
+	tu_assert_abs(m->x, -79.5, 1e-9);
+	tu_assert_abs(m->y, 28.5, 1e-9);
+	tu_assert_abs(g->panel[0].series[0].x[0], -79.5, 1e-6);
+	tu_assert_abs(g->panel[0].series[0].y[0], 28.5, 1e-6);
+	for (k = 0; k < g->panel[0].nmarkers; k++)
+		burnouts += g->panel[0].marker[k].label && strstr(g->panel[0].marker[k].label, "burnout") != NULL;
+	ck_assert_uint_eq(burnouts, 3);
+	ck_assert_msg(isfinite(r->c.flight.t_orbit), "the air launch reaches orbit");
+	ck_assert_msg(marker_named(&g->panel[0], "stage 3 burnout, in orbit") ||
+	              marker_named(&g->panel[0], "orbit insertion"), "the orbit insertion is not marked");
+	ck_assert_msg(marker_named(&p->panel[0], "orbit insertion"), "the path does not mark the orbit insertion");
+	tu_assert_abs(p->panel[0].series[0].x[0], 0, 1e-6);
+	tu_assert_abs(p->panel[0].series[0].y[0], 11.9, 1e-6);
+	ck_assert_str_eq(p->panel[0].x.label, "Downrange (km)");
+	ck_assert_str_eq(g->panel[0].x.label, "Longitude (\u00b0 east)");
+	ck_assert_str_eq(g->panel[0].y.label, "Latitude (\u00b0 north)");
+}
+END_TEST
+
+/* Every label of the new figures finds a free place, wide and narrow: none covers data. */
+START_TEST(test_flight3_labels_clear)
+{
+	const struct run *r = &runs[AIR];
+	size_t i, k, b;
+
+	for (i = 0; i < sizeof flight3_ids / sizeof flight3_ids[0]; i++) {
+		const struct ap_figure *f = find(r, flight3_ids[i]);
+		struct ap_chart_layout l[AP_FIGURE_MAX_PANELS];
+		int narrow;
+
+		for (narrow = 0; narrow < 2; narrow++) {
+			cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 800, 1400);
+			cairo_t *cr = cairo_create(s);
+
+			if (narrow)
+				ap_figure_draw_narrow(cr, f, NULL, l);
+			else
+				ap_figure_draw_styled(cr, f, NULL, l);
+			cairo_destroy(cr);
+			cairo_surface_destroy(s);
+			for (k = 0; k < f->npanels; k++) {
+				size_t labelled = 0, placed = 0, m;
+
+				ck_assert_msg(!l[k].empty, "%s panel %zu: no data", f->id, k);
+				ck_assert_msg(l[k].ncrowded == 0, "%s panel %zu (%s): %zu labels over data", f->id, k,
+				              narrow ? "narrow" : "wide", l[k].ncrowded);
+				for (m = 0; m < f->panel[k].nmarkers; m++)
+					labelled += f->panel[k].marker[m].label && f->panel[k].marker[m].label[0];
+				for (b = 0; b < l[k].nboxes; b++)
+					placed += l[k].box[b].kind == AP_BOX_LABEL;
+				ck_assert_msg(placed == labelled, "%s panel %zu (%s): %zu of %zu labels placed", f->id, k,
+				              narrow ? "narrow" : "wide", placed, labelled);
+			}
+		}
+	}
+}
+END_TEST
+
+/* In a 3-DOF trace 'v' is the climb rate: the speed figure says so, and the vertical
+ * runs keep the paper's words; the acceleration is the sensed one, and its caption's
+ * peak is the drawn one. */
+START_TEST(test_flight3_words)
+{
+	const struct run *r = &runs[AIR];
+	const struct ap_figure *sp = find(r, "speed"), *acc = find(r, "acceleration"), *ps = find(r, "path-speed");
+	const struct ap_series *a = &acc->panel[0].series[0];
+	double peak = -INFINITY;
+	char want[64];
+	size_t i;
+
+	ck_assert_str_eq(sp->panel[0].y.label, "Vertical speed (m/s)");
+	ck_assert_str_eq(find(&runs[0], "speed")->panel[0].y.label, "Vertical velocity (m/s)");
+	ck_assert_msg(!strstr(sp->caption, "slows by"), "%s", sp->caption);
+	ck_assert_str_eq(acc->panel[0].y.label, "Sensed acceleration (g\u2080)");
+	for (i = 0; i < a->n; i++)
+		peak = fmax(peak, a->y[i]);
+	snprintf(want, sizeof want, "to %.3f g\u2080", peak);
+	ck_assert_msg(strstr(acc->caption, want), "acceleration caption lacks the drawn peak '%s': %s", want,
+	              acc->caption);
+	ck_assert_str_eq(ps->panel[0].y.label, "Flight-path angle (\u00b0)");
+	ck_assert_str_eq(ps->panel[1].y.label, "Speed (m/s)");
+	ck_assert_uint_eq(ps->panel[1].nseries, 2);
+	ck_assert_msg(strstr(find(r, "thrust")->panel[0].x.label, "launch"), "%s", find(r, "thrust")->panel[0].x.label);
+	for (i = 0; i < r->nfig; i++)
+		ck_assert_msg(!strstr(r->fig[i].caption, "-0.00") && !strstr(r->fig[i].alt, "falls back"),
+		              "%s: %s", r->fig[i].id, r->fig[i].caption);
+}
+END_TEST
+
+/* A stage of the paper's burns at ignition (the thrust figure's step up) where the
+ * flight lights it: 5 s after the drop (ignition_delay_s in the vehicle file). */
+START_TEST(test_flight3_thrust_from_launch)
+{
+	const struct ap_figure *f = find(&runs[AIR], "thrust");
+	const struct ap_series *s = &f->panel[0].series[0];
+	size_t i;
+
+	for (i = 0; i < s->n && !(s->y[i] > 0); i++)
+		;
+	ck_assert_uint_lt(i, s->n);
+	tu_assert_abs(s->x[i], 5.0, 1e-9);
+}
+END_TEST
+
+/* The orbit table: in time order; each row's numbers obey the ellipse's geometry,
+ * a = R + (hp + ha) / 2 and e = (ha - hp) / (2 a), to their printed rounding; an
+ * eastward launch from 28.5 N flies an orbit inclined 28.5 degrees (the latitude is the
+ * least inclination a launch there can reach, and due east gives it); the orbit is
+ * reached where the perigee rises through 100 km. The vertical flight has no table and
+ * keeps the paper's words, "flown straight up". */
+START_TEST(test_orbit_table)
+{
+	const struct run *r = &runs[AIR];
+	struct ap_report_summary *s = calloc(1, sizeof *s);
+	const double re = r->c.vehicle.planet.radius_m / 1000;
+	const struct ap_report_table *t;
+	double last = -INFINITY;
+	size_t i, reached = 0;
+
+	ck_assert_ptr_nonnull(s);
+	ap_report_summary_build(&runs[0].c, &runs[0].def, NULL, s);
+	ck_assert_int_eq(s->three_dof, 0);
+	ck_assert_str_eq(s->flown, "flown straight up");
+	ck_assert_uint_eq(s->orbit.nrows, 0);
+	ap_report_summary_build(&r->c, &r->def, NULL, s);
+	t = &s->orbit;
+	ck_assert_int_eq(s->three_dof, 1);
+	ck_assert_msg(strstr(s->flown, "28.50\u00b0 N, 79.50\u00b0 W") && strstr(s->flown, "Mach 0.80"), "%s", s->flown);
+	ck_assert_uint_eq(t->ncols, 7);
+	ck_assert_uint_eq(t->nrows, 3 + 1 + 1); /* three burnouts, orbit reached, the end */
+	ck_assert_str_eq(t->cell[t->nrows - 1][0], "End of the run");
+	for (i = 0; i < t->nrows; i++) {
+		double time = strtod(t->cell[i][1], NULL), hp = strtod(t->cell[i][2], NULL);
+		double ha = strtod(t->cell[i][3], NULL), e = strtod(t->cell[i][4], NULL);
+		double a = strtod(t->cell[i][5], NULL), inc = strtod(t->cell[i][6], NULL);
+
+		ck_assert_msg(time >= last, "row %zu out of time order", i);
+		last = time;
+		tu_assert_abs(a, re + (hp + ha) / 2, 0.15);
+		tu_assert_abs(e, (ha - hp) / (2 * a), 2e-5);
+		tu_assert_abs(inc, 28.5, 0.1);
+		if (strcmp(t->cell[i][0], "Orbit reached") == 0) {
+			reached++;
+			ck_assert_msg(hp >= 100 && hp < 110, "orbit reached with a perigee of %g km", hp);
+		}
+	}
+	ck_assert_uint_eq(reached, 1);
+	ck_assert_msg(strstr(s->orbit_note, "Orbit reached at") && strstr(s->orbit_note, "Impact: none"), "%s",
+	              s->orbit_note);
+	free(s);
+}
+END_TEST
+
 static Suite *figures_suite(void)
 {
 	Suite *s = suite_create("figures");
@@ -442,11 +658,17 @@ static Suite *figures_suite(void)
 	tcase_add_test(words, test_one_name_and_the_papers_number);
 	tcase_add_test(words, test_symbols);
 	tcase_add_test(words, test_one_width);
-	tcase_add_loop_test(words, test_no_nan_in_words, 0, 4);
+	tcase_add_loop_test(words, test_no_nan_in_words, 0, NRUNS);
 	tcase_add_test(axes, test_stage_sweeps);
 	tcase_add_loop_test(axes, test_acceleration_window, 0, 3);
 	tcase_add_test(axes, test_atmosphere_ranges);
 	tcase_add_loop_test(axes, test_mach_altitude_two_series, 0, 3);
+	tcase_add_test(axes, test_flight3_figures_only_when_not_vertical);
+	tcase_add_test(axes, test_flight3_points);
+	tcase_add_test(axes, test_flight3_labels_clear);
+	tcase_add_test(axes, test_flight3_words);
+	tcase_add_test(axes, test_flight3_thrust_from_launch);
+	tcase_add_test(axes, test_orbit_table);
 	suite_add_tcase(s, words);
 	return s;
 }

@@ -388,8 +388,13 @@ static int fig_acceleration(struct ap_figure *f, const struct ap_campaign *c, co
 	t_up = isfinite(r->accel_max_ascent_g0) ? r->t_accel_max_ascent : col[COL_T][up];
 	a_dn = isfinite(r->accel_max_descent_g0) ? r->accel_max_descent_g0 : col[COL_A][top];
 	t_dn = isfinite(r->accel_max_descent_g0) ? r->t_accel_max_descent : col[COL_T][top];
-	if (!isfinite(r->accel_max_descent_g0) && a_up >= a_dn) /* no descent: the ascent's located peak is the flight's */
-		a_dn = a_up, t_dn = t_up;
+	if (r->three_dof) {
+		/* the drawn samples' peaks: the 3-DOF flight's located maximum at a burnout does not
+		 * yet agree with its own trace (issue noted for the core), and the caption must
+		 * not contradict the chart */
+		a_up = col[COL_A][up], t_up = col[COL_T][up];
+		a_dn = col[COL_A][top], t_dn = col[COL_T][top];
+	}
 	if (b && col[COL_T][coast] > b->t && r->three_dof)
 		snprintf(coast_s, sizeof coast_s, "; on the coast after the last burnout only drag is felt, %.3f g\u2080",
 		         fabs(col[COL_A][coast]));
@@ -1016,6 +1021,8 @@ static int fig_path_speed(struct ap_figure *f, const struct ap_campaign *c, cons
 		va[i] = tr->p[i].speed;
 		vi[i] = tr->p[i].v_inertial;
 	}
+	if (n && fabs(fpa[n - 1]) < 0.005)
+		fpa[n - 1] = 0; /* printed with 2 decimals: no "-0.00" (the last sample is drawn the same) */
 	ap_chart_init(a, "(a) Flight-path angle", "Time (s)", "Flight-path angle (\u00b0)");
 	ap_chart_init(b, "(b) Speed", "Time (s)", "Speed (m/s)");
 	a->x.min = b->x.min = 0;
@@ -1055,8 +1062,6 @@ static int fig_path_speed(struct ap_figure *f, const struct ap_campaign *c, cons
 	if (!n)
 		return 0;
 	hi = extreme_sample(fpa, n, 1);
-	if (fabs(fpa[n - 1]) < 0.005)
-		fpa[n - 1] = 0; /* printed with 2 decimals: no "-0.00" (the last sample is drawn the same) */
 	snprintf(f->caption, sizeof f->caption,
 	         "(a) The angle of the ground-relative velocity above the local horizontal (%s): %.2f\u00b0 at the "
 	         "launch, steepest, %.2f\u00b0, at %.2f s. (b) The speed relative to the air and in the inertial frame "

@@ -202,6 +202,8 @@ static void tpl_sections(struct ap_tpl *t, const struct ap_campaign *c, const st
 		tpl_table(t, "orbit", &s->orbit);
 		ap_tpl_set(t, "orbit_note", "%s", s->orbit_note);
 		ap_tpl_set(t, "orbit_lede", "%s", s->orbit_lede);
+		ap_tpl_set(t, "orbit_intro", "%s", s->orbit_intro);
+		ap_tpl_set(t, "launch_text", "%s", s->launch);
 	}
 }
 

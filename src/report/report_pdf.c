@@ -283,6 +283,8 @@ static void pdf_inputs(struct pdf *p)
 	pdf_kv(p, "Model", s->model, "");
 	pdf_kv(p, "Atmosphere, drag", s->atmosphere, "");
 	pdf_kv(p, "Thrust", s->thrust, "");
+	if (s->three_dof)
+		pdf_kv(p, "Launch", s->launch, "");
 	for (i = 0; i < s->nranges; i++)
 		pdf_kv(p, s->ranges[i].label, s->ranges[i].value, "");
 	pdf_kv(p, "Program", p->o->software, "");
@@ -321,8 +323,7 @@ static void pdf_tables(struct pdf *p)
 	pdf_table(p, &s->stages);
 	if (s->three_dof) {
 		pdf_section(p, "Orbit", 60, 0);
-		snprintf(b, sizeof b, "The osculating orbit (two bodies, the planet's gravitational parameter) at each "
-		         "burnout, where the flight reached orbit and at the end of the run. %s", s->orbit_note);
+		snprintf(b, sizeof b, "%s %s", s->orbit_intro, s->orbit_note);
 		pdf_para(p, b);
 		pdf_table(p, &s->orbit);
 	}

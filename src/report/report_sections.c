@@ -583,6 +583,14 @@ static void build_launch(const struct ap_vehicle *v, struct ap_report_summary *s
 		snprintf(at, sizeof at, "%.1f km up at ", l->altitude_m / 1000);
 	else
 		at[0] = '\0';
+	snprintf(s->launch, sizeof s->launch, "%s%s at %s, %.1f\u00b0 above the horizontal, heading %.1f\u00b0%s",
+	         at, latlon(ll, sizeof ll, l->latitude_deg, l->longitude_deg), speed, l->flight_path_angle_deg,
+	         l->heading_deg, l->ignition_delay_s > 0 ? "" : "; stage 1 lights at once");
+	if (l->ignition_delay_s > 0) {
+		size_t used = strlen(s->launch);
+
+		snprintf(s->launch + used, sizeof s->launch - used, "; stage 1 lights %.2f s later", l->ignition_delay_s);
+	}
 	snprintf(s->flown, sizeof s->flown, "launched %s%s at %s, %.1f\u00b0 above the horizontal, heading %.1f\u00b0, "
 	         "and flown in three degrees of freedom over a %s planet", at,
 	         latlon(ll, sizeof ll, l->latitude_deg, l->longitude_deg), speed, l->flight_path_angle_deg,
@@ -601,6 +609,9 @@ static void build_orbit(const struct ap_campaign *c, struct ap_report_summary *s
 
 	s->three_dof = 1;
 	build_launch(&c->vehicle, s);
+	snprintf(s->orbit_intro, sizeof s->orbit_intro, "The osculating orbit (two bodies, the planet's gravitational "
+	         "parameter) at each burnout, where the flight reached orbit and at the end of the run. A perigee "
+	         "below the surface (negative) is an arc that comes back down.");
 	table_init(&s->orbit, 7, cols);
 	/* in time order: the orbit may be reached during the last burn */
 	for (i = 0; i < r->nstages; i++)
@@ -631,7 +642,7 @@ static void build_orbit(const struct ap_campaign *c, struct ap_report_summary *s
 		         "of the launch.", r->t_impact, latlon(ll, sizeof ll, r->impact_latitude_deg,
 		         r->impact_longitude_deg), r->impact_downrange_m / 1000);
 	else
-		snprintf(s->orbit_note + used, sizeof s->orbit_note - used, " Impact: none (the run ends: %s, at %.2f s, "
+		snprintf(s->orbit_note + used, sizeof s->orbit_note - used, " Impact: none (the run ends, %s, at %.2f s, "
 		         "%.1f km downrange).", ap_flight_end_name(r->end), r->t_end, r->final.downrange_m / 1000);
 }
 

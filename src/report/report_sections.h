@@ -62,6 +62,8 @@ struct ap_report_summary {
 	int three_dof;
 	char flown[256];
 	char orbit_lede[256];             /* "" or "In orbit from 210.34 s: ..." */
+	char launch[256];                 /* the launch for the inputs: "11.9 km up at 28.50° N, ..." */
+	char orbit_intro[384];            /* what the orbit table shows */
 	struct ap_report_table orbit;
 	char orbit_note[512];
 };
