@@ -208,8 +208,8 @@ static const char *end_text(char *buf, size_t size, const struct ap_flight_resul
 	if (r->end == AP_END_IMPACT && !isnan(r->t_impact))
 		snprintf(buf, size, "returns to the ground at %.2f s", r->t_impact);
 	else if (r->end == AP_END_ORBIT)
-		snprintf(buf, size, "reaches orbit at %.2f s and coasts on a %.1f \u00d7 %.1f km orbit; the run stops at "
-		         "its first apogee, %.2f s", r->t_orbit, r->orbit_final.perigee_alt_m / 1000,
+		snprintf(buf, size, "is in orbit from %.2f s, on a %.1f \u00d7 %.1f km orbit (the run stops at its first "
+		         "apogee, %.2f s)", r->t_orbit, r->orbit_final.perigee_alt_m / 1000,
 		         r->orbit_final.apogee_alt_m / 1000, r->t_end);
 	else
 		snprintf(buf, size, "is still flying when the run stops at %.2f s (%s)", r->t_end,
