@@ -576,6 +576,8 @@ START_TEST(test_flight3_words)
 	ck_assert_str_eq(ps->panel[1].y.label, "Speed (m/s)");
 	ck_assert_uint_eq(ps->panel[1].nseries, 2);
 	ck_assert_msg(strstr(find(r, "thrust")->panel[0].x.label, "launch"), "%s", find(r, "thrust")->panel[0].x.label);
+	/* the orbit stops at its apogee: no descent in the legend */
+	ck_assert_uint_eq(find(r, "mach-altitude")->panel[0].nseries, 1);
 	for (i = 0; i < r->nfig; i++)
 		ck_assert_msg(!strstr(r->fig[i].caption, "-0.00") && !strstr(r->fig[i].alt, "falls back"),
 		              "%s: %s", r->fig[i].id, r->fig[i].caption);

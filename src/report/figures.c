@@ -445,7 +445,8 @@ static int fig_mach_altitude(struct ap_figure *f, const struct ap_campaign *c, c
 		k = isnan(r->apogee) ? n - 1 : extreme_sample(col[COL_H_KM], n, 1); /* the apogee's sample */
 	/* both series hold the apogee's sample, so the curve is unbroken */
 	ap_chart_add_series(ch, AP_SERIES_LINE, "ascent", col[COL_MACH], col[COL_H_KM], n ? k + 1 : 0, AP_BLUE);
-	if (n && k + 1 < n)
+	/* an orbit stops at its apogee: the samples after it are no descent */
+	if (n && k + 1 < n && r->end != AP_END_ORBIT)
 		ap_chart_add_series(ch, AP_SERIES_LINE, "descent", col[COL_MACH] + k, col[COL_H_KM] + k, n - k,
 		                    AP_VERMILLION);
 	ap_chart_add_marker(ch, AP_MARK_HLINE, 0, AP_KARMAN / 1000, "K\u00e1rm\u00e1n line 100 km", AP_SKY);
