@@ -913,9 +913,16 @@ static int fig_path(struct ap_figure *f, const struct ap_campaign *c, const char
 			snprintf(bl + used, sizeof bl - used, "%s%.1f km", used ? ", " : "", x[j]);
 		}
 	if ((end = path_end(f, r, tr, &k)) && k < n) {
-		ap_chart_add_marker(ch, AP_MARK_POINT, x[k], y[k], end, AP_VERMILLION);
-		snprintf(endc, sizeof endc, " %s at %.1f km downrange, %.3f km up.", isnan(r->t_orbit) ? "It comes down"
-		         : "It is in orbit", x[k], y[k]);
+		int impact = isnan(r->t_orbit);
+
+		/* an impact is on the ground, where the flight located it (the last sample may be
+		 * a hair below) */
+		ap_chart_add_marker(ch, AP_MARK_POINT, impact ? r->impact_downrange_m / 1000 : x[k], impact ? 0 : y[k], end,
+		                    AP_VERMILLION);
+		if (impact)
+			snprintf(endc, sizeof endc, " It comes down %.1f km downrange.", r->impact_downrange_m / 1000);
+		else
+			snprintf(endc, sizeof endc, " It is in orbit %.1f km downrange, %.3f km up.", x[k], y[k]);
 	}
 	if (!isnan(r->apogee) && n)
 		ap_chart_add_marker(ch, AP_MARK_POINT, x[extreme_sample(y, n, 1)], r->apogee / 1000,
@@ -974,7 +981,7 @@ static int fig_ground_track(struct ap_figure *f, const struct ap_campaign *c, co
 			ap_chart_add_marker(ch, AP_MARK_POINT, tr->p[j].longitude_deg, tr->p[j].latitude_deg,
 			                    ap_figure_label(f, "stage %zu burnout", i + 1), AP_GREY);
 		}
-	if (n)
+	if (n && isnan(r->t_impact)) /* an impact marks the end already */
 		ap_chart_add_marker(ch, AP_MARK_POINT, x[n - 1], tr->p[n - 1].latitude_deg,
 		                    ap_figure_label(f, "end %.2f s", tr->p[n - 1].t), AP_BLUE);
 	if (end && k < n) {
@@ -1065,7 +1072,7 @@ static int fig_path_speed(struct ap_figure *f, const struct ap_campaign *c, cons
 	hi = extreme_sample(fpa, n, 1);
 	snprintf(f->caption, sizeof f->caption,
 	         "(a) The angle of the ground-relative velocity above the local horizontal (%s): %.2f\u00b0 at the "
-	         "launch, steepest, %.2f\u00b0, at %.2f s. (b) The speed relative to the air and in the inertial frame "
+	         "launch, highest, %.2f\u00b0, at %.2f s. (b) The speed relative to the air and in the inertial frame "
 	         "(vermillion and blue; the planet's rotation makes them differ by %.1f m/s at the launch). Dashed "
 	         "lines mark the burnouts.%s%s", method, fpa[0], fpa[hi], t[hi], vi[0] - va[0], orbit, win);
 	snprintf(f->alt, sizeof f->alt, "Two charts: the flight-path angle, from %.2f\u00b0 up to %.2f\u00b0 and back "
