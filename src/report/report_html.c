@@ -274,7 +274,10 @@ static enum ap_status tpl_files(struct ap_tpl *t, const struct ap_campaign *c, c
 	                   "table, then every figure as a vector page", diag)) != AP_OK ||
 	    (st = tpl_file(t, o, dir, "data/summary.json", "application/json", "the flight's results (the keys of apogee "
 	                   "fly --json) and the studies' ranges", diag)) != AP_OK ||
-	    (st = tpl_file(t, o, dir, "data/trajectory.csv", "text/csv", "the reference flight's trace: time, altitude, "
+	    (st = tpl_file(t, o, dir, "data/trajectory.csv", "text/csv", c->trace.three_dof ? "the reference flight's "
+	                   "trace: time, altitude, vertical speed, acceleration, Mach, mass, stage, net thrust, drag, "
+	                   "dynamic pressure, density, Cd, air-relative and inertial speed, latitude, longitude, "
+	                   "downrange, flight-path angle, heading" : "the reference flight's trace: time, altitude, "
 	                   "velocity, acceleration, Mach, mass, stage, net thrust, drag, dynamic pressure, density, Cd",
 	                   diag)) != AP_OK)
 		return st;
