@@ -197,6 +197,14 @@ static void tpl_sections(struct ap_tpl *t, const struct ap_campaign *c, const st
 	tpl_table(t, "verify", &s->verify);
 	tpl_table(t, "budget", &s->budget);
 	tpl_table(t, "atmos", &s->atmos);
+	ap_tpl_set(t, "flown", "%s", s->flown);
+	if (s->three_dof) {
+		tpl_table(t, "orbit", &s->orbit);
+		ap_tpl_set(t, "orbit_note", "%s", s->orbit_note);
+		ap_tpl_set(t, "orbit_lede", "%s", s->orbit_lede);
+		ap_tpl_set(t, "orbit_intro", "%s", s->orbit_intro);
+		ap_tpl_set(t, "launch_text", "%s", s->launch);
+	}
 }
 
 static void tpl_verification(struct ap_tpl *t, const struct ap_campaign *c, const struct ap_report_summary *s)
@@ -266,7 +274,10 @@ static enum ap_status tpl_files(struct ap_tpl *t, const struct ap_campaign *c, c
 	                   "table, then every figure as a vector page", diag)) != AP_OK ||
 	    (st = tpl_file(t, o, dir, "data/summary.json", "application/json", "the flight's results (the keys of apogee "
 	                   "fly --json) and the studies' ranges", diag)) != AP_OK ||
-	    (st = tpl_file(t, o, dir, "data/trajectory.csv", "text/csv", "the reference flight's trace: time, altitude, "
+	    (st = tpl_file(t, o, dir, "data/trajectory.csv", "text/csv", c->trace.three_dof ? "the reference flight's "
+	                   "trace: time, altitude, vertical speed, acceleration, Mach, mass, stage, net thrust, drag, "
+	                   "dynamic pressure, density, Cd, air-relative and inertial speed, latitude, longitude, "
+	                   "downrange, flight-path angle, heading" : "the reference flight's trace: time, altitude, "
 	                   "velocity, acceleration, Mach, mass, stage, net thrust, drag, dynamic pressure, density, Cd",
 	                   diag)) != AP_OK)
 		return st;
