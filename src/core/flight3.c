@@ -816,6 +816,8 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 		d->c.steer = !coast ? &v->stage[p->stage].steer : NULL;
 		if (delay > 0 && k == 0) /* the pre-ignition coast: no thrust, the whole vehicle */
 			d->c.steer = NULL;
+		for (size_t q = 0; q < NQ; q++) /* no parabola across the piece's boundary (a jump) */
+			d->nwin[q] = 0;
 		if (k == 0)
 			ap_ode_reset(&d->e, 0, y, 1);
 		else
