@@ -68,6 +68,10 @@ src_apogee_CPPFLAGS = $(AM_CPPFLAGS) \
 	-DAP_SRCDIR='"$(abs_top_srcdir)"' -DAP_BUILDDIR='"$(abs_top_builddir)"' \
 	-DAP_PKGDATADIR='"$(pkgdatadir)"'
 src_apogee_LDADD = src/report/libapreport.la src/core/libapcore.la
+if HAVE_MPI
+src_apogee_CPPFLAGS += $(MPI_CFLAGS)
+src_apogee_LDADD += $(MPI_LIBS)
+endif
 
 # --- installed data: $(pkgdatadir)/data/...
 nobase_dist_pkgdata_DATA = \

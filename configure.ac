@@ -81,5 +81,21 @@ PKG_CHECK_MODULES([GSL], [gsl], [have_gsl=yes], [have_gsl=no])
 AM_CONDITIONAL([HAVE_GSL], [test "x$have_gsl" = xyes])
 AC_MSG_NOTICE([GSL peer of make bench: $have_gsl])
 
+# --with-mpi: an apogee whose `dispersion` spreads its samples over MPI ranks (mpirun -np N
+# apogee dispersion ...), the results the same bytes as one process's (Debian:
+# apt-get install libopenmpi-dev openmpi-bin). Off by default; `auto` uses it when found.
+AC_ARG_WITH([mpi],
+  [AS_HELP_STRING([--with-mpi@<:@=yes|no|auto@:>@], [spread dispersions over MPI ranks (Open MPI; default no)])],
+  [], [with_mpi=no])
+have_mpi=no
+AS_IF([test "x$with_mpi" != xno], [
+  PKG_CHECK_MODULES([MPI], [mpi-c], [have_mpi=yes],
+    [AS_IF([test "x$with_mpi" = xyes], [AC_MSG_ERROR([--with-mpi: Open MPI not found (apt-get install libopenmpi-dev openmpi-bin)])])])
+])
+AS_IF([test "x$have_mpi" = xyes], [AC_DEFINE([AP_HAVE_MPI], [1], [Define to build dispersions over MPI ranks.])])
+AM_CONDITIONAL([HAVE_MPI], [test "x$have_mpi" = xyes])
+AC_PATH_PROG([MPIRUN], [mpirun])
+AC_MSG_NOTICE([MPI dispersions: $have_mpi])
+
 AC_CONFIG_FILES([Makefile])
 AC_OUTPUT
