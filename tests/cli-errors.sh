@@ -228,17 +228,17 @@ grep -q "$(printf '\377')" "$SCRATCH/err" && fail "a motor file name that is not
 bad "--latitude_deg 95" "apogee: --latitude_deg 95 is outside -90..90" "$APOGEE" fly --csv "$K" --latitude_deg 95
 bad "--latitude-deg -91" "apogee: --latitude_deg -91 is outside -90..90" "$APOGEE" fly --csv "$K" --latitude-deg -91
 bad "--longitude_deg 400" "--longitude_deg 400 is outside -180..360" "$APOGEE" sweep --csv "$K" --longitude_deg 400
-bad "--altitude-m -1" "--altitude_m -1 is below 0" "$APOGEE" fly --csv "$K" --altitude-m -1
+bad "--altitude-m -1" "--altitude_m -1 is outside 0..1e+09" "$APOGEE" fly --csv "$K" --altitude-m -1
 bad "--mach with --speed_mps" "--speed_mps and --mach both give the launch speed: give one of them" \
 	"$APOGEE" fly --csv "$K" --mach 0.8 --speed_mps 240
 bad "--speed-mps with --mach" "--mach and --speed_mps both give the launch speed" \
 	"$APOGEE" converge --csv "$K" --speed-mps 240 --mach 0.8
-bad "--mach -0.5" "--mach -0.5 is below 0" "$APOGEE" fly --csv "$K" --mach -0.5
+bad "--mach -0.5" "--mach -0.5 is outside 0..300" "$APOGEE" fly --csv "$K" --mach -0.5
 bad "--flight_path_angle_deg 91" "--flight_path_angle_deg 91 is outside -90..90" \
 	"$APOGEE" fly --csv "$K" --flight_path_angle_deg 91
 bad "--heading_deg abc" "--heading_deg: 'abc' is not a finite number" "$APOGEE" fly --csv "$K" --heading_deg abc
 bad "--heading-deg 361" "--heading_deg 361 is outside 0..360" "$APOGEE" fly --csv "$K" --heading-deg 361
-bad "--ignition_delay_s -5" "--ignition_delay_s -5 is below 0" "$APOGEE" fly --csv "$K" --ignition_delay_s -5
+bad "--ignition_delay_s -5" "--ignition_delay_s -5 is outside 0..3.2e+07" "$APOGEE" fly --csv "$K" --ignition_delay_s -5
 bad "--ignition-delay-s nan" "--ignition_delay_s: 'nan' is not a finite number" \
 	"$APOGEE" fly --csv "$K" --ignition-delay-s nan
 bad "launch option's hint" "Try 'apogee fly --help'" "$APOGEE" fly --csv "$K" --latitude_deg 95

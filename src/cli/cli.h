@@ -191,7 +191,7 @@ int cli_data_dir(char *out, size_t size, const struct cli_common *c);
  * constant cd, wind: --wind's, else the vehicle's), and apply --payload, --mr and the
  * launch options (which set launch.set; --mach makes the speed 0, --speed_mps the Mach
  * number NAN). Prints the error and returns EXIT_USAGE on failure, EXIT_OK on success. */
-int cli_model_load(struct cli_model *m, const struct cli_common *c);
+int cli_model_load(struct cli_model *m, struct cli_common *c);
 
 /* The help line of --accuracy (fly, sweep). */
 #define CLI_HELP_ACCURACY \

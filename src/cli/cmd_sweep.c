@@ -276,6 +276,24 @@ static int parse_vary(const char *text, char *key, size_t size, struct ap_range 
 	return 0;
 }
 
+/* A number for the text table, '-' where there is none (NAN: not reached). */
+static void cell(char *buf, size_t size, double x, int decimals)
+{
+	if (isfinite(x))
+		snprintf(buf, size, "%.*f", decimals, x);
+	else
+		snprintf(buf, size, "-");
+}
+
+/* A CSV cell: the shortest round-trip number, empty where there is none. */
+static void csv_cell(char *buf, size_t size, double x)
+{
+	if (isfinite(x))
+		ap_format_double(buf, size, x);
+	else
+		buf[0] = '\0';
+}
+
 struct vary_out {
 	const char *key;
 	const struct ap_range *range;
@@ -296,14 +314,14 @@ static void vary_csv(FILE *f, const void *arg)
 		const struct ap_flight_result *r = &w->pt[i].result;
 		char b[9][40];
 
-		ap_format_double(b[0], sizeof b[0], w->pt[i].value);
-		ap_format_double(b[1], sizeof b[1], r->apogee);
-		ap_format_double(b[2], sizeof b[2], r->t_apogee);
-		ap_format_double(b[3], sizeof b[3], r->h_max);
-		ap_format_double(b[4], sizeof b[4], r->orbit_final.perigee_alt_m);
-		ap_format_double(b[5], sizeof b[5], r->orbit_final.apogee_alt_m);
-		ap_format_double(b[6], sizeof b[6], r->final.downrange_m);
-		ap_format_double(b[7], sizeof b[7], r->t_orbit);
+		csv_cell(b[0], sizeof b[0], w->pt[i].value);
+		csv_cell(b[1], sizeof b[1], r->apogee);
+		csv_cell(b[2], sizeof b[2], r->t_apogee);
+		csv_cell(b[3], sizeof b[3], r->h_max);
+		csv_cell(b[4], sizeof b[4], r->orbit_final.perigee_alt_m);
+		csv_cell(b[5], sizeof b[5], r->orbit_final.apogee_alt_m);
+		csv_cell(b[6], sizeof b[6], r->final.downrange_m);
+		csv_cell(b[7], sizeof b[7], r->t_orbit);
 		fprintf(f, "%s,%s,%s,%s,%s,%s,%s,%s,%s\n", b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7],
 		        ap_flight_end_name(r->end));
 	}
@@ -361,12 +379,35 @@ static int run_vary(struct cli_model *m, struct cli_common *c, const char *text,
 
 	if (parse_vary(text, key, sizeof key, &r) != 0)
 		return EXIT_USAGE;
+	{ /* the estimate from one flight at MIN, and the question for a long study */
+		struct ap_vehicle v = m->vehicle;
+		double one, est;
+		size_t nf = ap_range_count(&r);
+		unsigned th = a->threads < nf ? a->threads : (unsigned)nf;
+		int e;
+
+		if (ap_vehicle_set_param(&v, key, r.min, &d) != AP_OK) {
+			cli_usage_error("--vary: %s", d.msg);
+			return EXIT_USAGE;
+		}
+		if ((e = cli_flight_estimate(m, &v, &c->opts, &one)) != EXIT_OK)
+			return cli_signals_exit(e);
+		est = one * (double)nf / (double)(th ? th : 1);
+		if (a->preamble) {
+			char when[64];
+
+			cli_format_duration(when, sizeof when, est);
+			fprintf(stderr, "apogee: %zu flights of %s, about %s\n", nf, key, when);
+		}
+		if (!cli_confirm(est, a->assume_yes, "sweep"))
+			return EXIT_USAGE;
+	}
 	c->opts.cancel = &cli_cancel;
 	cli_signals_poll(1);
 	st = ap_vary_run(&m->vehicle, &m->atm, &m->aero, &c->opts, key, &r, a->threads, &pt, &n, &d);
 	cli_signals_poll(0);
 	if (st != AP_OK) {
-		cli_error("%s", d.msg);
+		cli_error("--vary %s", d.msg);
 		return cli_signals_exit(st == AP_EINVAL || st == AP_EDATA ? EXIT_USAGE : EXIT_FAIL);
 	}
 	for (i = 1; i < n; i++) /* the highest apogee; a flight without one ranks by its highest altitude */
@@ -388,13 +429,18 @@ static int run_vary(struct cli_model *m, struct cli_common *c, const char *text,
 			if (r.max > r.min)
 				printf(" by %g\n", r.step);
 			printf(" Flights:              %zu\n\n", n);
-			printf(" %14s  %12s  %12s  %12s  %12s  %-10s\n", key, "apogee (km)", "t_apogee (s)", "perigee (km)",
-			       "downrange km", "end");
+			printf(" %16s  %12s  %12s  %12s  %15s  %s\n", key, "apogee (km)", "t_apogee (s)", "perigee (km)",
+			       "downrange (km)", "end");
 			for (i = 0; i < n; i++) {
 				const struct ap_flight_result *q = &pt[i].result;
+				char b[4][32];
 
-				printf(" %14g  %12.3f  %12.2f  %12.3f  %12.3f  %-10s\n", pt[i].value, q->apogee / 1000, q->t_apogee,
-				       q->orbit_final.perigee_alt_m / 1000, q->final.downrange_m / 1000, ap_flight_end_name(q->end));
+				cell(b[0], sizeof b[0], q->apogee / 1000, 3);
+				cell(b[1], sizeof b[1], q->t_apogee, 2);
+				cell(b[2], sizeof b[2], q->orbit_final.perigee_alt_m / 1000, 3);
+				cell(b[3], sizeof b[3], q->final.downrange_m / 1000, 3);
+				printf(" %16g  %12s  %12s  %12s  %15s  %s\n", pt[i].value, b[0], b[1], b[2], b[3],
+				       ap_flight_end_name(q->end));
 			}
 			printf("\n");
 			cli_print_flight(stdout, "Best Flight Data", &best_v, &c->opts, &pt[best].result);

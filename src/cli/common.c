@@ -373,7 +373,7 @@ static void apply_launch(struct ap_launch *l, const struct cli_common *c)
 	}
 }
 
-int cli_model_load(struct cli_model *m, const struct cli_common *c)
+int cli_model_load(struct cli_model *m, struct cli_common *c)
 {
 	char motors[4200], path[4200], vehicles[4200];
 	struct ap_diag d;
@@ -418,6 +418,10 @@ int cli_model_load(struct cli_model *m, const struct cli_common *c)
 	if (load_wind(m, c, &d) != AP_OK)
 		goto fail;
 	apply_launch(&m->vehicle.launch, c);
+	if (m->wind.n > 0) { /* a wind blows sideways: the flight is a 3-DOF one */
+		c->opts.wind = &m->wind;
+		m->vehicle.launch.set = 1;
+	}
 	return EXIT_OK;
 fail:
 	cli_error("%s", d.msg);
@@ -584,7 +588,7 @@ static void print_flight3(FILE *f, const struct ap_vehicle *v, const struct ap_f
 	else
 		fprintf(f, "%.1f m/s", L->speed_mps);
 	fprintf(f, ", flight path %.1f deg, heading %.1f deg", L->flight_path_angle_deg, L->heading_deg);
-	if (L->ignition_delay_s > 0)
+	if (L->ignition_delay_s > 0 && v->nstages > 0)
 		fprintf(f, ", stage 1 lit after %.2f s", L->ignition_delay_s);
 	fputc('\n', f);
 	for (i = 0; i < v->nstages; i++) {
@@ -592,9 +596,10 @@ static void print_flight3(FILE *f, const struct ap_vehicle *v, const struct ap_f
 		print_orbit(f, what, &r->orbit_burnout[i]);
 	}
 	if (isnan(r->t_orbit))
-		fprintf(f, " Orbit:                 not reached (perigee above %.1f km)\n", o->orbit_altitude / 1000);
+		fprintf(f, " Orbit:                 not reached (never a perigee at or above %.1f km)\n",
+		        o->orbit_altitude / 1000);
 	else
-		fprintf(f, " Orbit:                 reached at %.2f s (perigee above %.1f km)\n", r->t_orbit,
+		fprintf(f, " Orbit:                 reached at %.2f s (the perigee at %.1f km)\n", r->t_orbit,
 		        o->orbit_altitude / 1000);
 	print_orbit(f, "Final orbit:", &r->orbit_final);
 	if (!isnan(r->impact_downrange_m))

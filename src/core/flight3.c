@@ -49,6 +49,8 @@ struct f3 {
 	double t_shift;              /* s, the ignition delay: the pieces' times are shifted by it */
 	double half_area;            /* m^2, 0 without drag */
 	double heading;              /* rad, the launch heading */
+	double plane_n[3];           /* the launch heading's plane (through the planet's centre,
+	                                fixed in the inertial frame at the launch): its unit normal */
 	int on_pad;                  /* on the ground at rest: the pad holds the vehicle up */
 	size_t ia, ic, iw, ip;       /* table hints */
 	/* the last evaluation's point (the integrators' last is at the step's end), so the
@@ -112,6 +114,26 @@ static double pitch_at(struct f3 *c, const struct ap_table *tab, double t)
 	return ap_table_eval(tab, 0, t, &c->ip) * DEG;
 }
 
+/* A direction at elevation 'el' above the horizontal in the launch heading's plane (a
+ * great circle, so a path over a pole keeps going the same way), forward along the
+ * launch heading; the local launch heading where the plane is lost (up along its
+ * normal). */
+static void in_plane(const struct f3 *c, const double *up, const double *east, const double *north, double el,
+                     double *d)
+{
+	const double *n = c->plane_n;
+	double hd[3] = { n[1] * up[2] - n[2] * up[1], n[2] * up[0] - n[0] * up[2], n[0] * up[1] - n[1] * up[0] };
+	double len = norm3(hd), ce = cos(el), se = sin(el);
+	int k;
+
+	if (!(len > 1e-9)) {
+		direction(up, east, north, el, c->heading, d);
+		return;
+	}
+	for (k = 0; k < 3; k++)
+		d[k] = se * up[k] + ce * hd[k] / len;
+}
+
 /* The thrust's direction for steering 's' at time 't' (flight time), with the local
  * frame and the air-relative velocity. */
 static void steer_dir(struct f3 *c, const struct ap_steering *s, double t, double h, const double *up,
@@ -121,10 +143,13 @@ static void steer_dir(struct f3 *c, const struct ap_steering *s, double t, doubl
 
 	switch (s->kind) {
 	case AP_STEER_FIXED:
-		direction(up, east, north, s->elevation_deg * DEG, az, d);
+		if (isnan(s->azimuth_deg))
+			in_plane(c, up, east, north, s->elevation_deg * DEG, d);
+		else
+			direction(up, east, north, s->elevation_deg * DEG, az, d);
 		return;
 	case AP_STEER_PITCH_PROGRAM:
-		direction(up, east, north, pitch_at(c, s->pitch, t), c->heading, d);
+		in_plane(c, up, east, north, pitch_at(c, s->pitch, t), d);
 		return;
 	case AP_STEER_GRAVITY_TURN: {
 		int rising = !isnan(s->turn_start_s) ? t < s->turn_start_s
@@ -136,7 +161,7 @@ static void steer_dir(struct f3 *c, const struct ap_steering *s, double t, doubl
 		/* pitched 'kick' from the vertical until the air-relative velocity has turned as
 		 * far, then along it */
 		if (dot3(vair, up) / sair > cos(kick)) {
-			direction(up, east, north, M_PI / 2 - kick, c->heading, d);
+			in_plane(c, up, east, north, M_PI / 2 - kick, d);
 			return;
 		}
 		d[0] = vair[0] / sair, d[1] = vair[1] / sair, d[2] = vair[2] / sair;
@@ -270,6 +295,7 @@ struct drive3 {
 	double sc_t, sc_y[6], sc_h, sc_mach, sc_dm; /* the last step end's altitude, Mach, D/m */
 	int nwin[NQ];
 	int side, descended, karman, airborne, orbit;
+	int traced;                 /* the trace has its last sample */
 	int lit;                    /* stage 1 has ignited (or there is no stage): apogees count
 	                               from then on, not in the fall after an air launch's release */
 	double v_launch;            /* m/s, the inertial speed at the start (stage 1's delta-v is
@@ -365,28 +391,43 @@ static void keep_max(struct drive3 *d, int which, double v, double t, double h)
 /* A new sample (t, v, h) of quantity 'which': kept if the side's highest, and where the
  * sample before it was a peak (above both neighbours), the vertex of the parabola
  * through the three (the maximum between samples). */
+static void quantities(struct drive3 *d, double t, const double *y, double *qv, double *h);
+
+/* The maximum of quantity 'which' on the last step's dense output in [a, b] (golden
+ * section: a kink, such as a table knot's, is found as well as a smooth peak). */
+static void refine_max(struct drive3 *d, int which, double a, double b)
+{
+	const double gr = 0.6180339887498949;
+	double y[NS], qv[NQ], h, x1 = b - gr * (b - a), x2 = a + gr * (b - a), f1, f2;
+	int it;
+
+	ap_ode_dense(&d->e, x1, y), quantities(d, x1, y, qv, &h), f1 = qv[which];
+	ap_ode_dense(&d->e, x2, y), quantities(d, x2, y, qv, &h), f2 = qv[which];
+	for (it = 0; it < 60 && b - a > 1e-7 * (d->e.t1 - d->e.t0); it++) {
+		if (f1 < f2) {
+			a = x1, x1 = x2, f1 = f2, x2 = a + gr * (b - a);
+			ap_ode_dense(&d->e, x2, y), quantities(d, x2, y, qv, &h), f2 = qv[which];
+		} else {
+			b = x2, x2 = x1, f2 = f1, x1 = b - gr * (b - a);
+			ap_ode_dense(&d->e, x1, y), quantities(d, x1, y, qv, &h), f1 = qv[which];
+		}
+	}
+	x1 = 0.5 * (a + b);
+	ap_ode_dense(&d->e, x1, y);
+	quantities(d, x1, y, qv, &h);
+	keep_max(d, which, qv[which], x1, h);
+}
+
+/* A new sample (t, v, h) of quantity 'which': kept if the side's highest, and where the
+ * sample before it was a peak (above both neighbours) inside this step, the maximum
+ * between its neighbours located on the dense output. */
 static void sample_q(struct drive3 *d, int which, double t, double v, double h)
 {
 	struct max3 *w = d->win[which];
 
 	keep_max(d, which, v, t, h);
-	if (d->nwin[which] >= 2 && w[1].best > w[0].best && w[1].best >= v) {
-		double t0 = w[0].t, t1 = w[1].t, t2 = t, f0 = w[0].best, f1 = w[1].best, f2 = v;
-		double den = (t0 - t1) * (t0 - t2) * (t1 - t2);
-
-		if (den != 0) {
-			double A = (t2 * (f1 - f0) + t1 * (f0 - f2) + t0 * (f2 - f1)) / den;
-			double B = (t2 * t2 * (f0 - f1) + t1 * t1 * (f2 - f0) + t0 * t0 * (f1 - f2)) / den;
-			double C = (t1 * t2 * (t1 - t2) * f0 + t2 * t0 * (t2 - t0) * f1 + t0 * t1 * (t0 - t1) * f2) / den;
-
-			if (A < 0) {
-				double tv = -B / (2 * A);
-
-				if (tv > t0 && tv < t2)
-					keep_max(d, which, C - B * B / (4 * A), tv, w[1].h);
-			}
-		}
-	}
+	if (d->nwin[which] >= 2 && w[1].best > w[0].best && w[1].best >= v && w[0].t >= d->e.t0 && w[1].t > d->e.t0)
+		refine_max(d, which, w[0].t, t);
 	w[0] = w[1];
 	w[1] = (struct max3){ v, t, h };
 	if (d->nwin[which] < 2)
@@ -409,7 +450,7 @@ static void sample_all(struct drive3 *d, double t)
 }
 
 /* Trace samples due inside the last step (and its end when 'last'). */
-static int trace3(struct drive3 *d, size_t stage, int last)
+static int trace3(struct drive3 *d, size_t stage, double t_until, int last)
 {
 	struct ap_trace *tr = d->trace;
 
@@ -420,10 +461,10 @@ static int trace3(struct drive3 *d, size_t stage, int last)
 		struct pt3 q;
 		struct ap_trace_point pt;
 
-		if (!(t <= d->e.t1)) {
+		if (!(t <= t_until)) {
 			if (!last)
 				return 0;
-			t = d->e.t1;
+			t = t_until;
 		}
 		if (tr->n >= AP_TRACE_MAX_POINTS)
 			return -3;
@@ -449,7 +490,7 @@ static int trace3(struct drive3 *d, size_t stage, int last)
 			tr->p = np, tr->cap = cap;
 		}
 		tr->p[tr->n++] = pt;
-		if (t >= d->e.t1) {
+		if (t >= t_until) {
 			if (t == d->trace_next)
 				d->trace_next = d->trace_dt * (double)++d->trace_k;
 			return 0;
@@ -469,6 +510,24 @@ static int orbit_possible(const struct drive3 *d, const double *y)
 	return e >= 0 || -mu / (2 * e) >= rp;
 }
 
+/* The osculating perigee's altitude at (t, y) less the orbit altitude: orbit's root. */
+static double perigee_above(double t, const double *y, void *ctx)
+{
+	const struct drive3 *d = ctx;
+	struct ap_orbit o;
+
+	(void)t;
+	ap_orbit_from_state(&d->c.pl, y + S_R, y + S_V, &o);
+	return o.perigee_alt_m - d->o->orbit_altitude;
+}
+
+/* The top of the atmosphere's table (m): above it the air is the top's, and drag at
+ * its density is what an escape must be clear of. */
+static double atmos_top(const struct ap_atmos *a)
+{
+	return a->kind == AP_ATMOS_US1976 ? 1000e3 : a->t.n ? a->t.x[a->t.n - 1] : 0;
+}
+
 /* The event work after each step: Karman, apogee, impact, orbit, maxima. Returns 1 when
  * the flight ends (impact), else 0. */
 static int events3(struct drive3 *d, int coast)
@@ -476,14 +535,22 @@ static int events3(struct drive3 *d, int coast)
 	struct ap_flight_result *r = d->r;
 	const double R = d->c.pl.radius_m;
 	const double t0 = d->e.t0, t1 = d->e.t1;
-	double h0 = alt_of(d, d->e.y0), h1 = alt_of(d, d->e.y1);
+	double h0 = alt_of(d, d->e.y0), h1 = alt_of(d, d->e.y1), te = t1, he = h1;
 	double rv0 = dot3(d->e.y0 + S_R, d->e.y0 + S_V), rv1 = dot3(d->e.y1 + S_R, d->e.y1 + S_V);
-	int k;
+	int k, impact = 0;
 
 	if (!d->airborne && h1 > AP_PAD_H)
 		d->airborne = 1, d->c.on_pad = 0;
-	if (h1 > r->h_max)
-		r->h_max = h1, r->t_h_max = t1;
+	/* an impact ends the flight inside the step: nothing after it counts */
+	if (d->airborne && h1 <= 0) {
+		double lvl[2] = { R, 0 };
+
+		impact = 1;
+		te = h0 > 0 ? ap_ode_root(&d->e, g_alt, lvl, t0, h0, t1, h1) : t0;
+		he = 0;
+	}
+	if (he > r->h_max)
+		r->h_max = he, r->t_h_max = te;
 	/* the Karman line */
 	if (d->karman == 0 && h1 >= AP_KARMAN) {
 		double lvl[2] = { R, AP_KARMAN };
@@ -497,75 +564,84 @@ static int events3(struct drive3 *d, int coast)
 		d->karman = 2;
 	}
 	/* the maxima: samples at the step's end (and, for an adaptive step, a quarter,
-	 * half and three quarters through it), with a parabola through each peak */
+	 * half and three quarters through it), each peak refined on the dense output */
 	if (d->airborne && d->o->until != AP_UNTIL_APOGEE) {
 		if (d->e.type->adaptive)
 			for (k = 1; k < 4; k++)
-				sample_all(d, t0 + 0.25 * k * (t1 - t0));
-		sample_all(d, t1);
+				if (t0 + 0.25 * k * (t1 - t0) < te)
+					sample_all(d, t0 + 0.25 * k * (t1 - t0));
+		sample_all(d, te);
 	}
 	/* an apogee: the radial velocity turning from up to down */
 	if (d->airborne && d->lit && rv0 > 0 && rv1 <= 0) {
 		double ta = ap_ode_root(&d->e, g_radial, NULL, t0, rv0, t1, rv1), y[NS], ha;
 
-		ap_ode_dense(&d->e, ta, y);
-		ha = alt_of(d, y);
-		if (!(ha > d->apogee) && !isnan(d->apogee))
-			ha = d->apogee, ta = d->t_apogee;
-		d->apogee = ha, d->t_apogee = ta;
-		/* the ascent ends at the first apogee of the final coast (an air launch falls
-		 * before it climbs: that is not the descent) */
-		if (d->side == SIDE_UP && coast)
-			d->side = SIDE_DOWN, d->descended = 1;
-		if (d->o->until == AP_UNTIL_APOGEE && coast) {
-			r->end = AP_END_APOGEE;
-			r->t_end = ta;
-			return 1;
-		}
-		if (d->orbit && coast && !isfinite(d->o->t_max)) { /* in orbit, at its apogee: nothing
-		                                                       more will happen (a t_max flies on) */
-			r->end = AP_END_ORBIT;
-			r->t_end = ta;
-			return 1;
-		}
-		if (coast && d->o->gravity == AP_GRAVITY_INVERSE_SQUARE && !isfinite(d->o->t_max)) {
-			struct ap_orbit o;
-
-			ap_orbit_from_state(&d->c.pl, y + S_R, y + S_V, &o);
-			if (o.perigee_alt_m > 0 && o.eccentricity < 1) { /* round again, and again */
-				r->end = AP_END_ORBIT_LOW;
+		if (ta <= te) {
+			ap_ode_dense(&d->e, ta, y);
+			ha = alt_of(d, y);
+			if (ha > r->h_max)
+				r->h_max = ha, r->t_h_max = ta;
+			if (!(ha > d->apogee) && !isnan(d->apogee))
+				ha = d->apogee, ta = d->t_apogee;
+			d->apogee = ha, d->t_apogee = ta;
+			/* the ascent ends at the first apogee of the final coast (an air launch falls
+			 * before it climbs: that is not the descent) */
+			if (d->side == SIDE_UP && coast)
+				d->side = SIDE_DOWN, d->descended = 1;
+			if (d->o->until == AP_UNTIL_APOGEE && coast) {
+				r->end = AP_END_APOGEE;
 				r->t_end = ta;
 				return 1;
 			}
+			if (d->orbit && coast && !isfinite(d->o->t_max)) { /* in orbit, at its apogee: nothing
+			                                                       more will happen (a t_max flies on) */
+				r->end = AP_END_ORBIT;
+				r->t_end = ta;
+				return 1;
+			}
+			if (coast && d->o->gravity == AP_GRAVITY_INVERSE_SQUARE && !isfinite(d->o->t_max)) {
+				struct ap_orbit o;
+
+				/* a closed orbit clear of the air (perigee above 100 km) that misses the orbit
+				 * altitude: round again and again; a lower one comes down, so it flies on */
+				ap_orbit_from_state(&d->c.pl, y + S_R, y + S_V, &o);
+				if (o.perigee_alt_m >= AP_KARMAN && o.eccentricity < 1) {
+					r->end = AP_END_ORBIT_LOW;
+					r->t_end = ta;
+					return 1;
+				}
+			}
 		}
 	}
-	/* orbit: the osculating perigee above the chosen altitude */
-	if (!d->orbit && orbit_possible(d, d->e.y1)) {
+	/* orbit: the osculating perigee reaching the chosen altitude, located on the step */
+	if (!d->orbit && !impact && orbit_possible(d, d->e.y1)) {
 		struct ap_orbit o;
 
 		ap_orbit_from_state(&d->c.pl, d->e.y1 + S_R, d->e.y1 + S_V, &o);
 		if (o.perigee_alt_m >= d->o->orbit_altitude && o.eccentricity < 1) {
+			double p0 = perigee_above(t0, d->e.y0, d), y[NS];
+
 			d->orbit = 1;
-			r->t_orbit = t1;
-			fill_orbit(d, d->e.y1, &r->orbit_reached);
+			r->t_orbit = p0 >= 0 ? t0 : ap_ode_root(&d->e, perigee_above, d, t0, p0, t1, perigee_above(t1, d->e.y1, d));
+			ap_ode_dense(&d->e, r->t_orbit, y);
+			fill_orbit(d, y, &r->orbit_reached);
 		}
 	}
-	/* impact */
-	if (d->airborne && h1 <= 0) {
-		double lvl[2] = { R, 0 }, ti = h0 > 0 ? ap_ode_root(&d->e, g_alt, lvl, t0, h0, t1, h1) : t1, y[NS];
+	if (impact) {
+		double y[NS];
 		struct ap_final_state fs;
 		struct pt3 q;
 
-		ap_ode_dense(&d->e, ti, y);
-		point3(&d->c, ti, y, &q);
-		r->t_impact = ti;
+		ap_ode_dense(&d->e, te, y);
+		point3(&d->c, te, y, &q);
+		r->t_impact = te;
 		r->v_impact = q.gs.v_air_mps;
-		fill_final(d, ti, y, &fs);
+		fill_final(d, te, y, &fs);
 		r->impact_latitude_deg = fs.latitude_deg;
 		r->impact_longitude_deg = fs.longitude_deg;
 		r->impact_downrange_m = fs.downrange_m;
 		r->end = AP_END_IMPACT;
-		r->t_end = ti;
+		r->t_end = te;
 		return 1;
 	}
 	if (coast && !d->airborne && !isfinite(d->o->t_max)) { /* on the ground, nothing left to burn */
@@ -573,12 +649,13 @@ static int events3(struct drive3 *d, int coast)
 		r->t_end = t1;
 		return 1;
 	}
-	/* coasting on an orbit, or escaping: nothing more will happen */
-	if (coast && d->airborne) {
+	/* escaping: unbound, climbing, and above the atmosphere's table (no drag to stop it) */
+	if (coast && d->airborne && d->o->gravity == AP_GRAVITY_INVERSE_SQUARE && rv1 > 0 &&
+	    (h1 >= atmos_top(d->c.atm) || !(d->c.half_area > 0))) {
 		struct ap_orbit o;
 
 		ap_orbit_from_state(&d->c.pl, d->e.y1 + S_R, d->e.y1 + S_V, &o);
-		if (d->o->gravity == AP_GRAVITY_INVERSE_SQUARE && o.energy_j_kg >= 0 && rv1 > 0) {
+		if (o.energy_j_kg >= 0) {
 			r->end = AP_END_ESCAPE;
 			r->t_end = t1;
 			return 1;
@@ -757,8 +834,12 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 		np++;
 	}
 	d->o = opts, d->r = r, d->trace = trace;
-	d->c = (struct f3){ v, atm, &aero->cd, opts->wind, opts, { 0, 0, 0, 0 }, ph, NULL, delay,
-	                    opts->drag ? 0.5 * v->ref_area * opts->drag_scale : 0.0, L->heading_deg * DEG, 0, 0, 0, 0, 0, NAN, { 0 }, 0, 0, 0, 0, { 0 } };
+	memset(&d->c, 0, sizeof d->c);
+	d->c.v = v, d->c.atm = atm, d->c.cd = &aero->cd, d->c.wind = opts->wind, d->c.o = opts;
+	d->c.p = ph, d->c.t_shift = delay;
+	d->c.half_area = opts->drag ? 0.5 * v->ref_area * opts->drag_scale : 0.0;
+	d->c.heading = L->heading_deg * DEG;
+	d->c.last_t = NAN;
 	ap_planet_default(&d->c.pl);
 	if (v->planet.set) {
 		d->c.pl.radius_m = v->planet.radius_m;
@@ -783,6 +864,26 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 	}
 	ap_geo_launch_state(&d->c.pl, 0, d->lat0, d->lon0, L->altitude_m, speed, L->flight_path_angle_deg * DEG,
 	                    L->heading_deg * DEG, y + S_R, y + S_V);
+	{ /* the launch heading's plane: up x (the heading's horizontal direction), at t = 0 */
+		double up[3], east[3], north[3], rr, h0[3], nn;
+
+		local_frame(y + S_R, up, east, north, &rr);
+		if (fabs(fabs(L->latitude_deg) - 90) < 1e-9) { /* at a pole: the launch meridian's north */
+			double lon = L->longitude_deg * DEG, sg = L->latitude_deg > 0 ? -1 : 1;
+
+			north[0] = sg * cos(lon), north[1] = sg * sin(lon), north[2] = 0;
+			east[0] = north[1] * up[2] - north[2] * up[1]; /* north x up, as geo.c's */
+			east[1] = north[2] * up[0] - north[0] * up[2];
+			east[2] = north[0] * up[1] - north[1] * up[0];
+		}
+		direction(up, east, north, 0, L->heading_deg * DEG, h0);
+		d->c.plane_n[0] = up[1] * h0[2] - up[2] * h0[1];
+		d->c.plane_n[1] = up[2] * h0[0] - up[0] * h0[2];
+		d->c.plane_n[2] = up[0] * h0[1] - up[1] * h0[0];
+		nn = norm3(d->c.plane_n);
+		for (k = 0; k < 3; k++)
+			d->c.plane_n[k] /= nn;
+	}
 	d->c.on_pad = !(L->altitude_m > 0) && !(speed > 0);
 	d->airborne = !d->c.on_pad;
 	d->v_launch = norm3(y + S_V);
@@ -801,6 +902,8 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 	}
 	r->h_max = L->altitude_m, r->t_h_max = 0;
 	d->karman = L->altitude_m >= AP_KARMAN ? 1 : 0;
+	if (d->karman)
+		r->t_karman_up = 0; /* launched above the line: in space from the start */
 	for (k = 0; k < np && rc == 0; k++) {
 		const struct phase *p = &ph[k];
 		const int coast = p->stage >= nst || (delay > 0 && k == 0);
@@ -842,11 +945,16 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 				break;
 			}
 			t = d->e.t1;
-			if ((rc = trace3(d, coast ? 0 : p->stage + 1, 0)) != 0)
-				break;
-			if (events3(d, coast && p->t_end == INFINITY)) {
-				rc = 1;
-				break;
+			{
+				int ended = events3(d, coast && p->t_end == INFINITY);
+
+				if ((rc = trace3(d, coast ? 0 : p->stage + 1, ended ? r->t_end : t, ended)) != 0)
+					break;
+				if (ended) {
+					d->traced = 1;
+					rc = 1;
+					break;
+				}
 			}
 			if (d->knots) { /* for the next step's cut: its start */
 				hmd(d, d->e.t1, d->e.y1, &d->sc_h, &d->sc_mach, &d->sc_dm);
@@ -914,7 +1022,7 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 		}
 		goto out;
 	}
-	if (d->trace && trace3(d, 0, 1) != 0) {
+	if (d->trace && !d->traced && trace3(d, 0, d->e.t1, 1) != 0) {
 		st = ap_diag_set(diag, AP_ENOMEM, "out of memory growing the flight trace");
 		goto out;
 	}
@@ -965,6 +1073,9 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 		st = ap_diag_set(diag, AP_EINVAL, "time step %g s is longer than the whole flight (%g s): no step "
 		                 "of it is resolved", opts->dt, r->t_end);
 out:
+	r->steps = d->e.steps; /* a failed flight's work too (ap_flight_estimate reads it) */
+	r->rejected = d->e.rejected;
+	r->rhs_evals = d->e.evals;
 	free(ph);
 	free(d);
 	return st;

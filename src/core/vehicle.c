@@ -287,7 +287,7 @@ static enum ap_status planet_key(struct ap_planet_def *p, const char *key, const
 	else if (strcmp(key, "mu_m3_s2") == 0)
 		st = number_in(key, value, 0, 1, INFINITY, &p->mu_m3_s2, diag);
 	else if (strcmp(key, "rotation_rad_s") == 0)
-		st = number_in(key, value, -INFINITY, 0, INFINITY, &p->rotation_rad_s, diag);
+		st = number_in(key, value, -0.01, 0, 0.01, &p->rotation_rad_s, diag); /* a day of 10 min at most */
 	else if (strcmp(key, "j2") == 0)
 		st = number_in(key, value, 0, 0, 1, &p->j2, diag);
 	else
@@ -679,7 +679,7 @@ int ap_vehicle_is_3dof(const struct ap_vehicle *v)
 {
 	size_t i;
 
-	if (v->launch.set || v->planet.set)
+	if (v->launch.set || v->planet.set || v->wind[0])
 		return 1;
 	for (i = 0; i < v->nstages; i++)
 		if (v->stage[i].steer.kind != AP_STEER_VERTICAL)
@@ -719,7 +719,9 @@ void ap_planet_def_default(struct ap_planet_def *p)
 enum ap_status ap_launch_set_key(struct ap_launch *l, const char *key, const char *value, struct ap_diag *diag)
 {
 	static const double lo[AP_LAUNCH_NKEYS] = { -90, -180, 0, 0, 0, -90, 0, 0 };
-	static const double hi[AP_LAUNCH_NKEYS] = { 90, 360, INFINITY, INFINITY, INFINITY, 90, 360, INFINITY };
+	/* the open ends bounded where a flight stops making sense: 10^9 m up (the Moon is
+	 * 3.8e8 m), 10^5 m/s (13 times the orbital speed), Mach 300, a delay of a year */
+	static const double hi[AP_LAUNCH_NKEYS] = { 90, 360, 1e9, 1e5, 300, 90, 360, 3.2e7 };
 	double *field[AP_LAUNCH_NKEYS] = { &l->latitude_deg, &l->longitude_deg, &l->altitude_m, &l->speed_mps,
 		                           &l->mach, &l->flight_path_angle_deg, &l->heading_deg, &l->ignition_delay_s };
 	double x;
