@@ -26,7 +26,9 @@ src_core_libapcore_la_SOURCES = \
 	src/core/campaign.c src/core/campaign.h \
 	src/core/geo.c src/core/geo.h \
 	src/core/flight3.c src/core/flight3.h \
-	src/core/inputs.c src/core/inputs.h
+	src/core/inputs.c src/core/inputs.h \
+	src/core/rng.c src/core/rng.h \
+	src/core/stats.c src/core/stats.h
 # The core never reads errno after a math function, so sqrt and friends need not set it.
 src_core_libapcore_la_CFLAGS = $(AM_CFLAGS) $(INIH_CFLAGS) $(EXPAT_CFLAGS) -fno-math-errno -fno-trapping-math
 src_core_libapcore_la_LIBADD = $(INIH_LIBS) $(EXPAT_LIBS)
@@ -107,10 +109,14 @@ check_PROGRAMS = \
 	tests/check_ode \
 	tests/check_geo \
 	tests/check_flight3 \
-	tests/check_inputs
+	tests/check_inputs \
+	tests/check_rng
 tests_check_table_SOURCES = tests/check_table.c tests/testutil.h
 tests_check_table_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_table_LDADD = $(TEST_LIBS)
+tests_check_rng_SOURCES = tests/check_rng.c tests/testutil.h
+tests_check_rng_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_rng_LDADD = $(TEST_LIBS)
 tests_check_atmos_SOURCES = tests/check_atmos.c tests/testutil.h
 tests_check_atmos_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_atmos_LDADD = $(TEST_LIBS)

@@ -16,7 +16,8 @@ void ap_philox4x32_10(const uint32_t ctr[4], const uint32_t key[2], uint32_t out
 /* 64-bit FNV-1a of 's': an input name's part of the key. */
 uint64_t ap_rng_name_hash(const char *s);
 
-/* The k-th uniform double in (0, 1) (never 0 or 1: 53-bit, offset by half a step) of the
+/* The k-th uniform double in (0, 1) (never 0 or 1: 52 bits of one
+ * Philox block's words 0 and 1, offset by half a step: (m + 1/2) 2^-52) of the
  * stream keyed by 'seed' (the key) and counted by (sample, name_hash, k). */
 double ap_rng_uniform(uint64_t seed, uint64_t sample, uint64_t name_hash, uint32_t k);
 
@@ -40,6 +41,10 @@ struct ap_dist {
  * "triangular -1 0 2": AP_EINVAL naming the text and the valid forms (SD > 0, LO < HI,
  * LO <= MODE <= HI, finite numbers, the right count). */
 enum ap_status ap_dist_parse(struct ap_dist *d, const char *text, struct ap_diag *diag);
+
+/* The 'u'-quantile of 'd' (u in [0, 1]; 0 and 1 give the support's ends, infinite for the
+ * normal): the inverse distribution function every draw goes through. */
+double ap_dist_quantile(const struct ap_dist *d, double u);
 
 /* A draw from 'd' by inversion of the uniform ap_rng_uniform(seed, sample, name_hash, 0)
  * (one uniform per draw: the truncated normal inverts within [Phi(LO/SD), Phi(HI/SD)]). */

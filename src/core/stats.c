@@ -1,0 +1,330 @@
+/* stats.c: the dispersion's statistics: moments, type-7 percentiles with percentile
+ * bootstrap intervals, Wilks order-statistic bounds, binomial proportion intervals and the
+ * regularised incomplete beta function they rest on. Pure functions; no I/O. */
+#include <config.h>
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rng.h"
+#include "stats.h"
+
+const double ap_stats_p[AP_STATS_NP] = { 0.01, 0.05, 0.50, 0.95, 0.99 };
+
+double ap_quantile_sorted(const double *sorted, size_t n, double p)
+{
+	double h, f;
+	size_t j;
+
+	if (n == 0 || !(p >= 0 && p <= 1))
+		return NAN;
+	h = (double)(n - 1) * p;
+	j = (size_t)h;
+	if (j >= n - 1)
+		return sorted[n - 1];
+	f = h - (double)j;
+	return sorted[j] + f * (sorted[j + 1] - sorted[j]);
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return (x > y) - (x < y);
+}
+
+/* --- the incomplete beta function -------------------------------------------------- */
+
+/* log of x^a (1 - x)^b / B(a, b) */
+static double beta_log_front(double a, double b, double x)
+{
+	return lgamma(a + b) - lgamma(a) - lgamma(b) + a * log(x) + b * log1p(-x);
+}
+
+/* The continued fraction for I_x(a, b) (modified Lentz; converges fast for
+ * x < (a + 1) / (a + b + 2)). */
+static double beta_cf(double a, double b, double x)
+{
+	const double tiny = 1e-300;
+	double c = 1, d = 1 - (a + b) * x / (a + 1), h, num, delta;
+
+	d = fabs(d) < tiny ? 1 / tiny : 1 / d;
+	h = d;
+	for (int m = 1; m < 100000; m++) {
+		for (int odd = 0; odd < 2; odd++) {
+			if (!odd)
+				num = m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m));
+			else
+				num = -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1));
+			d = 1 + num * d;
+			d = fabs(d) < tiny ? 1 / tiny : 1 / d;
+			c = 1 + num / c;
+			if (fabs(c) < tiny)
+				c = tiny;
+			delta = c * d;
+			h *= delta;
+		}
+		if (fabs(delta - 1) < 1e-15)
+			break;
+	}
+	return h;
+}
+
+double ap_beta_inc(double a, double b, double x)
+{
+	if (!(a > 0 && b > 0 && x >= 0 && x <= 1))
+		return NAN;
+	if (x == 0 || x == 1)
+		return x;
+	if (x < (a + 1) / (a + b + 2))
+		return exp(beta_log_front(a, b, x)) * beta_cf(a, b, x) / a;
+	return 1 - exp(beta_log_front(b, a, 1 - x)) * beta_cf(b, a, 1 - x) / b;
+}
+
+/* Newton on I_x(a, b) = p, kept inside a bracket that shrinks each step (bisection when
+ * Newton would leave it), so it cannot diverge; I is increasing in x. */
+double ap_beta_inc_inv(double a, double b, double p)
+{
+	double lo = 0, hi = 1, x, f, dens, nx;
+
+	if (!(a > 0 && b > 0 && p >= 0 && p <= 1))
+		return NAN;
+	if (p == 0 || p == 1)
+		return p;
+	x = a / (a + b);
+	for (int it = 0; it < 400; it++) {
+		f = ap_beta_inc(a, b, x) - p;
+		if (f == 0)
+			return x;
+		if (f < 0)
+			lo = x;
+		else
+			hi = x;
+		dens = exp(lgamma(a + b) - lgamma(a) - lgamma(b) + (a - 1) * log(x) + (b - 1) * log1p(-x));
+		nx = dens > 0 ? x - f / dens : NAN;
+		if (!(nx > lo && nx < hi))
+			nx = 0.5 * (lo + hi);
+		if (fabs(nx - x) <= 4 * DBL_EPSILON * x || hi - lo <= DBL_MIN)
+			return nx;
+		x = nx;
+	}
+	return x;
+}
+
+/* --- Wilks ---------------------------------------------------------------------------- */
+
+/* P(Binomial(n, q) >= r) = I_q(r, n - r + 1). */
+static double binom_tail(size_t n, double q, size_t r)
+{
+	if (r == 0)
+		return 1;
+	if (r > n)
+		return 0;
+	return ap_beta_inc((double)r, (double)(n - r + 1), q);
+}
+
+size_t ap_wilks_n(double q, double conf, unsigned r)
+{
+	size_t lo, hi = r, mid;
+
+	if (r == 0 || !(q > 0 && q < 1) || !(conf > 0 && conf < 1))
+		return 0;
+	/* The tail grows with n: double until it holds, then bisect (lo fails, hi holds). */
+	while (binom_tail(hi, q, r) < conf) {
+		if (hi > 1000000000 / 2)
+			return 0;
+		hi *= 2;
+	}
+	lo = hi / 2;
+	if (lo < r || binom_tail(lo, q, r) >= conf)
+		lo = r - 1;
+	while (hi - lo > 1) {
+		mid = lo + (hi - lo) / 2;
+		if (binom_tail(mid, q, r) >= conf)
+			hi = mid;
+		else
+			lo = mid;
+	}
+	return hi > 1000000000 ? 0 : hi;
+}
+
+size_t ap_wilks_rank(size_t n, double q, double conf)
+{
+	size_t lo = 0, hi = n + 1, mid; /* the tail holds at lo (rank 0), fails at hi */
+
+	if (!(q > 0 && q < 1) || !(conf > 0 && conf < 1) || n == 0)
+		return 0;
+	while (hi - lo > 1) {
+		mid = lo + (hi - lo) / 2;
+		if (binom_tail(n, q, mid) >= conf)
+			lo = mid;
+		else
+			hi = mid;
+	}
+	return lo;
+}
+
+/* --- proportions ---------------------------------------------------------------------- */
+
+static double two_sided_z(double conf)
+{
+	return ap_norm_quantile(1 - 0.5 * (1 - conf));
+}
+
+void ap_wilson(size_t k, size_t n, double conf, double *lo, double *hi)
+{
+	double z, z2, nn, ph, den, mid, half;
+
+	if (n == 0 || k > n) {
+		*lo = 0, *hi = 1;
+		return;
+	}
+	z = two_sided_z(conf);
+	z2 = z * z;
+	nn = (double)n;
+	ph = (double)k / nn;
+	den = 1 + z2 / nn;
+	mid = (ph + z2 / (2 * nn)) / den;
+	half = z * sqrt(ph * (1 - ph) / nn + z2 / (4 * nn * nn)) / den;
+	*lo = fmax(0, mid - half);
+	*hi = fmin(1, mid + half);
+}
+
+void ap_clopper_pearson(size_t k, size_t n, double conf, double *lo, double *hi)
+{
+	double alpha = 1 - conf, kk = (double)k, nn = (double)n;
+
+	if (n == 0 || k > n) {
+		*lo = 0, *hi = 1;
+		return;
+	}
+	*lo = k == 0 ? 0 : ap_beta_inc_inv(kk, nn - kk + 1, 0.5 * alpha);
+	*hi = k == n ? 1 : ap_beta_inc_inv(kk + 1, nn - kk, 1 - 0.5 * alpha);
+}
+
+size_t ap_plan_proportion(double p, double half_width, double conf)
+{
+	double z, m;
+
+	if (!(p >= 0 && p <= 1) || !(half_width > 0) || !(conf > 0 && conf < 1))
+		return 0;
+	z = two_sided_z(conf);
+	m = ceil(z * z * p * (1 - p) / (half_width * half_width));
+	return m < 1 ? 1 : m > 1e18 ? 0 : (size_t)m;
+}
+
+/* --- the summary ---------------------------------------------------------------------- */
+
+/* One bootstrap resample of the 'n' sorted values, as multiplicities 'count' (a resample
+ * of sorted values is sorted once its counts are known: no sort per resample), and its
+ * AP_STATS_NP percentiles into 'out'. Resample 'b' draws index i with the uniform
+ * (seed, b, tag ^ (i >> 32), i mod 2^32). */
+static void boot_percentiles(const double *sorted, size_t n, uint32_t *count, uint64_t seed,
+                             uint64_t b, uint64_t tag, double *out)
+{
+	size_t j = 0, cum, lo, t;
+	double h;
+
+	memset(count, 0, n * sizeof *count);
+	for (size_t i = 0; i < n; i++) {
+		t = (size_t)(ap_rng_uniform(seed, b, tag ^ (uint64_t)i >> 32, (uint32_t)i) * (double)n);
+		count[t < n ? t : n - 1]++;
+	}
+	cum = count[0];
+	for (int k = 0; k < AP_STATS_NP; k++) {
+		double v[2];
+
+		h = (double)(n - 1) * ap_stats_p[k];
+		lo = (size_t)h;
+		for (int e = 0; e < 2; e++) {
+			t = lo + (size_t)e < n ? lo + (size_t)e : n - 1; /* the t-th (0-based) of the resample */
+			while (cum <= t)
+				cum += count[++j];
+			v[e] = sorted[j];
+		}
+		out[k] = v[0] + (h - (double)lo) * (v[1] - v[0]);
+	}
+}
+
+/* The percentile intervals from 'boot' resamples; -1 out of memory. */
+static int bootstrap(const double *sorted, size_t n, size_t boot, uint64_t seed, struct ap_summary *s)
+{
+	uint32_t *count = malloc(n * sizeof *count);
+	double *v = malloc(boot * AP_STATS_NP * sizeof *v), row[AP_STATS_NP];
+	uint64_t tag = ap_rng_name_hash("stats.bootstrap");
+	int rc = -1;
+
+	if (!count || !v || boot > SIZE_MAX / AP_STATS_NP / sizeof *v)
+		goto out;
+	for (size_t b = 0; b < boot; b++) {
+		boot_percentiles(sorted, n, count, seed, b, tag, row);
+		for (int k = 0; k < AP_STATS_NP; k++)
+			v[(size_t)k * boot + b] = row[k];
+	}
+	for (int k = 0; k < AP_STATS_NP; k++) {
+		double *col = v + (size_t)k * boot;
+
+		qsort(col, boot, sizeof *col, cmp_double);
+		s->q_lo[k] = ap_quantile_sorted(col, boot, 0.025);
+		s->q_hi[k] = ap_quantile_sorted(col, boot, 0.975);
+	}
+	rc = 0;
+out:
+	free(count);
+	free(v);
+	return rc;
+}
+
+static void moments(const double *x, size_t n, struct ap_summary *s)
+{
+	double sum = 0, ss = 0;
+
+	for (size_t i = 0; i < n; i++)
+		sum += x[i];
+	s->mean = sum / (double)n;
+	for (size_t i = 0; i < n; i++)
+		ss += (x[i] - s->mean) * (x[i] - s->mean);
+	s->sd = n > 1 ? sqrt(ss / (double)(n - 1)) : NAN;
+}
+
+int ap_summary_compute(const double *x, size_t n, size_t boot, uint64_t seed, double *work, struct ap_summary *s)
+{
+	double *buf = work ? work : malloc((n ? n : 1) * sizeof *buf);
+	size_t m = 0, r;
+	int rc = 0;
+
+	if (!buf)
+		return -1;
+	for (size_t i = 0; i < n; i++)
+		if (!isnan(x[i]))
+			buf[m++] = x[i];
+	qsort(buf, m, sizeof *buf, cmp_double);
+	s->n = m;
+	s->mean = s->sd = s->min = s->max = s->wilks_lo5 = s->wilks_hi95 = NAN;
+	s->wilks_lo5_rank = 0;
+	for (int k = 0; k < AP_STATS_NP; k++)
+		s->q[k] = s->q_lo[k] = s->q_hi[k] = NAN;
+	if (m == 0)
+		goto out;
+	moments(buf, m, s);
+	s->min = buf[0];
+	s->max = buf[m - 1];
+	for (int k = 0; k < AP_STATS_NP; k++)
+		s->q[k] = ap_quantile_sorted(buf, m, ap_stats_p[k]);
+	r = ap_wilks_rank(m, 0.05, 0.95);
+	if (r > 0) {
+		/* The r-th smallest bounds P5 from below; by symmetry the r-th largest bounds P95
+		 * from above with the same confidence. */
+		s->wilks_lo5 = buf[r - 1];
+		s->wilks_hi95 = buf[m - r];
+		s->wilks_lo5_rank = r;
+	}
+	if (boot > 0)
+		rc = bootstrap(buf, m, boot, seed, s);
+out:
+	if (!work)
+		free(buf);
+	return rc;
+}
