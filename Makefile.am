@@ -110,13 +110,17 @@ check_PROGRAMS = \
 	tests/check_geo \
 	tests/check_flight3 \
 	tests/check_inputs \
-	tests/check_rng
+	tests/check_rng \
+	tests/check_stats
 tests_check_table_SOURCES = tests/check_table.c tests/testutil.h
 tests_check_table_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_table_LDADD = $(TEST_LIBS)
 tests_check_rng_SOURCES = tests/check_rng.c tests/testutil.h
 tests_check_rng_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_rng_LDADD = $(TEST_LIBS)
+tests_check_stats_SOURCES = tests/check_stats.c tests/testutil.h
+tests_check_stats_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_stats_LDADD = $(TEST_LIBS)
 tests_check_atmos_SOURCES = tests/check_atmos.c tests/testutil.h
 tests_check_atmos_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_atmos_LDADD = $(TEST_LIBS)

@@ -326,6 +326,10 @@ START_TEST(test_dist_quantiles)
 	ck_assert(ap_dist_quantile(&d, 1) == 2);
 	/* F(mode) = (mode - lo) / (hi - lo) = 0.5: the mode is the median here. */
 	tu_assert_abs(ap_dist_quantile(&d, 0.5), 0.5, 1e-15);
+	/* Below the mode F(x) = (x - lo)^2 / ((hi - lo)(mode - lo)): x(0.48) = -1 + sqrt(0.48 x
+	 * 3 x 1.5) = -1 + sqrt(2.16); above it x(0.9) = 2 - sqrt(0.1 x 3 x 1.5). */
+	tu_assert_abs(ap_dist_quantile(&d, 0.48), -1 + sqrt(2.16), 1e-15);
+	tu_assert_abs(ap_dist_quantile(&d, 0.9), 2 - sqrt(0.45), 1e-15);
 	d = parse_ok("triangular 0 0 1"); /* F(x) = 1 - (1 - x)^2: x(u) = 1 - sqrt(1 - u) */
 	tu_assert_abs(ap_dist_quantile(&d, 0.75), 0.5, 1e-15);
 	d = parse_ok("uniform -1 3");
@@ -334,6 +338,12 @@ START_TEST(test_dist_quantiles)
 	ck_assert(ap_dist_quantile(&d, 0) == -1 && ap_dist_quantile(&d, 1) == 2);
 	/* Its median: Phi(x) = (Phi(-1) + Phi(2)) / 2, by the bisection. */
 	tu_assert_abs(ap_dist_quantile(&d, 0.5), quantile_bisect(0.5 * (0.5 * erfc(1 / sqrt(2)) + 0.5 * erfc(-2 / sqrt(2)))), 1e-14);
+	/* In the upper tail (mirrored inside): increasing, and its median solves Phi(-x) =
+	 * (Phi(-3) + Phi(-5)) / 2, where the bisection keeps its digits. */
+	d = parse_ok("truncnormal 1 3 5");
+	ck_assert(ap_dist_quantile(&d, 0) == 3 && ap_dist_quantile(&d, 1) == 5);
+	ck_assert(ap_dist_quantile(&d, 0.25) < ap_dist_quantile(&d, 0.75));
+	tu_assert_rel(ap_dist_quantile(&d, 0.5), -quantile_bisect(0.25 * (erfc(3 / sqrt(2)) + erfc(5 / sqrt(2)))), 1e-13);
 	d = parse_ok("normal 2");
 	tu_assert_rel(ap_dist_quantile(&d, 0.975), 2 * 1.959963984540054, 1e-15);
 	/* A draw is the quantile of the (seed, sample, name) uniform with k = 0. */

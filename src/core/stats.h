@@ -48,9 +48,9 @@ size_t ap_wilks_rank(size_t n, double q, double conf);
 void ap_wilson(size_t k, size_t n, double conf, double *lo, double *hi);
 void ap_clopper_pearson(size_t k, size_t n, double conf, double *lo, double *hi);
 
-/* The sample size planner: how many samples for the q-quantile's lower Wilks bound at
- * 'conf' (ap_wilks_n with r = 1), and for a proportion near 'p' known to +-'half_width' at
- * 'conf' (the normal approximation, z^2 p (1 - p) / w^2, rounded up). */
+/* The sample size planner for a proportion near 'p' known to +-'half_width' at 'conf'
+ * (the normal approximation, z^2 p (1 - p) / w^2, rounded up; 0 for a bad argument). For
+ * the q-quantile's lower Wilks bound at 'conf', ap_wilks_n(q, conf, 1). */
 size_t ap_plan_proportion(double p, double half_width, double conf);
 
 /* The regularised incomplete beta function I_x(a, b) (continued fraction, Lentz), and
