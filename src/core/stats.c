@@ -251,12 +251,16 @@ static void boot_percentiles(const double *sorted, size_t n, uint32_t *count, ui
 /* The percentile intervals from 'boot' resamples; -1 out of memory. */
 static int bootstrap(const double *sorted, size_t n, size_t boot, uint64_t seed, struct ap_summary *s)
 {
-	uint32_t *count = malloc(n * sizeof *count);
-	double *v = malloc(boot * AP_STATS_NP * sizeof *v), row[AP_STATS_NP];
+	uint32_t *count = NULL;
+	double *v = NULL, row[AP_STATS_NP];
 	uint64_t tag = ap_rng_name_hash("stats.bootstrap");
 	int rc = -1;
 
-	if (!count || !v || boot > SIZE_MAX / AP_STATS_NP / sizeof *v)
+	if (n > UINT32_MAX || boot > SIZE_MAX / AP_STATS_NP / sizeof *v)
+		goto out; /* counts are 32-bit; the sizes would overflow */
+	count = malloc(n * sizeof *count);
+	v = malloc(boot * AP_STATS_NP * sizeof *v);
+	if (!count || !v)
 		goto out;
 	for (size_t b = 0; b < boot; b++) {
 		boot_percentiles(sorted, n, count, seed, b, tag, row);
