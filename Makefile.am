@@ -41,6 +41,7 @@ src_report_libapreport_la_SOURCES = \
 	src/report/figure.c src/report/figure.h \
 	src/report/figures.c src/report/figures.h \
 	src/report/fig_thrust.c src/report/fig_thrust.h \
+	src/report/fig_dispersion.c src/report/fig_dispersion.h \
 	src/report/reference.c src/report/reference.h \
 	src/report/template.c src/report/template.h \
 	src/report/report.c src/report/report.h \
@@ -111,7 +112,8 @@ check_PROGRAMS = \
 	tests/check_ode \
 	tests/check_geo \
 	tests/check_flight3 \
-	tests/check_inputs
+	tests/check_inputs \
+	tests/check_dispfig
 tests_check_table_SOURCES = tests/check_table.c tests/testutil.h
 tests_check_table_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_table_LDADD = $(TEST_LIBS)
@@ -139,6 +141,9 @@ tests_check_chart_LDADD = $(TEST_LIBS) $(CAIRO_LIBS) $(PNG_LIBS)
 tests_check_figures_SOURCES = tests/check_figures.c tests/testutil.h
 tests_check_figures_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS) $(CAIRO_CFLAGS)
 tests_check_figures_LDADD = $(TEST_LIBS) $(CAIRO_LIBS)
+tests_check_dispfig_SOURCES = tests/check_dispfig.c tests/testutil.h
+tests_check_dispfig_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS) $(CAIRO_CFLAGS)
+tests_check_dispfig_LDADD = $(TEST_LIBS) $(CAIRO_LIBS)
 tests_check_template_SOURCES = tests/check_template.c tests/testutil.h
 tests_check_template_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_template_LDADD = $(TEST_LIBS)

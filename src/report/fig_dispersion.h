@@ -64,4 +64,45 @@ enum ap_status ap_disp_page_write(const char *dir, const struct ap_disp_data *d,
                                   const struct ap_tornado_item *tornado, size_t ntornado,
                                   const char *software, struct ap_diag *diag);
 
+/* --- helpers the figures use, public for their tests and the dispersion command ---------- */
+
+/* The chi-square(2) quantiles of the coverage ellipses, -2 ln(1 - p), and their shares p
+ * (0.50, 0.90, 0.99). */
+extern const double ap_disp_chi2_2[3];
+extern const double ap_disp_coverage_p[3];
+
+/* The p-quantile (p in [0, 1]) of 'n' sorted values, Hyndman & Fan type 7 (linear
+ * between order statistics); NAN for n = 0. */
+double ap_disp_quantile(const double *sorted, size_t n, double p);
+
+/* The sample mean and covariance (n - 1) of the pairs (x[i], y[i]) that are both finite. */
+struct ap_disp_cov {
+	size_t n;                 /* pairs used */
+	double mx, my;
+	double sxx, sxy, syy;
+};
+
+/* Fill 'c' from 'x', 'y' ('n' each). Returns 0, or -1 when fewer than 3 pairs are finite or
+ * the covariance is singular (the points on one line): no ellipse then. */
+int ap_disp_cov2(const double *x, const double *y, size_t n, struct ap_disp_cov *c);
+
+/* The share of the finite pairs whose Mahalanobis distance squared from c's mean is at
+ * most 'chi2' (inside the ellipse); NAN when 'c' is singular or no pair is finite. */
+double ap_disp_cov2_fraction(const struct ap_disp_cov *c, const double *x, const double *y, size_t n, double chi2);
+
+/* The ellipse (x - m)' C^-1 (x - m) = 'chi2': its semi-major and semi-minor axes 'a' >= 'b'
+ * (sqrt(chi2 * eigenvalue), units of x) and the major axis's angle 'theta' (rad, from +x
+ * towards +y, in (-pi/2, pi/2]). This function can't fail. */
+void ap_disp_cov2_axes(const struct ap_disp_cov *c, double chi2, double *a, double *b, double *theta);
+
+/* The impact points of 'd' (which must have them) as east and north displacements in km
+ * from their mean point, on the plane tangent there (sphere of 6371 km), into 'e' and
+ * 'north' (d->n each, NAN where a sample has none); the mean point into 'lat0', 'lon0'
+ * (degrees). Returns the count of points. */
+size_t ap_disp_impact_en(const struct ap_disp_data *d, double *e, double *north, double *lat0, double *lon0);
+
+/* The input most correlated (|Pearson r|) with output 'which': what the page colours the
+ * scatter by. 0 when there is none. */
+size_t ap_disp_strongest_input(const struct ap_disp_data *d, size_t which);
+
 #endif
