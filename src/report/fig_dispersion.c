@@ -10,10 +10,12 @@
 #include "report_io.h"
 #include "template.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #define FIG_H1 440.0     /* points: a one-panel figure, as figures.c */
 #define FIG_HN 420.0     /* points: a row of panels */
@@ -1135,21 +1137,29 @@ enum ap_status ap_disp_page_write(const char *dir, const struct ap_disp_data *d,
 	const char *title = d->title && *d->title ? d->title : "Monte Carlo dispersion";
 	char path[4300];
 	struct ap_buf b;
+	struct stat sb;
 	enum ap_status st = AP_OK;
 	int nfig;
 	size_t i;
 
 	ap_buf_init(&b);
 	memset(fig, 0, sizeof fig);
+	errno = 0;
 	nfig = page_figures(d, tornado, ntornado, fig);
 	if (nfig < 0) {
 		nfig = -nfig - 1;
 		st = ap_diag_set(diag, AP_ENOMEM, "out of memory drawing the dispersion's figures");
 		goto out;
 	}
-	snprintf(path, sizeof path, "%s/figures", dir);
-	if ((st = ap_report_mkdir_p(path, diag)) != AP_OK)
+	if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+		st = ap_diag_set(diag, AP_EIO, "%s: %s", dir, errno && errno != EEXIST ? strerror(errno) : "not a folder");
 		goto out;
+	}
+	snprintf(path, sizeof path, "%s/figures", dir);
+	if (mkdir(path, 0777) != 0 && errno != EEXIST) {
+		st = ap_diag_set(diag, AP_EIO, "%s: %s", path, strerror(errno));
+		goto out;
+	}
 	for (i = 0; i < (size_t)nfig; i++)
 		if ((st = write_pngs(&fig[i], dir, software, diag)) != AP_OK)
 			goto out;
