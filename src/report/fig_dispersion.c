@@ -291,7 +291,7 @@ int ap_fig_disp_histogram(struct ap_figure *f, const struct ap_disp_data *d, siz
 	         "distribution. P5 %.5g, P50 %.5g, P95 %.5g (type 7 percentiles: linear between order statistics)%s; "
 	         "range %.5g to %.5g. Failed samples are left out, not counted as zero.",
 	         series_label(o), valid, k, q5, q50, q95,
-	         isfinite(nom) ? ap_figure_label(f, "; the black line is the nominal flight's %.5g", nom) : "", s[0],
+	         isfinite(nom) ? ap_figure_label(f, "; the line marked 'nominal' is the nominal flight's %.5g", nom) : "", s[0],
 	         s[m - 1]);
 	snprintf(f->alt, sizeof f->alt, "Histogram and cumulative distribution of %s over %zu samples: P5 %.5g, P50 "
 	         "%.5g, P95 %.5g, range %.5g to %.5g.", series_label(o), m, q5, q50, q95, s[0], s[m - 1]);
@@ -604,7 +604,7 @@ int ap_fig_disp_scatter(struct ap_figure *f, const struct ap_disp_data *d, size_
 	         "%s of each sample against %s, strongest linear correlation first%s; each point coloured by the %s "
 	         "band of %s it falls in (the legend gives each band's range). %s Failed samples are left out.",
 	         series_label(o), list, left, nb == NBANDS ? "quartile" : "quantile", series_label(c),
-	         stride > 1 ? ap_figure_label(f, "Every %zu-th sample of %zu is drawn.", stride, d->n)
+	         stride > 1 ? ap_figure_label(f, "One sample in %zu (of %zu) is drawn.", stride, d->n)
 	                    : ap_figure_label(f, "All %zu samples are drawn.", d->n));
 	snprintf(f->alt, sizeof f->alt, "Scatter plots of %s against %s, coloured by %s.", series_label(o), list,
 	         series_label(c));
@@ -789,7 +789,7 @@ int ap_fig_disp_impacts(struct ap_figure *f, const struct ap_disp_data *d)
 {
 	struct ap_chart *ch = &f->panel[0];
 	struct ap_disp_cov cv;
-	double *e, *nn, *ex, *ey, lat0, lon0, frac[3], km, brg, a[3], b[3], th;
+	double *e, *nn, *ex, *ey, lat0, lon0, frac[3], km, brg, a[3], b[3], th, hx;
 	size_t m, i, ne = 121, stride;
 	static const enum ap_colour ec[3] = { AP_GREEN, AP_ORANGE, AP_VERMILLION };
 	char where[200] = "";
@@ -852,6 +852,12 @@ int ap_fig_disp_impacts(struct ap_figure *f, const struct ap_disp_data *d)
 			ch->x = tmp.x;
 			ch->y = tmp.y;
 		}
+		/* room at the top for the legend (also in the phone's narrower figure), the same
+		 * share added to x to keep the scales equal */
+		hx = ch->x.max - ch->x.min;
+		ch->y.max += 0.3 * (ch->y.max - ch->y.min);
+		ch->x.min -= 0.15 * hx;
+		ch->x.max += 0.15 * hx;
 		ch->x.label = "East of the mean impact point (km)";
 		ch->y.label = "North of the mean impact point (km)";
 	}
@@ -865,7 +871,7 @@ int ap_fig_disp_impacts(struct ap_figure *f, const struct ap_disp_data *d)
 	         "is not a coverage region: in two dimensions the 1-, 2- and 3-sigma ellipses hold only 39.3 %%, "
 	         "86.5 %% and 98.9 %% of a normal sample.%s",
 	         where, m, d->n, a[0], b[0], a[1], b[1], a[2], b[2], th * 180 / M_PI, 100 * frac[0], 100 * frac[1],
-	         100 * frac[2], stride > 1 ? ap_figure_label(f, " Every %zu-th point is drawn; the statistics use all.",
+	         100 * frac[2], stride > 1 ? ap_figure_label(f, " One point in %zu is drawn; the statistics use all.",
 	                                                      stride) : "");
 	snprintf(f->alt, sizeof f->alt, "Impact points of %zu samples around their mean, with the 50, 90 and 99 percent "
 	         "coverage ellipses holding %.1f, %.1f and %.1f percent of them.", m, 100 * frac[0], 100 * frac[1],
