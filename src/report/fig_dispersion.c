@@ -21,7 +21,7 @@
 #define FIG_HN 420.0     /* points: a row of panels */
 #define FIG_HMAP 560.0   /* points: the impact map */
 #define SHOW_MAX 1500    /* points drawn per scatter panel at most (every k-th sample) */
-#define BOX_PER_PANEL 11 /* outputs per box-plot panel: a marker each, and one for 0 */
+#define BOX_PER_PANEL 12 /* outputs per box-plot panel: a marker (its name) each */
 #define TORNADO_MAX 11   /* bars shown: a marker each, and one for 0 */
 #define EARTH_KM 6371.0  /* the paper's sphere (geo.h) */
 
@@ -234,7 +234,9 @@ static int ecdf_series(struct ap_figure *f, struct ap_chart *ch, const double *s
 /* "9,962 of 10,000 samples (38 failed)" or "all 10,000 samples" into 'buf'. */
 static void valid_text(size_t m, size_t n, char *buf, size_t size)
 {
-	if (m == n)
+	if (m == n && n == 1)
+		snprintf(buf, size, "its one sample");
+	else if (m == n)
 		snprintf(buf, size, "all %zu samples", n);
 	else
 		snprintf(buf, size, "%zu of %zu samples (%zu failed or missing)", m, n, n - m);
@@ -287,10 +289,11 @@ int ap_fig_disp_histogram(struct ap_figure *f, const struct ap_disp_data *d, siz
 	if (isfinite(nom))
 		ap_chart_add_marker(e, AP_MARK_VLINE, nom, 0, ap_figure_label(f, "nominal"), AP_BLACK);
 	snprintf(f->caption, sizeof f->caption,
-	         "%s over %s: the histogram in %d bins (Freedman-Diaconis width) and the empirical cumulative "
+	         "%s over %s: the histogram in %s and the empirical cumulative "
 	         "distribution. P5 %.5g, P50 %.5g, P95 %.5g (type 7 percentiles: linear between order statistics)%s; "
 	         "range %.5g to %.5g. Failed samples are left out, not counted as zero.",
-	         series_label(o), valid, k, q5, q50, q95,
+	         series_label(o), valid, k > 1 ? ap_figure_label(f, "%d bins (Freedman-Diaconis width)", k) : "one bin",
+	         q5, q50, q95,
 	         isfinite(nom) ? ap_figure_label(f, "; the line marked 'nominal' is the nominal flight's %.5g", nom) : "", s[0],
 	         s[m - 1]);
 	snprintf(f->alt, sizeof f->alt, "Histogram and cumulative distribution of %s over %zu samples: P5 %.5g, P50 "

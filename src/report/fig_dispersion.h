@@ -46,7 +46,9 @@ struct ap_tornado_item {
  * order (as the data are). The impact figure draws the 50 %, 90 % and 99 % coverage
  * ellipses of the impact points (from the sample mean and covariance of the east and
  * north displacements, the chi-square quantiles 1.386, 4.605, 9.210 for 2 degrees of
- * freedom) and states in its caption the fraction of samples each holds. */
+ * freedom) and states in its caption the fraction of samples each holds. The scatter
+ * draws 'which' against every input but 'colour_by' (< d->nin; strongest correlation first,
+ * at most 3 panels), coloured by the quartile band of input 'colour_by'. */
 int ap_fig_disp_histogram(struct ap_figure *f, const struct ap_disp_data *d, size_t which);
 int ap_fig_disp_boxes(struct ap_figure *f, const struct ap_disp_data *d);
 int ap_fig_disp_scatter(struct ap_figure *f, const struct ap_disp_data *d, size_t which, size_t colour_by);
