@@ -18,6 +18,8 @@ static const struct command {
 	{ "interactive", cmd_interactive, "the paper's own question-and-answer run" },
 	{ "report", cmd_report, "every study and figure: index.html, report.pdf, data (the main job)" },
 	{ "atmosphere", cmd_atmosphere, "an atmosphere's temperature, pressure, density and speed of sound by altitude" },
+	{ "trade", cmd_trade, "trade factors: d apogee / d input by converged central differences" },
+	{ "optimize", cmd_optimize, "maximise an output over chosen inputs under constraints (Nelder-Mead)" },
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

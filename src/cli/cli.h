@@ -27,6 +27,7 @@ enum {
 	OPT_LATITUDE_DEG, OPT_LONGITUDE_DEG, OPT_ALTITUDE_M, OPT_SPEED_MPS, OPT_MACH,
 	OPT_FLIGHT_PATH_ANGLE_DEG, OPT_HEADING_DEG, OPT_IGNITION_DELAY_S,
 	OPT_WIND, OPT_VARY, OPT_ORBIT_ALTITUDE,
+	OPT_MAXIMIZE, OPT_CONSTRAINT, OPT_MAX_EVALS, /* optimize */
 	OPT_MR_N /* OPT_MR_N + k is --mr<k+1> (sweep) */
 };
 #define OPT_LAUNCH OPT_LATITUDE_DEG
@@ -313,5 +314,6 @@ int cmd_converge(int argc, char **argv);
 int cmd_interactive(int argc, char **argv);
 int cmd_report(int argc, char **argv);
 int cmd_atmosphere(int argc, char **argv);
+int cmd_trade(int argc, char **argv), cmd_optimize(int argc, char **argv);
 
 #endif
