@@ -310,7 +310,7 @@ enum ap_status ap_opt_constraint_parse(struct ap_opt_constraint *c, const char *
 	char key[64];
 	const char *p = text, *op;
 	size_t len;
-	int k;
+	int k, greater;
 
 	memset(c, 0, sizeof *c);
 	while (isspace((unsigned char)*p))
@@ -327,10 +327,13 @@ enum ap_status ap_opt_constraint_parse(struct ap_opt_constraint *c, const char *
 	if ((k = ap_output_find(key)) < 0)
 		return ap_diag_set(diag, AP_EINVAL, "--constraint '%s': unknown output '%s' (expected %s)", text, key,
 		                   ap_output_names);
-	if (ap_parse_double(op + 2, &c->value) != 0)
-		return ap_diag_set(diag, AP_EINVAL, "--constraint '%s': '%s' is not a finite number", text, op + 2);
+	greater = *op == '>';
+	for (op += 2; isspace((unsigned char)*op); op++)
+		;
+	if (ap_parse_double(op, &c->value) != 0)
+		return ap_diag_set(diag, AP_EINVAL, "--constraint '%s': '%s' is not a finite number", text, op);
 	c->output = (enum ap_output)k;
-	c->greater = *op == '>';
+	c->greater = greater;
 	snprintf(c->text, sizeof c->text, "%s %s %.10g", key, c->greater ? ">=" : "<=", c->value);
 	return AP_OK;
 }
