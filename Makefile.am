@@ -78,6 +78,7 @@ nobase_dist_pkgdata_DATA = \
 	data/motors/orion-38.ini \
 	data/vehicles/pegasus-xl.ini \
 	data/vehicles/pegasus-xl-nozzles.ini \
+	data/vehicles/pegasus-xl-air-launch.ini data/pitch/pegasus-xl-air-launch.csv \
 	data/motors/orion-shaped.eng \
 	data/atmosphere/paper.csv \
 	data/atmosphere/us1976-molecular-weight.csv \
