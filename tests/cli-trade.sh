@@ -47,6 +47,21 @@ sys.exit(0 if abs(t / d - 1) < 1e-4 else 1)" "$SCRATCH/trade.json" "$SCRATCH/fly
 # a 3-DOF vehicle: perigee factors and the launch altitude
 expect 0 "" "$APOGEE" trade --vehicle pegasus-xl-air-launch --json
 json_check "'altitude_m_per_m' in j['apogee'] and 'altitude_m_per_m' in j['perigee'] and 'perigee_alt_m' in j['nominal']"
+# a 3-DOF flight from the ground: the altitude's difference is one-sided (no flight below
+# the surface), against two flights 1 m apart
+expect 0 "" "$APOGEE" trade --latitude_deg 28.5 --json
+json_check "j['steps']['altitude_m']['one_sided'] and j['steps']['altitude_m']['converged']"
+cp "$SCRATCH/out" "$SCRATCH/trade3.json"
+for a in 0 1; do
+	expect 0 "" "$APOGEE" fly --latitude_deg 28.5 --altitude_m $a --method dopri5 --rtol 1e-12 --atol 1e-9 --json
+	cp "$SCRATCH/out" "$SCRATCH/alt$a.json"
+done
+python3 -c "
+import json, sys
+t = json.load(open(sys.argv[1]))['apogee']['altitude_m_per_m']
+d = json.load(open(sys.argv[3]))['apogee_m'] - json.load(open(sys.argv[2]))['apogee_m']
+sys.exit(0 if abs(t / d - 1) < 1e-3 else 1)" "$SCRATCH/trade3.json" "$SCRATCH/alt0.json" "$SCRATCH/alt1.json" ||
+	fail "trade's altitude factor differs from two flights' difference"
 expect 2 "unexpected argument 'x'" "$APOGEE" trade x
 expect 2 "--rtol" "$APOGEE" trade --rtol 0
 
