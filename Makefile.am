@@ -25,9 +25,9 @@ src_core_libapcore_la_SOURCES = \
 	src/core/study.c src/core/study.h \
 	src/core/campaign.c src/core/campaign.h \
 	src/core/geo.c src/core/geo.h \
+	src/core/trade.c src/core/trade.h src/core/optimize.c src/core/optimize.h \
 	src/core/flight3.c src/core/flight3.h \
-	src/core/inputs.c src/core/inputs.h \
-	src/core/trade.c src/core/trade.h src/core/optimize.c src/core/optimize.h
+	src/core/inputs.c src/core/inputs.h
 # The core never reads errno after a math function, so sqrt and friends need not set it.
 src_core_libapcore_la_CFLAGS = $(AM_CFLAGS) $(INIH_CFLAGS) $(EXPAT_CFLAGS) -fno-math-errno -fno-trapping-math
 src_core_libapcore_la_LIBADD = $(INIH_LIBS) $(EXPAT_LIBS)
@@ -63,9 +63,9 @@ src_apogee_SOURCES = \
 	src/cli/cmd_atmosphere.c \
 	src/cli/cmd_sweep.c \
 	src/cli/cmd_converge.c \
+	src/cli/cmd_trade.c src/cli/cmd_optimize.c \
 	src/cli/cmd_interactive.c \
-	src/cli/cmd_report.c \
-	src/cli/cmd_trade.c src/cli/cmd_optimize.c
+	src/cli/cmd_report.c
 src_apogee_CPPFLAGS = $(AM_CPPFLAGS) \
 	-DAP_SRCDIR='"$(abs_top_srcdir)"' -DAP_BUILDDIR='"$(abs_top_builddir)"' \
 	-DAP_PKGDATADIR='"$(pkgdatadir)"'
@@ -109,9 +109,9 @@ check_PROGRAMS = \
 	tests/check_batch \
 	tests/check_ode \
 	tests/check_geo \
+	tests/check_trade tests/check_optimize \
 	tests/check_flight3 \
-	tests/check_inputs \
-	tests/check_trade tests/check_optimize
+	tests/check_inputs
 tests_check_table_SOURCES = tests/check_table.c tests/testutil.h
 tests_check_table_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_table_LDADD = $(TEST_LIBS)
@@ -163,15 +163,15 @@ tests_check_geo_LDADD = $(TEST_LIBS)
 tests_check_flight3_SOURCES = tests/check_flight3.c tests/testutil.h
 tests_check_flight3_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_flight3_LDADD = $(TEST_LIBS)
-tests_check_inputs_SOURCES = tests/check_inputs.c tests/testutil.h
-tests_check_inputs_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
-tests_check_inputs_LDADD = $(TEST_LIBS)
 tests_check_trade_SOURCES = tests/check_trade.c tests/testutil.h
 tests_check_trade_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_trade_LDADD = $(TEST_LIBS)
 tests_check_optimize_SOURCES = tests/check_optimize.c tests/testutil.h
 tests_check_optimize_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_optimize_LDADD = $(TEST_LIBS)
+tests_check_inputs_SOURCES = tests/check_inputs.c tests/testutil.h
+tests_check_inputs_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_inputs_LDADD = $(TEST_LIBS)
 
 SHELL_TESTS = \
 	tests/cli-commands.sh \
@@ -181,12 +181,12 @@ SHELL_TESTS = \
 	tests/cli-outputs.sh \
 	tests/cli-limits.sh \
 	tests/cli-motor.sh \
+	tests/cli-trade.sh \
 	tests/report.sh \
 	tests/report-methods.sh \
 	tests/report-layout.sh \
 	tests/report-css.sh \
-	tests/report-thrust.sh \
-	tests/cli-trade.sh
+	tests/report-thrust.sh
 TESTS = $(check_PROGRAMS) $(SHELL_TESTS)
 AM_TESTS_ENVIRONMENT = \
 	top_srcdir='$(abs_top_srcdir)'; top_builddir='$(abs_top_builddir)'; \

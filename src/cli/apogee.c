@@ -15,11 +15,11 @@ static const struct command {
 	{ "fly", cmd_fly, "one flight: the paper's flight summary, --json, --csv trace" },
 	{ "sweep", cmd_sweep, "a grid of stage mass fractions: best flight and apogee range" },
 	{ "converge", cmd_converge, "apogee and apogee time against the time step (or dopri5's tolerance)" },
+	{ "trade", cmd_trade, "trade factors: d apogee / d input by converged central differences" },
+	{ "optimize", cmd_optimize, "maximise an output over chosen inputs under constraints (Nelder-Mead)" },
 	{ "interactive", cmd_interactive, "the paper's own question-and-answer run" },
 	{ "report", cmd_report, "every study and figure: index.html, report.pdf, data (the main job)" },
 	{ "atmosphere", cmd_atmosphere, "an atmosphere's temperature, pressure, density and speed of sound by altitude" },
-	{ "trade", cmd_trade, "trade factors: d apogee / d input by converged central differences" },
-	{ "optimize", cmd_optimize, "maximise an output over chosen inputs under constraints (Nelder-Mead)" },
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

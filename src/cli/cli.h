@@ -23,11 +23,11 @@ enum {
 	OPT_GRAVITY, OPT_JSON, OPT_CSV, OPT_QUIET, OPT_YES, OPT_THREADS, OPT_SAMPLE,
 	OPT_HELP, OPT_METHOD, OPT_RTOL, OPT_ATOL, OPT_ATMOSPHERE, OPT_DENSITY_INTERP,
 	OPT_MAX_STEPS, OPT_ASSUME_YES, OPT_ACCURACY,
+	OPT_MAXIMIZE, OPT_CONSTRAINT, OPT_MAX_EVALS, /* optimize */
 	/* the launch options, in the order of ap_launch_keys (OPT_LAUNCH + k is key k) */
 	OPT_LATITUDE_DEG, OPT_LONGITUDE_DEG, OPT_ALTITUDE_M, OPT_SPEED_MPS, OPT_MACH,
 	OPT_FLIGHT_PATH_ANGLE_DEG, OPT_HEADING_DEG, OPT_IGNITION_DELAY_S,
 	OPT_WIND, OPT_VARY, OPT_ORBIT_ALTITUDE,
-	OPT_MAXIMIZE, OPT_CONSTRAINT, OPT_MAX_EVALS, /* optimize */
 	OPT_MR_N /* OPT_MR_N + k is --mr<k+1> (sweep) */
 };
 #define OPT_LAUNCH OPT_LATITUDE_DEG
@@ -311,9 +311,9 @@ int cmd_motor(int argc, char **argv);
 int cmd_fly(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_converge(int argc, char **argv);
+int cmd_trade(int argc, char **argv), cmd_optimize(int argc, char **argv);
 int cmd_interactive(int argc, char **argv);
 int cmd_report(int argc, char **argv);
 int cmd_atmosphere(int argc, char **argv);
-int cmd_trade(int argc, char **argv), cmd_optimize(int argc, char **argv);
 
 #endif
