@@ -25,6 +25,7 @@ src_core_libapcore_la_SOURCES = \
 	src/core/study.c src/core/study.h \
 	src/core/campaign.c src/core/campaign.h \
 	src/core/geo.c src/core/geo.h \
+	src/core/trade.c src/core/trade.h src/core/optimize.c src/core/optimize.h \
 	src/core/flight3.c src/core/flight3.h \
 	src/core/inputs.c src/core/inputs.h \
 	src/core/rng.c src/core/rng.h \
@@ -65,6 +66,7 @@ src_apogee_SOURCES = \
 	src/cli/cmd_atmosphere.c \
 	src/cli/cmd_sweep.c \
 	src/cli/cmd_converge.c \
+	src/cli/cmd_trade.c src/cli/cmd_optimize.c \
 	src/cli/cmd_interactive.c \
 	src/cli/cmd_report.c
 src_apogee_CPPFLAGS = $(AM_CPPFLAGS) \
@@ -83,6 +85,7 @@ nobase_dist_pkgdata_DATA = \
 	data/motors/orion-38.ini \
 	data/vehicles/pegasus-xl.ini \
 	data/vehicles/pegasus-xl-nozzles.ini \
+	data/vehicles/pegasus-xl-air-launch.ini data/pitch/pegasus-xl-air-launch.csv \
 	data/motors/orion-shaped.eng \
 	data/atmosphere/paper.csv \
 	data/atmosphere/us1976-molecular-weight.csv \
@@ -113,6 +116,7 @@ check_PROGRAMS = \
 	tests/check_batch \
 	tests/check_ode \
 	tests/check_geo \
+	tests/check_trade tests/check_optimize \
 	tests/check_flight3 \
 	tests/check_inputs \
 	tests/check_rng \
@@ -178,6 +182,12 @@ tests_check_geo_LDADD = $(TEST_LIBS)
 tests_check_flight3_SOURCES = tests/check_flight3.c tests/testutil.h
 tests_check_flight3_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_flight3_LDADD = $(TEST_LIBS)
+tests_check_trade_SOURCES = tests/check_trade.c tests/testutil.h
+tests_check_trade_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_trade_LDADD = $(TEST_LIBS)
+tests_check_optimize_SOURCES = tests/check_optimize.c tests/testutil.h
+tests_check_optimize_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_optimize_LDADD = $(TEST_LIBS)
 tests_check_inputs_SOURCES = tests/check_inputs.c tests/testutil.h
 tests_check_inputs_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_inputs_LDADD = $(TEST_LIBS)
@@ -190,6 +200,7 @@ SHELL_TESTS = \
 	tests/cli-outputs.sh \
 	tests/cli-limits.sh \
 	tests/cli-motor.sh \
+	tests/cli-trade.sh \
 	tests/report.sh \
 	tests/report-methods.sh \
 	tests/report-layout.sh \
