@@ -32,8 +32,9 @@ static int usage(int status)
 		return status;
 	}
 	printf("Usage: apogee COMMAND [OPTION]...\n"
-	       "Simulate the vertical flight of a multi-stage solid rocket (by default the paper's\n"
-	       "wingless Pegasus XL with a 3000 kg payload) and run the paper's studies.\n\n"
+	       "Simulate the flight of a multi-stage solid rocket (by default the paper's wingless\n"
+	       "Pegasus XL with a 3000 kg payload, straight up; with a [launch] section in three\n"
+	       "dimensions over a rotating Earth) and run the paper's studies and beyond.\n\n"
 	       "Commands:\n");
 	for (i = 0; i < NCOMMANDS; i++)
 		printf("  %-12s %s\n", commands[i].name, commands[i].summary);
@@ -42,13 +43,24 @@ static int usage(int status)
 	return cli_finish_stdout(EXIT_OK);
 }
 
+/* The command names, for messages: "motors, motor, ... or atmosphere". */
+static void list_commands(FILE *f, const char *last_sep)
+{
+	size_t i;
+
+	for (i = 0; i < NCOMMANDS; i++)
+		fprintf(f, "%s%s", i == 0 ? "" : i + 1 == NCOMMANDS ? last_sep : ", ", commands[i].name);
+}
+
 int main(int argc, char **argv)
 {
 	size_t i;
 
 	cli_signals_install(); /* first: a signal in the first milliseconds is handled too */
 	if (argc < 2) {
-		fputs("apogee: missing command (motors, motor, fly, sweep, converge, interactive, report, atmosphere)\n", stderr);
+		fputs("apogee: missing command (", stderr);
+		list_commands(stderr, ", ");
+		fputs(")\n", stderr);
 		return usage(EXIT_USAGE);
 	}
 	if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "help") == 0)
@@ -62,8 +74,8 @@ int main(int argc, char **argv)
 			cli_command = commands[i].name;
 			return cli_signals_exit(commands[i].run(argc - 1, argv + 1));
 		}
-	fprintf(stderr, "apogee: unknown command '%s' (expected motors, motor, fly, sweep, converge, interactive, report or "
-	        "atmosphere)\n",
-	        argv[1]);
+	fprintf(stderr, "apogee: unknown command '%s' (expected ", argv[1]);
+	list_commands(stderr, " or ");
+	fputs(")\n", stderr);
 	return usage(EXIT_USAGE);
 }
