@@ -8,6 +8,7 @@ AM_CPPFLAGS = -I$(top_srcdir)/src/core -I$(top_srcdir)/src/report
 noinst_LTLIBRARIES = src/core/libapcore.la src/report/libapreport.la
 src_core_libapcore_la_SOURCES = \
 	src/core/status.c src/core/status.h \
+	src/core/dispersion.c src/core/dispersion.h \
 	src/core/text.c src/core/text.h \
 	src/core/model.h \
 	src/core/table.c src/core/table.h \
@@ -61,6 +62,7 @@ src_apogee_SOURCES = \
 	src/cli/cmd_fly.c \
 	src/cli/cmd_atmosphere.c \
 	src/cli/cmd_sweep.c \
+	src/cli/cmd_dispersion.c \
 	src/cli/cmd_converge.c \
 	src/cli/cmd_interactive.c \
 	src/cli/cmd_report.c
@@ -91,6 +93,7 @@ EXTRA_DIST = bootstrap README.md .ci/run
 TEST_LIBS = src/report/libapreport.la src/core/libapcore.la $(CHECK_LIBS)
 check_PROGRAMS = \
 	tests/check_table \
+	tests/check_dispersion \
 	tests/check_atmos \
 	tests/check_vehicle \
 	tests/check_flight \
@@ -156,6 +159,9 @@ tests_check_ode_LDADD = $(TEST_LIBS)
 tests_check_geo_SOURCES = tests/check_geo.c tests/testutil.h
 tests_check_geo_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_geo_LDADD = $(TEST_LIBS)
+tests_check_dispersion_SOURCES = tests/check_dispersion.c tests/testutil.h
+tests_check_dispersion_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_dispersion_LDADD = $(TEST_LIBS)
 tests_check_flight3_SOURCES = tests/check_flight3.c tests/testutil.h
 tests_check_flight3_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_flight3_LDADD = $(TEST_LIBS)
@@ -165,6 +171,7 @@ tests_check_inputs_LDADD = $(TEST_LIBS)
 
 SHELL_TESTS = \
 	tests/cli-commands.sh \
+	tests/cli-dispersion.sh \
 	tests/cli-atmosphere.sh \
 	tests/cli-errors.sh \
 	tests/cli-options.sh \

@@ -16,6 +16,8 @@ static const struct command {
 	{ "sweep", cmd_sweep, "a grid of stage mass fractions: best flight and apogee range" },
 	{ "converge", cmd_converge, "apogee and apogee time against the time step (or dopri5's tolerance)" },
 	{ "interactive", cmd_interactive, "the paper's own question-and-answer run" },
+	{ "dispersion", cmd_dispersion, "Monte Carlo dispersion of a definition's uncertain inputs (apogee merge: its shards)" },
+	{ "merge", cmd_merge, "join the shards of a dispersion into the whole run's files" },
 	{ "report", cmd_report, "every study and figure: index.html, report.pdf, data (the main job)" },
 	{ "atmosphere", cmd_atmosphere, "an atmosphere's temperature, pressure, density and speed of sound by altitude" },
 };

@@ -1,0 +1,1161 @@
+/* cmd_dispersion.c: `apogee dispersion DEF -o DIR` (Monte Carlo: every sample's inputs
+ * and outputs streamed to DIR/samples.jsonl in index order, the statistics to
+ * DIR/summary.json, a table on stdout) and `apogee merge DIR... -o DIR` (shards into the
+ * one run they split). The summary is computed from the samples as written, by the same
+ * code for a whole run, a resumed one and a merge, so all three give the same bytes. */
+#include <config.h>
+
+#include "cli.h"
+#include "atomic.h"
+#include "dispersion.h"
+#include "export.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#define LINE_MAX_BYTES (64 * 1024)
+
+/* This command's own options, above the --mrN codes sweep uses. */
+enum { OPT_SHARD = OPT_MR_N + 64, OPT_RESUME, OPT_PLAN };
+
+static int usage(void)
+{
+	printf("Usage: apogee dispersion DEF.ini -o DIR [OPTION]...\n"
+	       "Monte Carlo dispersion: fly the definition's samples, each input drawn from its\n"
+	       "distribution (reproducibly: sample i's draws depend only on the seed, i and the\n"
+	       "input's name), and write DIR/samples.jsonl (one line per sample, in index order),\n"
+	       "DIR/summary.json (mean, sd, P1..P99 with bootstrap intervals, Wilks bounds,\n"
+	       "thresholds with Wilson and Clopper-Pearson intervals) and DIR/definition.json.\n\n"
+	       "  -o, --output DIR  the output folder (created if missing)\n"
+	       "  --threads N       samples flown at once (default: the number of processors);\n"
+	       "                    the files are the same whatever N\n"
+	       "  --shard K/N       fly only the samples i with i mod N = K - 1 (K = 1..N), for\n"
+	       "                    'apogee merge' to join\n"
+	       "  --resume          continue an interrupted run in DIR: keep the samples already\n"
+	       "                    completely written (a partial last line is dropped)\n"
+	       "  --plan            print the samples the bounds need and fly nothing\n"
+	       "  --quiet           no samples per second on stderr\n"
+	       "The model options override the definition's [report] keys (default method: dopri5\n"
+	       "at rtol 1e-9, atol 1e-6).\n\n%s",
+	       cli_common_help);
+	return cli_finish_stdout(EXIT_OK);
+}
+
+static int merge_usage(void)
+{
+	printf("Usage: apogee merge DIR... -o DIR\n"
+	       "Join the shards of one dispersion (apogee dispersion --shard K/N, one folder each)\n"
+	       "into the samples.jsonl, summary.json and definition.json the whole run writes,\n"
+	       "byte for byte. Every shard 1/N .. N/N must be given once, each complete, all of\n"
+	       "the same definition.\n\n"
+	       "  -o, --output DIR  the output folder (created if missing)\n"
+	       "  --quiet           nothing on stderr but errors\n"
+	       CLI_HELP_HELP);
+	return cli_finish_stdout(EXIT_OK);
+}
+
+/* --- small helpers ------------------------------------------------------------------ */
+
+/* A growing text buffer. */
+struct tbuf {
+	char *s;
+	size_t n, cap;
+	int oom;
+};
+
+static void tb_put(struct tbuf *b, const char *s, size_t n)
+{
+	if (b->oom)
+		return;
+	if (b->n + n + 1 > b->cap) {
+		size_t cap = (b->cap ? b->cap * 2 : 4096) + n;
+		char *p = realloc(b->s, cap);
+
+		if (!p) {
+			b->oom = 1;
+			return;
+		}
+		b->s = p, b->cap = cap;
+	}
+	memcpy(b->s + b->n, s, n);
+	b->n += n;
+	b->s[b->n] = '\0';
+}
+
+static void tb_str(struct tbuf *b, const char *s)
+{
+	tb_put(b, s, strlen(s));
+}
+
+static void tb_num(struct tbuf *b, double x)
+{
+	char buf[64];
+
+	if (!isfinite(x)) {
+		tb_str(b, "null");
+		return;
+	}
+	ap_format_double(buf, sizeof buf, x);
+	tb_str(b, buf);
+}
+
+static void tb_jstr(struct tbuf *b, const char *s)
+{
+	char u[8];
+
+	tb_put(b, "\"", 1);
+	for (; *s; s++) {
+		unsigned char c = (unsigned char)*s;
+
+		if (c == '"' || c == '\\') {
+			tb_put(b, "\\", 1);
+			tb_put(b, s, 1);
+		} else if (c < 0x20) {
+			snprintf(u, sizeof u, "\\u%04x", c);
+			tb_str(b, u);
+		} else {
+			tb_put(b, s, 1);
+		}
+	}
+	tb_put(b, "\"", 1);
+}
+
+static int make_dir(const char *dir)
+{
+	struct stat sb;
+
+	if (mkdir(dir, 0777) == 0)
+		return 0;
+	if (errno == EEXIST && stat(dir, &sb) == 0 && S_ISDIR(sb.st_mode))
+		return 0;
+	cli_error("%s: cannot make the output folder: %s", dir, errno == EEXIST ? "not a folder" : strerror(errno));
+	return -1;
+}
+
+/* Read all of 'path' (at most 'max' bytes) into a NUL-terminated buffer; NULL if it cannot. */
+static char *slurp(const char *path, size_t max)
+{
+	FILE *f = fopen(path, "rb");
+	struct tbuf b = { NULL, 0, 0, 0 };
+	char buf[8192];
+	size_t n;
+
+	if (!f)
+		return NULL;
+	while ((n = fread(buf, 1, sizeof buf, f)) > 0 && b.n <= max)
+		tb_put(&b, buf, n);
+	if (ferror(f) || b.oom || b.n > max) {
+		fclose(f);
+		free(b.s);
+		return NULL;
+	}
+	fclose(f);
+	if (!b.s)
+		tb_put(&b, "", 0);
+	return b.s;
+}
+
+static void write_text(FILE *f, const void *arg)
+{
+	fputs(arg, f);
+}
+
+/* --- the definition's echo (definition.json) ------------------------------------------ */
+
+struct run {
+	struct ap_disp_def def;
+	struct ap_flight_opts opts;
+	uint64_t hash;
+	unsigned shard_k, shard_n;    /* 1/1: no shards */
+	char *echo;                   /* definition.json's text */
+};
+
+static void echo_input(struct ap_json *j, const struct ap_disp_input *in)
+{
+	const struct ap_dist *d = &in->dist;
+
+	ap_json_object(j, NULL);
+	ap_json_string(j, "name", in->name);
+	ap_json_string(j, "distribution", ap_dist_kind_name(d->kind));
+	if (d->kind == AP_DIST_NORMAL || d->kind == AP_DIST_TRUNCNORMAL)
+		ap_json_number(j, "sd", d->sd);
+	if (d->kind != AP_DIST_NORMAL) {
+		ap_json_number(j, "lo", d->lo);
+		if (d->kind == AP_DIST_TRIANGULAR)
+			ap_json_number(j, "mode", d->mode);
+		ap_json_number(j, "hi", d->hi);
+	}
+	ap_json_bool(j, "scale", in->scale);
+	ap_json_number(j, "nominal", in->nominal);
+	ap_json_end(j, '}');
+}
+
+/* The threshold's test as the definition writes it: "apogee_m >= 1100000". */
+static void threshold_text(char *buf, size_t size, const struct ap_disp_threshold *t)
+{
+	char num[64];
+
+	ap_format_double(num, sizeof num, t->value);
+	snprintf(buf, size, "%s %s %s", ap_disp_output_name((size_t)t->output), ap_disp_op_name(t->op), num);
+}
+
+static void echo_write(FILE *f, const struct run *r, const struct ap_vehicle *v)
+{
+	const struct ap_disp_def *d = &r->def;
+	const struct ap_flight_opts *o = &r->opts;
+	struct ap_json j;
+	char hash[32], test[160];
+	size_t i;
+
+	snprintf(hash, sizeof hash, "%016llx", (unsigned long long)r->hash);
+	ap_json_init(&j, f);
+	ap_json_object(&j, NULL);
+	ap_json_string(&j, "definition_hash", hash);
+	ap_json_uint(&j, "samples", d->samples);
+	ap_json_uint(&j, "seed", d->seed);
+	ap_json_string(&j, "vehicle", v->name);
+	ap_json_number(&j, "payload_kg", v->payload);
+	ap_json_string(&j, "method", ap_method_name(o->method));
+	ap_json_number(&j, "dt_s", o->method == AP_METHOD_DOPRI5 ? NAN : o->dt);
+	ap_json_number(&j, "rtol", o->method == AP_METHOD_DOPRI5 ? o->rtol : NAN);
+	ap_json_number(&j, "atol", o->method == AP_METHOD_DOPRI5 ? o->atol : NAN);
+	ap_json_bool(&j, "drag", o->drag);
+	ap_json_string(&j, "gravity", ap_gravity_name(o->gravity));
+	ap_json_number(&j, "t_max_s", o->t_max);
+	ap_json_array(&j, "inputs");
+	for (i = 0; i < d->ninputs; i++)
+		echo_input(&j, &d->input[i]);
+	ap_json_end(&j, ']');
+	ap_json_array(&j, "thresholds");
+	for (i = 0; i < d->nthresholds; i++) {
+		char line[256];
+
+		threshold_text(test, sizeof test, &d->threshold[i]);
+		snprintf(line, sizeof line, "%s: %s", d->threshold[i].name, test);
+		ap_json_string(&j, NULL, line);
+	}
+	ap_json_end(&j, ']');
+	ap_json_array(&j, "outputs");
+	for (i = 0; i < d->nout; i++)
+		ap_json_string(&j, NULL, ap_disp_output_name(i));
+	ap_json_end(&j, ']');
+	ap_json_end(&j, '}');
+	fputc('\n', f);
+}
+
+/* What the summary needs from an echo, read back (merge): samples, seed, hash, the
+ * outputs and the thresholds. The echo is ours: one member a line. */
+static int echo_read(const char *text, const char *path, struct ap_disp_def *d, uint64_t *hash)
+{
+	const char *p = text, *q;
+	char line[512], name[64];
+	int in_thr = 0, in_out = 0, have = 0;
+	struct ap_diag dd;
+
+	memset(d, 0, sizeof *d);
+	while (*p) {
+		size_t n = (q = strchr(p, '\n')) ? (size_t)(q - p) : strlen(p);
+		const char *s = line;
+
+		snprintf(line, sizeof line, "%.*s", (int)(n < sizeof line ? n : sizeof line - 1), p);
+		p += n + (q != NULL);
+		while (*s == ' ')
+			s++;
+		if (in_thr || in_out) {
+			char *colon;
+
+			if (*s == ']') {
+				in_thr = in_out = 0;
+				continue;
+			}
+			if (sscanf(s, "\"%63[^\"]\"", name) != 1)
+				goto bad;
+			if (in_out) {
+				if (d->nout == AP_DISP_NOUT || ap_disp_output_parse(name) != (int)d->nout)
+					goto bad;
+				d->nout++;
+				continue;
+			}
+			if (d->nthresholds == AP_DISP_MAX_THRESHOLDS || !(colon = strstr(s, ": ")))
+				goto bad;
+			snprintf(name, sizeof name, "%.*s", (int)(colon - s - 1), s + 1);
+			snprintf(line, sizeof line, "%s", colon + 2);
+			if ((q = strrchr(line, '"')) != NULL)
+				line[q - line] = '\0';
+			if (ap_disp_threshold_parse(&d->threshold[d->nthresholds], name, line, &dd) != AP_OK)
+				goto bad;
+			d->nthresholds++;
+			continue;
+		}
+		if (sscanf(s, "\"definition_hash\": \"%16[0-9a-f]\"", name) == 1)
+			*hash = strtoull(name, NULL, 16), have |= 1;
+		else if (strncmp(s, "\"samples\": ", 11) == 0)
+			d->samples = (size_t)strtoull(s + 11, NULL, 10), have |= 2;
+		else if (strncmp(s, "\"seed\": ", 8) == 0)
+			d->seed = strtoull(s + 8, NULL, 10), have |= 4;
+		else if (strncmp(s, "\"thresholds\": [", 15) == 0)
+			in_thr = s[15] != ']';
+		else if (strncmp(s, "\"outputs\": [", 12) == 0)
+			in_out = s[12] != ']';
+	}
+	if (have == 7 && d->nout >= 1 && d->samples >= 1)
+		return 0;
+bad:
+	cli_error("%s: not a definition.json written by apogee dispersion", path);
+	return -1;
+}
+
+/* --- samples.jsonl ------------------------------------------------------------------ */
+
+/* One sample's line, '\n' included. */
+static void sample_line(struct tbuf *b, const struct ap_disp_def *d, const struct ap_disp_sample *s)
+{
+	char num[32];
+	size_t k;
+
+	b->n = 0;
+	snprintf(num, sizeof num, "%llu", (unsigned long long)s->index);
+	tb_str(b, "{\"sample\": ");
+	tb_str(b, num);
+	tb_str(b, ", \"inputs\": {");
+	for (k = 0; k < d->ninputs; k++) {
+		if (k)
+			tb_str(b, ", ");
+		tb_jstr(b, d->input[k].name);
+		tb_str(b, ": ");
+		tb_num(b, s->value[k]);
+	}
+	tb_str(b, "}");
+	if (s->failed) {
+		tb_str(b, ", \"error\": ");
+		tb_jstr(b, s->error);
+		tb_str(b, ", \"reason\": ");
+		tb_jstr(b, s->reason);
+	} else {
+		tb_str(b, ", \"outputs\": {");
+		for (k = 0; k < d->nout; k++) {
+			if (k)
+				tb_str(b, ", ");
+			tb_jstr(b, ap_disp_output_name(k));
+			tb_str(b, ": ");
+			tb_num(b, s->out[k]);
+		}
+		tb_str(b, "}");
+	}
+	tb_str(b, "}\n");
+}
+
+/* Read back a line of ours (without its '\n'): its index, outputs or failure reason.
+ * Returns 0, or -1 for a line that is not one. */
+static int sample_parse(const char *line, size_t nout, uint64_t *index, double *out, int *failed, char *reason,
+                        size_t rsize)
+{
+	const char *p;
+	char *end, key[64];
+	size_t k, n = strlen(line);
+
+	if (strncmp(line, "{\"sample\": ", 11) != 0 || n < 2 || line[n - 1] != '}')
+		return -1;
+	errno = 0;
+	*index = strtoull(line + 11, &end, 10);
+	if (errno || end == line + 11)
+		return -1;
+	if ((p = strstr(end, ", \"outputs\": {")) != NULL) {
+		*failed = 0;
+		p += 14;
+		for (k = 0; k < nout; k++) {
+			int len = snprintf(key, sizeof key, "\"%s\": ", ap_disp_output_name(k));
+
+			if (strncmp(p, key, (size_t)len) != 0)
+				return -1;
+			p += len;
+			if (strncmp(p, "null", 4) == 0) {
+				out[k] = NAN;
+				p += 4;
+			} else {
+				out[k] = strtod(p, &end);
+				if (end == p)
+					return -1;
+				p = end;
+			}
+			if (*p == ',' && p[1] == ' ')
+				p += 2;
+		}
+		return strcmp(p, "}}") == 0 ? 0 : -1;
+	}
+	if ((p = strstr(end, ", \"reason\": \"")) == NULL)
+		return -1;
+	*failed = 1;
+	p += 13;
+	for (k = 0; *p && *p != '"' && k + 1 < rsize; p++) {
+		if (*p == '\\' && p[1])
+			p++; /* our reasons hold no escapes but a quote or backslash */
+		reason[k++] = *p;
+	}
+	reason[k] = '\0';
+	for (k = 0; k < nout; k++)
+		out[k] = NAN;
+	return strcmp(p, "\"}") == 0 ? 0 : -1;
+}
+
+/* Read one line of 'f' into 'buf' (without the '\n'). Returns 1 for a complete line, 0
+ * at the end of the file, -1 for a last line without its '\n' (a run killed mid-write),
+ * -2 for a line too long or a read error. '*len' receives the bytes consumed. */
+static int read_line(FILE *f, char *buf, size_t size, size_t *len)
+{
+	size_t n;
+
+	if (!fgets(buf, (int)size, f))
+		return ferror(f) ? -2 : 0;
+	n = strlen(buf);
+	*len = n;
+	if (n && buf[n - 1] == '\n') {
+		buf[n - 1] = '\0';
+		return 1;
+	}
+	return feof(f) ? -1 : -2;
+}
+
+/* --- summary.json and the table ------------------------------------------------------ */
+
+struct summary_in {
+	const char *echo;                 /* definition.json's text */
+	unsigned shard_k, shard_n;
+	const struct ap_disp_def *def;    /* samples, seed, nout, thresholds */
+	const struct ap_disp_acc *acc;
+	const struct ap_disp_stat *st;
+	const struct ap_disp_thr_stat *ts;
+};
+
+/* 'text' (a JSON object at depth 0) as member 'key' of the object 'j' is writing at depth 1. */
+static void raw_member(struct ap_json *j, const char *key, const char *text)
+{
+	const char *p;
+
+	fputs(j->count[j->depth] ? ",\n  " : "\n  ", j->f);
+	j->count[j->depth]++;
+	fprintf(j->f, "\"%s\": ", key);
+	for (p = text; *p; p++) {
+		if (*p == '\n' && !p[1])
+			break;
+		fputc(*p, j->f);
+		if (*p == '\n')
+			fputs("  ", j->f);
+	}
+}
+
+static void stat_json(struct ap_json *j, const char *key, const struct ap_disp_stat *st)
+{
+	static const char *const pname[AP_STATS_NP] = { "p1", "p5", "p50", "p95", "p99" };
+	const struct ap_summary *s = &st->s;
+	size_t i;
+
+	ap_json_object(j, key);
+	ap_json_uint(j, "n", s->n);
+	ap_json_number(j, "mean", s->mean);
+	ap_json_number(j, "sd", s->sd);
+	ap_json_number(j, "min", s->min);
+	ap_json_number(j, "max", s->max);
+	ap_json_object(j, "percentiles");
+	for (i = 0; i < AP_STATS_NP; i++) {
+		ap_json_object(j, pname[i]);
+		ap_json_number(j, "value", s->q[i]);
+		ap_json_number(j, "ci95_lo", s->q_lo[i]);
+		ap_json_number(j, "ci95_hi", s->q_hi[i]);
+		ap_json_end(j, '}');
+	}
+	ap_json_end(j, '}');
+	ap_json_object(j, "wilks95");
+	ap_json_number(j, "p1_lower", st->wilks_p1_lo);
+	ap_json_number(j, "p99_upper", st->wilks_p99_hi);
+	ap_json_uint(j, "p1_rank", st->rank_p1);
+	ap_json_number(j, "p5_lower", st->wilks_p5_lo);
+	ap_json_number(j, "p95_upper", st->wilks_p95_hi);
+	ap_json_uint(j, "p5_rank", st->rank_p5);
+	ap_json_end(j, '}');
+	ap_json_end(j, '}');
+}
+
+static void summary_write(FILE *f, const void *arg)
+{
+	const struct summary_in *in = arg;
+	const struct ap_disp_acc *a = in->acc;
+	struct ap_json j;
+	char buf[200];
+	size_t k;
+
+	ap_json_init(&j, f);
+	ap_json_object(&j, NULL);
+	raw_member(&j, "definition", in->echo);
+	if (in->shard_n > 1) {
+		snprintf(buf, sizeof buf, "%u/%u", in->shard_k, in->shard_n);
+		ap_json_string(&j, "shard", buf);
+	}
+	ap_json_uint(&j, "samples", a->n);
+	ap_json_uint(&j, "bootstrap_resamples", ap_disp_boot_count(a->n));
+	ap_json_object(&j, "failed");
+	ap_json_uint(&j, "count", a->failed);
+	ap_json_object(&j, "reasons");
+	for (k = 0; k < a->nreasons; k++)
+		ap_json_uint(&j, a->reason[k], a->reason_count[k]);
+	ap_json_end(&j, '}');
+	ap_json_end(&j, '}');
+	ap_json_object(&j, "outputs");
+	for (k = 0; k < a->nout; k++)
+		stat_json(&j, ap_disp_output_name(k), &in->st[k]);
+	ap_json_end(&j, '}');
+	ap_json_object(&j, "thresholds");
+	for (k = 0; k < a->nthresholds; k++) {
+		const struct ap_disp_thr_stat *t = &in->ts[k];
+
+		ap_json_object(&j, in->def->threshold[k].name);
+		threshold_text(buf, sizeof buf, &in->def->threshold[k]);
+		ap_json_string(&j, "test", buf);
+		ap_json_uint(&j, "meet", t->meet);
+		ap_json_uint(&j, "n", t->n);
+		ap_json_number(&j, "p", t->p);
+		ap_json_number(&j, "wilson95_lo", t->wilson_lo);
+		ap_json_number(&j, "wilson95_hi", t->wilson_hi);
+		ap_json_number(&j, "clopper_pearson95_lo", t->cp_lo);
+		ap_json_number(&j, "clopper_pearson95_hi", t->cp_hi);
+		ap_json_end(&j, '}');
+	}
+	ap_json_end(&j, '}');
+	ap_json_end(&j, '}');
+	fputc('\n', f);
+}
+
+static void print_table(const struct summary_in *in)
+{
+	const struct ap_disp_acc *a = in->acc;
+	size_t k;
+
+	printf("Dispersion: %zu samples (%zu failed), seed %llu\n", a->n, a->failed,
+	       (unsigned long long)in->def->seed);
+	printf(" %-22s %13s %12s %13s %-27s %13s %13s %s\n", "output", "mean", "sd", "P5", " [95 % interval]", "P50",
+	       "P95", " [95 % interval]");
+	for (k = 0; k < a->nout; k++) {
+		const struct ap_summary *s = &in->st[k].s;
+		char p5[64], p95[64];
+
+		snprintf(p5, sizeof p5, " [%.6g, %.6g]", s->q_lo[1], s->q_hi[1]);
+		snprintf(p95, sizeof p95, " [%.6g, %.6g]", s->q_lo[3], s->q_hi[3]);
+		printf(" %-22s %13.6g %12.4g %13.6g %-27s %13.6g %13.6g %s\n", ap_disp_output_name(k), s->mean, s->sd,
+		       s->q[1], p5, s->q[2], s->q[3], p95);
+	}
+	for (k = 0; k < a->nreasons; k++)
+		printf(" failed: %zu %s\n", a->reason_count[k], a->reason[k]);
+	for (k = 0; k < a->nthresholds; k++) {
+		const struct ap_disp_thr_stat *t = &in->ts[k];
+		char test[160];
+
+		threshold_text(test, sizeof test, &in->def->threshold[k]);
+		printf(" threshold %s (%s): %zu of %zu, p = %.4f (Wilson 95 %%: %.4f to %.4f; Clopper-Pearson: %.4f to %.4f)\n",
+		       in->def->threshold[k].name, test, t->meet, t->n, t->p, t->wilson_lo, t->wilson_hi, t->cp_lo, t->cp_hi);
+	}
+}
+
+/* Summarise 'acc' and write DIR/summary.json (and the table unless 'table' is 0). */
+static int finish_summary(const char *dir, struct summary_in *in, struct ap_disp_acc *acc, int table)
+{
+	struct ap_disp_stat st[AP_DISP_NOUT];
+	struct ap_disp_thr_stat ts[AP_DISP_MAX_THRESHOLDS];
+	struct ap_diag d;
+	char path[4200];
+	int rc;
+
+	if (ap_disp_acc_summary(acc, in->def->seed, st, ts, &d) != AP_OK) {
+		cli_error("%s", d.msg);
+		return EXIT_FAIL;
+	}
+	in->acc = acc, in->st = st, in->ts = ts;
+	snprintf(path, sizeof path, "%s/summary.json", dir);
+	if ((rc = cli_write_file(path, summary_write, in)) != EXIT_OK)
+		return rc;
+	if (table)
+		print_table(in);
+	return EXIT_OK;
+}
+
+/* --- the run -------------------------------------------------------------------------- */
+
+struct sink {
+	FILE *f;
+	const struct ap_disp_def *def;
+	struct ap_disp_acc *acc;
+	struct tbuf line;
+};
+
+static int sink_sample(void *user, const struct ap_disp_sample *s)
+{
+	struct sink *k = user;
+
+	sample_line(&k->line, k->def, s);
+	if (k->line.oom || fwrite(k->line.s, 1, k->line.n, k->f) != k->line.n)
+		return -1;
+	ap_disp_acc_add(k->acc, s->out, s->failed, s->reason);
+	return 0;
+}
+
+/* The samples of shard K/N of 'n': i = K - 1, K - 1 + N, ... below n. */
+static size_t shard_count(size_t n, unsigned k, unsigned nshards)
+{
+	return (size_t)k - 1 < n ? (n - ((size_t)k - 1) + nshards - 1) / nshards : 0;
+}
+
+/* --resume: keep the complete lines of 'part' that hold the shard's samples in order
+ * (adding them to 'acc'), cut a partial last line off; '*done' receives their count. */
+static int resume_scan(const char *part, const struct run *r, struct ap_disp_acc *acc, size_t *done)
+{
+	FILE *f = fopen(part, "rb");
+	char *buf = malloc(LINE_MAX_BYTES), reason[64];
+	double out[AP_DISP_NOUT];
+	off_t good = 0;
+	size_t len, lineno = 0, total = shard_count(r->def.samples, r->shard_k, r->shard_n);
+	uint64_t idx;
+	int rc, failed, st = EXIT_OK;
+
+	*done = 0;
+	if (!f || !buf) {
+		free(buf);
+		if (f)
+			fclose(f);
+		cli_error("%s: %s", part, f ? "out of memory" : strerror(errno));
+		return EXIT_FAIL;
+	}
+	while ((rc = read_line(f, buf, LINE_MAX_BYTES, &len)) == 1) {
+		uint64_t want = (uint64_t)r->shard_k - 1 + (uint64_t)*done * r->shard_n;
+
+		lineno++;
+		if (*done == total || sample_parse(buf, r->def.nout, &idx, out, &failed, reason, sizeof reason) != 0 ||
+		    idx != want) {
+			cli_error("%s:%zu: not sample %llu of this definition%s (remove the folder's samples to start "
+			          "again)", part, lineno, (unsigned long long)want,
+			          r->shard_n > 1 ? " and shard" : "");
+			st = EXIT_USAGE;
+			break;
+		}
+		ap_disp_acc_add(acc, out, failed, reason);
+		good += (off_t)len;
+		(*done)++;
+	}
+	if (st == EXIT_OK && rc == -2) {
+		cli_error("%s:%zu: a line too long, or a read error", part, lineno + 1);
+		st = EXIT_FAIL;
+	}
+	fclose(f);
+	free(buf);
+	if (st == EXIT_OK && truncate(part, good) != 0) {
+		cli_error("%s: cannot cut the partial last line: %s", part, strerror(errno));
+		st = EXIT_FAIL;
+	}
+	return st;
+}
+
+static int parse_shard(const char *arg, unsigned *k, unsigned *n)
+{
+	char *end;
+	unsigned long a, b;
+
+	errno = 0;
+	a = strtoul(arg, &end, 10);
+	if (end != arg && *end == '/') {
+		const char *q = end + 1;
+
+		b = strtoul(q, &end, 10);
+		if (!errno && end != q && !*end && a >= 1 && b >= 1 && a <= b && b <= 1000000) {
+			*k = (unsigned)a, *n = (unsigned)b;
+			return 0;
+		}
+	}
+	cli_usage_error("--shard: '%s' is not K/N with 1 <= K <= N <= 1000000", arg);
+	return -1;
+}
+
+/* The vehicle to load: the command line's as given; the definition's relative to its folder. */
+static void vehicle_path(char *out, size_t size, const struct cli_common *c, const struct ap_disp_def *def)
+{
+	const char *slash = strrchr(def->path, '/');
+	size_t len = strlen(def->vehicle);
+
+	if (c->vehicle || !def->vehicle[0]) {
+		snprintf(out, size, "%s", c->vehicle ? c->vehicle : "pegasus-xl");
+		return;
+	}
+	snprintf(out, size, "%s", def->vehicle);
+	if (!slash || def->vehicle[0] == '/')
+		return;
+	if (strchr(def->vehicle, '/') || (len > 4 && strcmp(def->vehicle + len - 4, ".ini") == 0)) {
+		snprintf(out, size, "%.*s/%s", (int)(slash - def->path), def->path, def->vehicle);
+		if (!strchr(def->vehicle, '/') && access(out, F_OK) != 0)
+			snprintf(out, size, "%s", def->vehicle);
+	}
+}
+
+static void print_plan(const struct run *r)
+{
+	const struct ap_disp_def *d = &r->def;
+	size_t i;
+
+	printf("Samples the bounds need (95 %% confidence):\n");
+	printf(" one-sided Wilks bound on P5 or P95 (the sample's extreme):  %zu\n", ap_wilks_n(0.05, 0.95, 1));
+	printf(" one-sided Wilks bound on P1 or P99 (the sample's extreme):  %zu\n", ap_wilks_n(0.01, 0.95, 1));
+	for (i = 0; i < d->nthresholds; i++) {
+		char test[160];
+
+		threshold_text(test, sizeof test, &d->threshold[i]);
+		printf(" threshold %s (%s), its probability to +-1 %%: %zu, to +-0.5 %%: %zu (worst case p = 0.5)\n",
+		       d->threshold[i].name, test, ap_plan_proportion(0.5, 0.01, 0.95), ap_plan_proportion(0.5, 0.005, 0.95));
+	}
+	printf("The definition asks for %zu samples.\n", d->samples);
+}
+
+struct disp_args {
+	const char *file, *out;
+	unsigned threads;
+	int resume, plan, quiet;
+	int dt_given, rtol_given, atol_given;
+};
+
+/* The definition, the model (the command line over the [report] keys), bound. */
+static int setup(struct run *r, struct cli_model *m, struct cli_common *c, const struct disp_args *a)
+{
+	struct ap_diag d;
+	char vehicle[8400];
+	int st;
+
+	if (ap_disp_def_load(&r->def, a->file, &d) != AP_OK) {
+		cli_error("%s", d.msg);
+		return EXIT_USAGE;
+	}
+	vehicle_path(vehicle, sizeof vehicle, c, &r->def);
+	c->vehicle = vehicle;
+	if (isnan(c->payload))
+		c->payload = r->def.payload;
+	st = cli_model_load(m, c);
+	c->vehicle = NULL;
+	if (st != EXIT_OK)
+		return st;
+	r->opts = c->opts;
+	if (!c->method_given)
+		r->opts.method = r->def.opts.method;
+	if (!a->dt_given)
+		r->opts.dt = r->def.opts.dt;
+	if (!a->rtol_given)
+		r->opts.rtol = r->def.opts.rtol;
+	if (!a->atol_given)
+		r->opts.atol = r->def.opts.atol;
+	r->opts.cancel = &cli_cancel;
+	if (ap_flight_opts_check(&r->opts, &d) != AP_OK) {
+		cli_error("%s: %s", a->file, d.msg);
+		cli_model_free(m);
+		return EXIT_USAGE;
+	}
+	if (ap_disp_bind(&r->def, &m->vehicle, &r->opts, &d) != AP_OK) {
+		cli_error("%s", d.msg);
+		cli_model_free(m);
+		return EXIT_USAGE;
+	}
+	r->hash = ap_disp_def_hash(&r->def, &m->vehicle, &r->opts);
+	return EXIT_OK;
+}
+
+/* definition.json's text for 'r' into r->echo; with --resume, it must match the folder's. */
+static int write_echo(struct run *r, const struct ap_vehicle *v, const struct disp_args *a)
+{
+	char path[4200], *old;
+	size_t size = 0;
+	FILE *mem = open_memstream(&r->echo, &size);
+
+	if (!mem) {
+		cli_error("out of memory");
+		return EXIT_FAIL;
+	}
+	echo_write(mem, r, v);
+	if (fclose(mem) != 0) {
+		cli_error("out of memory");
+		return EXIT_FAIL;
+	}
+	snprintf(path, sizeof path, "%s/definition.json", a->out);
+	if (a->resume && (old = slurp(path, 1 << 20)) != NULL) {
+		int same = strcmp(old, r->echo) == 0;
+
+		free(old);
+		if (!same) {
+			cli_error("%s: the folder holds a run of another definition (or model options); --resume needs the "
+			          "same ones", path);
+			return EXIT_USAGE;
+		}
+	}
+	return cli_write_file(path, write_text, r->echo);
+}
+
+static int fly_samples(struct run *r, const struct cli_model *m, const struct disp_args *a, struct ap_disp_acc *acc)
+{
+	char part[4200], final[4200];
+	size_t total = shard_count(r->def.samples, r->shard_k, r->shard_n), done = 0;
+	struct sink k = { NULL, &r->def, acc, { NULL, 0, 0, 0 } };
+	struct ap_diag d;
+	enum ap_status fs;
+	double t0;
+	int st;
+
+	snprintf(part, sizeof part, "%s/samples.jsonl.part", a->out);
+	snprintf(final, sizeof final, "%s/samples.jsonl", a->out);
+	if (a->resume) {
+		if (access(part, F_OK) != 0 && access(final, F_OK) == 0 && rename(final, part) != 0) {
+			cli_error("%s: %s", final, strerror(errno));
+			return EXIT_FAIL;
+		}
+		if (access(part, F_OK) == 0 && (st = resume_scan(part, r, acc, &done)) != EXIT_OK)
+			return st;
+	}
+	if (!(k.f = fopen(part, done ? "ab" : "wb"))) {
+		cli_error("%s: %s", part, strerror(errno));
+		return EXIT_FAIL;
+	}
+	t0 = cli_now();
+	cli_signals_poll(1);
+	fs = ap_disp_run(&r->def, &m->vehicle, &m->atm, &m->aero, &r->opts,
+	                 (uint64_t)r->shard_k - 1 + (uint64_t)done * r->shard_n, r->shard_n, total - done, a->threads,
+	                 sink_sample, &k, NULL, NULL, &d);
+	st = fclose(k.f) != 0 || fs == AP_EIO;
+	free(k.line.s);
+	cli_signals_poll(0); /* a signal: the complete lines stay for --resume; end by it */
+	if (fs != AP_OK || st) {
+		cli_error("%s: %s", part, fs == AP_OK || fs == AP_EIO ? strerror(errno ? errno : EIO) : d.msg);
+		return EXIT_FAIL;
+	}
+	if (rename(part, final) != 0) {
+		cli_error("%s: %s", final, strerror(errno));
+		return EXIT_FAIL;
+	}
+	if (!a->quiet) {
+		double secs = cli_now() - t0;
+
+		fprintf(stderr, "apogee: %zu samples in %.2f s on %u thread%s: %.1f samples/s\n", total - done, secs,
+		        a->threads, a->threads == 1 ? "" : "s", secs > 0 ? (double)(total - done) / secs : 0.0);
+	}
+	return EXIT_OK;
+}
+
+static int run_dispersion(const struct disp_args *a, struct cli_common *c, unsigned shard_k, unsigned shard_n)
+{
+	static struct run r; /* large: the definition holds 64 inputs */
+	struct cli_model m;
+	struct ap_disp_acc acc;
+	struct summary_in in;
+	struct ap_diag d;
+	int st;
+
+	memset(&r, 0, sizeof r);
+	r.shard_k = shard_k, r.shard_n = shard_n;
+	if ((st = setup(&r, &m, c, a)) != EXIT_OK)
+		return st;
+	if (a->plan) {
+		print_plan(&r);
+		cli_model_free(&m);
+		return cli_finish_stdout(EXIT_OK);
+	}
+	if (make_dir(a->out) != 0) {
+		cli_model_free(&m);
+		return EXIT_FAIL;
+	}
+	if ((st = write_echo(&r, &m.vehicle, a)) != EXIT_OK)
+		goto out;
+	if (ap_disp_acc_init(&acc, &r.def, shard_count(r.def.samples, shard_k, shard_n), &d) != AP_OK) {
+		cli_error("%s", d.msg);
+		st = EXIT_FAIL;
+		goto out;
+	}
+	if ((st = fly_samples(&r, &m, a, &acc)) == EXIT_OK) {
+		in = (struct summary_in){ r.echo, shard_k, shard_n, &r.def, NULL, NULL, NULL };
+		st = finish_summary(a->out, &in, &acc, 1);
+	}
+	ap_disp_acc_free(&acc);
+	if (st == EXIT_OK)
+		st = cli_finish_stdout(EXIT_OK);
+out:
+	free(r.echo);
+	cli_model_free(&m);
+	return st;
+}
+
+int cmd_dispersion(int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		CLI_COMMON_LONGOPTS,
+		{ "output", required_argument, NULL, 'o' },
+		{ "threads", required_argument, NULL, OPT_THREADS },
+		{ "shard", required_argument, NULL, OPT_SHARD },
+		{ "resume", no_argument, NULL, OPT_RESUME },
+		{ "plan", no_argument, NULL, OPT_PLAN },
+		{ "quiet", no_argument, NULL, OPT_QUIET },
+		{ NULL, 0, NULL, 0 }
+	};
+	struct disp_args a = { NULL, NULL, 0, 0, 0, 0, 0, 0, 0 };
+	struct cli_common c;
+	unsigned shard_k = 1, shard_n = 1;
+	int opt;
+
+	a.threads = cli_default_threads();
+	cli_common_init(&c);
+	while ((opt = cli_getopt(argc, argv, "o:", longopts)) != -1) {
+		if (opt == OPT_HELP)
+			return usage();
+		if (opt == '?')
+			return EXIT_USAGE;
+		if (opt == 'o') {
+			a.out = optarg;
+		} else if (opt == OPT_THREADS) {
+			if (cli_threads(optarg, &a.threads) != 0)
+				return EXIT_USAGE;
+		} else if (opt == OPT_SHARD) {
+			if (parse_shard(optarg, &shard_k, &shard_n) != 0)
+				return EXIT_USAGE;
+		} else if (opt == OPT_RESUME) {
+			a.resume = 1;
+		} else if (opt == OPT_PLAN) {
+			a.plan = 1;
+		} else if (opt == OPT_QUIET) {
+			a.quiet = 1;
+		} else {
+			a.dt_given |= opt == OPT_DT;
+			a.rtol_given |= opt == OPT_RTOL;
+			a.atol_given |= opt == OPT_ATOL;
+			if (cli_common_option(&c, opt, optarg) != 1)
+				return EXIT_USAGE;
+		}
+	}
+	if (optind >= argc)
+		return cli_usage_error("dispersion: no definition file (apogee dispersion DEF.ini -o DIR)");
+	if (optind + 1 < argc)
+		return cli_usage_error("dispersion: unexpected argument '%s'", argv[optind + 1]);
+	a.file = argv[optind];
+	if (!a.out && !a.plan)
+		return cli_usage_error("dispersion: no output folder (-o DIR)");
+	return run_dispersion(&a, &c, shard_k, shard_n);
+}
+
+/* --- merge ------------------------------------------------------------------------- */
+
+struct shard {
+	const char *dir;
+	char *echo;
+	unsigned k, n;
+	FILE *f;
+	size_t lineno;
+};
+
+/* A shard's folder: its definition.json and summary.json (its shard K/N, that it is
+ * complete), and its samples.jsonl opened. */
+static int shard_open(struct shard *s, struct ap_disp_def *def, uint64_t *hash)
+{
+	char path[4200], *sum, *p;
+
+	snprintf(path, sizeof path, "%s/definition.json", s->dir);
+	if (!(s->echo = slurp(path, 1 << 20))) {
+		cli_error("%s: %s (not a folder written by apogee dispersion?)", path, strerror(errno ? errno : EIO));
+		return EXIT_USAGE;
+	}
+	if (echo_read(s->echo, path, def, hash) != 0)
+		return EXIT_USAGE;
+	snprintf(path, sizeof path, "%s/summary.json", s->dir);
+	if (!(sum = slurp(path, 64 << 20))) {
+		cli_error("%s: %s (an unfinished shard? finish it with --resume)", path, strerror(errno ? errno : EIO));
+		return EXIT_USAGE;
+	}
+	s->k = s->n = 1;
+	if ((p = strstr(sum, "\n  \"shard\": \"")) != NULL && sscanf(p + 13, "%u/%u", &s->k, &s->n) != 2) {
+		free(sum);
+		cli_error("%s: a bad \"shard\"", path);
+		return EXIT_USAGE;
+	}
+	free(sum);
+	snprintf(path, sizeof path, "%s/samples.jsonl", s->dir);
+	if (!(s->f = fopen(path, "rb"))) {
+		cli_error("%s: %s", path, strerror(errno));
+		return EXIT_USAGE;
+	}
+	return EXIT_OK;
+}
+
+/* Check the shards belong together: one definition, 1/N .. N/N each once. Sorts them by K. */
+static int shards_check(struct shard *s, size_t n, const uint64_t *hash)
+{
+	size_t i, j;
+
+	for (i = 1; i < n; i++)
+		if (hash[i] != hash[0] || strcmp(s[i].echo, s[0].echo) != 0) {
+			cli_error("%s and %s are runs of different definitions (definition_hash %016llx and %016llx)", s[0].dir,
+			          s[i].dir, (unsigned long long)hash[0], (unsigned long long)hash[i]);
+			return EXIT_USAGE;
+		}
+	for (i = 0; i < n; i++) {
+		if (s[i].n != s[0].n) {
+			cli_error("%s is shard %u/%u but %s is shard %u/%u: shards of one split have the same N", s[i].dir,
+			          s[i].k, s[i].n, s[0].dir, s[0].k, s[0].n);
+			return EXIT_USAGE;
+		}
+		for (j = 0; j < i; j++)
+			if (s[j].k == s[i].k) {
+				cli_error("shard %u/%u given twice: %s and %s", s[i].k, s[i].n, s[j].dir, s[i].dir);
+				return EXIT_USAGE;
+			}
+	}
+	if (n != s[0].n) {
+		unsigned k;
+
+		for (k = 1; k <= s[0].n; k++) {
+			for (i = 0; i < n && s[i].k != k; i++)
+				;
+			if (i == n)
+				break;
+		}
+		cli_error("shard %u/%u is missing (%zu of %u shards given)", k, s[0].n, n, s[0].n);
+		return EXIT_USAGE;
+	}
+	for (i = 1; i < n; i++) /* insertion sort by K */
+		for (j = i; j > 0 && s[j - 1].k > s[j].k; j--) {
+			struct shard t = s[j];
+
+			s[j] = s[j - 1], s[j - 1] = t;
+		}
+	return EXIT_OK;
+}
+
+/* Interleave the shards' lines into 'out' in index order, adding each to 'acc'. */
+static int merge_lines(struct shard *s, size_t n, const struct ap_disp_def *def, FILE *out, struct ap_disp_acc *acc)
+{
+	char *buf = malloc(LINE_MAX_BYTES), reason[64];
+	double val[AP_DISP_NOUT];
+	uint64_t i, idx;
+	size_t len;
+	int failed, st = EXIT_OK;
+
+	if (!buf) {
+		cli_error("out of memory");
+		return EXIT_FAIL;
+	}
+	for (i = 0; i < def->samples && st == EXIT_OK; i++) {
+		struct shard *h = &s[i % n];
+		int rc = read_line(h->f, buf, LINE_MAX_BYTES, &len);
+
+		h->lineno++;
+		if (rc != 1 || sample_parse(buf, def->nout, &idx, val, &failed, reason, sizeof reason) != 0 || idx != i) {
+			cli_error("%s/samples.jsonl:%zu: %s sample %llu", h->dir, h->lineno, rc == 1 ? "not" : "missing",
+			          (unsigned long long)i);
+			st = EXIT_USAGE;
+			break;
+		}
+		ap_disp_acc_add(acc, val, failed, reason);
+		fputs(buf, out);
+		fputc('\n', out);
+	}
+	for (i = 0; st == EXIT_OK && i < n; i++)
+		if (read_line(s[i].f, buf, LINE_MAX_BYTES, &len) != 0) {
+			cli_error("%s/samples.jsonl:%zu: more samples than its definition's", s[i].dir, s[i].lineno + 1);
+			st = EXIT_USAGE;
+		}
+	free(buf);
+	return st;
+}
+
+static int run_merge(const char **dirs, size_t n, const char *out, int quiet)
+{
+	struct shard *s = calloc(n, sizeof *s);
+	uint64_t *hash = calloc(n, sizeof *hash);
+	static struct ap_disp_def def;
+	struct ap_atomic_file af;
+	struct ap_disp_acc acc;
+	struct summary_in in;
+	struct ap_diag d;
+	char path[4200];
+	size_t i;
+	int st = EXIT_OK, have_acc = 0;
+
+	if (!s || !hash) {
+		cli_error("out of memory");
+		st = EXIT_FAIL;
+		goto out;
+	}
+	for (i = 0; i < n && st == EXIT_OK; i++) {
+		s[i].dir = dirs[i];
+		st = shard_open(&s[i], &def, &hash[i]);
+	}
+	if (st != EXIT_OK || (st = shards_check(s, n, hash)) != EXIT_OK || make_dir(out) != 0) {
+		st = st ? st : EXIT_FAIL;
+		goto out;
+	}
+	if (ap_disp_acc_init(&acc, &def, def.samples, &d) != AP_OK) {
+		cli_error("%s", d.msg);
+		st = EXIT_FAIL;
+		goto out;
+	}
+	have_acc = 1;
+	snprintf(path, sizeof path, "%s/samples.jsonl", out);
+	if (ap_atomic_open(&af, path, &d) != AP_OK) {
+		cli_error("%s", d.msg);
+		st = EXIT_FAIL;
+		goto out;
+	}
+	if ((st = merge_lines(s, n, &def, af.f, &acc)) != EXIT_OK) {
+		ap_atomic_abort(&af);
+		goto out;
+	}
+	if (ap_atomic_commit(&af, &d) != AP_OK) {
+		cli_error("%s", d.msg);
+		st = EXIT_FAIL;
+		goto out;
+	}
+	snprintf(path, sizeof path, "%s/definition.json", out);
+	if ((st = cli_write_file(path, write_text, s[0].echo)) != EXIT_OK)
+		goto out;
+	in = (struct summary_in){ s[0].echo, 1, 1, &def, NULL, NULL, NULL };
+	if ((st = finish_summary(out, &in, &acc, !quiet)) == EXIT_OK)
+		st = cli_finish_stdout(EXIT_OK);
+out:
+	if (have_acc)
+		ap_disp_acc_free(&acc);
+	for (i = 0; s && i < n; i++) {
+		free(s[i].echo);
+		if (s[i].f)
+			fclose(s[i].f);
+	}
+	free(s);
+	free(hash);
+	return st;
+}
+
+int cmd_merge(int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		{ "output", required_argument, NULL, 'o' },
+		{ "quiet", no_argument, NULL, OPT_QUIET },
+		{ "help", no_argument, NULL, OPT_HELP },
+		{ NULL, 0, NULL, 0 }
+	};
+	const char *out = NULL;
+	int opt, quiet = 0;
+
+	while ((opt = cli_getopt(argc, argv, "o:", longopts)) != -1) {
+		if (opt == OPT_HELP)
+			return merge_usage();
+		if (opt == '?')
+			return EXIT_USAGE;
+		if (opt == 'o')
+			out = optarg;
+		else if (opt == OPT_QUIET)
+			quiet = 1;
+	}
+	if (optind >= argc)
+		return cli_usage_error("merge: no shard folders (apogee merge DIR... -o DIR)");
+	if (!out)
+		return cli_usage_error("merge: no output folder (-o DIR)");
+	return run_merge((const char **)argv + optind, (size_t)(argc - optind), out, quiet);
+}
