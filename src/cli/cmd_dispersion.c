@@ -608,24 +608,25 @@ static size_t shard_count(size_t n, unsigned k, unsigned nshards)
 	return (size_t)k - 1 < n ? (n - ((size_t)k - 1) + nshards - 1) / nshards : 0;
 }
 
-/* --resume: keep the complete lines of 'part' that hold the shard's samples in order
- * (adding them to 'acc'), cut a partial last line off; '*done' receives their count. */
-static int resume_scan(const char *part, const struct run *r, struct ap_disp_acc *acc, size_t *done)
+/* --resume: read the complete lines of 'path' that hold the shard's samples in order
+ * (adding them to 'acc'); '*done' receives their count and '*good' the bytes they take
+ * (a partial last line after them is to be cut off). */
+static int resume_scan(const char *path, const struct run *r, struct ap_disp_acc *acc, size_t *done, off_t *good)
 {
-	FILE *f = fopen(part, "rb");
+	FILE *f = fopen(path, "rb");
 	char *buf = malloc(LINE_MAX_BYTES), reason[64];
 	double out[AP_DISP_NOUT];
-	off_t good = 0;
 	size_t len, lineno = 0, total = shard_count(r->def.samples, r->shard_k, r->shard_n);
 	uint64_t idx;
 	int rc, failed, st = EXIT_OK;
 
 	*done = 0;
+	*good = 0;
 	if (!f || !buf) {
 		free(buf);
 		if (f)
 			fclose(f);
-		cli_error("%s: %s", part, f ? "out of memory" : strerror(errno));
+		cli_error("%s: %s", path, f ? "out of memory" : strerror(errno));
 		return EXIT_FAIL;
 	}
 	while ((rc = read_line(f, buf, LINE_MAX_BYTES, &len)) == 1) {
@@ -635,26 +636,47 @@ static int resume_scan(const char *part, const struct run *r, struct ap_disp_acc
 		if (*done == total || sample_parse(buf, r->def.nout, &idx, out, &failed, reason, sizeof reason) != 0 ||
 		    idx != want) {
 			cli_error("%s:%zu: not sample %llu of this definition%s (remove the folder's samples to start "
-			          "again)", part, lineno, (unsigned long long)want,
+			          "again)", path, lineno, (unsigned long long)want,
 			          r->shard_n > 1 ? " and shard" : "");
 			st = EXIT_USAGE;
 			break;
 		}
 		ap_disp_acc_add(acc, out, failed, reason);
-		good += (off_t)len;
+		*good += (off_t)len;
 		(*done)++;
 	}
 	if (st == EXIT_OK && rc == -2) {
-		cli_error("%s:%zu: a line too long, or a read error", part, lineno + 1);
+		cli_error("%s:%zu: a line too long, or a read error", path, lineno + 1);
 		st = EXIT_FAIL;
 	}
 	fclose(f);
 	free(buf);
-	if (st == EXIT_OK && truncate(part, good) != 0) {
-		cli_error("%s: cannot cut the partial last line: %s", part, strerror(errno));
-		st = EXIT_FAIL;
-	}
 	return st;
+}
+
+/* --resume: the samples already written (DIR/samples.jsonl.part, else a samples.jsonl
+ * being resumed), checked, moved to 'part' and cut after the last complete line. */
+static int resume_prepare(const char *part, const char *final, const struct run *r, struct ap_disp_acc *acc,
+                          size_t *done)
+{
+	const char *src = access(part, F_OK) == 0 ? part : access(final, F_OK) == 0 ? final : NULL;
+	off_t good;
+	int st;
+
+	*done = 0;
+	if (!src)
+		return EXIT_OK;
+	if ((st = resume_scan(src, r, acc, done, &good)) != EXIT_OK)
+		return st;
+	if (src == final && rename(final, part) != 0) {
+		cli_error("%s: %s", final, strerror(errno));
+		return EXIT_FAIL;
+	}
+	if (truncate(part, good) != 0) {
+		cli_error("%s: cannot cut the partial last line: %s", part, strerror(errno));
+		return EXIT_FAIL;
+	}
+	return EXIT_OK;
 }
 
 static int parse_shard(const char *arg, unsigned *k, unsigned *n)
@@ -807,14 +829,8 @@ static int fly_samples(struct run *r, const struct cli_model *m, const struct di
 
 	snprintf(part, sizeof part, "%s/samples.jsonl.part", a->out);
 	snprintf(final, sizeof final, "%s/samples.jsonl", a->out);
-	if (a->resume) {
-		if (access(part, F_OK) != 0 && access(final, F_OK) == 0 && rename(final, part) != 0) {
-			cli_error("%s: %s", final, strerror(errno));
-			return EXIT_FAIL;
-		}
-		if (access(part, F_OK) == 0 && (st = resume_scan(part, r, acc, &done)) != EXIT_OK)
-			return st;
-	}
+	if (a->resume && (st = resume_prepare(part, final, r, acc, &done)) != EXIT_OK)
+		return st;
 	if (!(k.f = fopen(part, done ? "ab" : "wb"))) {
 		cli_error("%s: %s", part, strerror(errno));
 		return EXIT_FAIL;

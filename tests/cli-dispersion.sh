@@ -1,0 +1,164 @@
+#!/bin/sh
+# cli-dispersion.sh: `apogee dispersion` and `apogee merge` end to end: the same bytes on
+# 1 and 2 threads, from 4 shards merged, and from a run resumed after a kill (a partial
+# last line); no spread is the nominal flight; failed samples are recorded; the planner's
+# sample sizes (closed forms); merge refuses mixed, missing and duplicate shards; errors
+# name the file and line.
+. "${top_srcdir:-.}/tests/lib.sh"
+
+command -v python3 >/dev/null || { echo "python3 is needed to check the JSON output"; exit 99; }
+
+D="$SCRATCH"
+SMALL="$FIX/dispersion-small.ini"
+
+# same_run A B: the two folders hold the same samples.jsonl, summary.json and definition.json
+same_run() {
+	for f in samples.jsonl summary.json definition.json; do
+		cmp -s "$1/$f" "$2/$f" || fail "$1/$f and $2/$f differ"
+	done
+}
+
+# --- help
+expect 0 "" "$APOGEE" dispersion --help
+out_has "Usage: apogee dispersion DEF.ini -o DIR"
+out_has "--shard K/N"
+expect 0 "" "$APOGEE" merge --help
+out_has "Usage: apogee merge DIR... -o DIR"
+expect 0 "" "$APOGEE" --help
+out_has "  dispersion "
+out_has "  merge "
+
+# --- one run: the files, the table, the rate on stderr
+expect 0 "samples/s" "$APOGEE" dispersion "$SMALL" -o "$D/one" --threads 1
+out_has "Dispersion: 40 samples (0 failed), seed 18446744073709551615"
+out_has " apogee_m "
+out_has "threshold high (apogee_m >= 1140000)"
+python3 - "$D/one" <<'EOF' || fail "samples.jsonl / summary.json content"
+import json, sys
+d = sys.argv[1]
+lines = open(d + "/samples.jsonl").read().splitlines()
+assert len(lines) == 40
+rows = [json.loads(l) for l in lines]
+assert [r["sample"] for r in rows] == list(range(40))
+assert set(rows[0]["outputs"]) == {"apogee_m", "t_apogee_s", "q_max_ascent_pa", "accel_max_ascent_g0", "t_impact_s"}
+assert list(rows[0]["inputs"])[0] == "stage1.thrust_scale" and len(rows[0]["inputs"]) == 7
+s = json.load(open(d + "/summary.json"))
+assert s["definition"]["samples"] == 40 and s["definition"]["seed"] == 18446744073709551615
+assert s["definition"]["method"] == "dopri5" and s["definition"]["rtol"] == 1e-8
+assert s["samples"] == 40 and s["failed"]["count"] == 0
+a = sorted(r["outputs"]["apogee_m"] for r in rows)
+o = s["outputs"]["apogee_m"]
+# type 7 percentiles, computed here from the lines
+def q(p):
+    h = (len(a) - 1) * p; i = int(h)
+    return a[i] + (h - i) * (a[min(i + 1, len(a) - 1)] - a[i])
+for k, p in (("p5", 0.05), ("p50", 0.5), ("p95", 0.95)):
+    assert abs(o["percentiles"][k]["value"] - q(p)) <= 1e-9 * a[-1], (k, o["percentiles"][k], q(p))
+    assert o["percentiles"][k]["ci95_lo"] <= o["percentiles"][k]["value"] <= o["percentiles"][k]["ci95_hi"]
+assert abs(o["mean"] - sum(a) / 40) < 1e-6 and o["min"] == a[0] and o["max"] == a[-1]
+assert o["wilks95"]["p5_lower"] is None  # 40 < 59 samples: no bound
+t = s["thresholds"]["high"]
+assert t["meet"] == sum(1 for x in a if x >= 1.14e6) and t["n"] == 40
+assert t["wilson95_lo"] <= t["p"] <= t["wilson95_hi"] and t["clopper_pearson95_lo"] <= t["p"]
+EOF
+
+# --- 1 and 2 threads: the same bytes
+expect 0 "" "$APOGEE" dispersion "$SMALL" -o "$D/two" --threads 2 --quiet
+[ -s "$SCRATCH/err" ] && fail "--quiet printed on stderr: $(cat "$SCRATCH/err")"
+same_run "$D/one" "$D/two"
+
+# --- 4 shards merged (given in any order): the same bytes as one run
+for k in 1 2 3 4; do
+	expect 0 "" "$APOGEE" dispersion "$SMALL" -o "$D/shard$k" --shard "$k/4" --quiet
+done
+[ "$(wc -l <"$D/shard2/samples.jsonl")" -eq 10 ] || fail "shard 2/4 of 40 samples is not 10 lines"
+head -n 1 "$D/shard2/samples.jsonl" | grep -q '^{"sample": 1, ' || fail "shard 2/4 does not start at sample 1"
+expect 0 "" "$APOGEE" merge "$D/shard3" "$D/shard1" "$D/shard4" "$D/shard2" -o "$D/merged"
+same_run "$D/one" "$D/merged"
+
+# --- a killed run (samples.jsonl cut mid-line, no summary) resumed: the same bytes
+mkdir -p "$D/resumed"
+cp "$D/one/definition.json" "$D/resumed/"
+head -c 9000 "$D/one/samples.jsonl" >"$D/resumed/samples.jsonl"
+tail -c 1 "$D/resumed/samples.jsonl" | od -c | grep -q '\\n' && fail "the cut fell on a line's end"
+expect 0 "" "$APOGEE" dispersion "$SMALL" -o "$D/resumed" --resume --threads 2
+same_run "$D/one" "$D/resumed"
+# ... and a shard resumed, then merged
+head -c 3000 "$D/shard3/samples.jsonl" >"$D/shard3/samples.jsonl.part"
+rm "$D/shard3/samples.jsonl" "$D/shard3/summary.json"
+expect 2 "an unfinished shard" "$APOGEE" merge "$D/shard1" "$D/shard2" "$D/shard3" "$D/shard4" -o "$D/merged2"
+expect 0 "" "$APOGEE" dispersion "$SMALL" -o "$D/shard3" --shard 3/4 --resume --quiet
+expect 0 "" "$APOGEE" merge "$D/shard1" "$D/shard2" "$D/shard3" "$D/shard4" -o "$D/merged2"
+same_run "$D/one" "$D/merged2"
+# resuming with another shard or definition is refused
+expect 2 "not sample 1 of this definition and shard" "$APOGEE" dispersion "$SMALL" -o "$D/shard3" --shard 2/4 --resume
+expect 2 "another definition" "$APOGEE" dispersion "$FIX/dispersion-other-seed.ini" -o "$D/one" --resume
+[ -s "$D/shard3/samples.jsonl" ] && [ ! -e "$D/shard3/samples.jsonl.part" ] || fail "a refused --resume moved the samples"
+same_run "$D/one" "$D/merged2"
+
+# --- merge refuses what does not belong together
+expect 0 "" "$APOGEE" dispersion "$FIX/dispersion-other-seed.ini" -o "$D/other1" --shard 1/4 --quiet
+expect 2 "runs of different definitions" "$APOGEE" merge "$D/other1" "$D/shard2" "$D/shard3" "$D/shard4" -o "$D/bad"
+expect 2 "shard 2/4 is missing (3 of 4 shards given)" "$APOGEE" merge "$D/shard1" "$D/shard3" "$D/shard4" -o "$D/bad"
+expect 2 "shard 3/4 given twice" "$APOGEE" merge "$D/shard1" "$D/shard3" "$D/shard3" "$D/shard4" -o "$D/bad"
+expect 2 "have the same N" "$APOGEE" merge "$D/one" "$D/shard1" -o "$D/bad"
+expect 2 "definition.json" "$APOGEE" merge "$D/nowhere" -o "$D/bad"
+[ -e "$D/bad/samples.jsonl" ] && fail "a refused merge wrote samples.jsonl"
+
+# --- no spread: every sample is the nominal flight, to the bit (apogee fly's own number)
+expect 0 "" "$APOGEE" fly --method dopri5 --json
+cp "$SCRATCH/out" "$D/nominal.json"
+expect 0 "" "$APOGEE" dispersion "$FIX/dispersion-none.ini" -o "$D/none" --quiet
+python3 - "$D/none" "$D/nominal.json" <<'EOF' || fail "no spread is not the nominal flight"
+import json, sys
+nom = json.load(open(sys.argv[2]))
+rows = [json.loads(l) for l in open(sys.argv[1] + "/samples.jsonl")]
+assert len(rows) == 5 and all(r["inputs"] == {} for r in rows)
+assert all(r["outputs"]["apogee_m"] == nom["apogee_m"] for r in rows), (rows[0], nom["apogee_m"])
+assert all(r["outputs"]["t_impact_s"] == nom["t_impact_s"] for r in rows)
+s = json.load(open(sys.argv[1] + "/summary.json"))
+o = s["outputs"]["apogee_m"]
+assert o["sd"] == 0 and o["percentiles"]["p5"]["value"] == nom["apogee_m"] == o["min"] == o["max"]
+EOF
+
+# --- a failed sample is recorded, not fatal
+expect 0 "" "$APOGEE" dispersion "$FIX/dispersion-fail.ini" -o "$D/fail" --quiet
+out_has "Dispersion: 3 samples (3 failed)"
+python3 - "$D/fail" <<'EOF' || fail "failed samples"
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1] + "/samples.jsonl")]
+assert all("error" in r and "outputs" not in r and r["inputs"]["payload_kg"] < 0 for r in rows)
+s = json.load(open(sys.argv[1] + "/summary.json"))
+assert s["failed"] == {"count": 3, "reasons": {"input out of range: payload_kg": 3}}
+assert s["outputs"]["apogee_m"]["n"] == 0 and s["outputs"]["apogee_m"]["mean"] is None
+EOF
+
+# --- the planner: Wilks n = ceil(ln 0.05 / ln 0.95) = 59 and ceil(ln 0.05 / ln 0.99) = 299;
+# a proportion to +-1 % and +-0.5 % at 95 %: 1.96^2 / 4 / w^2 = 9604 and 38415 (p = 0.5)
+expect 0 "" "$APOGEE" dispersion "$SMALL" --plan
+out_has "P5 or P95 (the sample's extreme):  59"
+out_has "P1 or P99 (the sample's extreme):  299"
+out_has "threshold high (apogee_m >= 1140000), its probability to +-1 %: 9604, to +-0.5 %: 38415"
+out_has "The definition asks for 40 samples."
+
+# --- misuse and bad definitions: exit 2, file and line named
+expect 2 "no output folder" "$APOGEE" dispersion "$SMALL"
+expect 2 "no definition file" "$APOGEE" dispersion -o "$D/x"
+expect 2 "--shard: '5/4'" "$APOGEE" dispersion "$SMALL" -o "$D/x" --shard 5/4
+expect 2 "--shard: '0/4'" "$APOGEE" dispersion "$SMALL" -o "$D/x" --shard 0/4
+expect 2 "--threads" "$APOGEE" dispersion "$SMALL" -o "$D/x" --threads 0
+expect 2 "no output folder" "$APOGEE" merge "$D/one"
+expect 2 "dispersion-bad-input.ini:5: input 'stage4.thrust_scale'" \
+	"$APOGEE" dispersion "$FIX/dispersion-bad-input.ini" -o "$D/x"
+expect 2 "dispersion-bad-dist.ini:5: cd_scale: distribution 'normal -0.1'" \
+	"$APOGEE" dispersion "$FIX/dispersion-bad-dist.ini" -o "$D/x"
+expect 2 "dispersion-bad-threshold.ini:5: threshold.high: '=>' is not a comparison" \
+	"$APOGEE" dispersion "$FIX/dispersion-bad-threshold.ini" -o "$D/x"
+expect 2 "dispersion-no-seed.ini: no 'seed = S'" "$APOGEE" dispersion "$FIX/dispersion-no-seed.ini" -o "$D/x"
+expect 2 "bad-key.ini:3: unknown section [vehicle]" "$APOGEE" dispersion "$FIX/bad-key.ini" -o "$D/x"
+[ -e "$D/x" ] && fail "a refused definition made its output folder"
+
+# --- an output folder that cannot be made: exit 1
+expect 1 "cannot make the output folder" "$APOGEE" dispersion "$SMALL" -o "$D/none/summary.json/x" --quiet
+
+finish
