@@ -773,6 +773,7 @@ static int setup(struct run *r, struct cli_model *m, struct cli_common *c, const
 	if (!a->atol_given)
 		r->opts.atol = r->def.opts.atol;
 	r->opts.cancel = &cli_cancel;
+	r->opts.wind = m->wind.n ? &m->wind : NULL;
 	if (ap_flight_opts_check(&r->opts, &d) != AP_OK) {
 		cli_error("%s: %s", a->file, d.msg);
 		cli_model_free(m);
