@@ -355,7 +355,7 @@ static void sample_line(struct tbuf *b, const struct ap_disp_def *d, const struc
 static int sample_parse(const char *line, size_t nout, uint64_t *index, double *out, int *failed, char *reason,
                         size_t rsize)
 {
-	const char *p;
+	const char *p, *q;
 	char *end, key[64];
 	size_t k, n = strlen(line);
 
@@ -388,7 +388,10 @@ static int sample_parse(const char *line, size_t nout, uint64_t *index, double *
 		}
 		return strcmp(p, "}}") == 0 ? 0 : -1;
 	}
-	if ((p = strstr(end, ", \"reason\": \"")) == NULL)
+	/* the last ", "reason": "": an error message before it may hold anything */
+	for (p = NULL, q = end; (q = strstr(q, ", \"reason\": \"")) != NULL; q++)
+		p = q;
+	if (!p)
 		return -1;
 	*failed = 1;
 	p += 13;
