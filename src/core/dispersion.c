@@ -599,12 +599,9 @@ void ap_disp_acc_free(struct ap_disp_acc *a)
 
 size_t ap_disp_boot_count(size_t n)
 {
-	size_t b;
+	double b = n ? 2e7 / (double)n : 1000;
 
-	if (n <= 200000)
-		return 1000;
-	b = (size_t)(2e8 / (double)n);
-	return b < 100 ? 100 : b;
+	return b >= 1000 ? 1000 : b <= 100 ? 100 : (size_t)b;
 }
 
 uint64_t ap_disp_boot_seed(uint64_t seed, size_t k)

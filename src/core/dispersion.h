@@ -169,8 +169,9 @@ struct ap_disp_thr_stat {
 	double p, wilson_lo, wilson_hi, cp_lo, cp_hi; /* 95 % intervals */
 };
 
-/* The bootstrap resamples for 'n' values: 1000, fewer above 10^5 values (2e8 / n, at
- * least 100) so that the summary of 10^6 samples stays a matter of seconds. */
+/* The bootstrap resamples for 'n' values: 1000 up to 20,000 values, then 2e7 / n (at
+ * least 100), so that a resample costs O(n) and the summary of 10^6 samples stays within
+ * a minute (the intervals are then narrow anyway). */
 size_t ap_disp_boot_count(size_t n);
 
 /* The bootstrap's seed for output 'k': derived from the definition's seed. */
