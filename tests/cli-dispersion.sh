@@ -96,6 +96,31 @@ expect 2 "another definition" "$APOGEE" dispersion "$FIX/dispersion-other-seed.i
 [ -s "$D/shard3/samples.jsonl" ] && [ ! -e "$D/shard3/samples.jsonl.part" ] || fail "a refused --resume moved the samples"
 same_run "$D/one" "$D/merged2"
 
+# ... and a run stopped by SIGTERM midway (exit 143, the complete lines kept in
+# samples.jsonl.part), then resumed: the same bytes as a whole run
+LONG="$FIX/dispersion-long.ini"
+expect 0 "" "$APOGEE" dispersion "$LONG" -o "$D/long" --threads 2 --quiet
+"$APOGEE" dispersion "$LONG" -o "$D/long-stopped" --threads 2 --quiet >/dev/null 2>"$D/long.err" &
+pid=$!
+sleep 0.5
+kill -TERM "$pid" 2>/dev/null
+wait "$pid"
+st=$?
+if [ "$st" -eq 143 ]; then
+	# stopped while flying: complete lines in .part (or, stopped while writing the summary,
+	# a complete samples.jsonl and no summary)
+	if [ -e "$D/long-stopped/samples.jsonl.part" ]; then
+		[ -z "$(tail -c 1 "$D/long-stopped/samples.jsonl.part")" ] || fail "a stopped run left a partial line"
+	else
+		[ -e "$D/long-stopped/summary.json" ] && fail "a stopped run wrote its summary"
+	fi
+else
+	[ "$st" -eq 0 ] || fail "the run to be stopped exited $st: $(cat "$D/long.err")"
+	echo "note: the run finished before SIGTERM; its resume is checked all the same"
+fi
+expect 0 "" "$APOGEE" dispersion "$LONG" -o "$D/long-stopped" --threads 1 --resume --quiet
+same_run "$D/long" "$D/long-stopped"
+
 # --- merge refuses what does not belong together
 expect 0 "" "$APOGEE" dispersion "$FIX/dispersion-other-seed.ini" -o "$D/other1" --shard 1/4 --quiet
 expect 2 "runs of different definitions" "$APOGEE" merge "$D/other1" "$D/shard2" "$D/shard3" "$D/shard4" -o "$D/bad"
