@@ -315,5 +315,6 @@ int cmd_trade(int argc, char **argv), cmd_optimize(int argc, char **argv);
 int cmd_interactive(int argc, char **argv);
 int cmd_report(int argc, char **argv);
 int cmd_atmosphere(int argc, char **argv);
+int cmd_dispersion(int argc, char **argv), cmd_merge(int argc, char **argv);
 
 #endif
