@@ -201,6 +201,7 @@ tests_check_inputs_LDADD = $(TEST_LIBS)
 SHELL_TESTS = \
 	tests/cli-commands.sh \
 	tests/cli-dispersion.sh \
+	tests/cli-mpi.sh \
 	tests/cli-atmosphere.sh \
 	tests/cli-errors.sh \
 	tests/cli-options.sh \
@@ -217,7 +218,8 @@ TESTS = $(check_PROGRAMS) $(SHELL_TESTS)
 AM_TESTS_ENVIRONMENT = \
 	top_srcdir='$(abs_top_srcdir)'; top_builddir='$(abs_top_builddir)'; \
 	export top_srcdir top_builddir; \
-	CK_DEFAULT_TIMEOUT=600; export CK_DEFAULT_TIMEOUT;
+	CK_DEFAULT_TIMEOUT=600; export CK_DEFAULT_TIMEOUT; \
+	AP_HAVE_MPI='$(HAVE_MPI_TEXT)'; MPIRUN='$(MPIRUN)'; export AP_HAVE_MPI MPIRUN;
 EXTRA_DIST += $(SHELL_TESTS) tests/lib.sh tests/report-layout.js tests/fixtures
 
 

@@ -94,6 +94,7 @@ AS_IF([test "x$with_mpi" != xno], [
 ])
 AS_IF([test "x$have_mpi" = xyes], [AC_DEFINE([AP_HAVE_MPI], [1], [Define to build dispersions over MPI ranks.])])
 AM_CONDITIONAL([HAVE_MPI], [test "x$have_mpi" = xyes])
+AC_SUBST([HAVE_MPI_TEXT], [$have_mpi])
 AC_PATH_PROG([MPIRUN], [mpirun])
 AC_MSG_NOTICE([MPI dispersions: $have_mpi])
 

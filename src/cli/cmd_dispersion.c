@@ -9,6 +9,12 @@
 #include "atomic.h"
 #include "dispersion.h"
 #include "export.h"
+#include "fig_dispersion.h"
+#include "inputs.h"
+
+#ifdef AP_HAVE_MPI
+#include <mpi.h>
+#endif
 
 #include <errno.h>
 #include <math.h>
@@ -433,6 +439,13 @@ struct summary_in {
 	const struct ap_disp_acc *acc;
 	const struct ap_disp_stat *st;
 	const struct ap_disp_thr_stat *ts;
+	/* the page (a whole run or a merge, not a shard): the nominal flight's outputs (NAN
+	 * in a merge, which flies nothing) and the tornado (NULL in a merge) */
+	const double *nominal;
+	const struct ap_tornado_item *tornado;
+	size_t ntornado;
+	const struct ap_disp_def *page_def; /* the inputs' definition for the page (a merge's own
+	                                     knows no inputs); NULL: 'def' */
 };
 
 /* 'text' (a JSON object at depth 0) as member 'key' of the object 'j' is writing at depth 1. */
@@ -564,22 +577,108 @@ static void print_table(const struct summary_in *in)
 }
 
 /* Summarise 'acc' and write DIR/summary.json (and the table unless 'table' is 0). */
+/* An output's axis label and display scale. */
+static void output_label(size_t k, const char **label, double *scale)
+{
+	static const struct { const char *label; double scale; } l[AP_DISP_NOUT] = {
+		{ "Apogee (km)", 1e-3 }, { "Apogee time (s)", 1 }, { "Max q, ascent (kPa)", 1e-3 },
+		{ "Max acceleration, ascent (g0)", 1 }, { "Impact time (s)", 1 }, { "Impact downrange (km)", 1e-3 },
+		{ "Impact latitude (deg)", 1 }, { "Impact longitude (deg)", 1 }, { "Perigee (km)", 1e-3 },
+	};
+
+	*label = l[k].label, *scale = l[k].scale;
+}
+
+/* DIR/dispersion.html with the figures (fig_dispersion.h): the outputs 'x' (n per output,
+ * in sample order, as the accumulator held them), the inputs drawn again from the
+ * definition (sample i is index i: a whole run or a merge), the summary's table. */
+static int write_page(const char *dir, const struct summary_in *in, const double *x, size_t n)
+{
+	const struct ap_disp_def *def = in->page_def ? in->page_def : in->def;
+	struct ap_disp_series out[AP_DISP_NOUT], inp[AP_DISP_MAX_INPUTS];
+	static const char *const head[6] = { "output", "mean", "sd", "P5 [95 % interval]", "P50", "P95 [95 % interval]" };
+	char (*cells)[64] = NULL, title[160];
+	const char **rows = NULL;
+	double *iv = NULL, values[AP_DISP_MAX_INPUTS];
+	struct ap_disp_data dd;
+	struct ap_diag d = { "" };
+	size_t i, k, nout = in->acc->nout, nin = def->ninputs;
+	int rc = EXIT_OK;
+
+	if (!(iv = malloc((nin ? nin : 1) * n * sizeof *iv)) || !(cells = malloc(nout * 6 * sizeof *cells)) ||
+	    !(rows = malloc(nout * 6 * sizeof *rows))) {
+		cli_error("out of memory for the dispersion's page");
+		rc = EXIT_FAIL;
+		goto out;
+	}
+	for (i = 0; i < n; i++) {
+		ap_disp_sample_values(def, i, values);
+		for (k = 0; k < nin; k++)
+			iv[k * n + i] = values[k];
+	}
+	for (k = 0; k < nout; k++) {
+		const struct ap_disp_stat *st = &in->st[k];
+		double sc;
+
+		output_label(k, &out[k].label, &sc);
+		out[k] = (struct ap_disp_series){ ap_disp_output_name(k), out[k].label, sc, x + k * n,
+		                                  in->nominal ? in->nominal[k] : NAN };
+		snprintf(cells[k * 6], 64, "%s", ap_disp_output_name(k));
+		snprintf(cells[k * 6 + 1], 64, "%.6g", st->s.mean);
+		snprintf(cells[k * 6 + 2], 64, "%.4g", st->s.sd);
+		snprintf(cells[k * 6 + 3], 64, "%.6g [%.6g, %.6g]", st->s.q[1], st->s.q_lo[1], st->s.q_hi[1]);
+		snprintf(cells[k * 6 + 4], 64, "%.6g", st->s.q[2]);
+		snprintf(cells[k * 6 + 5], 64, "%.6g [%.6g, %.6g]", st->s.q[3], st->s.q_lo[3], st->s.q_hi[3]);
+	}
+	for (k = 0; k < nout * 6; k++)
+		rows[k] = cells[k];
+	for (k = 0; k < nin; k++)
+		inp[k] = (struct ap_disp_series){ def->input[k].name, def->input[k].name, 1, iv + k * n, def->input[k].nominal };
+	snprintf(title, sizeof title, "Dispersion (%zu samples, seed %llu)", n, (unsigned long long)def->seed);
+	dd = (struct ap_disp_data){ n, out, nout, inp, nin,
+		                    nout > AP_DISP_LATITUDE ? x + AP_DISP_LATITUDE * n : NULL,
+		                    nout > AP_DISP_LONGITUDE ? x + AP_DISP_LONGITUDE * n : NULL, NAN, NAN, title };
+	if (ap_disp_page_write(dir, &dd, head, rows, nout, 6, in->tornado, in->ntornado, "apogee " PACKAGE_VERSION,
+	                       &d) != AP_OK) {
+		cli_error("%s", d.msg);
+		rc = EXIT_FAIL;
+	}
+out:
+	free(iv), free(cells), free(rows);
+	return rc;
+}
+
 static int finish_summary(const char *dir, struct summary_in *in, struct ap_disp_acc *acc, int table)
 {
 	struct ap_disp_stat st[AP_DISP_NOUT];
 	struct ap_disp_thr_stat ts[AP_DISP_MAX_THRESHOLDS];
 	struct ap_diag d;
 	char path[4200];
+	double *copy = NULL;
+	size_t k;
 	int rc;
 
+	/* the page's figures need the outputs in sample order: the summary sorts them */
+	if (in->shard_n == 1 && acc->n > 0 && (copy = malloc(acc->n * acc->nout * sizeof *copy)))
+		for (k = 0; k < acc->nout; k++)
+			memcpy(copy + k * acc->n, acc->x[k], acc->n * sizeof *copy);
 	if (ap_disp_acc_summary(acc, in->def->seed, st, ts, &d) != AP_OK) {
 		cli_error("%s", d.msg);
+		free(copy);
 		return EXIT_FAIL;
 	}
 	in->acc = acc, in->st = st, in->ts = ts;
 	snprintf(path, sizeof path, "%s/summary.json", dir);
-	if ((rc = cli_write_file(path, summary_write, in)) != EXIT_OK)
+	if ((rc = cli_write_file(path, summary_write, in)) != EXIT_OK) {
+		free(copy);
 		return rc;
+	}
+	if (copy) {
+		rc = write_page(dir, in, copy, acc->n);
+		free(copy);
+		if (rc != EXIT_OK)
+			return rc;
+	}
 	if (table)
 		print_table(in);
 	return EXIT_OK;
@@ -745,6 +844,7 @@ struct disp_args {
 	unsigned threads;
 	int resume, plan, quiet;
 	int dt_given, rtol_given, atol_given;
+	int no_table;                 /* an MPI rank's shard: no table on stdout */
 };
 
 /* The definition, the model (the command line over the [report] keys), bound. */
@@ -864,6 +964,44 @@ static int fly_samples(struct run *r, const struct cli_model *m, const struct di
 	return EXIT_OK;
 }
 
+/* The nominal flight's outputs into 'nominal', and the tornado: the apogee's change (km)
+ * with each input alone at its distribution's mean -1 and +1 standard deviation (two
+ * flights an input; its trade factor scaled by its dispersion). Returns the items. */
+static size_t tornado(const struct run *r, const struct cli_model *m, struct ap_tornado_item *tor, double *nominal)
+{
+	struct ap_disp_sample s;
+	struct ap_disp_def nom = r->def;
+	size_t k, j, n = 0;
+
+	for (k = 0; k < AP_DISP_NOUT; k++)
+		nominal[k] = NAN;
+	nom.ninputs = 0; /* no inputs: sample 0 is the nominal flight */
+	if (ap_disp_fly(&nom, &m->vehicle, &m->atm, &m->aero, &r->opts, 0, &s) != AP_OK || s.failed)
+		return 0;
+	for (k = 0; k < r->def.nout; k++)
+		nominal[k] = s.out[k];
+	for (k = 0; k < r->def.ninputs; k++) {
+		const struct ap_disp_input *in = &r->def.input[k];
+		double mean = ap_dist_mean(&in->dist), sd = ap_dist_sd(&in->dist), ap[2];
+
+		for (j = 0; j < 2; j++) {
+			struct ap_vehicle v = m->vehicle;
+			struct ap_flight_opts o = r->opts;
+			struct ap_flight_result res;
+			struct ap_diag d;
+			double x = in->nominal + mean + (j ? sd : -sd);
+
+			ap[j] = NAN;
+			if (ap_input_apply(&in->in, x, &v, &o, &d) == AP_OK &&
+			    ap_flight_run(&v, &m->atm, &m->aero, &o, &res, NULL, &d) == AP_OK)
+				ap[j] = res.apogee;
+		}
+		if (isfinite(ap[0]) && isfinite(ap[1]))
+			tor[n++] = (struct ap_tornado_item){ in->name, (ap[0] - s.out[0]) / 1e3, (ap[1] - s.out[0]) / 1e3 };
+	}
+	return n;
+}
+
 static int run_dispersion(const struct disp_args *a, struct cli_common *c, unsigned shard_k, unsigned shard_n)
 {
 	static struct run r; /* large: the definition holds 64 inputs */
@@ -894,17 +1032,102 @@ static int run_dispersion(const struct disp_args *a, struct cli_common *c, unsig
 		goto out;
 	}
 	if ((st = fly_samples(&r, &m, a, &acc)) == EXIT_OK) {
-		in = (struct summary_in){ r.echo, shard_k, shard_n, &r.def, NULL, NULL, NULL };
-		st = finish_summary(a->out, &in, &acc, 1);
+		static struct ap_tornado_item tor[AP_DISP_MAX_INPUTS];
+		double nominal[AP_DISP_NOUT];
+		size_t nt = shard_n == 1 ? tornado(&r, &m, tor, nominal) : 0;
+
+		in = (struct summary_in){ r.echo, shard_k, shard_n, &r.def, NULL, NULL, NULL, shard_n == 1 ? nominal : NULL,
+		                          nt ? tor : NULL, nt, NULL };
+		st = finish_summary(a->out, &in, &acc, !a->no_table);
 	}
 	ap_disp_acc_free(&acc);
-	if (st == EXIT_OK)
+	if (st == EXIT_OK && !a->no_table)
 		st = cli_finish_stdout(EXIT_OK);
 out:
 	free(r.echo);
 	cli_model_free(&m);
 	return st;
 }
+
+#ifdef AP_HAVE_MPI
+static int run_merge(const char **dirs, size_t n, const char *out, int quiet, const double *nominal,
+                     const struct ap_tornado_item *tor, size_t ntor, const struct ap_disp_def *page_def);
+
+/* Under mpirun with more than one rank (Open MPI says so in OMPI_COMM_WORLD_SIZE, other
+ * launchers in PMI_SIZE): the size, else 1. */
+static int mpi_size_env(void)
+{
+	const char *e = getenv("OMPI_COMM_WORLD_SIZE");
+
+	if (!e)
+		e = getenv("PMI_SIZE");
+	return e ? atoi(e) : 1;
+}
+
+/* The dispersion over MPI ranks: rank K of N flies shard K+1/N into DIR/.rank-K+1-of-N
+ * (the samples K, K + N, ...), and when every rank has finished, rank 0 merges them into
+ * DIR with the nominal flight and the tornado as a single process would (the same
+ * samples.jsonl, summary.json and page, byte for byte) and removes the rank folders. */
+static int run_mpi(const struct disp_args *a, struct cli_common *c)
+{
+	static struct run r;
+	struct disp_args ra = *a;
+	char dir[4200];
+	int rank, size, st, worst, k;
+
+	MPI_Init(NULL, NULL);
+	MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+	MPI_Comm_size(MPI_COMM_WORLD, &size);
+	st = rank == 0 && make_dir(a->out) != 0 ? EXIT_FAIL : EXIT_OK;
+	MPI_Allreduce(&st, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+	if (worst == EXIT_OK) {
+		snprintf(dir, sizeof dir, "%s/.rank-%d-of-%d", a->out, rank + 1, size);
+		ra.out = dir, ra.quiet = 1, ra.no_table = 1;
+		st = run_dispersion(&ra, c, (unsigned)rank + 1, (unsigned)size);
+		MPI_Allreduce(&st, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+	}
+	if (rank == 0 && worst == EXIT_OK) {
+		static struct ap_tornado_item tor[AP_DISP_MAX_INPUTS];
+		double nominal[AP_DISP_NOUT];
+		const char **dirs = calloc((size_t)size, sizeof *dirs);
+		char (*names)[4200] = calloc((size_t)size, sizeof *names);
+		struct cli_model m;
+		size_t nt = 0;
+
+		memset(&r, 0, sizeof r);
+		r.shard_k = r.shard_n = 1;
+		if (!dirs || !names) {
+			cli_error("out of memory");
+			worst = EXIT_FAIL;
+		} else if ((worst = setup(&r, &m, c, a)) == EXIT_OK) {
+			nt = tornado(&r, &m, tor, nominal);
+			for (k = 0; k < size; k++) {
+				snprintf(names[k], sizeof names[k], "%s/.rank-%d-of-%d", a->out, k + 1, size);
+				dirs[k] = names[k];
+			}
+			worst = run_merge(dirs, (size_t)size, a->out, 0 /* the table, as one process prints it */, nominal,
+			                  nt ? tor : NULL, nt, &r.def);
+			for (k = 0; worst == EXIT_OK && k < size; k++) {
+				static const char *const files[] = { "samples.jsonl", "summary.json", "definition.json" };
+				char f[4300];
+				size_t i;
+
+				for (i = 0; i < sizeof files / sizeof files[0]; i++) {
+					snprintf(f, sizeof f, "%s/%s", names[k], files[i]);
+					unlink(f);
+				}
+				rmdir(names[k]);
+			}
+			free(r.echo);
+			cli_model_free(&m);
+		}
+		free(dirs), free(names);
+	}
+	MPI_Bcast(&worst, 1, MPI_INT, 0, MPI_COMM_WORLD);
+	MPI_Finalize();
+	return worst;
+}
+#endif
 
 int cmd_dispersion(int argc, char **argv)
 {
@@ -918,7 +1141,7 @@ int cmd_dispersion(int argc, char **argv)
 		{ "quiet", no_argument, NULL, OPT_QUIET },
 		{ NULL, 0, NULL, 0 }
 	};
-	struct disp_args a = { NULL, NULL, 0, 0, 0, 0, 0, 0, 0 };
+	struct disp_args a = { NULL, NULL, 0, 0, 0, 0, 0, 0, 0, 0 };
 	struct cli_common c;
 	unsigned shard_k = 1, shard_n = 1;
 	int opt;
@@ -959,6 +1182,13 @@ int cmd_dispersion(int argc, char **argv)
 	a.file = argv[optind];
 	if (!a.out && !a.plan)
 		return cli_usage_error("dispersion: no output folder (-o DIR)");
+#ifdef AP_HAVE_MPI
+	if (mpi_size_env() > 1 && !a.plan) {
+		if (shard_n > 1 || a.resume)
+			return cli_usage_error("dispersion: under mpirun the ranks are the shards: no --shard or --resume");
+		return run_mpi(&a, &c);
+	}
+#endif
 	return run_dispersion(&a, &c, shard_k, shard_n);
 }
 
@@ -1086,7 +1316,8 @@ static int merge_lines(struct shard *s, size_t n, const struct ap_disp_def *def,
 	return st;
 }
 
-static int run_merge(const char **dirs, size_t n, const char *out, int quiet)
+static int run_merge(const char **dirs, size_t n, const char *out, int quiet, const double *nominal,
+                     const struct ap_tornado_item *tor, size_t ntor, const struct ap_disp_def *page_def)
 {
 	struct shard *s = calloc(n, sizeof *s);
 	uint64_t *hash = calloc(n, sizeof *hash);
@@ -1136,7 +1367,7 @@ static int run_merge(const char **dirs, size_t n, const char *out, int quiet)
 	snprintf(path, sizeof path, "%s/definition.json", out);
 	if ((st = cli_write_file(path, write_text, s[0].echo)) != EXIT_OK)
 		goto out;
-	in = (struct summary_in){ s[0].echo, 1, 1, &def, NULL, NULL, NULL };
+	in = (struct summary_in){ s[0].echo, 1, 1, &def, NULL, NULL, NULL, nominal, tor, ntor, page_def };
 	if ((st = finish_summary(out, &in, &acc, !quiet)) == EXIT_OK)
 		st = cli_finish_stdout(EXIT_OK);
 out:
@@ -1177,5 +1408,5 @@ int cmd_merge(int argc, char **argv)
 		return cli_usage_error("merge: no shard folders (apogee merge DIR... -o DIR)");
 	if (!out)
 		return cli_usage_error("merge: no output folder (-o DIR)");
-	return run_merge((const char **)argv + optind, (size_t)(argc - optind), out, quiet);
+	return run_merge((const char **)argv + optind, (size_t)(argc - optind), out, quiet, NULL, NULL, 0, NULL);
 }
