@@ -97,7 +97,7 @@ nobase_dist_pkgdata_DATA = \
 	templates/report.html \
 	templates/report.css
 
-EXTRA_DIST = bootstrap README.md .ci/run
+EXTRA_DIST = bootstrap README.md .ci/run bench/bench_disp.sh bench/dispersion.ini
 
 # --- tests
 TEST_LIBS = src/report/libapreport.la src/core/libapcore.la $(CHECK_LIBS)
@@ -359,6 +359,7 @@ bench: bench/bench_flight$(EXEEXT) bench/bench_atmos$(EXEEXT) bench/bench_peers$
 	src/apogee$(EXEEXT)
 	bench/bench_flight$(EXEEXT)
 	bench/bench_flight$(EXEEXT) 3dof
+	top_srcdir='$(abs_top_srcdir)' top_builddir='$(abs_top_builddir)' MPIRUN='$(MPIRUN)' $(SHELL) $(srcdir)/bench/bench_disp.sh
 	bench/bench_atmos$(EXEEXT)
 	bench/bench_peers$(EXEEXT)
 	bench/bench_format$(EXEEXT)

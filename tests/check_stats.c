@@ -266,6 +266,39 @@ START_TEST(test_plan_proportion)
 }
 END_TEST
 
+START_TEST(test_src_of_a_linear_model)
+{
+	/* y = 2 x1 - x2 + 5 exactly: the regression recovers the slopes, so SRC_k = b_k
+	 * sd(x_k) / sd(y) with the samples' own standard deviations, and R^2 = 1 */
+	enum { N = 500 };
+	static double x1[N], x2[N], y[N];
+	const double *x[2] = { x1, x2 };
+	double src[2], r2, m1 = 0, m2 = 0, my = 0, s1 = 0, s2 = 0, sy = 0;
+	int i;
+
+	for (i = 0; i < N; i++) {
+		x1[i] = (double)(i % 37) / 37.0;          /* two patterns that do not move together */
+		x2[i] = (double)((i * 7919) % 101) / 10.0;
+		y[i] = 2 * x1[i] - x2[i] + 5;
+		m1 += x1[i], m2 += x2[i], my += y[i];
+	}
+	m1 /= N, m2 /= N, my /= N;
+	for (i = 0; i < N; i++)
+		s1 += (x1[i] - m1) * (x1[i] - m1), s2 += (x2[i] - m2) * (x2[i] - m2), sy += (y[i] - my) * (y[i] - my);
+	ck_assert_int_eq(ap_src(x, 2, y, N, src, &r2), 0);
+	tu_assert_rel(src[0], 2 * sqrt(s1 / sy), 1e-9);
+	tu_assert_rel(src[1], -1 * sqrt(s2 / sy), 1e-9);
+	tu_assert_abs(r2, 1, 1e-9);
+	/* a NAN sample is left out; a constant input has no coefficient */
+	y[3] = NAN;
+	ck_assert_int_eq(ap_src(x, 2, y, N, src, &r2), 0);
+	for (i = 0; i < N; i++)
+		x2[i] = 1;
+	ck_assert_int_eq(ap_src(x, 2, y, N, src, &r2), -1);
+	ck_assert(isnan(src[0]) && isnan(r2));
+}
+END_TEST
+
 static Suite *stats_suite(void)
 {
 	Suite *s = suite_create("stats");
@@ -273,6 +306,7 @@ static Suite *stats_suite(void)
 
 	tcase_set_timeout(core, 60);
 	tcase_add_test(core, test_quantile_type7);
+	tcase_add_test(core, test_src_of_a_linear_model);
 	tcase_add_test(core, test_summary_small);
 	tcase_add_test(core, test_wilks_n);
 	tcase_add_test(core, test_wilks_rank);

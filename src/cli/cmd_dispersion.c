@@ -11,6 +11,7 @@
 #include "export.h"
 #include "fig_dispersion.h"
 #include "inputs.h"
+#include "stats.h"
 
 #ifdef AP_HAVE_MPI
 #include <mpi.h>
@@ -546,6 +547,42 @@ static void summary_write(FILE *f, const void *arg)
 	fputc('\n', f);
 }
 
+/* The standardized regression coefficients of every output on the inputs (stats.h),
+ * for DIR/sensitivity.json and the table. */
+struct src_out {
+	size_t nout, nin;
+	const struct ap_disp_def *def;
+	double src[AP_DISP_NOUT][AP_DISP_MAX_INPUTS], r2[AP_DISP_NOUT];
+};
+
+static void src_write(FILE *f, const void *arg)
+{
+	const struct src_out *o = arg;
+	struct ap_json j;
+	size_t k, i;
+
+	ap_json_init(&j, f);
+	ap_json_object(&j, NULL);
+	ap_json_string(&j, "method", "standardized regression coefficients: least squares of each output on all the "
+	                             "inputs at once, slopes times sd(input) / sd(output)");
+	ap_json_object(&j, "outputs");
+	for (k = 0; k < o->nout; k++) {
+		ap_json_object(&j, ap_disp_output_name(k));
+		ap_json_number(&j, "r2", o->r2[k]);
+		ap_json_object(&j, "src");
+		for (i = 0; i < o->nin; i++)
+			ap_json_number(&j, o->def->input[i].name, o->src[k][i]);
+		ap_json_end(&j, '}');
+		ap_json_end(&j, '}');
+	}
+	ap_json_end(&j, '}');
+	ap_json_end(&j, '}');
+	fputc('\n', f);
+}
+
+static struct src_out src_res; /* the last page's, for the table */
+static int src_ready;
+
 static void print_table(const struct summary_in *in)
 {
 	const struct ap_disp_acc *a = in->acc;
@@ -574,6 +611,23 @@ static void print_table(const struct summary_in *in)
 		printf(" threshold %s (%s): %zu of %zu, p = %.4f (Wilson 95 %%: %.4f to %.4f; Clopper-Pearson: %.4f to %.4f)\n",
 		       in->def->threshold[k].name, test, t->meet, t->n, t->p, t->wilson_lo, t->wilson_hi, t->cp_lo, t->cp_hi);
 	}
+	if (src_ready && src_res.nin > 0) { /* the apogee's SRCs, largest first */
+		size_t order[AP_DISP_MAX_INPUTS], ia, ib;
+
+		for (ia = 0; ia < src_res.nin; ia++)
+			order[ia] = ia;
+		for (ia = 0; ia < src_res.nin; ia++)
+			for (ib = ia + 1; ib < src_res.nin; ib++)
+				if (fabs(src_res.src[0][order[ib]]) > fabs(src_res.src[0][order[ia]])) {
+					size_t t = order[ia];
+
+					order[ia] = order[ib], order[ib] = t;
+				}
+		printf(" standardized regression coefficients of %s (R^2 %.4f):", ap_disp_output_name(0), src_res.r2[0]);
+		for (ia = 0; ia < src_res.nin; ia++)
+			printf("%s %s %+.3f", ia ? "," : "", src_res.def->input[order[ia]].name, src_res.src[0][order[ia]]);
+		printf("\n");
+	}
 }
 
 /* Summarise 'acc' and write DIR/summary.json (and the table unless 'table' is 0). */
@@ -588,6 +642,7 @@ static void output_label(size_t k, const char **label, double *scale)
 
 	*label = l[k].label, *scale = l[k].scale;
 }
+
 
 /* DIR/dispersion.html with the figures (fig_dispersion.h): the outputs 'x' (n per output,
  * in sample order, as the accumulator held them), the inputs drawn again from the
@@ -642,6 +697,20 @@ static int write_page(const char *dir, const struct summary_in *in, const double
 	                       &d) != AP_OK) {
 		cli_error("%s", d.msg);
 		rc = EXIT_FAIL;
+	}
+	src_ready = 0;
+	if (rc == EXIT_OK && nin > 0) { /* the inputs are known: their regression coefficients */
+		const double *xs[AP_DISP_MAX_INPUTS];
+		char path[4200];
+
+		for (k = 0; k < nin; k++)
+			xs[k] = iv + k * n;
+		src_res.nout = nout, src_res.nin = nin, src_res.def = def;
+		for (k = 0; k < nout; k++)
+			ap_src(xs, nin, x + k * n, n, src_res.src[k], &src_res.r2[k]);
+		snprintf(path, sizeof path, "%s/sensitivity.json", dir);
+		rc = cli_write_file(path, src_write, &src_res);
+		src_ready = rc == EXIT_OK;
 	}
 out:
 	free(iv), free(cells), free(rows);

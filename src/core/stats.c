@@ -332,3 +332,124 @@ out:
 		free(buf);
 	return rc;
 }
+
+/* --- standardized regression coefficients ---------------------------------------------- */
+
+int ap_src(const double *const *x, size_t p, const double *y, size_t n, double *src, double *r2)
+{
+	double *a = NULL, *m = NULL, *sd = NULL, my = 0, sy = 0;
+	size_t i, j, k, used = 0, q = p + 1;
+	int rc = -1;
+
+	for (k = 0; k < p; k++)
+		src[k] = NAN;
+	*r2 = NAN;
+	if (p == 0 || !(a = calloc(p * q, sizeof *a)) || !(m = calloc(p, sizeof *m)) || !(sd = calloc(p, sizeof *sd)))
+		goto out;
+	/* means and standard deviations over the samples with a finite y and finite inputs */
+	for (i = 0; i < n; i++) {
+		int ok = isfinite(y[i]);
+
+		for (k = 0; k < p && ok; k++)
+			ok = isfinite(x[k][i]);
+		if (!ok)
+			continue;
+		used++;
+		my += y[i];
+		for (k = 0; k < p; k++)
+			m[k] += x[k][i];
+	}
+	if (used < p + 2)
+		goto out;
+	my /= (double)used;
+	for (k = 0; k < p; k++)
+		m[k] /= (double)used;
+	/* the covariances: [Sxx | Sxy] */
+	for (i = 0; i < n; i++) {
+		int ok = isfinite(y[i]);
+
+		for (k = 0; k < p && ok; k++)
+			ok = isfinite(x[k][i]);
+		if (!ok)
+			continue;
+		sy += (y[i] - my) * (y[i] - my);
+		for (j = 0; j < p; j++) {
+			double dj = x[j][i] - m[j];
+
+			for (k = 0; k <= j; k++)
+				a[j * q + k] += dj * (x[k][i] - m[k]);
+			a[j * q + p] += dj * (y[i] - my);
+		}
+	}
+	for (j = 0; j < p; j++)
+		for (k = 0; k < j; k++)
+			a[k * q + j] = a[j * q + k];
+	for (k = 0; k < p; k++)
+		sd[k] = sqrt(a[k * q + k]);
+	sy = sqrt(sy);
+	if (!(sy > 0))
+		goto out;
+	for (k = 0; k < p; k++)
+		if (!(sd[k] > 0))
+			goto out;
+	/* to correlations, then Gaussian elimination with partial pivoting: R beta = r */
+	for (j = 0; j < p; j++) {
+		for (k = 0; k < p; k++)
+			a[j * q + k] /= sd[j] * sd[k];
+		a[j * q + p] /= sd[j] * sy;
+	}
+	for (k = 0; k < p; k++) {
+		size_t piv = k;
+
+		for (j = k + 1; j < p; j++)
+			if (fabs(a[j * q + k]) > fabs(a[piv * q + k]))
+				piv = j;
+		if (!(fabs(a[piv * q + k]) > 1e-12))
+			goto out; /* two inputs move together: no unique coefficients */
+		if (piv != k)
+			for (j = 0; j < q; j++) {
+				double t = a[k * q + j];
+
+				a[k * q + j] = a[piv * q + j], a[piv * q + j] = t;
+			}
+		for (j = k + 1; j < p; j++) {
+			double f = a[j * q + k] / a[k * q + k];
+
+			for (i = k; i < q; i++)
+				a[j * q + i] -= f * a[k * q + i];
+		}
+	}
+	for (k = p; k-- > 0;) {
+		double s = a[k * q + p];
+
+		for (j = k + 1; j < p; j++)
+			s -= a[k * q + j] * src[j];
+		src[k] = s / a[k * q + k];
+	}
+	rc = 0;
+out:
+	if (rc == 0) {
+		/* R^2 = beta . r, with r the inputs' correlations with y (recomputed: a is reduced) */
+		double s = 0;
+
+		for (k = 0; k < p; k++) {
+			double c = 0;
+
+			for (i = 0; i < n; i++) {
+				int ok = isfinite(y[i]);
+
+				for (j = 0; j < p && ok; j++)
+					ok = isfinite(x[j][i]);
+				if (ok)
+					c += (x[k][i] - m[k]) * (y[i] - my);
+			}
+			s += src[k] * c / (sd[k] * sy);
+		}
+		*r2 = s;
+	} else {
+		for (k = 0; k < p; k++)
+			src[k] = NAN;
+	}
+	free(a), free(m), free(sd);
+	return rc;
+}

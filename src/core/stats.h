@@ -58,4 +58,13 @@ size_t ap_plan_proportion(double p, double half_width, double conf);
 double ap_beta_inc(double a, double b, double x);
 double ap_beta_inc_inv(double a, double b, double p);
 
+/* Standardized regression coefficients of 'y' on the 'p' inputs x[k] ('n' samples each;
+ * samples with any NAN left out): the least-squares slopes b_k of y on all inputs at
+ * once, scaled by sd(x_k) / sd(y), so each says how many standard deviations y moves per
+ * standard deviation of that input, the others held; '*r2' the fit's R^2 (how much of y's
+ * variance the linear model explains: near 1, the SRCs' squares share it out). Returns 0,
+ * or -1 (everything NAN) for fewer than p + 2 samples, a constant y or input, or inputs
+ * that move together. */
+int ap_src(const double *const *x, size_t p, const double *y, size_t n, double *src, double *r2);
+
 #endif
