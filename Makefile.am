@@ -22,7 +22,7 @@ src_core_libapcore_la_SOURCES = \
 	src/core/flight.c src/core/flight.h src/core/flight_model.h src/core/fastmath.h \
 	src/core/flight_batch.c src/core/flight_batch.h \
 	src/core/accuracy.c src/core/accuracy.h \
-	src/core/ode.c src/core/ode.h \
+	src/core/ode.c src/core/ode.h src/core/dopri5.h \
 	src/core/study.c src/core/study.h \
 	src/core/campaign.c src/core/campaign.h \
 	src/core/geo.c src/core/geo.h \

@@ -38,6 +38,7 @@
 #include <config.h>
 
 #include "flight.h"
+#include "dopri5.h"
 #include "fastmath.h"
 #include "flight3.h"
 #include "flight_model.h"
@@ -214,22 +215,7 @@ static inline void seg_eval(const struct seg *s, double t, double *hv)
 	}
 }
 
-/* Dormand-Prince 5(4) coefficients (Dormand & Prince 1980; Hairer, Norsett & Wanner). */
-static const double DP_C[7] = { 0, 1.0 / 5, 3.0 / 10, 4.0 / 5, 8.0 / 9, 1, 1 };
-static const double DP_A[7][6] = {
-	{ 0 },
-	{ 1.0 / 5 },
-	{ 3.0 / 40, 9.0 / 40 },
-	{ 44.0 / 45, -56.0 / 15, 32.0 / 9 },
-	{ 19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729 },
-	{ 9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656 },
-	{ 35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84 },
-};
-static const double DP_E[7] = { 71.0 / 57600, 0, -71.0 / 16695, 71.0 / 1920, -17253.0 / 339200, 22.0 / 525,
-	                        -1.0 / 40 };
-static const double DP_D[7] = { -12715105075.0 / 11282082432.0, 0, 87487479700.0 / 32700410799.0,
-	                        -10690763975.0 / 1880347072.0, 701980252875.0 / 199316789632.0,
-	                        -1453857185.0 / 822651844.0, 69997945.0 / 29380423.0 };
+/* The Dormand-Prince 5(4) tableau: dopri5.h, shared with ode.c. */
 
 /* The integrators' held table segments (flight_model.h): the drag table's, and the
  * atmosphere's when it can be held ('kind' 1: a linear table, 2: the 1976 standard). */
