@@ -195,8 +195,9 @@ prompt() { # LABEL WANT-STATUS SIGNAL DELAY CMD...
 	python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) < 2 else 1)" "$2" ||
 		fail "$label: exit $2 s after the signal"
 }
-prompt "report, SIGINT 0.3 s in" 130 SIGINT 0.3 $APOGEE report "$SMALL" -o "$S/report-link" --quiet
-prompt "report, SIGTERM 0.3 s in" 143 SIGTERM 0.3 $APOGEE report "$SMALL" -o "$S/report-link" --quiet
+# (at --dt 0.0005 s: the small report alone now ends within 0.3 s on a quiet machine)
+prompt "report, SIGINT 0.3 s in" 130 SIGINT 0.3 $APOGEE report "$SMALL" -o "$S/report-link" --quiet --dt 0.0005
+prompt "report, SIGTERM 0.3 s in" 143 SIGTERM 0.3 $APOGEE report "$SMALL" -o "$S/report-link" --quiet --dt 0.0005
 diff -r "$S/first-report" "$S/real-report" >/dev/null || fail "an interrupted report changed the previous one"
 [ -z "$(leftovers)" ] || fail "an interrupted report left $(leftovers)"
 # (21,750 flights: some 3 s even batched, 16 at a time at about 160 us a flight)
@@ -208,7 +209,7 @@ prompt "converge, SIGINT 0.3 s in" 130 SIGINT 0.3 $APOGEE converge --dt 0.00005,
 prompt "fly, SIGTERM 0.3 s in" 143 SIGTERM 0.3 $APOGEE fly --dt 0.00002
 
 # a second signal stops at once, whatever the running code checks: a sweep of 4484
-# flights (about 30 s), SIGINT at 0.3 s and again at 0.6 s; and a SIGINT ignored when the
+# flights (at dt 0.001 s, some 15 s), SIGINT at 0.3 s and again at 0.6 s; and a SIGINT ignored when the
 # program starts (a script's background job) stays ignored, SIGTERM still works
 python3 - $APOGEE <<'PY' || fail "a second SIGINT, or an ignored SIGINT"
 import signal, subprocess, sys, time
@@ -216,8 +217,11 @@ def start(ignore_int):
     def pre():
         signal.signal(signal.SIGINT, signal.SIG_IGN if ignore_int else signal.SIG_DFL)
         signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    # at dt 0.001 s: some 15 s of flying even batched (at the default dt the sweep now ends
+    # within a second, before the signals come)
     return subprocess.Popen([sys.argv[1], "sweep", "--mr1", "half:max:0.1", "--mr2", "half:max:0.1",
-                             "--quiet", "--yes", "--threads", "1"], stdout=subprocess.DEVNULL, preexec_fn=pre)
+                             "--dt", "0.001", "--quiet", "--yes", "--threads", "1"], stdout=subprocess.DEVNULL,
+                            preexec_fn=pre)
 ok = True
 p = start(False)
 time.sleep(0.3); p.send_signal(signal.SIGINT)
