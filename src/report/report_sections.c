@@ -629,9 +629,9 @@ static void build_orbit(const struct ap_campaign *c, struct ap_report_summary *s
 		         "rose to %.0f km: %.1f \u00d7 %.1f km, inclination %.2f\u00b0.", r->t_orbit,
 		         c->opts.orbit_altitude / 1000, r->orbit_reached.perigee_alt_m / 1000,
 		         r->orbit_reached.apogee_alt_m / 1000, r->orbit_reached.inclination_deg);
-		snprintf(s->orbit_lede, sizeof s->orbit_lede, "In orbit from %.2f s: %.1f \u00d7 %.1f km, inclination "
-		         "%.2f\u00b0.", r->t_orbit, r->orbit_reached.perigee_alt_m / 1000,
-		         r->orbit_reached.apogee_alt_m / 1000, r->orbit_reached.inclination_deg);
+		snprintf(s->orbit_lede, sizeof s->orbit_lede, "In orbit from %.2f s; at the end of the run on a %.1f "
+		         "\u00d7 %.1f km orbit, inclination %.2f\u00b0.", r->t_orbit, r->orbit_final.perigee_alt_m / 1000,
+		         r->orbit_final.apogee_alt_m / 1000, r->orbit_final.inclination_deg);
 	} else {
 		snprintf(s->orbit_note, sizeof s->orbit_note, "Orbit: not reached (the osculating perigee never rose to "
 		         "%.0f km).", c->opts.orbit_altitude / 1000);
