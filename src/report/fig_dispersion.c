@@ -7,6 +7,7 @@
 
 #include "fig_dispersion.h"
 #include "figure.h"
+#include "stats.h"
 #include "report_io.h"
 #include "template.h"
 
@@ -39,17 +40,7 @@ static int cmp_double(const void *a, const void *b)
 
 double ap_disp_quantile(const double *sorted, size_t n, double p)
 {
-	double h, lo;
-	size_t i;
-
-	if (n == 0)
-		return NAN;
-	h = (double)(n - 1) * p;
-	lo = floor(h);
-	i = (size_t)lo;
-	if (i + 1 >= n)
-		return sorted[n - 1];
-	return sorted[i] + (h - lo) * (sorted[i + 1] - sorted[i]);
+	return ap_quantile_sorted(sorted, n, p); /* the summary's own type 7 (stats.c) */
 }
 
 /* The finite values of 'v' ('n'), times 'scale', sorted into 'out'; returns how many. */
