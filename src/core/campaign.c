@@ -435,3 +435,11 @@ enum ap_status ap_campaign_verify(struct ap_campaign *c, const struct ap_campaig
 	c->verified = 1;
 	return AP_OK;
 }
+
+/* Integration contract (issue 12/13): replaced by the report's dispersion run; until a
+ * campaign runs a dispersion there is none to read. */
+int ap_campaign_disp_value(const struct ap_campaign *c, const char *key, const char *stat, double *v)
+{
+	(void)c, (void)key, (void)stat, (void)v;
+	return -1;
+}

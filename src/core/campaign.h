@@ -96,4 +96,12 @@ enum ap_status ap_campaign_count(const struct ap_campaign_def *def, const struct
 
 void ap_campaign_free(struct ap_campaign *c);
 
+/* The statistic 'stat' of dispersion output 'key' over the report's [dispersion] run:
+ * 'key' an output name of dispersion.h (ap_disp_output_name: "apogee_m",
+ * "q_max_ascent_pa", ...), 'stat' one of "mean", "sd", "min", "max", "P1", "P5", "P50",
+ * "P95", "P99" (case-insensitive). Returns 0 with '*v' set, -1 when the campaign ran no
+ * dispersion or the key or statistic is unknown. (Requirements "KEY OP VALUE at P5" read
+ * their achieved value through it.) */
+int ap_campaign_disp_value(const struct ap_campaign *c, const char *key, const char *stat, double *v);
+
 #endif
