@@ -38,6 +38,8 @@ src_core_libapcore_la_LIBADD = $(INIH_LIBS) $(EXPAT_LIBS)
 # --- the report library: machine-readable writers now, charts and the HTML report later
 src_report_libapreport_la_SOURCES = \
 	src/report/export.c src/report/export.h \
+	src/report/json_read.c src/report/json_read.h \
+	src/report/junit.c src/report/junit.h \
 	src/report/dtoa.c src/report/dtoa.h \
 	src/report/atomic.c src/report/atomic.h \
 	src/report/ticks.c src/report/ticks.h \
@@ -116,6 +118,7 @@ check_PROGRAMS = \
 	tests/check_verify \
 	tests/check_curve \
 	tests/check_dtoa \
+	tests/check_json \
 	tests/check_batch \
 	tests/check_ode \
 	tests/check_geo \
@@ -170,6 +173,9 @@ tests_check_verify_LDADD = $(TEST_LIBS)
 tests_check_curve_SOURCES = tests/check_curve.c tests/testutil.h
 tests_check_curve_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_curve_LDADD = $(TEST_LIBS)
+tests_check_json_SOURCES = tests/check_json.c tests/testutil.h
+tests_check_json_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_json_LDADD = $(TEST_LIBS)
 tests_check_dtoa_SOURCES = tests/check_dtoa.c tests/testutil.h
 tests_check_dtoa_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_dtoa_LDADD = $(TEST_LIBS)

@@ -26,8 +26,7 @@ struct ap_junit_suite {
 	size_t n;
 };
 
-/* Write the document: <?xml ...?>, <testsuites name=... tests= failures= skipped= errors="0"
- * time=...> and each suite. Returns 0, or -1 when writing failed (ferror). */
+/* Write the document: <?xml ...?>, <testsuites name=... tests= failures= errors="0" time=...> and each suite. Returns 0, or -1 when writing failed (ferror). */
 int ap_junit_write(FILE *f, const char *name, const struct ap_junit_suite *suites, size_t nsuites);
 
 #endif
