@@ -46,6 +46,7 @@ src_report_libapreport_la_SOURCES = \
 	src/report/figures.c src/report/figures.h \
 	src/report/fig_thrust.c src/report/fig_thrust.h \
 	src/report/fig_dispersion.c src/report/fig_dispersion.h \
+	src/report/disp_export.c src/report/disp_export.h \
 	src/report/reference.c src/report/reference.h \
 	src/report/template.c src/report/template.h \
 	src/report/report.c src/report/report.h \

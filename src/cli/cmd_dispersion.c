@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "atomic.h"
+#include "disp_export.h"
 #include "dispersion.h"
 #include "export.h"
 #include "fig_dispersion.h"
@@ -68,70 +69,6 @@ static int merge_usage(void)
 
 /* --- small helpers ------------------------------------------------------------------ */
 
-/* A growing text buffer. */
-struct tbuf {
-	char *s;
-	size_t n, cap;
-	int oom;
-};
-
-static void tb_put(struct tbuf *b, const char *s, size_t n)
-{
-	if (b->oom)
-		return;
-	if (b->n + n + 1 > b->cap) {
-		size_t cap = (b->cap ? b->cap * 2 : 4096) + n;
-		char *p = realloc(b->s, cap);
-
-		if (!p) {
-			b->oom = 1;
-			return;
-		}
-		b->s = p, b->cap = cap;
-	}
-	memcpy(b->s + b->n, s, n);
-	b->n += n;
-	b->s[b->n] = '\0';
-}
-
-static void tb_str(struct tbuf *b, const char *s)
-{
-	tb_put(b, s, strlen(s));
-}
-
-static void tb_num(struct tbuf *b, double x)
-{
-	char buf[64];
-
-	if (!isfinite(x)) {
-		tb_str(b, "null");
-		return;
-	}
-	ap_format_double(buf, sizeof buf, x);
-	tb_str(b, buf);
-}
-
-static void tb_jstr(struct tbuf *b, const char *s)
-{
-	char u[8];
-
-	tb_put(b, "\"", 1);
-	for (; *s; s++) {
-		unsigned char c = (unsigned char)*s;
-
-		if (c == '"' || c == '\\') {
-			tb_put(b, "\\", 1);
-			tb_put(b, s, 1);
-		} else if (c < 0x20) {
-			snprintf(u, sizeof u, "\\u%04x", c);
-			tb_str(b, u);
-		} else {
-			tb_put(b, s, 1);
-		}
-	}
-	tb_put(b, "\"", 1);
-}
-
 static int make_dir(const char *dir)
 {
 	struct stat sb;
@@ -148,23 +85,31 @@ static int make_dir(const char *dir)
 static char *slurp(const char *path, size_t max)
 {
 	FILE *f = fopen(path, "rb");
-	struct tbuf b = { NULL, 0, 0, 0 };
-	char buf[8192];
-	size_t n;
+	char *s = NULL, *p;
+	size_t n = 0, cap = 0, got;
 
 	if (!f)
 		return NULL;
-	while ((n = fread(buf, 1, sizeof buf, f)) > 0 && b.n <= max)
-		tb_put(&b, buf, n);
-	if (ferror(f) || b.oom || b.n > max) {
+	do {
+		if (n + 8192 + 1 > cap) {
+			cap = 2 * cap + 8192 + 1;
+			if (!(p = realloc(s, cap))) {
+				free(s);
+				fclose(f);
+				return NULL;
+			}
+			s = p;
+		}
+		n += got = fread(s + n, 1, 8192, f);
+	} while (got > 0 && n <= max);
+	if (ferror(f) || n > max) {
 		fclose(f);
-		free(b.s);
+		free(s);
 		return NULL;
 	}
 	fclose(f);
-	if (!b.s)
-		tb_put(&b, "", 0);
-	return b.s;
+	s[n] = '\0';
+	return s;
 }
 
 static void write_text(FILE *f, const void *arg)
@@ -182,236 +127,7 @@ struct run {
 	char *echo;                   /* definition.json's text */
 };
 
-static void echo_input(struct ap_json *j, const struct ap_disp_input *in)
-{
-	const struct ap_dist *d = &in->dist;
-
-	ap_json_object(j, NULL);
-	ap_json_string(j, "name", in->name);
-	ap_json_string(j, "distribution", ap_dist_kind_name(d->kind));
-	if (d->kind == AP_DIST_NORMAL || d->kind == AP_DIST_TRUNCNORMAL)
-		ap_json_number(j, "sd", d->sd);
-	if (d->kind != AP_DIST_NORMAL) {
-		ap_json_number(j, "lo", d->lo);
-		if (d->kind == AP_DIST_TRIANGULAR)
-			ap_json_number(j, "mode", d->mode);
-		ap_json_number(j, "hi", d->hi);
-	}
-	ap_json_bool(j, "scale", in->scale);
-	ap_json_number(j, "nominal", in->nominal);
-	ap_json_end(j, '}');
-}
-
-/* The threshold's test as the definition writes it: "apogee_m >= 1100000". */
-static void threshold_text(char *buf, size_t size, const struct ap_disp_threshold *t)
-{
-	char num[64];
-
-	ap_format_double(num, sizeof num, t->value);
-	snprintf(buf, size, "%s %s %s", ap_disp_output_name((size_t)t->output), ap_disp_op_name(t->op), num);
-}
-
-static void echo_write(FILE *f, const struct run *r, const struct ap_vehicle *v)
-{
-	const struct ap_disp_def *d = &r->def;
-	const struct ap_flight_opts *o = &r->opts;
-	struct ap_json j;
-	char hash[32], test[160];
-	size_t i;
-
-	snprintf(hash, sizeof hash, "%016llx", (unsigned long long)r->hash);
-	ap_json_init(&j, f);
-	ap_json_object(&j, NULL);
-	ap_json_string(&j, "definition_hash", hash);
-	ap_json_uint(&j, "samples", d->samples);
-	ap_json_uint(&j, "seed", d->seed);
-	ap_json_string(&j, "vehicle", v->name);
-	ap_json_number(&j, "payload_kg", v->payload);
-	ap_json_string(&j, "method", ap_method_name(o->method));
-	ap_json_number(&j, "dt_s", o->method == AP_METHOD_DOPRI5 ? NAN : o->dt);
-	ap_json_number(&j, "rtol", o->method == AP_METHOD_DOPRI5 ? o->rtol : NAN);
-	ap_json_number(&j, "atol", o->method == AP_METHOD_DOPRI5 ? o->atol : NAN);
-	ap_json_bool(&j, "drag", o->drag);
-	ap_json_string(&j, "gravity", ap_gravity_name(o->gravity));
-	ap_json_number(&j, "t_max_s", o->t_max);
-	ap_json_array(&j, "inputs");
-	for (i = 0; i < d->ninputs; i++)
-		echo_input(&j, &d->input[i]);
-	ap_json_end(&j, ']');
-	ap_json_array(&j, "thresholds");
-	for (i = 0; i < d->nthresholds; i++) {
-		char line[256];
-
-		threshold_text(test, sizeof test, &d->threshold[i]);
-		snprintf(line, sizeof line, "%s: %s", d->threshold[i].name, test);
-		ap_json_string(&j, NULL, line);
-	}
-	ap_json_end(&j, ']');
-	ap_json_array(&j, "outputs");
-	for (i = 0; i < d->nout; i++)
-		ap_json_string(&j, NULL, ap_disp_output_name(i));
-	ap_json_end(&j, ']');
-	ap_json_end(&j, '}');
-	fputc('\n', f);
-}
-
-/* What the summary needs from an echo, read back (merge): samples, seed, hash, the
- * outputs and the thresholds. The echo is ours: one member a line. */
-static int echo_read(const char *text, const char *path, struct ap_disp_def *d, uint64_t *hash)
-{
-	const char *p = text, *q;
-	char line[512], name[64];
-	int in_thr = 0, in_out = 0, have = 0;
-	struct ap_diag dd;
-
-	memset(d, 0, sizeof *d);
-	while (*p) {
-		size_t n = (q = strchr(p, '\n')) ? (size_t)(q - p) : strlen(p);
-		const char *s = line;
-
-		snprintf(line, sizeof line, "%.*s", (int)(n < sizeof line ? n : sizeof line - 1), p);
-		p += n + (q != NULL);
-		while (*s == ' ')
-			s++;
-		if (in_thr || in_out) {
-			char *colon;
-
-			if (*s == ']') {
-				in_thr = in_out = 0;
-				continue;
-			}
-			if (sscanf(s, "\"%63[^\"]\"", name) != 1)
-				goto bad;
-			if (in_out) {
-				if (d->nout == AP_DISP_NOUT || ap_disp_output_parse(name) != (int)d->nout)
-					goto bad;
-				d->nout++;
-				continue;
-			}
-			if (d->nthresholds == AP_DISP_MAX_THRESHOLDS || !(colon = strstr(s, ": ")))
-				goto bad;
-			snprintf(name, sizeof name, "%.*s", (int)(colon - s - 1), s + 1);
-			snprintf(line, sizeof line, "%s", colon + 2);
-			if ((q = strrchr(line, '"')) != NULL)
-				line[q - line] = '\0';
-			if (ap_disp_threshold_parse(&d->threshold[d->nthresholds], name, line, &dd) != AP_OK)
-				goto bad;
-			d->nthresholds++;
-			continue;
-		}
-		if (sscanf(s, "\"definition_hash\": \"%16[0-9a-f]\"", name) == 1)
-			*hash = strtoull(name, NULL, 16), have |= 1;
-		else if (strncmp(s, "\"samples\": ", 11) == 0)
-			d->samples = (size_t)strtoull(s + 11, NULL, 10), have |= 2;
-		else if (strncmp(s, "\"seed\": ", 8) == 0)
-			d->seed = strtoull(s + 8, NULL, 10), have |= 4;
-		else if (strncmp(s, "\"thresholds\": [", 15) == 0)
-			in_thr = s[15] != ']';
-		else if (strncmp(s, "\"outputs\": [", 12) == 0)
-			in_out = s[12] != ']';
-	}
-	if (have == 7 && d->nout >= 1 && d->samples >= 1)
-		return 0;
-bad:
-	cli_error("%s: not a definition.json written by apogee dispersion", path);
-	return -1;
-}
-
 /* --- samples.jsonl ------------------------------------------------------------------ */
-
-/* One sample's line, '\n' included. */
-static void sample_line(struct tbuf *b, const struct ap_disp_def *d, const struct ap_disp_sample *s)
-{
-	char num[32];
-	size_t k;
-
-	b->n = 0;
-	snprintf(num, sizeof num, "%llu", (unsigned long long)s->index);
-	tb_str(b, "{\"sample\": ");
-	tb_str(b, num);
-	tb_str(b, ", \"inputs\": {");
-	for (k = 0; k < d->ninputs; k++) {
-		if (k)
-			tb_str(b, ", ");
-		tb_jstr(b, d->input[k].name);
-		tb_str(b, ": ");
-		tb_num(b, s->value[k]);
-	}
-	tb_str(b, "}");
-	if (s->failed) {
-		tb_str(b, ", \"error\": ");
-		tb_jstr(b, s->error);
-		tb_str(b, ", \"reason\": ");
-		tb_jstr(b, s->reason);
-	} else {
-		tb_str(b, ", \"outputs\": {");
-		for (k = 0; k < d->nout; k++) {
-			if (k)
-				tb_str(b, ", ");
-			tb_jstr(b, ap_disp_output_name(k));
-			tb_str(b, ": ");
-			tb_num(b, s->out[k]);
-		}
-		tb_str(b, "}");
-	}
-	tb_str(b, "}\n");
-}
-
-/* Read back a line of ours (without its '\n'): its index, outputs or failure reason.
- * Returns 0, or -1 for a line that is not one. */
-static int sample_parse(const char *line, size_t nout, uint64_t *index, double *out, int *failed, char *reason,
-                        size_t rsize)
-{
-	const char *p, *q;
-	char *end, key[64];
-	size_t k, n = strlen(line);
-
-	if (strncmp(line, "{\"sample\": ", 11) != 0 || n < 2 || line[n - 1] != '}')
-		return -1;
-	errno = 0;
-	*index = strtoull(line + 11, &end, 10);
-	if (errno || end == line + 11)
-		return -1;
-	if ((p = strstr(end, ", \"outputs\": {")) != NULL) {
-		*failed = 0;
-		p += 14;
-		for (k = 0; k < nout; k++) {
-			int len = snprintf(key, sizeof key, "\"%s\": ", ap_disp_output_name(k));
-
-			if (strncmp(p, key, (size_t)len) != 0)
-				return -1;
-			p += len;
-			if (strncmp(p, "null", 4) == 0) {
-				out[k] = NAN;
-				p += 4;
-			} else {
-				out[k] = strtod(p, &end);
-				if (end == p)
-					return -1;
-				p = end;
-			}
-			if (*p == ',' && p[1] == ' ')
-				p += 2;
-		}
-		return strcmp(p, "}}") == 0 ? 0 : -1;
-	}
-	/* the last ", "reason": "": an error message before it may hold anything */
-	for (p = NULL, q = end; (q = strstr(q, ", \"reason\": \"")) != NULL; q++)
-		p = q;
-	if (!p)
-		return -1;
-	*failed = 1;
-	p += 13;
-	for (k = 0; *p && *p != '"' && k + 1 < rsize; p++) {
-		if (*p == '\\' && p[1])
-			p++; /* our reasons hold no escapes but a quote or backslash */
-		reason[k++] = *p;
-	}
-	reason[k] = '\0';
-	for (k = 0; k < nout; k++)
-		out[k] = NAN;
-	return strcmp(p, "\"}") == 0 ? 0 : -1;
-}
 
 /* Read one line of 'f' into 'buf' (without the '\n'). Returns 1 for a complete line, 0
  * at the end of the file, -1 for a last line without its '\n' (a run killed mid-write),
@@ -431,325 +147,55 @@ static int read_line(FILE *f, char *buf, size_t size, size_t *len)
 	return feof(f) ? -1 : -2;
 }
 
-/* --- summary.json and the table ------------------------------------------------------ */
+/* --- the results --------------------------------------------------------------------- */
 
-struct summary_in {
-	const char *echo;                 /* definition.json's text */
-	unsigned shard_k, shard_n;
-	const struct ap_disp_def *def;    /* samples, seed, nout, thresholds */
-	const struct ap_disp_acc *acc;
-	const struct ap_disp_stat *st;
-	const struct ap_disp_thr_stat *ts;
-	/* the page (a whole run or a merge, not a shard): the nominal flight's outputs (NAN
-	 * in a merge, which flies nothing) and the tornado (NULL in a merge) */
-	const double *nominal;
-	const struct ap_tornado_item *tornado;
-	size_t ntornado;
-	const struct ap_disp_def *page_def; /* the inputs' definition for the page (a merge's own
-	                                     knows no inputs); NULL: 'def' */
-};
-
-/* 'text' (a JSON object at depth 0) as member 'key' of the object 'j' is writing at depth 1. */
-static void raw_member(struct ap_json *j, const char *key, const char *text)
+static void summary_writer(FILE *f, const void *arg)
 {
-	const char *p;
-
-	fputs(j->count[j->depth] ? ",\n  " : "\n  ", j->f);
-	j->count[j->depth]++;
-	fprintf(j->f, "\"%s\": ", key);
-	for (p = text; *p; p++) {
-		if (*p == '\n' && !p[1])
-			break;
-		fputc(*p, j->f);
-		if (*p == '\n')
-			fputs("  ", j->f);
-	}
+	ap_disp_export_summary_json(f, arg);
 }
 
-static void stat_json(struct ap_json *j, const char *key, const struct ap_disp_stat *st)
+static void sensitivity_writer(FILE *f, const void *arg)
 {
-	static const char *const pname[AP_STATS_NP] = { "p1", "p5", "p50", "p95", "p99" };
-	const struct ap_summary *s = &st->s;
-	size_t i;
-
-	ap_json_object(j, key);
-	ap_json_uint(j, "n", s->n);
-	ap_json_number(j, "mean", s->mean);
-	ap_json_number(j, "sd", s->sd);
-	ap_json_number(j, "min", s->min);
-	ap_json_number(j, "max", s->max);
-	ap_json_object(j, "percentiles");
-	for (i = 0; i < AP_STATS_NP; i++) {
-		ap_json_object(j, pname[i]);
-		ap_json_number(j, "value", s->q[i]);
-		ap_json_number(j, "ci95_lo", s->q_lo[i]);
-		ap_json_number(j, "ci95_hi", s->q_hi[i]);
-		ap_json_end(j, '}');
-	}
-	ap_json_end(j, '}');
-	ap_json_object(j, "wilks95");
-	ap_json_number(j, "p1_lower", st->wilks_p1_lo);
-	ap_json_number(j, "p99_upper", st->wilks_p99_hi);
-	ap_json_uint(j, "p1_rank", st->rank_p1);
-	ap_json_number(j, "p5_lower", st->wilks_p5_lo);
-	ap_json_number(j, "p95_upper", st->wilks_p95_hi);
-	ap_json_uint(j, "p5_rank", st->rank_p5);
-	ap_json_end(j, '}');
-	ap_json_end(j, '}');
+	ap_disp_export_sensitivity_json(f, arg);
 }
 
-static void summary_write(FILE *f, const void *arg)
-{
-	const struct summary_in *in = arg;
-	const struct ap_disp_acc *a = in->acc;
-	struct ap_json j;
-	char buf[200];
-	size_t k;
-
-	ap_json_init(&j, f);
-	ap_json_object(&j, NULL);
-	raw_member(&j, "definition", in->echo);
-	if (in->shard_n > 1) {
-		snprintf(buf, sizeof buf, "%u/%u", in->shard_k, in->shard_n);
-		ap_json_string(&j, "shard", buf);
-	}
-	ap_json_uint(&j, "samples", a->n);
-	ap_json_uint(&j, "bootstrap_resamples", ap_disp_boot_count(a->n));
-	ap_json_object(&j, "failed");
-	ap_json_uint(&j, "count", a->failed);
-	ap_json_object(&j, "reasons");
-	for (k = 0; k < a->nreasons; k++)
-		ap_json_uint(&j, a->reason[k], a->reason_count[k]);
-	ap_json_end(&j, '}');
-	ap_json_end(&j, '}');
-	ap_json_object(&j, "outputs");
-	for (k = 0; k < a->nout; k++)
-		stat_json(&j, ap_disp_output_name(k), &in->st[k]);
-	ap_json_end(&j, '}');
-	ap_json_object(&j, "thresholds");
-	for (k = 0; k < a->nthresholds; k++) {
-		const struct ap_disp_thr_stat *t = &in->ts[k];
-
-		ap_json_object(&j, in->def->threshold[k].name);
-		threshold_text(buf, sizeof buf, &in->def->threshold[k]);
-		ap_json_string(&j, "test", buf);
-		ap_json_uint(&j, "meet", t->meet);
-		ap_json_uint(&j, "n", t->n);
-		ap_json_number(&j, "p", t->p);
-		ap_json_number(&j, "wilson95_lo", t->wilson_lo);
-		ap_json_number(&j, "wilson95_hi", t->wilson_hi);
-		ap_json_number(&j, "clopper_pearson95_lo", t->cp_lo);
-		ap_json_number(&j, "clopper_pearson95_hi", t->cp_hi);
-		ap_json_end(&j, '}');
-	}
-	ap_json_end(&j, '}');
-	ap_json_end(&j, '}');
-	fputc('\n', f);
-}
-
-/* The standardized regression coefficients of every output on the inputs (stats.h),
- * for DIR/sensitivity.json and the table. */
-struct src_out {
-	size_t nout, nin;
-	const struct ap_disp_def *def;
-	double src[AP_DISP_NOUT][AP_DISP_MAX_INPUTS], r2[AP_DISP_NOUT];
-};
-
-static void src_write(FILE *f, const void *arg)
-{
-	const struct src_out *o = arg;
-	struct ap_json j;
-	size_t k, i;
-
-	ap_json_init(&j, f);
-	ap_json_object(&j, NULL);
-	ap_json_string(&j, "method", "standardized regression coefficients: least squares of each output on all the "
-	                             "inputs at once, slopes times sd(input) / sd(output)");
-	ap_json_object(&j, "outputs");
-	for (k = 0; k < o->nout; k++) {
-		ap_json_object(&j, ap_disp_output_name(k));
-		ap_json_number(&j, "r2", o->r2[k]);
-		ap_json_object(&j, "src");
-		for (i = 0; i < o->nin; i++)
-			ap_json_number(&j, o->def->input[i].name, o->src[k][i]);
-		ap_json_end(&j, '}');
-		ap_json_end(&j, '}');
-	}
-	ap_json_end(&j, '}');
-	ap_json_end(&j, '}');
-	fputc('\n', f);
-}
-
-static struct src_out src_res; /* the last page's, for the table */
-static int src_ready;
-
-static void print_table(const struct summary_in *in)
-{
-	const struct ap_disp_acc *a = in->acc;
-	size_t k;
-
-	printf("Dispersion: %zu samples (%zu failed), seed %llu\n", a->n, a->failed,
-	       (unsigned long long)in->def->seed);
-	printf(" %-22s %13s %12s %13s %-27s %13s %13s %s\n", "output", "mean", "sd", "P5", " [95 % interval]", "P50",
-	       "P95", " [95 % interval]");
-	for (k = 0; k < a->nout; k++) {
-		const struct ap_summary *s = &in->st[k].s;
-		char p5[64], p95[64];
-
-		snprintf(p5, sizeof p5, " [%.6g, %.6g]", s->q_lo[1], s->q_hi[1]);
-		snprintf(p95, sizeof p95, " [%.6g, %.6g]", s->q_lo[3], s->q_hi[3]);
-		printf(" %-22s %13.6g %12.4g %13.6g %-27s %13.6g %13.6g %s\n", ap_disp_output_name(k), s->mean, s->sd,
-		       s->q[1], p5, s->q[2], s->q[3], p95);
-	}
-	for (k = 0; k < a->nreasons; k++)
-		printf(" failed: %zu %s\n", a->reason_count[k], a->reason[k]);
-	for (k = 0; k < a->nthresholds; k++) {
-		const struct ap_disp_thr_stat *t = &in->ts[k];
-		char test[160];
-
-		threshold_text(test, sizeof test, &in->def->threshold[k]);
-		printf(" threshold %s (%s): %zu of %zu, p = %.4f (Wilson 95 %%: %.4f to %.4f; Clopper-Pearson: %.4f to %.4f)\n",
-		       in->def->threshold[k].name, test, t->meet, t->n, t->p, t->wilson_lo, t->wilson_hi, t->cp_lo, t->cp_hi);
-	}
-	if (src_ready && src_res.nin > 0) { /* the apogee's SRCs, largest first */
-		size_t order[AP_DISP_MAX_INPUTS], ia, ib;
-
-		for (ia = 0; ia < src_res.nin; ia++)
-			order[ia] = ia;
-		for (ia = 0; ia < src_res.nin; ia++)
-			for (ib = ia + 1; ib < src_res.nin; ib++)
-				if (fabs(src_res.src[0][order[ib]]) > fabs(src_res.src[0][order[ia]])) {
-					size_t t = order[ia];
-
-					order[ia] = order[ib], order[ib] = t;
-				}
-		printf(" standardized regression coefficients of %s (R^2 %.4f):", ap_disp_output_name(0), src_res.r2[0]);
-		for (ia = 0; ia < src_res.nin; ia++)
-			printf("%s %s %+.3f", ia ? "," : "", src_res.def->input[order[ia]].name, src_res.src[0][order[ia]]);
-		printf("\n");
-	}
-}
-
-/* Summarise 'acc' and write DIR/summary.json (and the table unless 'table' is 0). */
-/* An output's axis label and display scale. */
-static void output_label(size_t k, const char **label, double *scale)
-{
-	static const struct { const char *label; double scale; } l[AP_DISP_NOUT] = {
-		{ "Apogee (km)", 1e-3 }, { "Apogee time (s)", 1 }, { "Max q, ascent (kPa)", 1e-3 },
-		{ "Max acceleration, ascent (g0)", 1 }, { "Impact time (s)", 1 }, { "Impact downrange (km)", 1e-3 },
-		{ "Impact latitude (deg)", 1 }, { "Impact longitude (deg)", 1 }, { "Perigee (km)", 1e-3 },
-	};
-
-	*label = l[k].label, *scale = l[k].scale;
-}
-
-
-/* DIR/dispersion.html with the figures (fig_dispersion.h): the outputs 'x' (n per output,
- * in sample order, as the accumulator held them), the inputs drawn again from the
- * definition (sample i is index i: a whole run or a merge), the summary's table. */
-static int write_page(const char *dir, const struct summary_in *in, const double *x, size_t n)
-{
-	const struct ap_disp_def *def = in->page_def ? in->page_def : in->def;
-	struct ap_disp_series out[AP_DISP_NOUT], inp[AP_DISP_MAX_INPUTS];
-	static const char *const head[6] = { "output", "mean", "sd", "P5 [95 % interval]", "P50", "P95 [95 % interval]" };
-	char (*cells)[64] = NULL, title[160];
-	const char **rows = NULL;
-	double *iv = NULL, values[AP_DISP_MAX_INPUTS];
-	struct ap_disp_data dd;
-	struct ap_diag d = { "" };
-	size_t i, k, nout = in->acc->nout, nin = def->ninputs;
-	int rc = EXIT_OK;
-
-	if (!(iv = malloc((nin ? nin : 1) * n * sizeof *iv)) || !(cells = malloc(nout * 6 * sizeof *cells)) ||
-	    !(rows = malloc(nout * 6 * sizeof *rows))) {
-		cli_error("out of memory for the dispersion's page");
-		rc = EXIT_FAIL;
-		goto out;
-	}
-	for (i = 0; i < n; i++) {
-		ap_disp_sample_values(def, i, values);
-		for (k = 0; k < nin; k++)
-			iv[k * n + i] = values[k];
-	}
-	for (k = 0; k < nout; k++) {
-		const struct ap_disp_stat *st = &in->st[k];
-		double sc;
-
-		output_label(k, &out[k].label, &sc);
-		out[k] = (struct ap_disp_series){ ap_disp_output_name(k), out[k].label, sc, x + k * n,
-		                                  in->nominal ? in->nominal[k] : NAN };
-		snprintf(cells[k * 6], 64, "%s", ap_disp_output_name(k));
-		snprintf(cells[k * 6 + 1], 64, "%.6g", st->s.mean);
-		snprintf(cells[k * 6 + 2], 64, "%.4g", st->s.sd);
-		snprintf(cells[k * 6 + 3], 64, "%.6g [%.6g, %.6g]", st->s.q[1], st->s.q_lo[1], st->s.q_hi[1]);
-		snprintf(cells[k * 6 + 4], 64, "%.6g", st->s.q[2]);
-		snprintf(cells[k * 6 + 5], 64, "%.6g [%.6g, %.6g]", st->s.q[3], st->s.q_lo[3], st->s.q_hi[3]);
-	}
-	for (k = 0; k < nout * 6; k++)
-		rows[k] = cells[k];
-	for (k = 0; k < nin; k++)
-		inp[k] = (struct ap_disp_series){ def->input[k].name, def->input[k].name, 1, iv + k * n, def->input[k].nominal };
-	snprintf(title, sizeof title, "Dispersion (%zu samples, seed %llu)", n, (unsigned long long)def->seed);
-	dd = (struct ap_disp_data){ n, out, nout, inp, nin,
-		                    nout > AP_DISP_LATITUDE ? x + AP_DISP_LATITUDE * n : NULL,
-		                    nout > AP_DISP_LONGITUDE ? x + AP_DISP_LONGITUDE * n : NULL, NAN, NAN, title };
-	if (ap_disp_page_write(dir, &dd, head, rows, nout, 6, in->tornado, in->ntornado, "apogee " PACKAGE_VERSION,
-	                       &d) != AP_OK) {
-		cli_error("%s", d.msg);
-		rc = EXIT_FAIL;
-	}
-	src_ready = 0;
-	if (rc == EXIT_OK && nin > 0) { /* the inputs are known: their regression coefficients */
-		const double *xs[AP_DISP_MAX_INPUTS];
-		char path[4200];
-
-		for (k = 0; k < nin; k++)
-			xs[k] = iv + k * n;
-		src_res.nout = nout, src_res.nin = nin, src_res.def = def;
-		for (k = 0; k < nout; k++)
-			ap_src(xs, nin, x + k * n, n, src_res.src[k], &src_res.r2[k]);
-		snprintf(path, sizeof path, "%s/sensitivity.json", dir);
-		rc = cli_write_file(path, src_write, &src_res);
-		src_ready = rc == EXIT_OK;
-	}
-out:
-	free(iv), free(cells), free(rows);
-	return rc;
-}
-
-static int finish_summary(const char *dir, struct summary_in *in, struct ap_disp_acc *acc, int table)
+/* Summarise 'acc' into 'e' and write DIR/summary.json, and for a whole run or a merge
+ * the page and sensitivity.json (disp_export.h); the table on stdout unless 'table' is 0. */
+static int finish_summary(const char *dir, struct ap_disp_export *e, const struct ap_disp_acc *acc, int table)
 {
 	struct ap_disp_stat st[AP_DISP_NOUT];
 	struct ap_disp_thr_stat ts[AP_DISP_MAX_THRESHOLDS];
+	static struct ap_disp_src src;
 	struct ap_diag d;
 	char path[4200];
-	double *copy = NULL;
-	size_t k;
 	int rc;
 
-	/* the page's figures need the outputs in sample order: the summary sorts them */
-	if (in->shard_n == 1 && acc->n > 0 && (copy = malloc(acc->n * acc->nout * sizeof *copy)))
-		for (k = 0; k < acc->nout; k++)
-			memcpy(copy + k * acc->n, acc->x[k], acc->n * sizeof *copy);
-	if (ap_disp_acc_summary(acc, in->def->seed, st, ts, &d) != AP_OK) {
+	if (ap_disp_acc_summary(acc, e->def->seed, st, ts, &d) != AP_OK) {
 		cli_error("%s", d.msg);
-		free(copy);
 		return EXIT_FAIL;
 	}
-	in->acc = acc, in->st = st, in->ts = ts;
+	e->acc = acc, e->st = st, e->ts = ts, e->src = NULL;
 	snprintf(path, sizeof path, "%s/summary.json", dir);
-	if ((rc = cli_write_file(path, summary_write, in)) != EXIT_OK) {
-		free(copy);
+	if ((rc = cli_write_file(path, summary_writer, e)) != EXIT_OK)
 		return rc;
-	}
-	if (copy) {
-		rc = write_page(dir, in, copy, acc->n);
-		free(copy);
-		if (rc != EXIT_OK)
-			return rc;
+	if (e->shard_n == 1 && acc->n > 0) {
+		if (ap_disp_export_page(dir, e, "apogee " PACKAGE_VERSION, &d) != AP_OK) {
+			cli_error("%s", d.msg);
+			return EXIT_FAIL;
+		}
+		if (e->def->ninputs > 0) {
+			if (ap_disp_acc_src(acc, e->def, &src, &d) != AP_OK) {
+				cli_error("%s", d.msg);
+				return EXIT_FAIL;
+			}
+			e->src = &src;
+			snprintf(path, sizeof path, "%s/sensitivity.json", dir);
+			if ((rc = cli_write_file(path, sensitivity_writer, e)) != EXIT_OK)
+				return rc;
+		}
 	}
 	if (table)
-		print_table(in);
+		ap_disp_export_table(stdout, e);
 	return EXIT_OK;
 }
 
@@ -759,15 +205,14 @@ struct sink {
 	FILE *f;
 	const struct ap_disp_def *def;
 	struct ap_disp_acc *acc;
-	struct tbuf line;
 };
 
 static int sink_sample(void *user, const struct ap_disp_sample *s)
 {
 	struct sink *k = user;
 
-	sample_line(&k->line, k->def, s);
-	if (k->line.oom || fwrite(k->line.s, 1, k->line.n, k->f) != k->line.n)
+	ap_disp_export_sample_line(k->f, k->def, s);
+	if (ferror(k->f))
 		return -1;
 	ap_disp_acc_add(k->acc, s->out, s->failed, s->reason);
 	return 0;
@@ -804,7 +249,7 @@ static int resume_scan(const char *path, const struct run *r, struct ap_disp_acc
 		uint64_t want = (uint64_t)r->shard_k - 1 + (uint64_t)*done * r->shard_n;
 
 		lineno++;
-		if (*done == total || sample_parse(buf, r->def.nout, &idx, out, &failed, reason, sizeof reason) != 0 ||
+		if (*done == total || ap_disp_export_sample_parse(buf, r->def.nout, &idx, out, &failed, reason, sizeof reason) != 0 ||
 		    idx != want) {
 			cli_error("%s:%zu: not sample %llu of this definition%s (remove the folder's samples to start "
 			          "again)", path, lineno, (unsigned long long)want,
@@ -901,7 +346,7 @@ static void print_plan(const struct run *r)
 	for (i = 0; i < d->nthresholds; i++) {
 		char test[160];
 
-		threshold_text(test, sizeof test, &d->threshold[i]);
+		ap_disp_export_threshold_text(test, sizeof test, &d->threshold[i]);
 		printf(" threshold %s (%s), its probability to +-1 %%: %zu, to +-0.5 %%: %zu (worst case p = 0.5)\n",
 		       d->threshold[i].name, test, ap_plan_proportion(0.5, 0.01, 0.95), ap_plan_proportion(0.5, 0.005, 0.95));
 	}
@@ -971,7 +416,7 @@ static int write_echo(struct run *r, const struct ap_vehicle *v, const struct di
 		cli_error("out of memory");
 		return EXIT_FAIL;
 	}
-	echo_write(mem, r, v);
+	ap_disp_export_definition_json(mem, &r->def, v, &r->opts, r->hash);
 	if (fclose(mem) != 0) {
 		cli_error("out of memory");
 		return EXIT_FAIL;
@@ -994,7 +439,7 @@ static int fly_samples(struct run *r, const struct cli_model *m, const struct di
 {
 	char part[4200], final[4200];
 	size_t total = shard_count(r->def.samples, r->shard_k, r->shard_n), done = 0;
-	struct sink k = { NULL, &r->def, acc, { NULL, 0, 0, 0 } };
+	struct sink k = { NULL, &r->def, acc };
 	struct ap_diag d;
 	enum ap_status fs;
 	double t0;
@@ -1014,7 +459,6 @@ static int fly_samples(struct run *r, const struct cli_model *m, const struct di
 	                 (uint64_t)r->shard_k - 1 + (uint64_t)done * r->shard_n, r->shard_n, total - done, a->threads,
 	                 sink_sample, &k, NULL, NULL, &d);
 	st = fclose(k.f) != 0 || fs == AP_EIO;
-	free(k.line.s);
 	cli_signals_poll(0); /* a signal: the complete lines stay for --resume; end by it */
 	if (fs != AP_OK || st) {
 		cli_error("%s: %s", part, fs == AP_OK || fs == AP_EIO ? strerror(errno ? errno : EIO) : d.msg);
@@ -1076,7 +520,7 @@ static int run_dispersion(const struct disp_args *a, struct cli_common *c, unsig
 	static struct run r; /* large: the definition holds 64 inputs */
 	struct cli_model m;
 	struct ap_disp_acc acc;
-	struct summary_in in;
+	struct ap_disp_export in;
 	struct ap_diag d;
 	int st;
 
@@ -1105,8 +549,8 @@ static int run_dispersion(const struct disp_args *a, struct cli_common *c, unsig
 		double nominal[AP_DISP_NOUT];
 		size_t nt = shard_n == 1 ? tornado(&r, &m, tor, nominal) : 0;
 
-		in = (struct summary_in){ r.echo, shard_k, shard_n, &r.def, NULL, NULL, NULL, shard_n == 1 ? nominal : NULL,
-		                          nt ? tor : NULL, nt, NULL };
+		in = (struct ap_disp_export){ &r.def, r.echo, shard_k, shard_n, NULL, NULL, NULL, NULL,
+		                              shard_n == 1 ? nominal : NULL, nt ? tor : NULL, nt };
 		st = finish_summary(a->out, &in, &acc, !a->no_table);
 	}
 	ap_disp_acc_free(&acc);
@@ -1282,8 +726,10 @@ static int shard_open(struct shard *s, struct ap_disp_def *def, uint64_t *hash)
 		cli_error("%s: %s (not a folder written by apogee dispersion?)", path, strerror(errno ? errno : EIO));
 		return EXIT_USAGE;
 	}
-	if (echo_read(s->echo, path, def, hash) != 0)
+	if (ap_disp_export_definition_read(s->echo, def, hash) != 0) {
+		cli_error("%s: not a definition.json written by apogee dispersion", path);
 		return EXIT_USAGE;
+	}
 	snprintf(path, sizeof path, "%s/summary.json", s->dir);
 	if (!(sum = slurp(path, 64 << 20))) {
 		cli_error("%s: %s (an unfinished shard? finish it with --resume)", path, strerror(errno ? errno : EIO));
@@ -1366,7 +812,7 @@ static int merge_lines(struct shard *s, size_t n, const struct ap_disp_def *def,
 		int rc = read_line(h->f, buf, LINE_MAX_BYTES, &len);
 
 		h->lineno++;
-		if (rc != 1 || sample_parse(buf, def->nout, &idx, val, &failed, reason, sizeof reason) != 0 || idx != i) {
+		if (rc != 1 || ap_disp_export_sample_parse(buf, def->nout, &idx, val, &failed, reason, sizeof reason) != 0 || idx != i) {
 			cli_error("%s/samples.jsonl:%zu: %s sample %llu", h->dir, h->lineno, rc == 1 ? "not" : "missing",
 			          (unsigned long long)i);
 			st = EXIT_USAGE;
@@ -1393,7 +839,7 @@ static int run_merge(const char **dirs, size_t n, const char *out, int quiet, co
 	static struct ap_disp_def def;
 	struct ap_atomic_file af;
 	struct ap_disp_acc acc;
-	struct summary_in in;
+	struct ap_disp_export in;
 	struct ap_diag d;
 	char path[4200];
 	size_t i;
@@ -1436,7 +882,8 @@ static int run_merge(const char **dirs, size_t n, const char *out, int quiet, co
 	snprintf(path, sizeof path, "%s/definition.json", out);
 	if ((st = cli_write_file(path, write_text, s[0].echo)) != EXIT_OK)
 		goto out;
-	in = (struct summary_in){ s[0].echo, 1, 1, &def, NULL, NULL, NULL, nominal, tor, ntor, page_def };
+	in = (struct ap_disp_export){ page_def ? page_def : &def, s[0].echo, 1, 1, NULL, NULL, NULL, NULL, nominal, tor,
+		                      ntor };
 	if ((st = finish_summary(out, &in, &acc, !quiet)) == EXIT_OK)
 		st = cli_finish_stdout(EXIT_OK);
 out:

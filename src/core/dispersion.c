@@ -609,22 +609,14 @@ uint64_t ap_disp_boot_seed(uint64_t seed, size_t k)
 	return seed ^ ap_rng_name_hash(ap_disp_output_name(k)) ^ 0x626f6f7473747261ULL; /* "bootstra" */
 }
 
-static int cmp_double(const void *pa, const void *pb)
+/* The Wilks bounds of 'st' from the 'm' sorted values of 'x' without their NANs (the
+ * infinities at either end are left out here). */
+static void wilks_bounds(const double *x, size_t m, struct ap_disp_stat *st)
 {
-	double a = *(const double *)pa, b = *(const double *)pb;
-
-	return (a > b) - (a < b);
-}
-
-/* The Wilks bounds of 'st' from the finite values of 'x' (compacted and sorted here). */
-static void wilks_bounds(double *x, size_t n, struct ap_disp_stat *st)
-{
-	size_t i, m = 0;
-
-	for (i = 0; i < n; i++)
-		if (isfinite(x[i]))
-			x[m++] = x[i];
-	qsort(x, m, sizeof *x, cmp_double);
+	while (m > 0 && isinf(x[m - 1]))
+		m--;
+	while (m > 0 && isinf(x[0]))
+		x++, m--;
 	st->rank_p1 = m ? ap_wilks_rank(m, 0.01, 0.95) : 0;
 	st->rank_p5 = m ? ap_wilks_rank(m, 0.05, 0.95) : 0;
 	st->wilks_p1_lo = st->rank_p1 ? x[st->rank_p1 - 1] : NAN;
@@ -633,7 +625,7 @@ static void wilks_bounds(double *x, size_t n, struct ap_disp_stat *st)
 	st->wilks_p95_hi = st->rank_p5 ? x[m - st->rank_p5] : NAN;
 }
 
-enum ap_status ap_disp_acc_summary(struct ap_disp_acc *a, uint64_t seed, struct ap_disp_stat *st,
+enum ap_status ap_disp_acc_summary(const struct ap_disp_acc *a, uint64_t seed, struct ap_disp_stat *st,
                                    struct ap_disp_thr_stat *ts, struct ap_diag *diag)
 {
 	double *work = malloc((a->n ? a->n : 1) * sizeof *work);
@@ -643,12 +635,13 @@ enum ap_status ap_disp_acc_summary(struct ap_disp_acc *a, uint64_t seed, struct 
 		return ap_diag_set(diag, AP_ENOMEM, "out of memory for the summary of %zu samples", a->n);
 	for (k = 0; k < a->nout; k++) {
 		memset(&st[k], 0, sizeof st[k]);
+		/* 'work' receives the sorted values without their NANs */
 		if (ap_summary_compute(a->x[k], a->n, ap_disp_boot_count(a->n), ap_disp_boot_seed(seed, k), work,
 		                       &st[k].s) != 0) {
 			free(work);
 			return ap_diag_set(diag, AP_ENOMEM, "out of memory for the summary of %zu samples", a->n);
 		}
-		wilks_bounds(a->x[k], a->n, &st[k]);
+		wilks_bounds(work, st[k].s.n, &st[k]);
 	}
 	free(work);
 	for (k = 0; k < a->nthresholds; k++) {
@@ -660,5 +653,29 @@ enum ap_status ap_disp_acc_summary(struct ap_disp_acc *a, uint64_t seed, struct 
 		ap_wilson(t->meet, t->n, 0.95, &t->wilson_lo, &t->wilson_hi);
 		ap_clopper_pearson(t->meet, t->n, 0.95, &t->cp_lo, &t->cp_hi);
 	}
+	return AP_OK;
+}
+
+enum ap_status ap_disp_acc_src(const struct ap_disp_acc *a, const struct ap_disp_def *d, struct ap_disp_src *s,
+                               struct ap_diag *diag)
+{
+	const double *xs[AP_DISP_MAX_INPUTS];
+	double *iv, values[AP_DISP_MAX_INPUTS];
+	size_t i, k, n = a->n, nin = d->ninputs;
+
+	memset(s, 0, sizeof *s);
+	s->nout = a->nout, s->nin = nin;
+	if (!(iv = malloc((nin ? nin : 1) * (n ? n : 1) * sizeof *iv)))
+		return ap_diag_set(diag, AP_ENOMEM, "out of memory for the regression of %zu samples", n);
+	for (i = 0; i < n; i++) {
+		ap_disp_sample_values(d, i, values);
+		for (k = 0; k < nin; k++)
+			iv[k * n + i] = values[k];
+	}
+	for (k = 0; k < nin; k++)
+		xs[k] = iv + k * n;
+	for (k = 0; k < a->nout; k++)
+		ap_src(xs, nin, a->x[k], n, s->src[k], &s->r2[k]);
+	free(iv);
 	return AP_OK;
 }

@@ -178,9 +178,22 @@ size_t ap_disp_boot_count(size_t n);
 uint64_t ap_disp_boot_seed(uint64_t seed, size_t k);
 
 /* Compute every output's statistics ('st', a->nout of them) and the thresholds' ('ts').
- * Sorts a->x in place. AP_ENOMEM when the scratch cannot be had. */
-enum ap_status ap_disp_acc_summary(struct ap_disp_acc *a, uint64_t seed, struct ap_disp_stat *st,
+ * 'a' is left as it was (the samples in index order, for the figures). AP_ENOMEM when
+ * the scratch cannot be had. */
+enum ap_status ap_disp_acc_summary(const struct ap_disp_acc *a, uint64_t seed, struct ap_disp_stat *st,
                                    struct ap_disp_thr_stat *ts, struct ap_diag *diag);
+
+/* The standardized regression coefficients of every output on the inputs (ap_src). */
+struct ap_disp_src {
+	size_t nout, nin;
+	double src[AP_DISP_NOUT][AP_DISP_MAX_INPUTS]; /* NAN where there are none */
+	double r2[AP_DISP_NOUT];
+};
+
+/* Fill 's' from the samples of 'a', sample i being sample i of 'd' (a whole run or a
+ * merge: its inputs are drawn again). AP_ENOMEM when the scratch cannot be had. */
+enum ap_status ap_disp_acc_src(const struct ap_disp_acc *a, const struct ap_disp_def *d, struct ap_disp_src *s,
+                               struct ap_diag *diag);
 
 /* "normal", "truncnormal", "uniform", "triangular". */
 const char *ap_dist_kind_name(enum ap_dist_kind k);

@@ -30,8 +30,9 @@ struct ap_summary {
 };
 
 /* Summarise 'x' ('n' values; NANs skipped), 'boot' bootstrap resamples (0: no intervals,
- * NAN), keyed by 'seed'. 'work' holds n doubles of scratch (or NULL: allocated). Returns
- * 0, -1 out of memory. */
+ * NAN), keyed by 'seed'. 'work' holds n doubles of scratch (or NULL: allocated); on
+ * return its first s->n hold the values without their NANs, sorted. Returns 0, -1 out
+ * of memory. */
 int ap_summary_compute(const double *x, size_t n, size_t boot, uint64_t seed, double *work, struct ap_summary *s);
 
 /* Wilks: the smallest n whose r-th smallest value bounds the q-quantile from below with
