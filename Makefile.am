@@ -22,6 +22,7 @@ src_core_libapcore_la_SOURCES = \
 	src/core/flight.c src/core/flight.h src/core/flight_model.h src/core/fastmath.h \
 	src/core/flight_batch.c src/core/flight_batch.h \
 	src/core/accuracy.c src/core/accuracy.h \
+	src/core/verify.c src/core/verify.h \
 	src/core/ode.c src/core/ode.h src/core/dopri5.h \
 	src/core/study.c src/core/study.h \
 	src/core/campaign.c src/core/campaign.h \
@@ -47,6 +48,7 @@ src_report_libapreport_la_SOURCES = \
 	src/report/fig_thrust.c src/report/fig_thrust.h \
 	src/report/fig_dispersion.c src/report/fig_dispersion.h \
 	src/report/reference.c src/report/reference.h \
+	src/report/verify_report.c src/report/verify_report.h \
 	src/report/template.c src/report/template.h \
 	src/report/report.c src/report/report.h \
 	src/report/report_io.c src/report/report_io.h \
@@ -68,6 +70,7 @@ src_apogee_SOURCES = \
 	src/cli/cmd_sweep.c \
 	src/cli/cmd_dispersion.c \
 	src/cli/cmd_converge.c \
+	src/cli/cmd_verify.c \
 	src/cli/cmd_trade.c src/cli/cmd_optimize.c \
 	src/cli/cmd_interactive.c \
 	src/cli/cmd_report.c

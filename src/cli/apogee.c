@@ -22,6 +22,7 @@ static const struct command {
 	{ "merge", cmd_merge, "join the shards of a dispersion into the whole run's files" },
 	{ "report", cmd_report, "every study and figure: index.html, report.pdf, data (the main job)" },
 	{ "atmosphere", cmd_atmosphere, "an atmosphere's temperature, pressure, density and speed of sound by altitude" },
+	{ "verify", cmd_verify, "the verification suite: closed forms, orders, the paper's numbers, US 1976 (--junit)" },
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 
@@ -41,7 +42,8 @@ static int usage(int status)
 	for (i = 0; i < NCOMMANDS; i++)
 		printf("  %-12s %s\n", commands[i].name, commands[i].summary);
 	printf("\nRun 'apogee COMMAND --help' for a command's options.\n"
-	       "Exit status: 0 success, 1 failure (e.g. output not written), 2 misuse or bad input.\n");
+	       "Exit status: 0 success, 1 failure (e.g. output not written), 2 misuse or bad input,\n"
+	       "3 a check or tolerance not met (verify).\n");
 	return cli_finish_stdout(EXIT_OK);
 }
 

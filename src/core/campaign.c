@@ -432,6 +432,13 @@ enum ap_status ap_campaign_verify(struct ap_campaign *c, const struct ap_campaig
 		return st;
 	if (!atms->us1976)
 		c->atm_us1976.apogee = NAN;
+	ap_verify_init(&c->checks);
+	if (ap_verify_closed_form_applies(&c->vehicle, c->checks_note, sizeof c->checks_note) &&
+	    ((st = ap_verify_closed_forms(&c->checks, &c->vehicle, atm, aero, &o, diag)) != AP_OK ||
+	     (st = ap_verify_orders(&c->checks, &c->vehicle, atm, aero, &o, diag)) != AP_OK))
+		return st;
+	if (atms->us1976)
+		ap_verify_us1976(&c->checks, atms->us1976);
 	c->verified = 1;
 	return AP_OK;
 }

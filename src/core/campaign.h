@@ -6,6 +6,7 @@
 #define AP_CAMPAIGN_H
 
 #include "study.h"
+#include "verify.h"
 
 #define AP_CAMPAIGN_MAX_DT 32
 /* dopri5's convergence tolerances when a definition gives none: 1e-4 down to 1e-11 */
@@ -65,6 +66,11 @@ struct ap_campaign {
 	struct ap_flight_opts verify_opts;
 	struct ap_flight_result converged;
 	struct ap_flight_result atm_linear, atm_log, atm_us1976;
+	/* the verification suite's checks (verify.h) that need no reference: closed forms and
+	 * orders on the reference vehicle (when they apply; 'checks_note' says why not),
+	 * and the 1976 standard's tables (when US 1976 is compared) */
+	struct ap_verify_suite checks;
+	char checks_note[160];
 };
 
 /* The atmospheres the verification compares; us1976 may be NULL (not compared). */
@@ -82,7 +88,9 @@ enum ap_status ap_campaign_run(struct ap_campaign *c, const struct ap_campaign_d
                                void *user, struct ap_diag *diag);
 
 /* The verification studies of 'c' (after ap_campaign_run): 'atms->table' must be a table
- * atmosphere (it is flown linear and log); the flights use DOPRI5 at def->verify_rtol. */
+ * atmosphere (it is flown linear and log); the flights use DOPRI5 at def->verify_rtol.
+ * Then the verification suite's checks into c->checks: ap_verify_closed_forms and
+ * ap_verify_orders on the reference vehicle, ap_verify_us1976 on atms->us1976. */
 enum ap_status ap_campaign_verify(struct ap_campaign *c, const struct ap_campaign_def *def,
                                   const struct ap_campaign_atmospheres *atms, const struct ap_atmos *atm,
                                   const struct ap_aero *aero, struct ap_diag *diag);
