@@ -103,6 +103,14 @@ fail:
 	return EXIT_FAIL;
 }
 
+/* What each group's flights are, for its heading. */
+static const char *const group_note[AP_VERIFY_NGROUPS] = {
+	"the default vehicle without drag, DOPRI5 at rtol 1e-12, uniform gravity g0 unless said",
+	"the same drag-free flight, errors against its closed form",
+	"the paper's flight (Euler, dt 0.01 s), to one unit in the paper's last printed digit",
+	"the U.S. Standard Atmosphere 1976 against its published values",
+};
+
 static void print_table(const struct ap_verify_suite *s)
 {
 	char e[48], a[48], err[48], tol[48];
@@ -110,17 +118,17 @@ static void print_table(const struct ap_verify_suite *s)
 	size_t i;
 
 	printf("%-28s %16s %16s %-7s %9s %10s %-6s %s\n", "id", "expected", "achieved", "unit", "error", "tolerance",
-	       "result", "what");
+	       "result", "what; from where the expected value comes");
 	for (i = 0; i < s->n; i++) {
 		const struct ap_verify_check *k = &s->check[i];
 
 		if ((int)k->group != group) {
 			group = (int)k->group;
-			printf("-- %s\n", ap_verify_group_title(k->group));
+			printf("-- %s: %s\n", ap_verify_group_title(k->group), group_note[group]);
 		}
-		ap_verify_check_text(k, e, a, err, tol, sizeof e);
-		printf("%-28s %16s %16s %-7s %9s %10s %-6s %s\n", k->id, e, a, k->unit, err, tol, k->pass ? "PASS" : "FAIL",
-		       k->what);
+		ap_verify_check_text(k, 10, e, a, err, tol, sizeof e);
+		printf("%-28s %16s %16s %-7s %9s %10s %-6s %s; from %s\n", k->id, e, a, k->unit, err, tol,
+		       k->pass ? "PASS" : "FAIL", k->what, k->source);
 	}
 }
 

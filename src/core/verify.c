@@ -8,6 +8,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "model.h"
@@ -169,8 +170,6 @@ static enum ap_status fly(const struct ap_vehicle *v, const struct ap_atmos *atm
 #define CF_RTOL 1e-12
 #define CF_TOL 1e-8
 
-static const char cf_src[] = "closed form: Tsiolkovsky with g0 t_b, drag-free, uniform g0";
-
 static void closed_form_stages(struct ap_verify_suite *s, const struct ap_vehicle *v, const struct closed_form *cf,
                                const struct ap_flight_result *r)
 {
@@ -179,12 +178,12 @@ static void closed_form_stages(struct ap_verify_suite *s, const struct ap_vehicl
 
 	for (i = 0; i < v->nstages; i++) {
 		snprintf(id, sizeof id, "stage-dv-%zu", i + 1);
-		snprintf(what, sizeof what, "stage %zu delta-v, drag-free in uniform gravity", i + 1);
-		ap_verify_add(s, AP_VERIFY_CLOSED_FORM, id, what, "closed form: v_e ln(m0/mf) - g0 t_b", cf->dv[i],
+		snprintf(what, sizeof what, "stage %zu delta-v", i + 1);
+		ap_verify_add(s, AP_VERIFY_CLOSED_FORM, id, what, "v_e ln(m0/mf) - g0 t_b", cf->dv[i],
 		              r->stage_dv[i], CF_TOL, 1, "m/s");
 		snprintf(id, sizeof id, "tsiolkovsky-dv-%zu", i + 1);
-		snprintf(what, sizeof what, "stage %zu ideal delta-v (the budget's)", i + 1);
-		ap_verify_add(s, AP_VERIFY_CLOSED_FORM, id, what, "closed form: Tsiolkovsky v_e ln(m0/mf)", cf->ideal[i],
+		snprintf(what, sizeof what, "stage %zu ideal delta-v (its budget's)", i + 1);
+		ap_verify_add(s, AP_VERIFY_CLOSED_FORM, id, what, "Tsiolkovsky: v_e ln(m0/mf)", cf->ideal[i],
 		              r->budget[i].ideal, CF_TOL, 1, "m/s");
 	}
 }
@@ -204,21 +203,21 @@ enum ap_status ap_verify_closed_forms(struct ap_verify_suite *s, const struct ap
 	if ((st = fly(v, atm, aero, base, AP_METHOD_DOPRI5, CF_RTOL, AP_GRAVITY_UNIFORM, &r, diag)) != AP_OK)
 		return st;
 	closed_form_stages(s, v, &cf, &r);
-	ap_verify_add(s, AP_VERIFY_CLOSED_FORM, "burnout-speed", "speed at the last burnout, drag-free, uniform g0",
-	              cf_src, cf.v_bo, r.burnout[last].v, CF_TOL, 1, "m/s");
-	ap_verify_add(s, AP_VERIFY_CLOSED_FORM, "burnout-altitude", "altitude at the last burnout, drag-free, uniform g0",
-	              "closed form: the integral of v_e ln(m0/m) - g0 t", cf.h_bo, r.burnout[last].h, CF_TOL, 1, "m");
-	ap_verify_add(s, AP_VERIFY_CLOSED_FORM, "vacuum-coast-apogee", "apogee of the drag-free coast, uniform g0",
-	              "closed form: h_bo + v_bo^2 / (2 g0)", cf.apogee, r.apogee, CF_TOL, 1, "m");
+	ap_verify_add(s, AP_VERIFY_CLOSED_FORM, "burnout-speed", "speed at the last burnout",
+	              "the stages' v_e ln(m0/mf) - g0 t_b", cf.v_bo, r.burnout[last].v, CF_TOL, 1, "m/s");
+	ap_verify_add(s, AP_VERIFY_CLOSED_FORM, "burnout-altitude", "altitude at the last burnout",
+	              "the integral of v_e ln(m0/m) - g0 t", cf.h_bo, r.burnout[last].h, CF_TOL, 1, "m");
+	ap_verify_add(s, AP_VERIFY_CLOSED_FORM, "vacuum-coast-apogee", "apogee of the coast",
+	              "h_bo + v_bo^2 / (2 g0)", cf.apogee, r.apogee, CF_TOL, 1, "m");
 	ap_verify_add(s, AP_VERIFY_CLOSED_FORM, "vacuum-coast-apogee-time", "time of that apogee",
-	              "closed form: t_bo + v_bo / g0", cf.t_apogee, r.t_apogee, CF_TOL, 1, "s");
+	              "t_bo + v_bo / g0", cf.t_apogee, r.t_apogee, CF_TOL, 1, "s");
 	/* inverse-square: the coast from the flight's own burnout state, by energy */
 	if ((st = fly(v, atm, aero, base, AP_METHOD_DOPRI5, CF_RTOL, AP_GRAVITY_INVERSE_SQUARE, &r, diag)) != AP_OK)
 		return st;
 	rb = AP_RE + r.burnout[last].h;
 	vb = r.burnout[last].v;
-	ap_verify_add(s, AP_VERIFY_CLOSED_FORM, "vis-viva-apogee", "apogee of the drag-free coast, inverse-square g",
-	              "closed form: vis-viva from the burnout state", rb / (1 - rb * vb * vb / (2 * mu)) - AP_RE,
+	ap_verify_add(s, AP_VERIFY_CLOSED_FORM, "vis-viva-apogee", "apogee, inverse-square gravity",
+	              "vis-viva from the burnout state", rb / (1 - rb * vb * vb / (2 * mu)) - AP_RE,
 	              r.apogee, CF_TOL, 1, "m");
 	return AP_OK;
 }
@@ -255,29 +254,29 @@ enum ap_status ap_verify_orders(struct ap_verify_suite *s, const struct ap_vehic
 	closed_form(v, &cf);
 	if ((st = errors(v, atm, aero, base, AP_METHOD_EULER, euler_dt, 0, &cf, e, diag)) != AP_OK)
 		return st;
-	ap_verify_add(s, AP_VERIFY_ORDER, "euler-order", "Euler's order: burnout speed at dt 0.04, 0.02, 0.01 s",
-	              "theory: first order; log2(e(h/2) / e(h/4))", 1, log2(e[1] / e[2]), 0.1, 0, "");
+	ap_verify_add(s, AP_VERIFY_ORDER, "euler-order", "Euler's order (burnout speed, dt 0.04, 0.02, 0.01 s)",
+	              "theory: 1; log2 e(h/2)/e(h/4)", 1, log2(e[1] / e[2]), 0.1, 0, "");
 	if ((st = errors(v, atm, aero, base, AP_METHOD_RK4, rk4_dt, 1, &cf, e, diag)) != AP_OK)
 		return st;
-	ap_verify_add(s, AP_VERIFY_ORDER, "rk4-order", "RK4's order: apogee at dt 2, 1, 0.5 s",
-	              "theory: fourth order; log2(e(h/2) / e(h/4))", 4, log2(e[1] / e[2]), 0.3, 0, "");
+	ap_verify_add(s, AP_VERIFY_ORDER, "rk4-order", "RK4's order (apogee, dt 2, 1, 0.5 s)",
+	              "theory: 4; log2 e(h/2)/e(h/4)", 4, log2(e[1] / e[2]), 0.3, 0, "");
 	if ((st = errors(v, atm, aero, base, AP_METHOD_DOPRI5, rtol, 1, &cf, e, diag)) != AP_OK)
 		return st;
-	ap_verify_add(s, AP_VERIFY_ORDER, "dopri5-order", "DOPRI5's apogee error per decade of rtol, 1e-6 to 1e-10",
-	              "theory: error proportional to rtol; log10(e1 / e3) / 4", 1, log10(e[0] / e[2]) / 4, 0.3, 0, "");
+	ap_verify_add(s, AP_VERIFY_ORDER, "dopri5-order", "DOPRI5: apogee error decades per rtol decade (1e-6 to 1e-10)",
+	              "theory: 1 (error ~ rtol)", 1, log10(e[0] / e[2]) / 4, 0.3, 0, "");
 	return AP_OK;
 }
 
 /* --- the U.S. Standard Atmosphere 1976 ---------------------------------------------------- */
 
-/* A published value: at 'km' (geopotential when 'gp'), T (K), P (Pa; 0: not compared)
- * and rho (kg/m^3), with the relative agreement the standard's printed digits allow. */
+/* A published value at 'km' (geopotential when 'gp'), as its table prints it: T (K), P
+ * (Pa; 0: not compared) and rho (kg/m^3). */
 struct us76_row {
-	const char *name;  /* the id's altitude part: "0km", "11km" */
+	const char *name;   /* the id's altitude part: "0km", "11km" */
+	const char *label;  /* the altitude in words */
 	double km;
 	int gp;
-	double t, p, rho, tol;
-	const char *src;
+	double t, p, rho;
 };
 
 /* U.S. Standard Atmosphere, 1976 (NOAA/NASA/USAF, NASA-TM-X-74335): the layer bases'
@@ -285,18 +284,24 @@ struct us76_row {
  * there), the top of the lower atmosphere (84.852 km', 86 km geometric), and the
  * tabulated kinetic temperature and density above it at geometric altitude. */
 static const struct us76_row us76[] = {
-	{ "0km", 0, 1, 288.15, 101325.0, 1.2250, 1e-4, "US 1976, sea level" },
-	{ "11km", 11, 1, 216.65, 22632.06, 0.36392, 1e-4, "US 1976, layer base 11 km' (geopotential)" },
-	{ "20km", 20, 1, 216.65, 5474.889, 0.088035, 1e-4, "US 1976, layer base 20 km'" },
-	{ "32km", 32, 1, 228.65, 868.0187, 0.013225, 1e-4, "US 1976, layer base 32 km'" },
-	{ "47km", 47, 1, 270.65, 110.9063, 1.4275e-3, 1e-4, "US 1976, layer base 47 km'" },
-	{ "71km", 71, 1, 214.65, 3.956420, 6.4211e-5, 1e-4, "US 1976, layer base 71 km'" },
-	{ "86km", 84.852, 1, 186.87, 0.37338, 6.958e-6, 1e-3, "US 1976, 86 km (84.852 km')" },
-	{ "100km", 100, 0, 195.08, 0, 5.604e-7, 1e-2, "US 1976 tables, 100 km geometric" },
-	{ "300km", 300, 0, 976.01, 0, 1.916e-11, 1e-2, "US 1976 tables, 300 km geometric" },
-	{ "600km", 600, 0, 999.85, 0, 1.137e-13, 1e-2, "US 1976 tables, 600 km geometric" },
-	{ "1000km", 1000, 0, 1000.0, 0, 3.561e-15, 1e-2, "US 1976 tables, 1000 km geometric" },
+	{ "0km", "sea level", 0, 1, 288.15, 101325.0, 1.2250 },
+	{ "11km", "11 km' (geopotential)", 11, 1, 216.65, 22632.06, 0.36392 },
+	{ "20km", "20 km' (geopotential)", 20, 1, 216.65, 5474.889, 0.088035 },
+	{ "32km", "32 km' (geopotential)", 32, 1, 228.65, 868.0187, 0.013225 },
+	{ "47km", "47 km' (geopotential)", 47, 1, 270.65, 110.9063, 1.4275e-3 },
+	{ "71km", "71 km' (geopotential)", 71, 1, 214.65, 3.956420, 6.4211e-5 },
+	{ "86km", "86 km (84.852 km')", 84.852, 1, 186.87, 0.37338, 6.958e-6 },
+	{ "100km", "100 km", 100, 0, 195.08, 0, 5.604e-7 },
+	{ "300km", "300 km", 300, 0, 976.01, 0, 1.916e-11 },
+	{ "600km", "600 km", 600, 0, 999.85, 0, 1.137e-13 },
+	{ "1000km", "1000 km", 1000, 0, 1000.0, 0, 3.561e-15 },
 };
+
+/* The agreement asked: up to 86 km the standard's closed-form layers, to its printed five
+ * digits (half a unit in the fifth is at most 5e-5); above, its tables' four digits to
+ * 0.1 %: the program integrates the diffusion equations there on its own knot grid. */
+#define US76_TOL_LOWER 5e-5
+#define US76_TOL_UPPER 1e-3
 
 /* The standard's earth radius for geopotential altitude, r0 = 6356.766 km. */
 #define US76_R0 6356.766e3
@@ -307,8 +312,10 @@ static void us76_check(struct ap_verify_suite *s, const struct us76_row *w, cons
 	char id[40], what[96];
 
 	snprintf(id, sizeof id, "us1976-%s-%s", qty, w->name);
-	snprintf(what, sizeof what, "US 1976 %s at %g km%s", qty, w->km, w->gp && w->km > 0 ? "' (geopotential)" : "");
-	ap_verify_add(s, AP_VERIFY_ATMOSPHERE, id, what, w->src, want, got, w->tol, 1, unit);
+	snprintf(what, sizeof what, "%s at %s", qty, w->label);
+	ap_verify_add(s, AP_VERIFY_ATMOSPHERE, id, what,
+	              w->gp ? "US 1976 (NASA-TM-X-74335), layer base" : "US 1976 (NASA-TM-X-74335), tables",
+	              want, got, w->km <= 86 ? US76_TOL_LOWER : US76_TOL_UPPER, 1, unit);
 }
 
 void ap_verify_us1976(struct ap_verify_suite *s, const struct ap_atmos *us)

@@ -197,6 +197,8 @@ static void tpl_sections(struct ap_tpl *t, const struct ap_campaign *c, const st
 	tpl_table(t, "verify", &s->verify);
 	tpl_table(t, "budget", &s->budget);
 	tpl_table(t, "atmos", &s->atmos);
+	tpl_table(t, "checks", &s->checks);
+	ap_tpl_set(t, "checks_text", "%s", s->checks_text);
 	ap_tpl_set(t, "flown", "%s", s->flown);
 	if (s->three_dof) {
 		tpl_table(t, "orbit", &s->orbit);

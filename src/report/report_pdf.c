@@ -356,6 +356,9 @@ static void pdf_tables(struct pdf *p)
 	         c->flight.apogee - c->converged.apogee);
 	pdf_para(p, b);
 	pdf_table(p, &s->verify);
+	pdf_section(p, "Checks", 60, id);
+	pdf_para(p, s->checks_text);
+	pdf_table(p, &s->checks);
 	pdf_section(p, "Delta-v budget (converged)", 60, id);
 	pdf_table(p, &s->budget);
 	pdf_section(p, "Atmosphere (DOPRI5)", 60, id);

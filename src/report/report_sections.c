@@ -3,6 +3,7 @@
 
 #include "report_sections.h"
 #include "figures.h"
+#include "verify_report.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -395,6 +396,45 @@ static void build_verification(const struct ap_campaign *c, struct ap_report_sum
 	}
 }
 
+/* The verification suite's checks, as one table, and what ran in words. */
+static void build_checks(const struct ap_campaign *c, const struct ap_campaign_def *def,
+                         const struct ap_reference *ref, struct ap_report_summary *s)
+{
+	static const char *const cols[] = { "name:ID", ":Check", ":Expected from", "num:Expected", "num:Achieved",
+		                            "unit:Unit", "num:Error", "num:Tolerance", ":Result" };
+	struct ap_verify_suite suite;
+	char e[48], a[48], err[48], tol[48];
+	size_t i, failed, used;
+	int have[AP_VERIFY_NGROUPS] = { 0 };
+
+	table_init(&s->checks, 9, cols);
+	if (!c->verified)
+		return;
+	ap_verify_campaign_suite(&suite, c, ref, def->reference);
+	for (i = 0; i < suite.n; i++) {
+		const struct ap_verify_check *k = &suite.check[i];
+
+		have[k->group] = 1;
+		ap_verify_check_text(k, 7, e, a, err, tol, sizeof e);
+		table_row(&s->checks, k->id, k->what, k->source, e, a, k->unit, err, tol, k->pass ? "PASS" : "FAIL");
+	}
+	failed = ap_verify_failures(&suite);
+	used = (size_t)snprintf(s->checks_text, sizeof s->checks_text,
+	                        "The verification suite, the checks the command apogee verify runs, here on this report's run: "
+	                        "%zu checks, %zu passed, %zu failed. Each passes when its error is within its tolerance.",
+	                        suite.n, suite.n - failed, failed);
+	if (!have[AP_VERIFY_CLOSED_FORM] && used < sizeof s->checks_text)
+		used += (size_t)snprintf(s->checks_text + used, sizeof s->checks_text - used,
+		                         " No closed forms or orders: %s.", c->checks_note[0] ? c->checks_note : "none ran");
+	if (!have[AP_VERIFY_REFERENCE] && used < sizeof s->checks_text)
+		used += (size_t)snprintf(s->checks_text + used, sizeof s->checks_text - used,
+		                         " No reported numbers: %s.", ref ? "this run is not the reference's run"
+		                                                          : "the definition names no reference");
+	if (!have[AP_VERIFY_ATMOSPHERE] && used < sizeof s->checks_text)
+		snprintf(s->checks_text + used, sizeof s->checks_text - used, " No US 1976 checks: the standard was not "
+		         "loaded.");
+}
+
 /* --- the summary ------------------------------------------------------------------------ */
 
 /* A design load with when and where it peaks: a pressure 'pa' in the unit that fits (kPa
@@ -658,6 +698,7 @@ void ap_report_summary_build(const struct ap_campaign *c, const struct ap_campai
 	build_sweeps(c, &s->sweeps);
 	build_convergence(c, def, s);
 	build_verification(c, s);
+	build_checks(c, def, ref, s);
 	build_inputs(c, def, s);
 	build_thrust(&c->vehicle, s);
 	snprintf(s->flown, sizeof s->flown, "flown straight up");

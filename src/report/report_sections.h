@@ -55,6 +55,10 @@ struct ap_report_summary {
 	char conv_text[768];              /* how it was flown and where the converged value comes from */
 	struct ap_report_table convergence;
 	struct ap_report_table verify, budget, atmos;
+	/* the verification suite's checks (verify.h, as `apogee verify` prints them) and a
+	 * sentence on what ran and how many passed */
+	struct ap_report_table checks;
+	char checks_text[768];
 	/* a flight that is not vertical (3-DOF): how it was launched, in words ("flown
 	 * straight up" for the paper's), the osculating orbit at each burnout, where the
 	 * orbit was reached and at the end, and what became of it (the orbit's time or "not

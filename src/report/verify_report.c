@@ -16,7 +16,7 @@ size_t ap_verify_add_reference(struct ap_verify_suite *s, const struct ap_refere
 
 	if (!ap_reference_matches(ref, c, why ? why : row_why, why ? size : sizeof row_why))
 		return 0;
-	snprintf(src, sizeof src, "%s, as printed (reference/%s.ini)", ref->title, name);
+	snprintf(src, sizeof src, "%s, as printed (%s.ini)", ref->title, name);
 	for (i = 0; i < ref->n; i++) {
 		const struct ap_reference_row *rr = &ref->row[i];
 		double ours = ap_reference_ours(c, rr->quantity);
@@ -41,11 +41,11 @@ void ap_verify_campaign_suite(struct ap_verify_suite *s, const struct ap_campaig
 		ap_verify_add_reference(s, ref, name, c, NULL, 0);
 }
 
-void ap_verify_check_text(const struct ap_verify_check *k, char *expected, char *achieved, char *error,
+void ap_verify_check_text(const struct ap_verify_check *k, int digits, char *expected, char *achieved, char *error,
                           char *tol, size_t size)
 {
-	snprintf(expected, size, "%.10g", k->expected);
-	snprintf(achieved, size, "%.10g", k->achieved);
+	snprintf(expected, size, "%.*g", digits, k->expected);
+	snprintf(achieved, size, "%.*g", digits, k->achieved);
 	if (!isfinite(k->error))
 		snprintf(error, size, "\u2014");
 	else
@@ -69,7 +69,7 @@ void ap_verify_junit_cases(const struct ap_verify_suite *s, struct ap_verify_jun
 		const struct ap_verify_check *k = &s->check[i];
 		struct ap_junit_case *jc = &j->cases[i];
 
-		ap_verify_check_text(k, e, a, err, tol, sizeof e);
+		ap_verify_check_text(k, 10, e, a, err, tol, sizeof e);
 		snprintf(j->message[i], sizeof j->message[i], "expected %s%s%s, achieved %s (error %s, tolerance %s)", e,
 		         k->unit[0] ? " " : "", k->unit, a, err, tol);
 		snprintf(j->detail[i], sizeof j->detail[i], "%s; expected from %s", k->what, k->source);

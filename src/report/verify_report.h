@@ -35,9 +35,9 @@ struct ap_verify_junit {
 void ap_verify_junit_cases(const struct ap_verify_suite *s, struct ap_verify_junit *j);
 
 /* A check's expected, achieved, error and tolerance as text (buffers of 'size'): values
- * to ten significant digits, a relative error as "1.2e-09", a tolerance with "rel" or
+ * to 'digits' significant digits, a relative error as "1.2e-09", a tolerance with "rel" or
  * its unit. For the CLI's table, the report's and the JUnit messages alike. */
-void ap_verify_check_text(const struct ap_verify_check *k, char *expected, char *achieved, char *error,
-                          char *tol, size_t size);
+void ap_verify_check_text(const struct ap_verify_check *k, int digits, char *expected, char *achieved,
+                          char *error, char *tol, size_t size);
 
 #endif
