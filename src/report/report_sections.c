@@ -421,7 +421,11 @@ static void build_checks(const struct ap_campaign *c, const struct ap_campaign_d
 	failed = ap_verify_failures(&suite);
 	used = (size_t)snprintf(s->checks_text, sizeof s->checks_text,
 	                        "The verification suite, the checks the command apogee verify runs, here on this report's run: "
-	                        "%zu checks, %zu passed, %zu failed. Each passes when its error is within its tolerance.",
+	                        "%zu checks, %zu passed, %zu failed. Each passes when its error is within its tolerance. "
+	                        "The closed forms and orders fly this report's vehicle without drag (DOPRI5 at rtol "
+	                        "1e-12, uniform gravity g0 unless said) and measure against the exact solution of its "
+	                        "equations; reported numbers agree to one unit in their last printed digit; US 1976 "
+	                        "is held to its published values.",
 	                        suite.n, suite.n - failed, failed);
 	if (!have[AP_VERIFY_CLOSED_FORM] && used < sizeof s->checks_text)
 		used += (size_t)snprintf(s->checks_text + used, sizeof s->checks_text - used,
