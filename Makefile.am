@@ -218,6 +218,7 @@ SHELL_TESTS = \
 	tests/cli-limits.sh \
 	tests/cli-motor.sh \
 	tests/cli-trade.sh \
+	tests/cli-verify.sh \
 	tests/report.sh \
 	tests/report-methods.sh \
 	tests/report-layout.sh \

@@ -11,6 +11,7 @@
 
 #include "flight.h"
 #include "testutil.h"
+#include "verify_report.h"
 
 
 static void fly(struct tu_model *m, enum ap_method method, double dt, double rtol, int drag,
@@ -274,10 +275,216 @@ START_TEST(test_log_density_interpolation)
 }
 END_TEST
 
+
+/* --- the verification suite (verify.h): its checks carry expectations from outside, so
+ * each test here holds them against its own: the closed forms written out in testutil.h,
+ * the standard's values typed in again, the printed digits counted by hand. */
+
+static const struct ap_verify_check *find(const struct ap_verify_suite *s, const char *id)
+{
+	size_t i;
+
+	for (i = 0; i < s->n; i++)
+		if (strcmp(s->check[i].id, id) == 0)
+			return &s->check[i];
+	ck_abort_msg("no check '%s'", id);
+	return NULL;
+}
+
+START_TEST(test_suite_judging)
+{
+	struct ap_verify_suite s;
+	const struct ap_verify_check *k;
+	enum ap_verify_group g;
+
+	ap_verify_init(&s);
+	/* absolute: |1.05 - 1| <= 0.1 passes, |1.2 - 1| does not, NAN never */
+	k = ap_verify_add(&s, AP_VERIFY_ORDER, "a", "w", "src", 1, 1.05, 0.1, 0, "");
+	ck_assert(k->pass);
+	tu_assert_abs(k->error, 0.05, 1e-15);
+	ck_assert(!ap_verify_add(&s, AP_VERIFY_ORDER, "b", "w", "src", 1, 1.2, 0.1, 0, "")->pass);
+	ck_assert(!ap_verify_add(&s, AP_VERIFY_ORDER, "c", "w", "src", 1, NAN, 0.1, 0, "")->pass);
+	/* relative: 2000 against 1000 is +1 */
+	k = ap_verify_add(&s, AP_VERIFY_ORDER, "d", "w", "src", -1000, -2000, 0.5, 1, "m");
+	tu_assert_abs(k->error, -1, 1e-15);
+	ck_assert(!k->pass);
+	ck_assert_uint_eq(ap_verify_failures(&s), 3);
+	while (s.n < AP_VERIFY_MAX)
+		ap_verify_add(&s, AP_VERIFY_ORDER, "x", "w", "src", 0, 0, 0, 0, "");
+	ck_assert_ptr_null(ap_verify_add(&s, AP_VERIFY_ORDER, "full", "w", "src", 0, 0, 0, 0, ""));
+	ck_assert_uint_eq(s.n, AP_VERIFY_MAX);
+	ck_assert_int_eq(ap_verify_group_parse("atmosphere", &g), 0);
+	ck_assert_int_eq(g, AP_VERIFY_ATMOSPHERE);
+	ck_assert_int_eq(ap_verify_group_parse("closed form", &g), -1);
+	ck_assert_str_eq(ap_verify_group_name(AP_VERIFY_CLOSED_FORM), "closed-form");
+}
+END_TEST
+
+START_TEST(test_suite_printed_digits)
+{
+	struct ap_verify_suite s;
+
+	/* one unit in the last significant digit, counted by hand */
+	tu_assert_rel(ap_verify_printed_unit("1145"), 1, 1e-12);
+	tu_assert_rel(ap_verify_printed_unit("1170"), 10, 1e-12);
+	tu_assert_rel(ap_verify_printed_unit("1200"), 100, 1e-12);
+	tu_assert_rel(ap_verify_printed_unit("8.155"), 1e-3, 1e-12);
+	tu_assert_rel(ap_verify_printed_unit("0.028"), 1e-3, 1e-12);
+	tu_assert_rel(ap_verify_printed_unit("5.604e-7"), 1e-10, 1e-12);
+	ck_assert(isnan(ap_verify_printed_unit("about")));
+	ap_verify_init(&s);
+	/* the paper's figures against values a flight could give */
+	ck_assert(ap_verify_reported(&s, "r1", "apogee", "paper", "1145", 1145.138, "km")->pass);
+	ck_assert(ap_verify_reported(&s, "r2", "apogee time", "paper", "642", 642.6, "s")->pass);
+	ck_assert(!ap_verify_reported(&s, "r3", "apogee time", "paper", "642", 643.2, "s")->pass);
+	ck_assert(ap_verify_reported(&s, "r4", "crash", "paper", "1200", 1198.27, "s")->pass);
+	ck_assert(!ap_verify_reported(&s, "r5", "Mach", "paper", "14.781", 14.7825, "")->pass);
+	ck_assert(!ap_verify_reported(&s, "r6", "bad", "paper", "n/a", 1, "")->pass);
+}
+END_TEST
+
+START_TEST(test_suite_closed_forms)
+{
+	const double mu = AP_G0 * AP_RE * AP_RE;
+	struct ap_verify_suite s;
+	struct tu_model m;
+	struct ap_flight_opts o;
+	struct ap_diag d;
+	double hb = tu_h_burnout(), vb = tu_v_burnout(), rb, want;
+	char why[160];
+
+	tu_model_load(&m, "tests/fixtures/single-stage.ini");
+	ap_flight_opts_default(&o);
+	ck_assert(ap_verify_closed_form_applies(&m.v, why, sizeof why));
+	ap_verify_init(&s);
+	ck_assert_msg(ap_verify_closed_forms(&s, &m.v, &m.atm, &m.aero, &o, &d) == AP_OK, "%s", d.msg);
+	/* the suite's expectations are the closed forms written out in testutil.h */
+	tu_assert_rel(find(&s, "burnout-speed")->expected, vb, 1e-12);
+	tu_assert_rel(find(&s, "stage-dv-1")->expected, vb, 1e-12);
+	tu_assert_rel(find(&s, "tsiolkovsky-dv-1")->expected, TU_VE * log(TU_RATIO), 1e-12);
+	tu_assert_rel(find(&s, "burnout-altitude")->expected, hb, 1e-12);
+	tu_assert_rel(find(&s, "vacuum-coast-apogee")->expected, hb + vb * vb / (2 * AP_G0), 1e-12);
+	tu_assert_rel(find(&s, "vacuum-coast-apogee-time")->expected, TU_TB + vb / AP_G0, 1e-12);
+	/* ... and the flights meet them */
+	tu_assert_rel(find(&s, "vacuum-coast-apogee")->achieved, hb + vb * vb / (2 * AP_G0), 1e-8);
+	tu_assert_rel(find(&s, "burnout-speed")->achieved, vb, 1e-8);
+	/* vis-viva from the inverse-square flight's burnout state, here from its own flight */
+	{
+		struct ap_flight_result r;
+
+		fly(&m, AP_METHOD_DOPRI5, 0.01, 1e-12, 0, AP_GRAVITY_INVERSE_SQUARE, &r);
+		rb = AP_RE + r.burnout[0].h;
+		want = rb / (1 - rb * r.burnout[0].v * r.burnout[0].v / (2 * mu)) - AP_RE;
+	}
+	tu_assert_rel(find(&s, "vis-viva-apogee")->expected, want, 1e-9);
+	tu_assert_rel(find(&s, "vis-viva-apogee")->achieved, want, 1e-8);
+	ck_assert_uint_eq(s.n, 7);
+	ck_assert_uint_eq(ap_verify_failures(&s), 0);
+	tu_model_free(&m);
+	/* where the closed forms do not hold, the suite says why */
+	tu_model_load(&m, "data/vehicles/pegasus-xl-nozzles.ini");
+	ck_assert(!ap_verify_closed_form_applies(&m.v, why, sizeof why));
+	ck_assert_msg(strstr(why, "thrust is not constant"), "%s", why);
+	tu_model_free(&m);
+}
+END_TEST
+
+START_TEST(test_suite_orders)
+{
+	static const double dts[3] = { 0.04, 0.02, 0.01 };
+	struct ap_verify_suite s;
+	struct ap_flight_result r;
+	struct tu_model m;
+	struct ap_flight_opts o;
+	struct ap_diag d;
+	double e[3];
+	int i;
+
+	tu_model_load(&m, "tests/fixtures/single-stage.ini");
+	ap_flight_opts_default(&o);
+	ap_verify_init(&s);
+	ck_assert_msg(ap_verify_orders(&s, &m.v, &m.atm, &m.aero, &o, &d) == AP_OK, "%s", d.msg);
+	ck_assert_uint_eq(s.n, 3);
+	ck_assert(find(&s, "euler-order")->expected == 1 && find(&s, "rk4-order")->expected == 4 &&
+	          find(&s, "dopri5-order")->expected == 1);
+	/* Euler's order measured here, on the same steps, against the closed form */
+	for (i = 0; i < 3; i++) {
+		fly(&m, AP_METHOD_EULER, dts[i], 1e-9, 0, AP_GRAVITY_UNIFORM, &r);
+		e[i] = fabs(r.burnout[0].v - tu_v_burnout());
+	}
+	ck_assert(log2(e[1] / e[2]) > 0.9 && log2(e[1] / e[2]) < 1.1);
+	tu_assert_rel(find(&s, "euler-order")->achieved, log2(e[1] / e[2]), 1e-9);
+	ck_assert_msg(find(&s, "rk4-order")->achieved > 3.7 && find(&s, "rk4-order")->achieved < 4.3, "rk4 %g",
+	              find(&s, "rk4-order")->achieved);
+	ck_assert_uint_eq(ap_verify_failures(&s), 0);
+	tu_model_free(&m);
+}
+END_TEST
+
+START_TEST(test_suite_us1976)
+{
+	/* the standard's values, typed in again: id, value */
+	static const struct { const char *id; double v; } want[] = {
+		{ "us1976-temperature-0km", 288.15 }, { "us1976-pressure-0km", 101325 }, { "us1976-density-0km", 1.2250 },
+		{ "us1976-temperature-11km", 216.65 }, { "us1976-pressure-11km", 22632.06 },
+		{ "us1976-density-11km", 0.36392 }, { "us1976-pressure-47km", 110.9063 },
+		{ "us1976-density-86km", 6.958e-6 }, { "us1976-temperature-100km", 195.08 },
+		{ "us1976-density-600km", 1.137e-13 }, { "us1976-density-1000km", 3.561e-15 },
+	};
+	struct ap_verify_suite s;
+	struct ap_atmos a;
+	struct ap_diag d;
+	size_t i;
+
+	ck_assert_msg(ap_atmos_load_us1976(&a, tu_path("data"), &d) == AP_OK, "%s", d.msg);
+	ap_verify_init(&s);
+	ap_verify_us1976(&s, &a);
+	for (i = 0; i < sizeof want / sizeof want[0]; i++) {
+		const struct ap_verify_check *k = find(&s, want[i].id);
+
+		ck_assert_msg(k->expected == want[i].v, "%s: %g", k->id, k->expected);
+		ck_assert(k->group == AP_VERIFY_ATMOSPHERE && k->rel);
+		tu_assert_rel(k->achieved, want[i].v, 1e-3);
+	}
+	ck_assert_uint_eq(ap_verify_failures(&s), 0);
+	ap_atmos_free(&a);
+}
+END_TEST
+
+START_TEST(test_suite_junit_cases)
+{
+	static struct ap_verify_junit j;
+	struct ap_verify_suite s;
+	char *buf = NULL;
+	size_t len = 0;
+	FILE *f;
+
+	ap_verify_init(&s);
+	ap_verify_reported(&s, "paper-apogee", "Maximum altitude", "the paper", "1145", 1145.138, "km");
+	ap_verify_reported(&s, "paper-t-apogee", "Apogee time", "the paper", "642", 643.25, "s");
+	ap_verify_add(&s, AP_VERIFY_ORDER, "euler-order", "Euler", "theory", 1, 1.01, 0.1, 0, "");
+	ap_verify_junit_cases(&s, &j);
+	ck_assert_uint_eq(j.suite.n, 3);
+	ck_assert_str_eq(j.suite.name, "verification");
+	ck_assert_str_eq(j.cases[0].classname, "apogee.verify.reference");
+	ck_assert_str_eq(j.cases[2].classname, "apogee.verify.order");
+	ck_assert(!j.cases[0].failed && j.cases[1].failed && !j.cases[2].failed);
+	ck_assert_ptr_null(j.cases[0].message);
+	ck_assert_str_eq(j.cases[1].message, "expected 642 s, achieved 643.25 (error +1.25, tolerance 1 s)");
+	f = open_memstream(&buf, &len);
+	ck_assert_ptr_nonnull(f);
+	ck_assert_int_eq(ap_junit_write(f, "apogee verify", &j.suite, 1), 0);
+	fclose(f);
+	ck_assert_msg(strstr(buf, "<testsuite name=\"verification\" tests=\"3\" failures=\"1\""), "%s", buf);
+	ck_assert_msg(strstr(buf, "<testcase name=\"paper-t-apogee\" classname=\"apogee.verify.reference\""), "%s", buf);
+	free(buf);
+}
+END_TEST
+
 static Suite *verify_suite(void)
 {
 	Suite *s = suite_create("verify");
-	TCase *core = tcase_create("Core"), *atm = tcase_create("Atmosphere");
+	TCase *core = tcase_create("Core"), *atm = tcase_create("Atmosphere"), *checks = tcase_create("Suite");
 
 	tcase_set_timeout(core, 300);
 	tcase_add_test(core, test_convergence_orders);
@@ -286,6 +493,13 @@ static Suite *verify_suite(void)
 	tcase_add_test(core, test_default_vehicle_converged);
 	tcase_add_test(atm, test_us1976);
 	tcase_add_test(atm, test_log_density_interpolation);
+	tcase_add_test(checks, test_suite_judging);
+	tcase_add_test(checks, test_suite_printed_digits);
+	tcase_add_test(checks, test_suite_closed_forms);
+	tcase_add_test(checks, test_suite_orders);
+	tcase_add_test(checks, test_suite_us1976);
+	tcase_add_test(checks, test_suite_junit_cases);
+	suite_add_tcase(s, checks);
 	suite_add_tcase(s, core);
 	suite_add_tcase(s, atm);
 	return s;
