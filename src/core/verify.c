@@ -199,6 +199,8 @@ enum ap_status ap_verify_closed_forms(struct ap_verify_suite *s, const struct ap
 	size_t last = v->nstages - 1;
 	double rb, vb;
 
+	if (!v->nstages)
+		return ap_diag_set(diag, AP_EINVAL, "the closed forms need a vehicle with stages");
 	closed_form(v, &cf);
 	if ((st = fly(v, atm, aero, base, AP_METHOD_DOPRI5, CF_RTOL, AP_GRAVITY_UNIFORM, &r, diag)) != AP_OK)
 		return st;
@@ -251,6 +253,8 @@ enum ap_status ap_verify_orders(struct ap_verify_suite *s, const struct ap_vehic
 	double e[3];
 	enum ap_status st;
 
+	if (!v->nstages)
+		return ap_diag_set(diag, AP_EINVAL, "the orders need a vehicle with stages");
 	closed_form(v, &cf);
 	if ((st = errors(v, atm, aero, base, AP_METHOD_EULER, euler_dt, 0, &cf, e, diag)) != AP_OK)
 		return st;

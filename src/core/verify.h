@@ -74,7 +74,8 @@ int ap_verify_closed_form_applies(const struct ap_vehicle *v, char *why, size_t 
  * form (each stage's delta-v, the burnout speed and altitude, the coast's apogee and
  * its time, the Tsiolkovsky ideal), and in inverse-square gravity against vis-viva from
  * its burnout state. 'base' gives the step budget and cancel flag (its method, model and
- * tolerances are not used). A flight's error as ap_flight_run. */
+ * tolerances are not used). A flight's error as ap_flight_run; AP_EINVAL for a vehicle
+ * without stages. */
 enum ap_status ap_verify_closed_forms(struct ap_verify_suite *s, const struct ap_vehicle *v,
                                       const struct ap_atmos *atm, const struct ap_aero *aero,
                                       const struct ap_flight_opts *base, struct ap_diag *diag);
