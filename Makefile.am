@@ -40,6 +40,8 @@ src_report_libapreport_la_SOURCES = \
 	src/report/export.c src/report/export.h \
 	src/report/json_read.c src/report/json_read.h \
 	src/report/junit.c src/report/junit.h \
+	src/report/diff.c src/report/diff.h \
+	src/report/report_baseline.c src/report/report_baseline.h \
 	src/report/dtoa.c src/report/dtoa.h \
 	src/report/atomic.c src/report/atomic.h \
 	src/report/ticks.c src/report/ticks.h \
@@ -72,7 +74,8 @@ src_apogee_SOURCES = \
 	src/cli/cmd_converge.c \
 	src/cli/cmd_trade.c src/cli/cmd_optimize.c \
 	src/cli/cmd_interactive.c \
-	src/cli/cmd_report.c
+	src/cli/cmd_report.c \
+	src/cli/cmd_diff.c
 src_apogee_CPPFLAGS = $(AM_CPPFLAGS) \
 	-DAP_SRCDIR='"$(abs_top_srcdir)"' -DAP_BUILDDIR='"$(abs_top_builddir)"' \
 	-DAP_PKGDATADIR='"$(pkgdatadir)"'
@@ -119,6 +122,7 @@ check_PROGRAMS = \
 	tests/check_curve \
 	tests/check_dtoa \
 	tests/check_json \
+	tests/check_diff \
 	tests/check_batch \
 	tests/check_ode \
 	tests/check_geo \
@@ -173,6 +177,9 @@ tests_check_verify_LDADD = $(TEST_LIBS)
 tests_check_curve_SOURCES = tests/check_curve.c tests/testutil.h
 tests_check_curve_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_curve_LDADD = $(TEST_LIBS)
+tests_check_diff_SOURCES = tests/check_diff.c tests/testutil.h
+tests_check_diff_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_diff_LDADD = $(TEST_LIBS)
 tests_check_json_SOURCES = tests/check_json.c tests/testutil.h
 tests_check_json_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_json_LDADD = $(TEST_LIBS)
@@ -219,7 +226,8 @@ SHELL_TESTS = \
 	tests/report-methods.sh \
 	tests/report-layout.sh \
 	tests/report-css.sh \
-	tests/report-thrust.sh
+	tests/report-thrust.sh \
+	tests/report-baseline.sh
 TESTS = $(check_PROGRAMS) $(SHELL_TESTS)
 AM_TESTS_ENVIRONMENT = \
 	top_srcdir='$(abs_top_srcdir)'; top_builddir='$(abs_top_builddir)'; \

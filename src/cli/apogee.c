@@ -21,6 +21,7 @@ static const struct command {
 	{ "dispersion", cmd_dispersion, "Monte Carlo dispersion of a definition's uncertain inputs (apogee merge: its shards)" },
 	{ "merge", cmd_merge, "join the shards of a dispersion into the whole run's files" },
 	{ "report", cmd_report, "every study and figure: index.html, report.pdf, data (the main job)" },
+	{ "diff", cmd_diff, "compare two reports' summary.json: every change, with tolerances (exit 3 past one)" },
 	{ "atmosphere", cmd_atmosphere, "an atmosphere's temperature, pressure, density and speed of sound by altitude" },
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
@@ -41,7 +42,8 @@ static int usage(int status)
 	for (i = 0; i < NCOMMANDS; i++)
 		printf("  %-12s %s\n", commands[i].name, commands[i].summary);
 	printf("\nRun 'apogee COMMAND --help' for a command's options.\n"
-	       "Exit status: 0 success, 1 failure (e.g. output not written), 2 misuse or bad input.\n");
+	       "Exit status: 0 success, 1 failure (e.g. output not written), 2 misuse or bad input,\n"
+	       "3 a change past its tolerance (diff).\n");
 	return cli_finish_stdout(EXIT_OK);
 }
 

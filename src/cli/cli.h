@@ -316,5 +316,6 @@ int cmd_interactive(int argc, char **argv);
 int cmd_report(int argc, char **argv);
 int cmd_atmosphere(int argc, char **argv);
 int cmd_dispersion(int argc, char **argv), cmd_merge(int argc, char **argv);
+int cmd_diff(int argc, char **argv);
 
 #endif

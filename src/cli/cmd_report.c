@@ -25,6 +25,11 @@ static int usage(void)
 	       "  -o, --output DIR      the report folder (default: reports/out/NAME)\n"
 	       "      --format LIST     figure formats: png (always), pdf, svg; e.g. png,pdf,svg\n"
 	       "      --self-contained  one index.html with the CSS inline and the PNGs as data URIs\n"
+	       "      --baseline DIR    compare with the report in DIR (an earlier run's folder): a\n"
+	       "                        \"Changes since the baseline\" section (every value of\n"
+	       "                        data/summary.json that changed, as apogee diff lists them) and\n"
+	       "                        the baseline's trajectory drawn under this run's in new\n"
+	       "                        figures; DIR missing or not a report is an error (exit 2)\n"
 	       "      --data-dir DIR    data folder (motors/, vehicles/, atmosphere/, aero/, reference/)\n"
 	       "      --threads N       flights flown, and files written, at once (default: the\n"
 	       "                        number of processors); the report is the same whatever N\n"
@@ -73,7 +78,7 @@ static int parse_formats(const char *arg, int *pdf, int *svg)
 #define MAX_OVERRIDES 16
 
 struct run_args {
-	const char *def_arg, *out, *formats, *data_dir;
+	const char *def_arg, *out, *formats, *data_dir, *baseline;
 	int pdf, svg, self_contained, quiet, assume_yes;
 	unsigned threads;
 	struct cli_common over;          /* the overrides, parsed and checked */
@@ -92,6 +97,8 @@ static void command_text(char *buf, size_t size, const struct run_args *a)
 	                       a->def_arg ? a->def_arg : "", a->out ? " -o " : "", a->out ? a->out : "",
 	                       a->formats ? " --format " : "", a->formats ? a->formats : "",
 	                       a->self_contained ? " --self-contained" : "");
+	if (a->baseline && len < size)
+		len += (size_t)snprintf(buf + len, size - len, " --baseline %s", a->baseline);
 	for (i = 0; i < a->nargs && len < size; i++)
 		len += (size_t)snprintf(buf + len, size - len, " --%s%s%s", a->arg_name[i], a->arg_value[i] ? " " : "",
 		                        a->arg_value[i] ? a->arg_value[i] : "");
@@ -316,6 +323,20 @@ static void print_written(const char *out, double seconds)
 	fprintf(stderr, "apogee: wrote %s/ (%s) in %s\n", dir, top, when);
 }
 
+/* Read the baseline report 'dir': EXIT_USAGE when it is missing or not a report, EXIT_FAIL
+ * when its files cannot be read (the message names the file and line). */
+static int load_baseline(struct ap_baseline *b, const char *dir)
+{
+	struct ap_diag d;
+	enum ap_status st = ap_baseline_load(b, dir, &d);
+
+	if (st == AP_OK)
+		return EXIT_OK;
+	cli_error("%s", d.msg);
+	ap_baseline_free(b);
+	return st == AP_EINVAL ? EXIT_USAGE : EXIT_FAIL;
+}
+
 /* A signal stopped the run: say so (main then ends the program by the signal). */
 static int interrupted(const char *out)
 {
@@ -328,6 +349,7 @@ static int run(const struct run_args *a)
 	static struct ap_campaign camp;
 	static struct ap_reference ref;
 	static struct ap_atmos vtable, vus;
+	static struct ap_baseline base;
 	struct ap_campaign_atmospheres atms = { NULL, NULL };
 	struct ap_campaign_def def;
 	struct ap_report_opts o;
@@ -341,6 +363,9 @@ static int run(const struct run_args *a)
 	/* the studies and the writer check the flag: a signal stops them, the temporary folder
 	 * is removed, the previous report stays, and main ends the program by the signal */
 	cli_signals_poll(1);
+	/* the baseline first: a bad one is named before any study runs, and nothing is written */
+	if (a->baseline && (st = load_baseline(&base, a->baseline)) != EXIT_OK)
+		return st;
 	snprintf(reports, sizeof reports, "%s/reports", cli_share_dir());
 	cli_named_file(path, sizeof path, reports, a->def_arg ? a->def_arg : "paper");
 	if (ap_campaign_def_load(&def, path, &d) != AP_OK) {
@@ -358,8 +383,10 @@ static int run(const struct run_args *a)
 	c.atmosphere = def.atmosphere[0] ? def.atmosphere : NULL;
 	c.log_density = def.log_density;
 	c.data_dir = a->data_dir;
-	if ((st = cli_model_load(&m, &c)) != EXIT_OK)
+	if ((st = cli_model_load(&m, &c)) != EXIT_OK) {
+		ap_baseline_free(&base);
 		return st;
+	}
 	if ((st = apply_mr(&m, a, &def)) != EXIT_OK)
 		goto out;
 	if (def.reference[0] && (st = load_reference(&ref, &def, m.data_dir)) != EXIT_OK)
@@ -390,7 +417,8 @@ static int run(const struct run_args *a)
 	snprintf(software, sizeof software, "apogee %s", PACKAGE_VERSION);
 	command_text(cmd, sizeof cmd, a);
 	o = (struct ap_report_opts){ out, tdir, a->pdf, a->svg, a->self_contained, 2.0, software, cmd, &def,
-	                             def.reference[0] ? &ref : NULL, &cli_cancel, a->threads, NULL };
+	                             def.reference[0] ? &ref : NULL, &cli_cancel, a->threads, NULL,
+	                             a->baseline ? &base : NULL };
 	if (ap_report_write(&camp, &o, index, sizeof index, &d) != AP_OK) {
 		cli_error("%s", d.msg);
 		st = EXIT_FAIL;
@@ -400,6 +428,7 @@ static int run(const struct run_args *a)
 		print_written(out, cli_now() - prog.t_start);
 	st = cli_finish_stdout(EXIT_OK);
 out:
+	ap_baseline_free(&base);
 	ap_campaign_free(&camp);
 	cli_model_free(&m);
 	if (atms.table == &vtable)
@@ -429,6 +458,7 @@ int cmd_report(int argc, char **argv)
 		{ "output", required_argument, NULL, 'o' },
 		{ "format", required_argument, NULL, OPT_CSV },
 		{ "self-contained", no_argument, NULL, OPT_YES },
+		{ "baseline", required_argument, NULL, OPT_SAMPLE },
 		{ "data-dir", required_argument, NULL, OPT_DATA_DIR },
 		{ "threads", required_argument, NULL, OPT_THREADS },
 		{ "quiet", no_argument, NULL, OPT_QUIET },
@@ -470,6 +500,11 @@ int cmd_report(int argc, char **argv)
 			a.formats = optarg;
 			break;
 		case OPT_YES: a.self_contained = 1; break;
+		case OPT_SAMPLE:
+			if (!optarg[0])
+				return cli_usage_error("--baseline: an empty folder name");
+			a.baseline = optarg;
+			break;
 		case OPT_DATA_DIR: a.data_dir = optarg; break;
 		case OPT_QUIET: a.quiet = 1; break;
 		case OPT_ASSUME_YES: a.assume_yes = 1; break;

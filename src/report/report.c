@@ -489,7 +489,7 @@ out:
 enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_report_opts *o, char *index,
                                size_t isize, struct ap_diag *diag)
 {
-	struct ap_figure *fig = calloc(AP_FIGURES_MAX, sizeof *fig);
+	struct ap_figure *fig = calloc(AP_FIGURES_MAX + AP_BASELINE_FIGURES, sizeof *fig);
 	char tmp[4200] = "", target[4096];
 	size_t nfig = 0, i;
 	enum ap_status st;
@@ -505,6 +505,14 @@ enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_repo
 	if (nfig == 0) {
 		st = AP_ENOMEM;
 		goto out;
+	}
+	if (o->baseline) { /* the changes since the baseline, and its trajectory under this run's */
+		size_t nb = 0;
+
+		if ((st = ap_baseline_compare(o->baseline, put_summary, c, diag)) != AP_OK ||
+		    (st = ap_baseline_figures(o->baseline, c, fig + nfig, &nb, diag)) != AP_OK)
+			goto out;
+		nfig += nb;
 	}
 	/* -o through a symbolic link replaces the folder it leads to; the link stays */
 	if ((st = ap_atomic_resolve(o->out_dir, target, sizeof target, diag)) != AP_OK ||

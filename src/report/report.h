@@ -9,6 +9,7 @@
 
 #include "campaign.h"
 #include "reference.h"
+#include "report_baseline.h"
 
 /* Where ap_report_write's time went (for benchmarks): CPU seconds summed over its
  * threads, and the wall time of the whole call. Each call adds to the fields. */
@@ -35,6 +36,8 @@ struct ap_report_opts {
 	unsigned threads;                     /* files written at once (0: one); the output is
 	                                         the same whatever the number */
 	struct ap_report_times *times;        /* filled when not NULL */
+	struct ap_baseline *baseline;         /* --baseline: loaded (report_baseline.h), compared
+	                                         with this run by ap_report_write; NULL: none */
 };
 
 /* Write the report of 'c': the figures' files, report.pdf and the data files on

@@ -4,6 +4,7 @@
 
 #include "report_html.h"
 #include "figures.h"
+#include "report_baseline.h"
 #include "report_io.h"
 #include "template.h"
 
@@ -363,6 +364,7 @@ enum ap_status ap_report_html_write(const struct ap_campaign *c, const struct ap
 	ap_tpl_set(t, "css", "%s", css.p ? css.p : "");
 	tpl_sections(t, c, s);
 	tpl_verification(t, c, s);
+	ap_baseline_tpl(t, o->baseline, fig, nfig); /* "Changes since the baseline" (--baseline) */
 	if ((st = tpl_files(t, c, o, dir, diag)) != AP_OK || (st = tpl_figures(t, fig, nfig, o, dir, diag)) != AP_OK)
 		goto out;
 	snprintf(path, sizeof path, "%s/report.html", o->template_dir);

@@ -13,6 +13,7 @@
 #include <cairo-pdf.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define PAGE_W 842.0 /* A4 landscape, points */
@@ -312,6 +313,30 @@ static void pdf_first_page(struct pdf *p)
 	p->y += 8;
 }
 
+/* --baseline: the changes since the baseline (report_baseline.h), the flight's then the
+ * studies', each table in parts of AP_REPORT_ROWS rows. */
+static void pdf_baseline(struct pdf *p)
+{
+	const struct ap_baseline *b = p->o->baseline;
+	struct ap_report_table *t;
+	char b1[5000];
+	int id, part;
+	size_t first, n;
+
+	if (!b || !b->compared || !(t = malloc(sizeof *t)))
+		return;
+	id = pdf_section(p, "Changes since the baseline", 60, 0);
+	ap_baseline_intro(b, b1, sizeof b1);
+	pdf_para(p, b1);
+	for (part = 0; part < 2; part++)
+		for (first = 0; (n = ap_baseline_table(b, part, first, t)) > first; first += AP_REPORT_ROWS) {
+			if (first == 0)
+				pdf_section(p, part ? "The studies" : "The flight", 40, id);
+			pdf_table(p, t);
+		}
+	free(t);
+}
+
 static void pdf_tables(struct pdf *p)
 {
 	const struct ap_report_summary *s = p->s;
@@ -321,6 +346,7 @@ static void pdf_tables(struct pdf *p)
 
 	pdf_section(p, "Stages", 60, 0);
 	pdf_table(p, &s->stages);
+	pdf_baseline(p);
 	if (s->three_dof) {
 		pdf_section(p, "Orbit", 60, 0);
 		snprintf(b, sizeof b, "%s %s", s->orbit_intro, s->orbit_note);
