@@ -266,33 +266,47 @@ static void leaf_text(char *buf, size_t size, const struct ap_jleaf *l, const st
 		plain(buf, size, l->num, prec, 0);
 }
 
+/* The change of 'e' at 'prec' (decimals, or significant digits without a unit); one
+ * that would print as zero gets two significant digits ("-2.3e-13"). */
+static void change_cell(char *buf, const struct ap_diff_entry *e, const struct unit *u, int prec)
+{
+	double x = u ? e->abs * u->scale : e->abs;
+
+	if (u)
+		fixed(buf, AP_REPORT_CELL, x, prec, 1);
+	else
+		plain(buf, AP_REPORT_CELL, x, prec, 1);
+	if (strspn(buf, "+-0.") == strlen(buf) && x != 0)
+		snprintf(buf, AP_REPORT_CELL, "%+.2g", x);
+}
+
 void ap_baseline_cells(const struct ap_diff_entry *e, char unit[AP_REPORT_CELL], char old[AP_REPORT_CELL],
                        char new[AP_REPORT_CELL], char abs[AP_REPORT_CELL], char rel[AP_REPORT_CELL])
 {
 	const struct unit *u = unit_of((e->new ? e->new : e->old)->path);
-	int prec = u ? u->dec : 6, top = u ? u->dec + 9 : 17;
+	int base = u ? u->dec : 6, prec;
 
 	snprintf(unit, AP_REPORT_CELL, "%s", e->numeric && u ? u->unit : "");
-	/* more digits until the two differ in print */
-	do {
+	/* up to four more digits until the two differ in print; a change smaller than that
+	 * shows in the change column alone */
+	for (prec = base; prec <= base + 4; prec++) {
 		leaf_text(old, AP_REPORT_CELL, e->old, u, prec);
 		leaf_text(new, AP_REPORT_CELL, e->new, u, prec);
-	} while (e->numeric && strcmp(old, new) == 0 && prec++ < top);
+		if (!e->numeric || strcmp(old, new) != 0)
+			break;
+	}
+	if (prec > base + 4) {
+		prec = base;
+		leaf_text(old, AP_REPORT_CELL, e->old, u, prec);
+		leaf_text(new, AP_REPORT_CELL, e->new, u, prec);
+	}
 	rel[0] = '\0';
 	if (!e->numeric) {
 		snprintf(abs, AP_REPORT_CELL, "%s", e->kind == AP_DIFF_ADDED ? "added" : e->kind == AP_DIFF_REMOVED ?
 		         "removed" : "changed");
 		return;
 	}
-	/* the change at the values' precision, or more when it would print as zero */
-	for (;;) {
-		if (u)
-			fixed(abs, AP_REPORT_CELL, e->abs * u->scale, prec, 1);
-		else
-			plain(abs, AP_REPORT_CELL, e->abs, prec, 1);
-		if (strspn(abs, "+-0.") != strlen(abs) || prec++ >= top)
-			break;
-	}
+	change_cell(abs, e, u, prec);
 	if (isnan(e->rel))
 		snprintf(rel, AP_REPORT_CELL, "\u2014");
 	else if (fabs(100 * e->rel) >= 0.005)

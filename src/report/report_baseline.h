@@ -62,8 +62,9 @@ size_t ap_baseline_table(const struct ap_baseline *b, int part, size_t first, st
  * baseline's and this run's values, the change and the relative change ("-3.33 %"),
  * each at most AP_REPORT_CELL bytes; an absent value is an em dash. Units by the key's
  * suffix: _m in km (3 decimals), _s in s (2), _mps in m/s (1), _kg in kg (1), _pa in kPa
- * (3), _g0 (3), _deg in degrees (3), _ns in MN s (3); decimals are added until the two
- * values differ in print. */
+ * (3), _g0 (3), _deg in degrees (3), _ns in MN s (3), others with 6 significant digits;
+ * up to four more digits until the two values differ in print (a smaller change shows in
+ * the change alone, with two significant digits). */
 void ap_baseline_cells(const struct ap_diff_entry *e, char unit[AP_REPORT_CELL], char old[AP_REPORT_CELL],
                        char new[AP_REPORT_CELL], char abs[AP_REPORT_CELL], char rel[AP_REPORT_CELL]);
 
