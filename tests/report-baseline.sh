@@ -63,7 +63,7 @@ up=$(python3 -c "import math; print(math.ceil($r * 1000) / 1000)")
 down=$(python3 -c "import math; print(math.floor($r * 1000) / 1000)")
 dm=$(py "print(new['apogee_m'] - old['apogee_m'])")
 expect 0 "" "$APOGEE" diff "$BASE" "$NEW" --ignore '*' --tol "apogee_m=$up%"
-out_has "1 change, 0 past tolerance (1 values compared)"
+out_has "1 change, 0 past tolerance (1 value compared)"
 expect 3 "" "$APOGEE" diff "$BASE" "$NEW" --ignore '*' --tol "apogee_m=$down%"
 out_has "1 change, 1 past tolerance"
 expect 3 "" "$APOGEE" diff "$BASE" "$NEW" --ignore '*' --tol "apogee_m=1%"

@@ -407,8 +407,8 @@ static size_t width(const char *p)
 
 static void headline(FILE *f, const struct ap_diff *d)
 {
-	fprintf(f, "%zu change%s, %zu past tolerance (%zu values compared)", d->n, d->n == 1 ? "" : "s", d->npast,
-	        d->compared);
+	fprintf(f, "%zu change%s, %zu past tolerance (%zu value%s compared)", d->n, d->n == 1 ? "" : "s", d->npast,
+	        d->compared, d->compared == 1 ? "" : "s");
 }
 
 /* One row of the text table: the numbers right-aligned in their columns, the words left
