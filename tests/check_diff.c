@@ -331,6 +331,38 @@ START_TEST(test_report_cells)
 }
 END_TEST
 
+START_TEST(test_summary_md)
+{
+	static struct ap_baseline b;
+	static const char a[] = "{\"payload_kg\": 3000, \"apogee_m\": 1000000, \"burnout\": [{\"t_s\": 1}], "
+	                        "\"method\": \"euler\", \"dt_s\": 0.01}";
+	static const char n[] = "{\"payload_kg\": 2900, \"apogee_m\": 1000500, \"burnout\": [{\"t_s\": 2}], "
+	                        "\"method\": \"rk4\", \"dt_s\": 0.01}";
+	char err[256], *buf = NULL;
+	size_t len = 0;
+	FILE *f;
+
+	memset(&b, 0, sizeof b);
+	snprintf(b.dir, sizeof b.dir, "old-report");
+	ck_assert(ap_json_read(a, strlen(a), &b.old, err, sizeof err) == 0);
+	ck_assert(ap_json_read(n, strlen(n), &b.run, err, sizeof err) == 0);
+	ck_assert_int_eq(ap_diff_compare(&b.old, &b.run, NULL, &b.diff), 0);
+	b.compared = 1;
+	f = open_memstream(&buf, &len);
+	ap_baseline_write_md(f, &b);
+	fclose(f);
+	/* the two top-level numbers that changed; the array's and the string's change counted */
+	ck_assert_str_eq(buf, "Changes since the baseline (`old-report`):\n\n"
+	                 "| key | baseline | this run | change | relative |\n|---|---:|---:|---:|---:|\n"
+	                 "| `payload_kg` | 3000.0 kg | 2900.0 kg | -100.0 | -3.33 % |\n"
+	                 "| `apogee_m` | 1000.000 km | 1000.500 km | +0.500 | +0.05 % |\n"
+	                 "\n2 more changes (arrays, strings and the studies): see the report's \"Changes since the "
+	                 "baseline\".\n");
+	free(buf);
+	ap_baseline_free(&b);
+}
+END_TEST
+
 int main(void)
 {
 	Suite *s = suite_create("diff");
@@ -345,6 +377,7 @@ int main(void)
 	tcase_add_test(tc, test_match);
 	tcase_add_test(tc, test_json_out);
 	tcase_add_test(tc, test_report_cells);
+	tcase_add_test(tc, test_summary_md);
 	suite_add_tcase(s, tc);
 	return tu_run(s);
 }

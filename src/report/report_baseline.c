@@ -599,7 +599,8 @@ enum ap_status ap_baseline_figures(const struct ap_baseline *b, const struct ap_
 
 /* --- the page ----------------------------------------------------------------------- */
 
-static void tpl_rows(struct ap_tpl *t, const struct ap_baseline *b, int part, const char *key)
+/* The changes of 'part' (0 the flight's, 1 the studies') as the rows of 't'. */
+static void tpl_rows(struct ap_tpl *t, const struct ap_baseline *b, int part)
 {
 	char unit[AP_REPORT_CELL], old[AP_REPORT_CELL], new[AP_REPORT_CELL], abs[AP_REPORT_CELL], rel[AP_REPORT_CELL];
 	size_t i;
@@ -610,7 +611,7 @@ static void tpl_rows(struct ap_tpl *t, const struct ap_baseline *b, int part, co
 
 		if (ap_baseline_is_flight_key(entry_path(e)) != (part == 0))
 			continue;
-		if (!(it = ap_tpl_add(t, key)))
+		if (!(it = ap_tpl_add(t, "rows")))
 			return;
 		ap_baseline_cells(e, unit, old, new, abs, rel);
 		ap_tpl_set(it, "key", "%s", entry_path(e));
@@ -626,20 +627,26 @@ void ap_baseline_tpl(struct ap_tpl *t, const struct ap_baseline *b, const struct
 {
 	char intro[5000];
 	size_t i, nstudies = 0, nfigs = 0;
+	struct ap_tpl *part;
 
 	if (!b || !b->compared)
 		return;
 	ap_baseline_intro(b, intro, sizeof intro);
 	ap_tpl_set(t, "have_baseline", "1");
 	ap_tpl_set(t, "baseline_intro", "%s", intro);
-	ap_tpl_set(t, "baseline_dir", "%s", b->dir);
 	for (i = 0; i < b->diff.n; i++)
 		nstudies += !ap_baseline_is_flight_key(entry_path(&b->diff.e[i]));
-	ap_tpl_set(t, "have_baseline_flight", "%s", b->diff.n > nstudies ? "1" : "");
-	ap_tpl_set(t, "have_baseline_studies", "%s", nstudies ? "1" : "");
-	ap_tpl_set(t, "baseline_studies_count", "%zu", nstudies);
-	tpl_rows(t, b, 0, "baseline_flight");
-	tpl_rows(t, b, 1, "baseline_studies");
+	/* the flight's changes in a table, the studies' folded under a summary line */
+	if (b->diff.n > nstudies && (part = ap_tpl_add(t, "baseline_parts"))) {
+		ap_tpl_set(part, "title", "The flight");
+		tpl_rows(part, b, 0);
+	}
+	if (nstudies && (part = ap_tpl_add(t, "baseline_parts"))) {
+		ap_tpl_set(part, "title", "The studies: %zu change%s (grid, stage sweeps, verification, convergence)",
+		           nstudies, nstudies == 1 ? "" : "s");
+		ap_tpl_set(part, "fold", "1");
+		tpl_rows(part, b, 1);
+	}
 	for (i = 0; i < nfig; i++)
 		nfigs += strncmp(fig[i].id, "baseline-", 9) == 0;
 	ap_tpl_set(t, "have_baseline_figures", "%s", nfigs ? "1" : "");

@@ -81,11 +81,10 @@ enum ap_status ap_baseline_figures(const struct ap_baseline *b, const struct ap_
                                    size_t *n, struct ap_diag *diag);
 
 /* index.html's values for the section (templates/report.html): have_baseline,
- * baseline_intro, baseline_dir, have_baseline_flight / have_baseline_studies (and
- * baseline_studies_count) with their row lists baseline_flight / baseline_studies (key,
- * unit, old, new, abs, rel), and have_baseline_figures with baseline_figures (id, n,
- * title, what, sep: ",", " and" or "") of the figures among 'fig' made by
- * ap_baseline_figures. Nothing when 'b' is NULL or not compared. */
+ * baseline_intro, the list baseline_parts (title, fold: "1" for the studies' part, shown
+ * folded; rows: key, unit, old, new, abs, rel), and have_baseline_figures with
+ * baseline_figures (id, n, title, what, sep: ",", " and" or "") of the figures among
+ * 'fig' made by ap_baseline_figures. Nothing when 'b' is NULL or not compared. */
 struct ap_tpl;
 void ap_baseline_tpl(struct ap_tpl *t, const struct ap_baseline *b, const struct ap_figure *fig, size_t nfig);
 
