@@ -14,8 +14,9 @@ done
 unset DISPLAY WAYLAND_DISPLAY SOURCE_DATE_EPOCH
 
 BASE="$SCRATCH/base" NEW="$SCRATCH/new"
-expect 0 "" "$APOGEE" report -o "$BASE" --quiet
-expect 0 "" "$APOGEE" report --payload 2900 --baseline "$BASE" -o "$NEW" --quiet
+# --yes: on a loaded machine the pilot flight's estimate may pass three minutes and ask
+expect 0 "" "$APOGEE" report -o "$BASE" --quiet --yes
+expect 0 "" "$APOGEE" report --payload 2900 --baseline "$BASE" -o "$NEW" --quiet --yes
 
 # the two summaries, as python3 reads them
 py() {
@@ -136,20 +137,20 @@ grep -q 'id="baseline"' "$BASE/index.html" && fail "a baseline section without -
 [ -e "$BASE/figures/baseline-trajectory.png" ] && fail "baseline figures without --baseline"
 
 # a baseline equal to the run: nothing changed
-expect 0 "" "$APOGEE" report --baseline "$BASE" -o "$SCRATCH/same" --quiet
+expect 0 "" "$APOGEE" report --baseline "$BASE" -o "$SCRATCH/same" --quiet --yes
 grep -q "none of the 162 values changed" "$SCRATCH/same/index.html" || fail "a report equal to its baseline"
 
 # a bad baseline: an error naming it, nothing written
 expect 2 "--baseline $SCRATCH/none: No such file or directory" "$APOGEE" report --baseline "$SCRATCH/none" \
-	-o "$SCRATCH/bad1" --quiet
+	-o "$SCRATCH/bad1" --quiet --yes
 [ -e "$SCRATCH/bad1" ] && fail "a report written with a missing baseline"
 expect 2 "not a report folder (it holds no data/summary.json)" "$APOGEE" report --baseline "$SCRATCH" \
-	-o "$SCRATCH/bad2" --quiet
+	-o "$SCRATCH/bad2" --quiet --yes
 [ -e "$SCRATCH/bad2" ] && fail "a report written with a baseline that is not a report"
 mkdir -p "$SCRATCH/broken/data"
 cp "$BASE/data/trajectory.csv" "$SCRATCH/broken/data/"
 printf '{\n  "apogee_m": 1,\n  "x": tru\n}\n' >"$SCRATCH/broken/data/summary.json"
 expect 1 "$SCRATCH/broken/data/summary.json:3:" "$APOGEE" report --baseline "$SCRATCH/broken" \
-	-o "$SCRATCH/bad3" --quiet
+	-o "$SCRATCH/bad3" --quiet --yes
 [ -e "$SCRATCH/bad3" ] && fail "a report written with a broken baseline"
 finish
