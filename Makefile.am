@@ -20,6 +20,8 @@ src_core_libapcore_la_SOURCES = \
 	src/core/atmos.c src/core/atmos.h \
 	src/core/us1976.c \
 	src/core/flight.c src/core/flight.h src/core/flight_model.h src/core/fastmath.h \
+	src/core/validity.c src/core/validity.h \
+	src/core/errbar.c src/core/errbar.h \
 	src/core/flight_batch.c src/core/flight_batch.h \
 	src/core/accuracy.c src/core/accuracy.h \
 	src/core/ode.c src/core/ode.h src/core/dopri5.h \
@@ -114,6 +116,7 @@ check_PROGRAMS = \
 	tests/check_figures \
 	tests/check_template \
 	tests/check_verify \
+	tests/check_validity \
 	tests/check_curve \
 	tests/check_dtoa \
 	tests/check_batch \
@@ -167,6 +170,9 @@ tests_check_template_LDADD = $(TEST_LIBS)
 tests_check_verify_SOURCES = tests/check_verify.c tests/testutil.h
 tests_check_verify_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_verify_LDADD = $(TEST_LIBS)
+tests_check_validity_SOURCES = tests/check_validity.c tests/testutil.h
+tests_check_validity_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_validity_LDADD = $(TEST_LIBS)
 tests_check_curve_SOURCES = tests/check_curve.c tests/testutil.h
 tests_check_curve_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_curve_LDADD = $(TEST_LIBS)

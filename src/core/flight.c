@@ -397,6 +397,9 @@ struct drive {
 	unsigned long long budget;  /* the step budget (opts->max_steps or the default) */
 	unsigned long long poll_at; /* the step count at which to look at the cancel flag and
 	                               the budget next */
+	struct ap_validity *ledger; /* the model-validity ledger to fill; NULL: none (and Euler's
+	                               fast loop) */
+	struct ap_validity_limits lim; /* the tables' limits, with a ledger */
 };
 
 /* The flight's return codes below 0 (run_phase, run_phase_euler). */
@@ -1531,7 +1534,15 @@ static __attribute__((noinline)) void net_thrust_watch(struct drive *d, const st
 			}
 			bp->clamped = d->clamped_now = 1;
 			bp->at_ignition |= d->neg_since_ignition;
+			if (d->ledger) {
+				net0 = fn_net(d, &d->sg[d->cur], t0);
+				t = net0 > 0 ? root_in(d, &d->sg[d->cur], fn_net, 0, t0, net0, t1, net1) : t0;
+				ap_validity_open(d->ledger, AP_VALID_THRUST_CLAMPED, t, fmax(fn_h(d, &d->sg[d->cur], t), 0.0), 0,
+				                 NAN, (int)p->stage + 1);
+			}
 		}
+		if (d->ledger)
+			ap_validity_extend(d->ledger, AP_VALID_THRUST_CLAMPED, t1, fmax(y[Y_H], 0.0), NAN);
 		return;
 	}
 	d->neg_since_ignition = 0;
@@ -1545,6 +1556,8 @@ static __attribute__((noinline)) void net_thrust_watch(struct drive *d, const st
 	} else {
 		bp->t_later_end = t;
 	}
+	if (d->ledger)
+		ap_validity_close(d->ledger, AP_VALID_THRUST_CLAMPED, t, fmax(fn_h(d, &d->sg[d->cur], t), 0.0));
 	d->clamped_now = 0;
 }
 
@@ -1559,6 +1572,8 @@ static enum ap_status ignition_check(struct drive *d, const struct phase *p, dou
 	double rho, temp, pa, back, vac;
 	size_t hint = d->md.ia;
 
+	if (d->ledger) /* a clamp that lasted to the burnout ends there */
+		ap_validity_close(d->ledger, AP_VALID_THRUST_CLAMPED, t, h);
 	d->clamped_now = d->neg_since_ignition = 0;
 	if (p->stage >= d->n || !(p->exit_area > 0))
 		return AP_OK;
@@ -1572,9 +1587,93 @@ static enum ap_status ignition_check(struct drive *d, const struct phase *p, dou
 		                   d->peak[p->stage]);
 	bp->p_ignition = pa, bp->back_ignition = back, bp->vac_ignition = vac;
 	d->neg_since_ignition = !(vac - back > 0);
-	if (d->neg_since_ignition && vac >= 0.05 * d->peak[p->stage])
+	if (d->neg_since_ignition && vac >= 0.05 * d->peak[p->stage]) {
 		bp->clamped = bp->at_ignition = d->clamped_now = 1;
+		if (d->ledger)
+			ap_validity_open(d->ledger, AP_VALID_THRUST_CLAMPED, t, h, 0, NAN, (int)p->stage + 1);
+	}
 	return AP_OK;
+}
+
+/* One table limit of the ledger over [ta, tb] of step 's', where quantity 'fn' (the
+ * altitude or the Mach number) is monotone, from 'qa' to 'qb' (the altitude 'hb' at tb),
+ * against 'limit', beyond it above ('above' 1) or below: a span opens or closes where
+ * the dense output crosses the limit. */
+static void ledger_piece(struct drive *d, const struct seg *s, enum ap_validity_kind kind, seg_fn fn, double limit,
+                         int above, double ta, double qa, double tb, double qb, double hb)
+{
+	struct ap_validity *l = d->ledger;
+	const int out = above ? qb > limit : qb < limit, was = above ? qa > limit : qa < limit;
+	double tc;
+
+	if (out && !l->open[kind]) {
+		tc = was ? ta : root_in(d, s, fn, limit, ta, qa, tb, qb);
+		ap_validity_open(l, kind, tc, fmax(fn_h(d, s, tc), 0.0), limit, was ? qa : fn(d, s, tc), 0);
+	}
+	if (out) {
+		ap_validity_extend(l, kind, tb, hb, qb);
+	} else if (l->open[kind]) {
+		tc = was ? root_in(d, s, fn, limit, ta, qa, tb, qb) : ta;
+		ap_validity_close(l, kind, tc, fmax(fn_h(d, s, tc), 0.0));
+	}
+}
+
+/* One table limit of the ledger on step 's' from its start ('q0') to (te, qe, he), cut
+ * into monotone pieces at the times 'cut' (n, increasing; those outside the step are
+ * passed over): the altitude's and the Mach number's turns inside a long step. */
+static void ledger_limit(struct drive *d, const struct seg *s, enum ap_validity_kind kind, seg_fn fn, double limit,
+                         int above, double q0, double te, double qe, double he, const double *cut, size_t n)
+{
+	double ta = s->t0, qa = q0;
+	size_t i;
+
+	for (i = 0; i <= n; i++) {
+		double tb = i < n ? cut[i] : te, qb = qe, hb = he;
+
+		if (!(tb > ta) || tb > te || (i < n && tb == te))
+			continue;
+		if (i < n)
+			qb = fn(d, s, tb), hb = fmax(fn_h(d, s, tb), 0.0);
+		ledger_piece(d, s, kind, fn, limit, above, ta, qa, tb, qb, hb);
+		ta = tb, qa = qb;
+	}
+}
+
+/* The ledger after the step just taken, d->sg[d->cur] (Mach 'mach' at its end), which
+ * ended the flight ('ended': at d->r->t_end, inside the step) or not. A long step may
+ * hold the apogee (the altitude's maximum, the Mach number's minimum in a vertical
+ * flight) and a maximum of the Mach number: the limits are checked on each side of
+ * them. Only with a ledger: the table hints are put back for the flight. */
+static __attribute__((noinline)) void ledger_step(struct drive *d, double mach, int ended)
+{
+	const struct seg *s = &d->sg[d->cur];
+	const struct ap_validity_limits *lim = &d->lim;
+	const size_t ia = d->md.ia, ic = d->md.ic;
+	double te = s->t1, he = s->y1[0], hv[2], q, cut_h[1], cut_m[2];
+	size_t nh = 0, nm = 0;
+
+	if (ended && d->r->t_end < s->t1) { /* the impact (or the apogee a flight stops at) */
+		te = d->r->t_end;
+		seg_eval(s, te, hv);
+		he = d->r->end == AP_END_IMPACT ? 0 : hv[0];
+		mach_q(&d->md, he, hv[1], &mach, &q);
+	}
+	if (d->t_apogee > s->t0 && d->t_apogee < te)
+		cut_h[nh++] = cut_m[nm++] = d->t_apogee;
+	if (d->tr[X_MACH].t_best > s->t0 && d->tr[X_MACH].t_best < te && d->tr[X_MACH].t_best != d->t_apogee) {
+		cut_m[nm] = d->tr[X_MACH].t_best;
+		if (nm && cut_m[1] < cut_m[0])
+			cut_m[1] = cut_m[0], cut_m[0] = d->tr[X_MACH].t_best;
+		nm++;
+	}
+	ledger_limit(d, s, AP_VALID_ALT_ABOVE_ATM, fn_h, lim->h_hi, 1, s->y0[0], te, he, he, cut_h, nh);
+	ledger_limit(d, s, AP_VALID_ALT_BELOW_ATM, fn_h, lim->h_lo, 0, s->y0[0], te, he, he, NULL, 0);
+	if (isfinite(lim->mach_hi)) {
+		ledger_limit(d, s, AP_VALID_MACH_ABOVE_CD, fn_mach, lim->mach_hi, 1, s->q0[X_MACH], te, mach, he, cut_m, nm);
+		ledger_limit(d, s, AP_VALID_MACH_BELOW_CD, fn_mach, lim->mach_lo, 0, s->q0[X_MACH], te, mach, he, cut_m,
+		             nm);
+	}
+	d->md.ia = ia, d->md.ic = ic;
 }
 
 /* Integrate phase 'i' from (t, y, f) to its end, t_stop, or the end of the flight.
@@ -1638,8 +1737,13 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 		d->r->steps++;
 		if (p->exit_area > 0)
 			net_thrust_watch(d, p, t0, *t, y);
-		if (step_events(d, y, x))
+		if (step_events(d, y, x)) {
+			if (d->ledger)
+				ledger_step(d, x->mach, 1);
 			return (rc = trace_step(d, stage, d->r->t_end, 1)) != 0 ? rc : 1;
+		}
+		if (d->ledger)
+			ledger_step(d, x->mach, 0);
 		if ((rc = trace_step(d, stage, *t, 0)) != 0)
 			return rc;
 		d->cur ^= 1;
@@ -1796,7 +1900,7 @@ static int run_pieces(struct drive *d, const struct phase *ph, size_t np, double
 			if (ignition_check(d, p, *t, y[Y_H], diag) != AP_OK)
 				return RC_IGNITION;
 		}
-		if (o->method == AP_METHOD_EULER && !d->trace && !(p->exit_area > 0))
+		if (o->method == AP_METHOD_EULER && !d->trace && !d->ledger && !(p->exit_area > 0))
 			rc = run_phase_euler(d, k, t, y, f, x, d->t_stop);
 		else
 			rc = run_phase(d, k, t, y, f, x, d->t_stop, &h, fresh);
@@ -1817,6 +1921,26 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
                              struct ap_flight_result *r, struct ap_trace *trace,
                              struct ap_diag *diag)
 {
+	return ap_flight_run_ledger(v, atm, aero, opts, r, trace, NULL, diag);
+}
+
+/* The ledger's last words on a flight that stopped at 't' with 'rc' (1 ended, < 0 an
+ * error) in state 'y': the budget's span, and every span still open closed there. */
+static void ledger_finish(struct drive *d, int rc, double t, const double *y)
+{
+	const struct ap_flight_result *r = d->r;
+	double te = rc == 1 ? r->t_end : t, he = rc == 1 ? r->final.altitude_m : y[Y_H];
+
+	if (rc == RC_BUDGET)
+		ap_validity_open(d->ledger, AP_VALID_STEP_BUDGET, t, y[Y_H], (double)d->budget, NAN, 0);
+	ap_validity_close_all(d->ledger, te, fmax(he, 0.0));
+}
+
+enum ap_status ap_flight_run_ledger(const struct ap_vehicle *v, const struct ap_atmos *atm,
+                                    const struct ap_aero *aero, const struct ap_flight_opts *opts,
+                                    struct ap_flight_result *r, struct ap_trace *trace,
+                                    struct ap_validity *ledger, struct ap_diag *diag)
+{
 	struct phase stack_ph[PHASES_ON_STACK], *ph = stack_ph;
 	struct drive d;
 	double t = 0, y[NY] = { 0, 0, 0, 0, 0 }, f[NY];
@@ -1828,8 +1952,10 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 
 	if ((st = ap_flight_opts_check(opts, diag)) != AP_OK)
 		return st;
+	if (ledger)
+		ap_validity_init(ledger);
 	if (ap_vehicle_is_3dof(v) || v->body || v->nstages == 0) /* the 3-DOF model's: flight3.c */
-		return ap_flight3_run(v, atm, aero, opts, r, trace, diag);
+		return ap_flight3_run_ledger(v, atm, aero, opts, r, trace, ledger, diag);
 	if (v->nstages < 1 || v->nstages > AP_MAX_STAGES)
 		return ap_diag_set(diag, AP_EINVAL, "a vehicle needs 1 to %d stages", AP_MAX_STAGES);
 	if (opts->cancel && *opts->cancel)
@@ -1853,6 +1979,9 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 	d.knots = opts->method != AP_METHOD_EULER;
 	d.full = opts->until != AP_UNTIL_APOGEE;
 	d.skip_h = d.skip_m = NAN;
+	d.ledger = ledger;
+	if (ledger)
+		ap_validity_limits_get(&d.lim, atm, aero, opts->drag);
 	for (i = 0; i < NX; i++) {
 		d.tr[i] = (struct tracker){ -INFINITY, NAN, NAN, 0, 0 };
 		d.res[SIDE_UP][i] = d.res[SIDE_DOWN][i] = (struct extreme){ -INFINITY, NAN, NAN };
@@ -1873,12 +2002,17 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
 		d.trace_next = d.trace_dt, d.trace_k = 1;
 	}
 	rc = run_pieces(&d, ph, np, &t, y, f, &x, diag);
-	if (rc < 0)
+	if (rc < 0) {
+		if (ledger && rc != RC_IGNITION)
+			ledger_finish(&d, rc, t, y);
 		goto out;
+	}
 	if (r->end != AP_END_IMPACT && r->end != AP_END_APOGEE)
 		r->t_end = t;
 	result_finish(&d);
 	final_state(&d, r, y);
+	if (ledger)
+		ledger_finish(&d, 1, t, y);
 	if (opts->method != AP_METHOD_DOPRI5 && opts->dt > r->t_end)
 		st = ap_diag_set(diag, AP_EINVAL, "time step %g s is longer than the whole flight (%g s): no step "
 		                 "of it is resolved", opts->dt, r->t_end);

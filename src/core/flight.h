@@ -11,6 +11,7 @@
 #include "atmos.h"
 #include "model.h"
 #include "status.h"
+#include "validity.h"
 #include "vehicle.h"
 
 /* A flight left to run "until impact" stops at this time all the same (about 11.6 days),
@@ -272,6 +273,21 @@ enum ap_status ap_flight_run(const struct ap_vehicle *v, const struct ap_atmos *
                              const struct ap_aero *aero, const struct ap_flight_opts *opts,
                              struct ap_flight_result *r, struct ap_trace *trace,
                              struct ap_diag *diag);
+
+/* ap_flight_run that also fills the model-validity ledger 'ledger' (validity.h; NULL:
+ * none, ap_flight_run itself): each span where the flight left a table's range (the
+ * atmosphere's altitudes, the drag table's Mach numbers, with drag on), where a stage's
+ * net thrust was clamped at 0 by back-pressure (while its vacuum thrust was at least 5 %
+ * of its peak, as struct ap_backpressure), and where the step budget ran out. The spans'
+ * ends are located on the steps' dense output (linear for Euler, so to the step's
+ * accuracy, not to its end), the altitudes at the span's ends and the steps' ends in it.
+ * The flight's numbers are the same to the bit (Euler takes the general loop instead of
+ * its fast one: the trace's path, some 2x slower). On AP_ESIM for the budget the ledger
+ * holds the flight so far and the step_budget span. */
+enum ap_status ap_flight_run_ledger(const struct ap_vehicle *v, const struct ap_atmos *atm,
+                                    const struct ap_aero *aero, const struct ap_flight_opts *opts,
+                                    struct ap_flight_result *r, struct ap_trace *trace,
+                                    struct ap_validity *ledger, struct ap_diag *diag);
 
 /* The steps a flight with 'opts' is expected to take, from a pilot flight at a coarse
  * step (dt 0.1 s for euler and rk4, rtol 1e-6 for dopri5, or 'opts' own when coarser):

@@ -303,6 +303,8 @@ struct drive3 {
 	double apogee, t_apogee;
 	unsigned long long budget;
 	int knots;                  /* steps end on table knots (rk4, dopri5) */
+	struct ap_validity *ledger; /* the model-validity ledger; NULL: none */
+	struct ap_validity_limits lim;
 };
 
 /* The altitude of state y. */
@@ -783,12 +785,83 @@ static size_t pieces(const struct ap_vehicle *v, struct phase *ph, double *m_ign
 	return n;
 }
 
+/* One table limit of the ledger over [ta, tb] of the step just taken, where the quantity
+ * is monotone, from 'qa' to 'qb' (altitude 'hb' at tb): 'g' the quantity less the limit
+ * on the dense output ('ctx' its context), beyond the limit above ('above' 1) or below. A
+ * span opens or closes where the dense output crosses the limit. */
+static void ledger3_piece(struct drive3 *d, enum ap_validity_kind kind, double (*g)(double, const double *, void *),
+                          void *ctx, double limit, int above, double ta, double qa, double tb, double qb, double hb)
+{
+	struct ap_validity *l = d->ledger;
+	const int out = above ? qb > limit : qb < limit, was = above ? qa > limit : qa < limit;
+	double tc, y[NS];
+
+	if (out != (l->open[kind] != 0)) {
+		tc = out == was ? ta : ap_ode_root(&d->e, g, ctx, ta, qa - limit, tb, qb - limit);
+		ap_ode_dense(&d->e, tc, y);
+		if (out)
+			ap_validity_open(l, kind, tc, fmax(alt_of(d, y), 0.0), limit, was ? qa : g(tc, y, ctx) + limit, 0);
+		else
+			ap_validity_close(l, kind, tc, fmax(alt_of(d, y), 0.0));
+	}
+	if (out)
+		ap_validity_extend(l, kind, tb, hb, qb);
+}
+
+/* ledger3_piece over the step from (t0, q0) to (te, qe, he), cut at 'tcut' (NAN: none),
+ * a turn of the quantity inside the step, where it is 'qcut' at altitude 'hcut'. */
+static void ledger3_limit(struct drive3 *d, enum ap_validity_kind kind, double (*g)(double, const double *, void *),
+                          void *ctx, double limit, int above, double q0, double te, double qe, double he,
+                          double tcut, double qcut, double hcut)
+{
+	double ta = d->e.t0, qa = q0;
+
+	if (tcut > ta && tcut < te) {
+		ledger3_piece(d, kind, g, ctx, limit, above, ta, qa, tcut, qcut, hcut);
+		ta = tcut, qa = qcut;
+	}
+	ledger3_piece(d, kind, g, ctx, limit, above, ta, qa, te, qe, he);
+}
+
+/* The ledger after the step just taken (which ended the flight inside it: 'ended'). */
+static __attribute__((noinline)) void ledger3_step(struct drive3 *d, int ended)
+{
+	const struct ap_validity_limits *lim = &d->lim;
+	double te = d->e.t1, y[NS], h0, m0, dm, he, me, lvl_hi[2] = { d->c.pl.radius_m, lim->h_hi };
+	double lvl_lo[2] = { d->c.pl.radius_m, lim->h_lo };
+	struct mach_level mhi = { d, lim->mach_hi }, mlo = { d, lim->mach_lo };
+
+	hmd(d, d->e.t0, d->e.y0, &h0, &m0, &dm);
+	if (ended && d->r->t_end < te)
+		te = d->r->t_end;
+	ap_ode_dense(&d->e, te, y);
+	hmd(d, te, te == d->e.t1 ? d->e.y1 : y, &he, &me, &dm);
+	if (ended && d->r->end == AP_END_IMPACT)
+		he = 0;
+	/* the apogee inside the step: the altitude's turn */
+	ledger3_limit(d, AP_VALID_ALT_ABOVE_ATM, g_alt, lvl_hi, lim->h_hi, 1, h0, te, he, he, d->t_apogee, d->apogee,
+	              d->apogee);
+	ledger3_limit(d, AP_VALID_ALT_BELOW_ATM, g_alt, lvl_lo, lim->h_lo, 0, h0, te, he, he, NAN, NAN, NAN);
+	if (isfinite(lim->mach_hi)) { /* located to the step ends and the crossings (no turn of Mach sought) */
+		ledger3_limit(d, AP_VALID_MACH_ABOVE_CD, g_mach_level, &mhi, lim->mach_hi, 1, m0, te, me, he, NAN, NAN, NAN);
+		ledger3_limit(d, AP_VALID_MACH_BELOW_CD, g_mach_level, &mlo, lim->mach_lo, 0, m0, te, me, he, NAN, NAN, NAN);
+	}
+}
+
 /* Steps between looks at the cancel flag and the budget. */
 #define POLL3 1024
 
 enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos *atm, const struct ap_aero *aero,
                               const struct ap_flight_opts *opts, struct ap_flight_result *r,
                               struct ap_trace *trace, struct ap_diag *diag)
+{
+	return ap_flight3_run_ledger(v, atm, aero, opts, r, trace, NULL, diag);
+}
+
+enum ap_status ap_flight3_run_ledger(const struct ap_vehicle *v, const struct ap_atmos *atm,
+                                     const struct ap_aero *aero, const struct ap_flight_opts *opts,
+                                     struct ap_flight_result *r, struct ap_trace *trace,
+                                     struct ap_validity *ledger, struct ap_diag *diag)
 {
 	struct drive3 *d;
 	struct phase *ph;
@@ -849,6 +922,10 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 	}
 	d->knots = opts->method != AP_METHOD_EULER;
 	d->budget = opts->max_steps ? opts->max_steps : AP_FLIGHT_MAX_STEPS;
+	if ((d->ledger = ledger) != NULL) {
+		ap_validity_init(ledger);
+		ap_validity_limits_get(&d->lim, atm, aero, opts->drag);
+	}
 	d->apogee = d->t_apogee = NAN;
 	d->sc_t = NAN;
 	for (k = 0; k < NQ; k++)
@@ -948,6 +1025,8 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 			{
 				int ended = events3(d, coast && p->t_end == INFINITY);
 
+				if (d->ledger)
+					ledger3_step(d, ended);
 				if ((rc = trace3(d, coast ? 0 : p->stage + 1, ended ? r->t_end : t, ended)) != 0)
 					break;
 				if (ended) {
@@ -1001,6 +1080,12 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 			fill_orbit(d, y1, &r->orbit_burnout[si]);
 		}
 	}
+	if (rc < 0 && d->ledger) {
+		if (rc == -4)
+			ap_validity_open(d->ledger, AP_VALID_STEP_BUDGET, t, fmax(alt_of(d, d->e.y1), 0.0), (double)d->budget,
+			                 NAN, 0);
+		ap_validity_close_all(d->ledger, t, fmax(alt_of(d, d->e.y1), 0.0));
+	}
 	if (rc < 0) {
 		switch (rc) {
 		case -2:
@@ -1035,6 +1120,8 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
 			memcpy(yend, d->e.y1, sizeof yend), r->t_end = d->e.t1;
 		fill_final(d, r->t_end, yend, &r->final);
 		fill_orbit(d, yend, &r->orbit_final);
+		if (d->ledger)
+			ap_validity_close_all(d->ledger, r->t_end, fmax(r->final.altitude_m, 0.0));
 		if (!isnan(d->apogee)) {
 			r->apogee = d->apogee, r->t_apogee = d->t_apogee;
 		}

@@ -17,4 +17,10 @@ enum ap_status ap_flight3_run(const struct ap_vehicle *v, const struct ap_atmos 
                               const struct ap_flight_opts *opts, struct ap_flight_result *r,
                               struct ap_trace *trace, struct ap_diag *diag);
 
+/* ap_flight3_run with the model-validity ledger (see ap_flight_run_ledger; NULL: none). */
+enum ap_status ap_flight3_run_ledger(const struct ap_vehicle *v, const struct ap_atmos *atm,
+                                     const struct ap_aero *aero, const struct ap_flight_opts *opts,
+                                     struct ap_flight_result *r, struct ap_trace *trace,
+                                     struct ap_validity *ledger, struct ap_diag *diag);
+
 #endif
