@@ -8,6 +8,9 @@
 #include <math.h>
 #include <stdlib.h>
 
+/* fly's own option, past the shared ones (cli.h) */
+enum { OPT_ERROR = 0x4000 };
+
 static int usage(void)
 {
 	printf("Usage: apogee fly [OPTION]...\n"
@@ -21,6 +24,13 @@ static int usage(void)
 	       "  --sample S        trace sampling interval in seconds (default 0.1, at least\n"
 	       "                    1e-4; a trace of more than 4 million samples is refused)\n"
 	       "  --yes             fly a flight estimated to take over three minutes without asking\n"
+	       "  --error           also estimate each headline number's integration error from a\n"
+	       "                    second flight at dt/2 (euler, rk4; Richardson) or rtol/100 and\n"
+	       "                    atol/100 (dopri5): value minus the better value; with --json\n"
+	       "                    the object \"numerical_error\"\n"
+	       "The summary and --json (\"validity\") list where the flight left a model's valid\n"
+	       "range: a Mach number beyond the drag table, an altitude beyond the atmosphere\n"
+	       "table, a net thrust clamped at 0 by back-pressure.\n"
 	       CLI_HELP_ACCURACY "\n%s",
 	       cli_common_help);
 	return cli_finish_stdout(EXIT_OK);
@@ -29,6 +39,46 @@ static int usage(void)
 static void write_trace(FILE *f, const void *arg)
 {
 	ap_export_trace_csv(f, arg);
+}
+
+/* The ledger's spans, one a line ("Model validity: ..."). */
+static void print_validity(const struct ap_validity *l)
+{
+	char text[512];
+	size_t i;
+
+	if (l->n == 0)
+		printf("Model validity: within every table's range\n");
+	for (i = 0; i < l->n; i++)
+		printf("Model validity: %s\n", ap_validity_span_text(&l->span[i], text, sizeof text));
+	if (l->dropped)
+		printf("Model validity: %zu more spans not kept\n", l->dropped);
+}
+
+/* The error bars, one headline number a line. */
+static void print_errbar(const struct ap_errbar *e, const struct ap_flight_result *r)
+{
+	static const char *const what[AP_EB_NKEYS] = {
+		"apogee (m)", "apogee time (s)", "100 km going up (s)", "100 km going down (s)", "impact (s)",
+		"max q, ascent (Pa)", "max acceleration, ascent (g0)", "max Mach, ascent", "max Mach, descent",
+		"final perigee (m)", "final apogee (m)"
+	};
+	char rerun[96];
+	size_t k;
+
+	ap_errbar_rerun_text(e, rerun, sizeof rerun);
+	printf("Numerical error (value minus a better value, from a rerun at %s; %s):\n", rerun,
+	       e->method == AP_METHOD_DOPRI5 ? "the difference x 100/99" : "Richardson");
+	for (k = 0; k < AP_EB_NKEYS; k++) {
+		if (!isfinite(e->err[k]))
+			continue;
+		printf("  %-32s %+.3g", what[k], e->err[k]);
+		if (e->step_rounding[k] > 0)
+			printf(" (+/- %.2g: located to a step)", e->step_rounding[k]);
+		printf("\n");
+	}
+	for (k = 0; k < r->nstages; k++)
+		printf("  stage %zu delta-v (m/s)%*s %+.3g\n", k + 1, 12, "", e->stage_dv[k]);
 }
 
 int cmd_fly(int argc, char **argv)
@@ -40,18 +90,21 @@ int cmd_fly(int argc, char **argv)
 		{ "csv", required_argument, NULL, OPT_CSV },
 		{ "sample", required_argument, NULL, OPT_SAMPLE },
 		{ "yes", no_argument, NULL, OPT_YES },
+		{ "error", no_argument, NULL, OPT_ERROR },
 		{ "accuracy", required_argument, NULL, OPT_ACCURACY },
 		{ NULL, 0, NULL, 0 }
 	};
 	struct cli_common c;
 	struct cli_model m;
 	struct ap_flight_result r;
+	struct ap_validity *ledger = NULL;
+	struct ap_errbar *eb = NULL;
 	struct ap_trace trace;
 	struct ap_diag d;
 	const char *csv = NULL;
 	double sample = 0.1, estimate;
 	enum ap_status fs;
-	int opt, json = 0, st, handled, yes = 0;
+	int opt, json = 0, st, handled, yes = 0, error = 0;
 
 	cli_common_init(&c);
 	while ((opt = cli_getopt(argc, argv, "", longopts)) != -1) {
@@ -68,6 +121,8 @@ int cmd_fly(int argc, char **argv)
 				return EXIT_USAGE;
 		} else if (opt == OPT_YES) {
 			yes = 1;
+		} else if (opt == OPT_ERROR) {
+			error = 1;
 		} else if (opt == OPT_ACCURACY) {
 			if (cli_accuracy(&c, optarg) != 0)
 				return EXIT_USAGE;
@@ -91,8 +146,15 @@ int cmd_fly(int argc, char **argv)
 		st = EXIT_USAGE;
 		goto out;
 	}
+	if (!(ledger = malloc(sizeof *ledger)) || (error && !(eb = malloc(sizeof *eb)))) {
+		cli_error("out of memory");
+		st = EXIT_FAIL;
+		goto out;
+	}
 	cli_signals_poll(1);
-	fs = ap_flight_run(&m.vehicle, &m.atm, &m.aero, &c.opts, &r, csv ? &trace : NULL, &d);
+	fs = ap_flight_run_ledger(&m.vehicle, &m.atm, &m.aero, &c.opts, &r, csv ? &trace : NULL, ledger, &d);
+	if (fs == AP_OK && error)
+		fs = ap_errbar_run(eb, &m.vehicle, &m.atm, &m.aero, &c.opts, &r, &d);
 	cli_signals_poll(0); /* after a signal: "interrupted", and the program ends by it */
 	if (fs != AP_OK) {
 		cli_error("%s", d.msg);
@@ -102,12 +164,18 @@ int cmd_fly(int argc, char **argv)
 	cli_warn_backpressure(&m.vehicle, &r);
 	if (csv && (st = cli_write_file(csv, write_trace, &trace)) != EXIT_OK)
 		goto out;
-	if (json)
-		ap_export_flight_json(stdout, &m.vehicle, &c.opts, &r);
-	else
+	if (json) {
+		ap_export_flight_json(stdout, &m.vehicle, &c.opts, &r, ledger, eb);
+	} else {
 		cli_print_flight(stdout, "Flight Data", &m.vehicle, &c.opts, &r);
+		print_validity(ledger);
+		if (eb)
+			print_errbar(eb, &r);
+	}
 	st = cli_finish_stdout(EXIT_OK);
 out:
+	free(ledger);
+	free(eb);
 	ap_trace_free(&trace);
 	cli_model_free(&m);
 	return st;

@@ -373,7 +373,9 @@ enum ap_status ap_campaign_run(struct ap_campaign *c, const struct ap_campaign_d
 	if ((st = sweep_flights(c, def, &pc.total, diag)) != AP_OK)
 		return st;
 	pc.total += 1 + nconv + (nconv > 0);
-	if ((st = ap_flight_run(&c->vehicle, atm, aero, &c->opts, &c->flight, &c->trace, diag)) != AP_OK)
+	if ((st = ap_flight_run_ledger(&c->vehicle, atm, aero, &c->opts, &c->flight, &c->trace, &c->validity, diag)) !=
+	        AP_OK ||
+	    (st = ap_errbar_run(&c->errbar, &c->vehicle, atm, aero, &c->opts, &c->flight, diag)) != AP_OK)
 		return st;
 	pc.offset = 1;
 	if ((st = run_convergence(c, conv, nconv, atm, aero, diag)) != AP_OK)

@@ -5,6 +5,7 @@
 #ifndef AP_CAMPAIGN_H
 #define AP_CAMPAIGN_H
 
+#include "errbar.h"
 #include "study.h"
 
 #define AP_CAMPAIGN_MAX_DT 32
@@ -65,6 +66,10 @@ struct ap_campaign {
 	struct ap_flight_opts verify_opts;
 	struct ap_flight_result converged;
 	struct ap_flight_result atm_linear, atm_log, atm_us1976;
+	/* issue 13: the reference flight's model-validity ledger, and its numerical error
+	 * bars from a rerun at dt/2 (rtol/100 for dopri5; errbar.h) */
+	struct ap_validity validity;
+	struct ap_errbar errbar;
 };
 
 /* The atmospheres the verification compares; us1976 may be NULL (not compared). */

@@ -296,14 +296,82 @@ void ap_export_flight_members(struct ap_json *j, const struct ap_vehicle *v,
 	ap_json_uint(j, "rhs_evals", r->rhs_evals);
 }
 
+void ap_export_validity(struct ap_json *j, const struct ap_validity *l)
+{
+	char text[512];
+	size_t i;
+
+	ap_json_array(j, "validity");
+	for (i = 0; i < l->n; i++) {
+		const struct ap_validity_span *s = &l->span[i];
+
+		ap_json_object(j, NULL);
+		ap_json_string(j, "kind", ap_validity_kind_name(s->kind));
+		ap_json_number(j, "t_start_s", s->t_start);
+		ap_json_number(j, "t_end_s", s->t_end);
+		ap_json_number(j, "h_min_m", s->h_min);
+		ap_json_number(j, "h_max_m", s->h_max);
+		ap_json_string(j, "text", ap_validity_span_text(s, text, sizeof text));
+		ap_json_end(j, '}');
+	}
+	ap_json_end(j, ']');
+	if (l->dropped)
+		ap_json_uint(j, "validity_dropped", l->dropped);
+}
+
+void ap_errbar_rerun_text(const struct ap_errbar *e, char *buf, size_t size)
+{
+	if (e->rerun_opts.method == AP_METHOD_DOPRI5)
+		snprintf(buf, size, "rtol %g, atol %g", e->rerun_opts.rtol, e->rerun_opts.atol);
+	else
+		snprintf(buf, size, "dt %g s", e->rerun_opts.dt);
+}
+
+void ap_export_errbar(struct ap_json *j, const struct ap_errbar *e)
+{
+	char b[160];
+	size_t k;
+
+	if (!e->done) {
+		ap_json_number(j, "numerical_error", NAN);
+		return;
+	}
+	ap_json_object(j, "numerical_error");
+	ap_json_string(j, "method", ap_method_name(e->method));
+	ap_errbar_rerun_text(e, b, sizeof b);
+	ap_json_string(j, "rerun", b);
+	if (e->method == AP_METHOD_DOPRI5)
+		snprintf(b, sizeof b, "value minus a better value: (x(rtol) - x(rtol/%g)) x %.6g",
+		         e->opts.rtol / e->rerun_opts.rtol, e->factor);
+	else
+		snprintf(b, sizeof b, "value minus a better value: Richardson, (x(dt) - x(dt/2)) x 2^p/(2^p - 1) = %.6g, "
+		         "p = %d", e->factor, e->order);
+	ap_json_string(j, "estimate", b);
+	for (k = 0; k < AP_EB_NKEYS; k++)
+		if (k < AP_EB_PERIGEE_FINAL || e->rerun.three_dof)
+			ap_json_number(j, ap_errbar_key_name((enum ap_errbar_key)k), e->err[k]);
+	number_array(j, "stage_dv_mps", e->stage_dv, e->nstages);
+	ap_json_object(j, "step_rounding");
+	for (k = 0; k < AP_EB_NKEYS; k++)
+		if (e->step_rounding[k] > 0)
+			ap_json_number(j, ap_errbar_key_name((enum ap_errbar_key)k), e->step_rounding[k]);
+	ap_json_end(j, '}');
+	ap_json_end(j, '}');
+}
+
 void ap_export_flight_json(FILE *f, const struct ap_vehicle *v, const struct ap_flight_opts *o,
-                           const struct ap_flight_result *r)
+                           const struct ap_flight_result *r, const struct ap_validity *l,
+                           const struct ap_errbar *e)
 {
 	struct ap_json j;
 
 	ap_json_init(&j, f);
 	ap_json_object(&j, NULL);
 	ap_export_flight_members(&j, v, o, r);
+	if (l)
+		ap_export_validity(&j, l);
+	if (e)
+		ap_export_errbar(&j, e);
 	ap_json_end(&j, '}');
 }
 

@@ -7,6 +7,7 @@
 #include <stdio.h>
 
 #include "atmos.h"
+#include "errbar.h"
 #include "flight.h"
 #include "study.h"
 #include "vehicle.h"
@@ -39,9 +40,24 @@ void ap_format_double(char *buf, size_t size, double x);
 void ap_export_flight_members(struct ap_json *j, const struct ap_vehicle *v,
                               const struct ap_flight_opts *o, const struct ap_flight_result *r);
 
-/* One whole flight object, as `apogee fly --json` prints it. */
+/* One whole flight object, as `apogee fly --json` prints it; with its model-validity
+ * ledger 'l' ("validity") and error bars 'e' ("numerical_error") when not NULL. */
 void ap_export_flight_json(FILE *f, const struct ap_vehicle *v, const struct ap_flight_opts *o,
-                           const struct ap_flight_result *r);
+                           const struct ap_flight_result *r, const struct ap_validity *l,
+                           const struct ap_errbar *e);
+
+/* "validity": [{"kind", "t_start_s", "t_end_s", "h_min_m", "h_max_m", "text"}, ...], the
+ * ledger's spans in time order of their start (empty: the flight stayed in every range);
+ * "validity_dropped" too when spans were beyond AP_VALIDITY_MAX. */
+void ap_export_validity(struct ap_json *j, const struct ap_validity *l);
+
+/* "numerical_error": {"method", "rerun", "estimate", KEY: error...} for the headline keys
+ * (errbar.h), "stage_dv_mps" an array, and "step_rounding" for the keys located to a
+ * step; null when 'e' was not estimated. */
+void ap_export_errbar(struct ap_json *j, const struct ap_errbar *e);
+
+/* The finer flight of 'e' in words: "dt 0.005 s", "rtol 1e-11, atol 1e-08". */
+void ap_errbar_rerun_text(const struct ap_errbar *e, char *buf, size_t size);
 
 /* A sweep, streamed: {"flights": [...], "best": {...}, "apogee_min_m": .., "apogee_max_m": ..}.
  * After ap_json_init, ap_json_object(j, NULL) and ap_json_array(j, "flights"), one

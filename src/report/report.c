@@ -104,6 +104,8 @@ static void put_summary(FILE *f, const void *arg)
 	ap_json_init(&j, f);
 	ap_json_object(&j, NULL);
 	ap_export_flight_members(&j, &c->vehicle, &c->opts, &c->flight);
+	ap_export_validity(&j, &c->validity);
+	ap_export_errbar(&j, &c->errbar);
 	if (c->grid.n) {
 		ap_json_object(&j, "grid");
 		json_sweep_range(&j, &c->grid);

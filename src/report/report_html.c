@@ -167,6 +167,21 @@ static void tpl_sections(struct ap_tpl *t, const struct ap_campaign *c, const st
 		ap_tpl_set(it, "label", "%s", s->flight[i].label);
 		ap_tpl_set(it, "value", "%s", s->flight[i].value);
 		ap_tpl_set(it, "unit", "%s", s->flight[i].unit);
+		ap_tpl_set(it, "err", "%s", s->flight[i].err);
+	}
+	ap_tpl_set(t, "errbar_note", "%s", s->errbar_note);
+	ap_tpl_set(t, "validity_note", "%s", s->validity_note);
+	ap_tpl_set(t, "have_validity", "%s", s->nvalidity ? "1" : "");
+	for (i = 0; i < s->nvalidity; i++) {
+		struct ap_tpl *it = ap_tpl_add(t, "validity");
+
+		if (!it)
+			return;
+		ap_tpl_set(it, "kind", "%s", s->validity[i].kind);
+		ap_tpl_set(it, "from", "%s", s->validity[i].from);
+		ap_tpl_set(it, "to", "%s", s->validity[i].to);
+		ap_tpl_set(it, "alt", "%s", s->validity[i].alt);
+		ap_tpl_set(it, "text", "%s", s->validity[i].text);
 	}
 	for (i = 0; i < s->nranges; i++) {
 		struct ap_tpl *it = ap_tpl_add(t, "ranges");
@@ -330,6 +345,7 @@ static void tpl_main(struct ap_tpl *t, const struct ap_campaign *c, const struct
 	if (isfinite(c->flight.apogee)) {
 		ap_tpl_set(t, "apogee_km", "%.3f", c->flight.apogee / 1000);
 		ap_tpl_set(t, "t_apogee", "%.2f", c->flight.t_apogee);
+		ap_tpl_set(t, "apogee_err", "%s", s->lede_err);
 	} else {
 		ap_tpl_set(t, "apogee_km", "%s", "");
 		ap_tpl_set(t, "no_apogee", "the flight reaches no apogee: it ends (%s) at %.2f s, %.3f km up",

@@ -307,8 +307,15 @@ static void pdf_first_page(struct pdf *p)
 	p->y = pdf_wrap(p->cr, MARGIN, y + 20, PAGE_W - 2 * MARGIN, 12.5, b) + 10;
 	pdf_inputs(p);
 	pdf_section(p, "Flight data", 40, 0);
-	for (i = 0; i < p->s->nflight; i++)
-		pdf_kv(p, p->s->flight[i].label, p->s->flight[i].value, p->s->flight[i].unit);
+	for (i = 0; i < p->s->nflight; i++) {
+		const struct ap_report_row *r = &p->s->flight[i];
+		char u[160];
+
+		snprintf(u, sizeof u, "%s%s%s%s", r->unit, r->err[0] ? " (" : "", r->err, r->err[0] ? ")" : "");
+		pdf_kv(p, r->label, r->value, u);
+	}
+	if (p->s->errbar_note[0])
+		pdf_para(p, p->s->errbar_note);
 	p->y += 8;
 }
 
@@ -316,11 +323,18 @@ static void pdf_tables(struct pdf *p)
 {
 	const struct ap_report_summary *s = p->s;
 	const struct ap_campaign *c = p->c;
-	char b[1024];
+	char b[1600];
 	int id;
 
 	pdf_section(p, "Stages", 60, 0);
 	pdf_table(p, &s->stages);
+	pdf_section(p, "Model validity", 40, 0);
+	pdf_para(p, s->validity_note);
+	for (size_t i = 0; i < s->nvalidity; i++) {
+		snprintf(b, sizeof b, "\u2022 %s, from %s s to %s s, at %s km.", s->validity[i].text, s->validity[i].from,
+		         s->validity[i].to, s->validity[i].alt);
+		pdf_para(p, b);
+	}
 	if (s->three_dof) {
 		pdf_section(p, "Orbit", 60, 0);
 		snprintf(b, sizeof b, "%s %s", s->orbit_intro, s->orbit_note);

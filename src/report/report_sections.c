@@ -149,21 +149,45 @@ static int back_pressure(const struct ap_vehicle *v)
 	return 0;
 }
 
-static void build_stages(const struct ap_flight_result *r, int pressure, struct ap_report_table *t)
+/* A numerical error to two significant figures with its sign ("-0.18", "+3.6e-06"). */
+static const char *err_num(char *buf, size_t size, double x)
+{
+	if (!isfinite(x))
+		snprintf(buf, size, "\u2014");
+	else if (x == 0)
+		snprintf(buf, size, "0");
+	else
+		snprintf(buf, size, "%+.2g", x);
+	return buf;
+}
+
+/* The stages table: each stage's delta-v and burnout, the pressure loss with an exit
+ * area, and the delta-v's numerical error when 'e' was estimated (the last column, so
+ * the others keep their places). */
+static void build_stages(const struct ap_flight_result *r, int pressure, const struct ap_errbar *e,
+                         struct ap_report_table *t)
 {
 	static const char *const cols[] = { "num:Stage", "num:Delta-v (km/s)", "num:Burnout time (s)",
 		                            "num:Burnout altitude (km)", "num:Burnout speed (km/s)",
-		                            "num:Pressure loss (km/s)" };
+		                            "num:Pressure loss (km/s)", "num:Delta-v numerical error (m/s)" };
+	const char *use[7];
+	const size_t n = 5 + (pressure != 0) + (e->done != 0);
 	struct cells x;
-	size_t i;
+	size_t i, k;
 
-	table_init(t, pressure ? 6 : 5, cols);
-	for (i = 0; i < r->nstages; i++)
+	for (i = 0, k = 0; i < 7; i++)
+		if ((i != 5 || pressure) && (i != 6 || e->done))
+			use[k++] = cols[i];
+	table_init(t, n, use);
+	for (i = 0; i < r->nstages; i++) {
+		ap_report_num(x.c[5], AP_REPORT_CELL, r->budget[i].pressure_loss / 1000, 3);
+		err_num(x.c[6], AP_REPORT_CELL, e->stage_dv[i]);
 		table_row(t, fmt(x.c[0], "%zu", i + 1), ap_report_num(x.c[1], AP_REPORT_CELL, r->stage_dv[i] / 1000, 3),
 		          ap_report_num(x.c[2], AP_REPORT_CELL, r->burnout[i].t, 2),
 		          ap_report_num(x.c[3], AP_REPORT_CELL, r->burnout[i].h / 1000, 3),
-		          ap_report_num(x.c[4], AP_REPORT_CELL, r->burnout[i].v / 1000, 3),
-		          ap_report_num(x.c[5], AP_REPORT_CELL, r->budget[i].pressure_loss / 1000, 3));
+		          ap_report_num(x.c[4], AP_REPORT_CELL, r->burnout[i].v / 1000, 3), pressure ? x.c[5] : x.c[6],
+		          x.c[6]);
+	}
 }
 
 /* Decimals for our side of a comparison: enough to show the difference from a figure
@@ -413,32 +437,125 @@ static void load_row(struct ap_report_summary *s, const char *label, double v, d
 	add_row(s, label, b, "");
 }
 
+/* The flight's method as the error bars name it: "Euler dt 0.01 s", "DOPRI5 rtol 1e-09". */
+static const char *errbar_method(const struct ap_flight_opts *o, char *buf, size_t size)
+{
+	if (o->method == AP_METHOD_DOPRI5)
+		snprintf(buf, size, "DOPRI5 rtol %g", o->rtol);
+	else
+		snprintf(buf, size, "%s dt %g s", o->method == AP_METHOD_RK4 ? "RK4" : "Euler", o->dt);
+	return buf;
+}
+
+/* "numerical error -0.18 km, Euler dt 0.01 s" into 'buf' for error 'x' (in the unit
+ * shown, 'unit'), or "" when 'e' was not estimated or 'x' is not a number; 'rounding' > 0
+ * (a number located to a step) is added as "±0.015 s located to a step". */
+static void numerr_text(char *buf, size_t size, const struct ap_errbar *e, double x, double rounding,
+                     const char *unit)
+{
+	char n[32], r[32], m[64];
+
+	buf[0] = '\0';
+	if (!e->done || !isfinite(x))
+		return;
+	if (rounding > 0)
+		snprintf(r, sizeof r, " \u00b1%.2g%s%s", rounding, unit[0] ? " " : "", unit);
+	else
+		r[0] = '\0';
+	snprintf(buf, size, "numerical error %s%s%s%s%s, %s", err_num(n, sizeof n, x), unit[0] ? " " : "", unit, r,
+	         rounding > 0 ? " (a step time)" : "", errbar_method(&e->opts, m, sizeof m));
+}
+
+/* The numerical error of the row just added (see numerr_text). */
+static void row_err(struct ap_report_summary *s, const struct ap_errbar *e, double x, double rounding,
+                    const char *unit)
+{
+	numerr_text(s->flight[s->nflight - 1].err, sizeof s->flight[0].err, e, x, rounding, unit);
+}
+
+/* The same for a row of two numbers ("a / b"). */
+static void row_err2(struct ap_report_summary *s, const struct ap_errbar *e, double x, double y, const char *unit)
+{
+	char a[32], b[32], m[64];
+
+	if (!e->done || !(isfinite(x) || isfinite(y)))
+		return;
+	snprintf(s->flight[s->nflight - 1].err, sizeof s->flight[0].err, "numerical error %s / %s%s%s, %s",
+	         err_num(a, sizeof a, x), err_num(b, sizeof b, y), unit[0] ? " " : "", unit,
+	         errbar_method(&e->opts, m, sizeof m));
+}
+
+/* How the numerical errors were estimated, for the note under the flight rows. */
+static void build_errbar_note(const struct ap_campaign *c, struct ap_report_summary *s)
+{
+	const struct ap_errbar *e = &c->errbar;
+	char m[64], fine[96];
+	size_t used;
+
+	if (!e->done)
+		return;
+	errbar_method(&e->opts, m, sizeof m);
+	if (e->method == AP_METHOD_DOPRI5) {
+		snprintf(fine, sizeof fine, "rtol %g and atol %g", e->rerun_opts.rtol, e->rerun_opts.atol);
+		snprintf(s->errbar_note, sizeof s->errbar_note, "Numerical error: each number's integration error "
+		         "(%s), the value minus a better value, estimated from a second flight at %s: its error "
+		         "scales about with the tolerance, so the error is the difference \u00d7 %.4g (%g/%g). It is "
+		         "the integrator's error alone, apart from any dispersion and from the model's own.", m, fine,
+		         e->factor, e->opts.rtol / e->rerun_opts.rtol, e->opts.rtol / e->rerun_opts.rtol - 1);
+		return;
+	}
+	snprintf(s->errbar_note, sizeof s->errbar_note, "Numerical error: each number's integration error (%s), the "
+	         "value minus a better value, estimated by Richardson extrapolation from a second flight at dt %g s: "
+	         "error(dt) \u2248 (x(dt) \u2212 x(dt/2)) \u00d7 2^p/(2^p \u2212 1) with p = %d for %s%s. It is "
+	         "the integrator's error alone, apart from any dispersion and from the model's own.", m,
+	         e->rerun_opts.dt, e->order, e->method == AP_METHOD_RK4 ? "RK4" : "Euler",
+	         e->method == AP_METHOD_RK4 ? " (16/15 of the difference)" : ", twice the difference");
+	used = strlen(s->errbar_note);
+	if (e->step_rounding[AP_EB_T_APOGEE] > 0)
+		snprintf(s->errbar_note + used, sizeof s->errbar_note - used, " Euler's apogee is its highest step end, "
+		         "so the apogee time is a step time: rounded to the step by up to %g s (dt/2) beside its "
+		         "integration error, and its estimate, a difference of two such times, by up to %.2g s (the "
+		         "\u00b1 shown).", e->opts.dt / 2, e->step_rounding[AP_EB_T_APOGEE]);
+}
+
 static void build_flight(const struct ap_campaign *c, struct ap_report_summary *s)
 {
 	const struct ap_flight_result *r = &c->flight;
+	const struct ap_errbar *e = &c->errbar;
+	const double *er = e->err;
 	char b[96], b2[64];
 
 	ap_figures_mr_text(&c->vehicle, b, sizeof b);
 	add_row(s, "Stage mass fractions", b, "");
 	add_row(s, "Overall mass fraction", ap_report_num(b, sizeof b, ap_vehicle_mr_overall(&c->vehicle), 4), "");
 	event_row(s, "Maximum altitude", r->apogee / 1000, 3, "km");
+	row_err(s, e, er[AP_EB_APOGEE] / 1000, 0, "km");
+	numerr_text(s->lede_err, sizeof s->lede_err, e, er[AP_EB_APOGEE] / 1000, 0, "km");
 	if (!isfinite(r->apogee)) {
 		snprintf(b, sizeof b, "%.3f km at %.2f s (the flight ended: %s)", r->h_max / 1000, r->t_h_max,
 		         ap_flight_end_name(r->end));
 		add_row(s, "Highest altitude reached", b, "");
 	}
 	event_row(s, "Apogee time", r->t_apogee, 2, "s");
+	row_err(s, e, er[AP_EB_T_APOGEE], e->step_rounding[AP_EB_T_APOGEE], "s");
 	snprintf(b, sizeof b, "%s / %s", reached(b2, 32, r->mach_max_up, 3), reached(b2 + 32, 32, r->mach_max_down, 3));
 	add_row(s, "Maximum Mach, ascent / descent", b, "");
+	row_err2(s, e, er[AP_EB_MACH_MAX_ASCENT], er[AP_EB_MACH_MAX_DESCENT], "");
 	snprintf(b, sizeof b, "%s to %s", reached(b2, 32, r->t_karman_up, 2), reached(b2 + 32, 32, r->t_karman_down, 2));
 	add_row(s, "Above 100 km", isfinite(r->t_karman_up) ? b : "not reached", isfinite(r->t_karman_down) ? "s" : "");
+	row_err2(s, e, er[AP_EB_T_KARMAN_UP], er[AP_EB_T_KARMAN_DOWN], "s");
 	event_row(s, "Time above 100 km", r->t_karman_down - r->t_karman_up, 2, "s");
+	row_err(s, e, er[AP_EB_T_KARMAN_DOWN] - er[AP_EB_T_KARMAN_UP], 0, "s");
 	event_row(s, "Impact (crash) time", r->t_impact, 2, "s");
+	row_err(s, e, er[AP_EB_T_IMPACT], 0, "s");
 	event_row(s, "Impact speed", r->v_impact, 1, "m/s");
 	load_row(s, "Maximum dynamic pressure, ascent", r->q_max_ascent, r->t_q_max_ascent, r->h_q_max_ascent, 1);
+	row_err(s, e, r->q_max_ascent < 1e6 ? er[AP_EB_Q_MAX_ASCENT] / 1e3 : er[AP_EB_Q_MAX_ASCENT] / 1e6, 0,
+	        r->q_max_ascent < 1e6 ? "kPa" : "MPa");
 	load_row(s, "Maximum dynamic pressure, descent", r->q_max_descent, r->t_q_max_descent, r->h_q_max_descent, 1);
 	load_row(s, "Maximum acceleration, ascent", r->accel_max_ascent_g0, r->t_accel_max_ascent, r->h_accel_max_ascent,
 	         0);
+	row_err(s, e, er[AP_EB_ACCEL_MAX_ASCENT], 0, "g\u2080");
 	load_row(s, "Maximum acceleration, descent", r->accel_max_descent_g0, r->t_accel_max_descent,
 	         r->h_accel_max_descent, 0);
 	snprintf(b, sizeof b, "%llu", r->steps);
@@ -644,6 +761,47 @@ static void build_orbit(const struct ap_campaign *c, struct ap_report_summary *s
 	else
 		snprintf(s->orbit_note + used, sizeof s->orbit_note - used, " Impact: none (the run ends, %s, at %.2f s, "
 		         "%.1f km downrange).", ap_flight_end_name(r->end), r->t_end, r->final.downrange_m / 1000);
+	used = strlen(s->orbit_note);
+	if (c->errbar.done && isfinite(c->errbar.err[AP_EB_PERIGEE_FINAL])) {
+		char pe[128], ap[128];
+
+		numerr_text(pe, sizeof pe, &c->errbar, c->errbar.err[AP_EB_PERIGEE_FINAL] / 1000, 0, "km");
+		numerr_text(ap, sizeof ap, &c->errbar, c->errbar.err[AP_EB_APOGEE_FINAL] / 1000, 0, "km");
+		snprintf(s->orbit_note + used, sizeof s->orbit_note - used, " The final orbit's perigee: %s; its "
+		         "apogee: %s.", pe, ap[0] ? ap : "unbound or not estimated");
+	}
+}
+
+/* The model-validity ledger of the reference flight: a row per span, or a sentence saying
+ * the flight stayed inside every table. */
+static void build_validity(const struct ap_campaign *c, struct ap_report_summary *s)
+{
+	const struct ap_validity *l = &c->validity;
+	size_t i, used;
+
+	for (i = 0; i < l->n && i < AP_VALIDITY_MAX; i++) {
+		const struct ap_validity_span *sp = &l->span[i];
+		struct ap_report_valid_row *w = &s->validity[s->nvalidity++];
+
+		snprintf(w->kind, sizeof w->kind, "%s", ap_validity_kind_name(sp->kind));
+		snprintf(w->from, sizeof w->from, "%.1f", sp->t_start);
+		snprintf(w->to, sizeof w->to, "%.1f", sp->t_end);
+		snprintf(w->alt, sizeof w->alt, "%.1f to %.1f", sp->h_min / 1000, sp->h_max / 1000);
+		ap_validity_span_what(sp, w->text, sizeof w->text);
+	}
+	if (l->n == 0)
+		snprintf(s->validity_note, sizeof s->validity_note, "The flight stayed within every table's range: "
+		         "the atmosphere's altitudes, the drag table's Mach numbers%s.",
+		         back_pressure(&c->vehicle) ? ", and no net thrust clamped at 0 by back-pressure" : "");
+	else
+		snprintf(s->validity_note, sizeof s->validity_note, "Where the reference flight left a model's valid "
+		         "range: there the model holds a table's last value (or clamps the thrust) rather than knowing "
+		         "better. Spans are located on the steps' dense output (%s).",
+		         c->opts.method == AP_METHOD_EULER ? "linear for Euler" : "the integrator's interpolant");
+	used = strlen(s->validity_note);
+	if (l->dropped)
+		snprintf(s->validity_note + used, sizeof s->validity_note - used, " %zu more spans are not listed.",
+		         l->dropped);
 }
 
 void ap_report_summary_build(const struct ap_campaign *c, const struct ap_campaign_def *def,
@@ -652,7 +810,7 @@ void ap_report_summary_build(const struct ap_campaign *c, const struct ap_campai
 	memset(s, 0, sizeof *s);
 	build_flight(c, s);
 	build_motors(&c->vehicle, &s->motors);
-	build_stages(&c->flight, back_pressure(&c->vehicle), &s->stages);
+	build_stages(&c->flight, back_pressure(&c->vehicle), &c->errbar, &s->stages);
 	if (ref)
 		build_comparison(c, ref, s);
 	build_sweeps(c, &s->sweeps);
@@ -660,6 +818,8 @@ void ap_report_summary_build(const struct ap_campaign *c, const struct ap_campai
 	build_verification(c, s);
 	build_inputs(c, def, s);
 	build_thrust(&c->vehicle, s);
+	build_errbar_note(c, s);
+	build_validity(c, s);
 	snprintf(s->flown, sizeof s->flown, "flown straight up");
 	if (c->flight.three_dof)
 		build_orbit(c, s);

@@ -16,6 +16,15 @@
 
 struct ap_report_row {
 	char label[96], value[96], unit[16];
+	char err[128];  /* "" or its numerical error: "numerical error -0.18 km, Euler dt 0.01 s" */
+};
+
+/* A span of the model-validity ledger, as the report shows it. */
+struct ap_report_valid_row {
+	char kind[48];   /* "mach_above_cd_table" */
+	char from[24], to[24]; /* s */
+	char alt[48];    /* "0.0 to 378.9" km */
+	char text[320];  /* the span in words (ap_validity_span_text) */
 };
 
 struct ap_report_kv {
@@ -65,7 +74,14 @@ struct ap_report_summary {
 	char launch[256];                 /* the launch for the inputs: "11.9 km up at 28.50° N, ..." */
 	char orbit_intro[384];            /* what the orbit table shows */
 	struct ap_report_table orbit;
-	char orbit_note[512];
+	char orbit_note[768];
+	/* issue 13: how the flight rows' numerical errors were estimated ("" without), and the
+	 * model-validity ledger: one row per span, or 'validity_note' saying there is none */
+	char errbar_note[1024];
+	char lede_err[128];               /* the lede's apogee error: "numerical error -0.18 km, Euler dt 0.01 s" */
+	struct ap_report_valid_row validity[AP_VALIDITY_MAX];
+	size_t nvalidity;
+	char validity_note[512];
 };
 
 /* 'x' with 'dec' decimals into 'buf' (returned), or an em dash when it is not a number. */
