@@ -215,6 +215,7 @@ SHELL_TESTS = \
 	tests/cli-limits.sh \
 	tests/cli-motor.sh \
 	tests/cli-trade.sh \
+	tests/cli-validity.sh \
 	tests/report.sh \
 	tests/report-methods.sh \
 	tests/report-layout.sh \

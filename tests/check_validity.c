@@ -12,6 +12,9 @@
  * the ground at its positive root of h = 0. */
 #include <config.h>
 
+#include <string.h>
+
+#include "curve.h"
 #include "errbar.h"
 #include "flight.h"
 #include "testutil.h"
@@ -320,6 +323,68 @@ START_TEST(test_errbar_fill)
 }
 END_TEST
 
+/* Back-pressure clamping the net thrust at 0 (check_flight's dip, by hand): an
+ * atmosphere of one row (1 kg/m^3, 300 K: 287.05 x 300 = 86115 Pa everywhere) on a
+ * 0.1 m^2 exit is 8611.5 N against a curve rising to 40000 N at 1 s, falling to 1000 N
+ * at 5 s, rising to 40000 N at 9 s, to 0 at 10 s: clamped from the ignition to
+ * 40000 t = 8611.5, and from 40000 - 9750 (t - 1) = 8611.5 to 1000 + 9750 (t - 5) =
+ * 8611.5. */
+START_TEST(test_thrust_clamped)
+{
+	static const double t[] = { 0, 1, 5, 9, 10 }, f[] = { 0, 40000, 1000, 40000, 0 };
+	static const double x[] = { 0 }, rho[] = { 1.0 }, temp[] = { 300.0 }, ln_rho[] = { 0.0 };
+	const double *cols[] = { rho, temp, ln_rho };
+	const enum ap_method methods[] = { AP_METHOD_EULER, AP_METHOD_RK4, AP_METHOD_DOPRI5 };
+	struct ap_atmos one, saved;
+	struct ap_curve *c = calloc(1, sizeof *c);
+	struct ap_flight_opts o;
+	struct ap_flight_result r;
+	struct ap_validity l;
+	struct tu_model m;
+	struct ap_diag d;
+	double mr;
+	size_t k, i, n;
+
+	tu_model_load(&m, "tests/fixtures/single-stage.ini");
+	memset(&one, 0, sizeof one);
+	one.kind = AP_ATMOS_TABLE;
+	ck_assert_msg(ap_table_init(&one.t, x, cols, 3, 1, &d) == AP_OK, "%s", d.msg);
+	saved = m.atm, m.atm = one;
+	ck_assert_ptr_nonnull(c);
+	ap_curve_init(c);
+	ck_assert_msg(ap_curve_set_points(c, t, f, NULL, 5, &d) == AP_OK, "%s", d.msg);
+	mr = m.v.stage[0].mr;
+	ap_motor_free(&m.v.stage[0].motor);
+	m.v.stage[0].motor.curve = c;
+	ck_assert_msg(ap_vehicle_set_mr(&m.v, &mr, 1, &d) == AP_OK, "%s", d.msg);
+	m.v.stage[0].motor.exit_area = 0.1;
+	for (k = 0; k < 3; k++) {
+		const double tol = methods[k] == AP_METHOD_EULER ? 2e-3 : 1e-7;
+		double ts[2], te[2];
+
+		ap_flight_opts_default(&o);
+		o.method = methods[k];
+		o.dt = 1.0 / (methods[k] == AP_METHOD_EULER ? 1024 : 64);
+		o.rtol = 1e-12, o.atol = 1e-9;
+		o.drag = 0, o.gravity = AP_GRAVITY_NONE, o.t_max = 12;
+		ck_assert_msg(ap_flight_run_ledger(&m.v, &m.atm, &m.aero, &o, &r, NULL, &l, &d) == AP_OK, "%s", d.msg);
+		for (i = 0, n = 0; i < l.n; i++)
+			if (l.span[i].kind == AP_VALID_THRUST_CLAMPED && n < 2) {
+				ck_assert_int_eq(l.span[i].stage, 1);
+				ts[n] = l.span[i].t_start, te[n++] = l.span[i].t_end;
+			}
+		ck_assert_uint_eq(n, 2);
+		tu_assert_abs(ts[0], 0, 0);
+		tu_assert_abs(te[0], 8611.5 / 40000, tol);
+		tu_assert_abs(ts[1], 1 + (40000 - 8611.5) / 9750, tol);
+		tu_assert_abs(te[1], 5 + (8611.5 - 1000) / 9750, tol);
+	}
+	ap_atmos_free(&m.atm);
+	m.atm = saved;
+	tu_model_free(&m);
+}
+END_TEST
+
 static Suite *validity_suite(void)
 {
 	Suite *s = suite_create("validity");
@@ -333,6 +398,7 @@ static Suite *validity_suite(void)
 	tcase_add_test(core, test_paper_flight);
 	tcase_add_test(core, test_errbar_paper);
 	tcase_add_test(core, test_errbar_fill);
+	tcase_add_test(core, test_thrust_clamped);
 	suite_add_tcase(s, core);
 	return s;
 }

@@ -400,6 +400,7 @@ struct drive {
 	struct ap_validity *ledger; /* the model-validity ledger to fill; NULL: none (and Euler's
 	                               fast loop) */
 	struct ap_validity_limits lim; /* the tables' limits, with a ledger */
+	double t_ign, h_ign;      /* the burning stage's ignition: time (s) and altitude (m) */
 };
 
 /* The flight's return codes below 0 (run_phase, run_phase_euler). */
@@ -1534,7 +1535,10 @@ static __attribute__((noinline)) void net_thrust_watch(struct drive *d, const st
 			}
 			bp->clamped = d->clamped_now = 1;
 			bp->at_ignition |= d->neg_since_ignition;
-			if (d->ledger) {
+			if (d->ledger && d->neg_since_ignition) { /* clamped since the ignition */
+				ap_validity_open(d->ledger, AP_VALID_THRUST_CLAMPED, d->t_ign, fmax(d->h_ign, 0.0), 0, NAN,
+				                 (int)p->stage + 1);
+			} else if (d->ledger) {
 				net0 = fn_net(d, &d->sg[d->cur], t0);
 				t = net0 > 0 ? root_in(d, &d->sg[d->cur], fn_net, 0, t0, net0, t1, net1) : t0;
 				ap_validity_open(d->ledger, AP_VALID_THRUST_CLAMPED, t, fmax(fn_h(d, &d->sg[d->cur], t), 0.0), 0,
@@ -1574,6 +1578,7 @@ static enum ap_status ignition_check(struct drive *d, const struct phase *p, dou
 
 	if (d->ledger) /* a clamp that lasted to the burnout ends there */
 		ap_validity_close(d->ledger, AP_VALID_THRUST_CLAMPED, t, h);
+	d->t_ign = t, d->h_ign = h;
 	d->clamped_now = d->neg_since_ignition = 0;
 	if (p->stage >= d->n || !(p->exit_area > 0))
 		return AP_OK;
