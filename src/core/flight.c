@@ -1681,6 +1681,48 @@ static __attribute__((noinline)) void ledger_step(struct drive *d, double mach, 
 	d->md.ia = ia, d->md.ic = ic;
 }
 
+/* Extend the open span of 'kind' to (t, h) with value 'v', farther beyond its limit
+ * upward ('up' 1) or downward: ap_validity_extend, inline for the step loop. */
+static inline void span_extend(struct ap_validity *l, int kind, double t, double h, double v, int up)
+{
+	struct ap_validity_span *sp = &l->span[l->open[kind] - 1];
+
+	sp->t_end = t;
+	sp->h_min = min2(sp->h_min, h), sp->h_max = max2(sp->h_max, h);
+	sp->extreme = up ? max2(sp->extreme, v) : min2(sp->extreme, v);
+}
+
+/* The ledger after the step just taken (Mach 'mach' at its end; the flight ended in it:
+ * 'ended'). A step that changes nothing (each kind beyond its limit at the end exactly
+ * when its span is open, no turn of the altitude or the Mach number inside it: a long
+ * step's excursion past a limit and back) only extends the open spans, inline; any
+ * other goes through ledger_step. */
+static inline void ledger_after(struct drive *d, double mach, int ended)
+{
+	const struct seg *s = &d->sg[d->cur];
+	const struct ap_validity_limits *lim = &d->lim;
+	struct ap_validity *l = d->ledger;
+	const int *op = l->open;
+	const double h = s->y1[0];
+	const int ah = h > lim->h_hi, al = h < lim->h_lo, mh = mach > lim->mach_hi, ml = mach < lim->mach_lo;
+
+	if (ended || ah != (op[AP_VALID_ALT_ABOVE_ATM] != 0) || al != (op[AP_VALID_ALT_BELOW_ATM] != 0) ||
+	    mh != (op[AP_VALID_MACH_ABOVE_CD] != 0) || ml != (op[AP_VALID_MACH_BELOW_CD] != 0) ||
+	    (d->t_apogee > s->t0 && d->t_apogee < s->t1) ||
+	    (d->tr[X_MACH].t_best > s->t0 && d->tr[X_MACH].t_best < s->t1)) {
+		ledger_step(d, mach, ended);
+		return;
+	}
+	if (ah)
+		span_extend(l, AP_VALID_ALT_ABOVE_ATM, s->t1, h, h, 1);
+	if (al)
+		span_extend(l, AP_VALID_ALT_BELOW_ATM, s->t1, h, h, 0);
+	if (mh)
+		span_extend(l, AP_VALID_MACH_ABOVE_CD, s->t1, h, mach, 1);
+	if (ml)
+		span_extend(l, AP_VALID_MACH_BELOW_CD, s->t1, h, mach, 0);
+}
+
 /* Integrate phase 'i' from (t, y, f) to its end, t_stop, or the end of the flight.
  * '*h' is DOPRI5's step to try, kept from one piece of a stage to the next; 'fresh' (a
  * stage's first piece, or the coast) starts it afresh. Returns 1 when the flight has
@@ -1744,11 +1786,11 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 			net_thrust_watch(d, p, t0, *t, y);
 		if (step_events(d, y, x)) {
 			if (d->ledger)
-				ledger_step(d, x->mach, 1);
+				ledger_after(d, x->mach, 1);
 			return (rc = trace_step(d, stage, d->r->t_end, 1)) != 0 ? rc : 1;
 		}
 		if (d->ledger)
-			ledger_step(d, x->mach, 0);
+			ledger_after(d, x->mach, 0);
 		if ((rc = trace_step(d, stage, *t, 0)) != 0)
 			return rc;
 		d->cur ^= 1;
