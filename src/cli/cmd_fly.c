@@ -28,10 +28,10 @@ static int usage(void)
 	       "                    second flight at dt/2 (euler, rk4; Richardson) or rtol/100 and\n"
 	       "                    atol/100 (dopri5): value minus the better value; with --json\n"
 	       "                    the object \"numerical_error\"\n"
+	       CLI_HELP_ACCURACY "\n"
 	       "The summary and --json (\"validity\") list where the flight left a model's valid\n"
 	       "range: a Mach number beyond the drag table, an altitude beyond the atmosphere\n"
-	       "table, a net thrust clamped at 0 by back-pressure.\n"
-	       CLI_HELP_ACCURACY "\n%s",
+	       "table, a net thrust clamped at 0 by back-pressure.\n%s",
 	       cli_common_help);
 	return cli_finish_stdout(EXIT_OK);
 }
