@@ -5,6 +5,7 @@
 #ifndef AP_CAMPAIGN_H
 #define AP_CAMPAIGN_H
 
+#include "errbar.h"
 #include "study.h"
 #include "verify.h"
 
@@ -71,6 +72,10 @@ struct ap_campaign {
 	 * and the 1976 standard's tables (when US 1976 is compared) */
 	struct ap_verify_suite checks;
 	char checks_note[160];
+	/* issue 13: the reference flight's model-validity ledger, and its numerical error
+	 * bars from a rerun at dt/2 (rtol/100 for dopri5; errbar.h) */
+	struct ap_validity validity;
+	struct ap_errbar errbar;
 };
 
 /* The atmospheres the verification compares; us1976 may be NULL (not compared). */
