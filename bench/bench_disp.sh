@@ -1,9 +1,9 @@
 #!/bin/sh
 # bench_disp.sh: `make bench`'s dispersion figures (issue 12): samples per second of
 # bench/dispersion.ini (10^4 samples, 10 inputs, dopri5) on 1 and 2 threads and, when
-# apogee was built --with-mpi, on 2 MPI ranks of one thread each; the peak RSS at 10^4 and
-# 10^5 samples (the summary keeps one double per output per sample: 8 x 5 bytes a sample);
-# the P5 apogee with its interval. A benchmark: it prints, it never fails on speed.
+# apogee was built --with-mpi, on 2 MPI ranks of one thread each; the peak RSS at 10^4,
+# 10^5 and 10^6 samples, and whether it is flat; the P5 apogee with its interval. A
+# benchmark: it prints, it never fails on speed.
 set -u
 : "${top_srcdir:=.}" "${top_builddir:=.}"
 A="$top_builddir/src/apogee"
@@ -30,11 +30,20 @@ if [ -n "${MPIRUN:-}" ] && ldd "$A" 2>/dev/null | grep -q libmpi; then
 else
 	echo "  2 MPI ranks: not built (./configure --with-mpi)"
 fi
-for n in 10000 100000; do
+# Peak RSS against the sample count: up to 65,536 samples the summary holds them in
+# memory; beyond, they spill to temporary files in the output folder and the summary
+# reads them back in passes, so 10^6 samples (about a minute on 2 threads, a few hundred
+# MB of samples.jsonl, deleted at once) take the memory of 10^5.
+for n in 10000 100000 1000000; do
 	sed "s/^samples = .*/samples = $n/" "$DEF" >"$T/d$n.ini"
-	/usr/bin/time -f '%M' -o "$T/rss$n" "$A" dispersion "$T/d$n.ini" -o "$T/r$n" --quiet >/dev/null 2>&1
-	echo "  $n samples: peak RSS $(awk '{printf "%.1f MB", $1 / 1024}' "$T/rss$n")"
+	/usr/bin/time -f '%M' -o "$T/rss$n" "$A" dispersion "$T/d$n.ini" -o "$T/r$n" --threads 2 >/dev/null 2>"$T/r$n.err"
+	echo "  $n samples: peak RSS $(awk '{printf "%.1f MB", $1 / 1024}' "$T/rss$n") ($(grep -o '[0-9.]* samples/s' "$T/r$n.err"))"
+	rm -rf "$T/r$n"
 done
+awk -v a="$(cat "$T/rss10000")" -v b="$(cat "$T/rss1000000")" 'BEGIN {
+	flat = b <= 1.2 * a + 4096
+	printf "  RSS %s in the sample count: 10^6 samples take %.2f x the RSS of 10^4 (flat: at most 1.2 x + 4 MB)\n",
+	       flat ? "flat" : "NOT flat", b / a }'
 python3 - "$T/t1/summary.json" <<'PY' 2>/dev/null || true
 import json, sys
 j = json.load(open(sys.argv[1]))["outputs"]["apogee_m"]

@@ -164,6 +164,21 @@ START_TEST(test_threads_and_strides_agree)
 }
 END_TEST
 
+/* The values 1..100 (37 i mod 100 + 1 for sample i), then two failed samples. */
+static void add_hand_case(struct ap_disp_acc *a)
+{
+	double out[AP_DISP_NOUT];
+	size_t i, k;
+
+	for (i = 0; i < 100; i++) {
+		for (k = 0; k < AP_DISP_NOUT; k++)
+			out[k] = (double)((i * 37) % 100 + 1); /* 1..100, shuffled */
+		ap_disp_acc_add(a, out, 0, "");
+	}
+	ap_disp_acc_add(a, out, 1, "flight: simulation failed");
+	ap_disp_acc_add(a, out, 1, "flight: simulation failed");
+}
+
 START_TEST(test_summary_hand_case)
 {
 	/* the values 1, 2, ..., 100 (and two failed samples): type 7 percentiles
@@ -176,21 +191,14 @@ START_TEST(test_summary_hand_case)
 	struct ap_disp_stat st[AP_DISP_NOUT];
 	struct ap_disp_thr_stat ts[AP_DISP_MAX_THRESHOLDS];
 	struct ap_diag dg = { "" };
-	double out[AP_DISP_NOUT], z = 1.959963984540054, n = 102, p, c, h;
-	size_t i, k;
+	double z = 1.959963984540054, n = 102, p, c, h;
 
 	memset(&d, 0, sizeof d);
 	d.nout = AP_DISP_NOUT_1D;
 	d.nthresholds = 1;
 	ck_assert(ap_disp_threshold_parse(&d.threshold[0], "top", "apogee_m >= 91", &dg) == AP_OK);
-	ck_assert(ap_disp_acc_init(&a, &d, 102, &dg) == AP_OK);
-	for (i = 0; i < 100; i++) {
-		for (k = 0; k < AP_DISP_NOUT; k++)
-			out[k] = (double)((i * 37) % 100 + 1); /* 1..100, shuffled */
-		ap_disp_acc_add(&a, out, 0, "");
-	}
-	ap_disp_acc_add(&a, out, 1, "flight: simulation failed");
-	ap_disp_acc_add(&a, out, 1, "flight: simulation failed");
+	ck_assert(ap_disp_acc_init(&a, &d, 102, NULL, &dg) == AP_OK);
+	add_hand_case(&a);
 	ck_assert(ap_disp_acc_summary(&a, 42, st, ts, &dg) == AP_OK);
 	ck_assert_uint_eq(st[0].s.n, 100);
 	tu_assert_abs(st[0].s.q[0], 1.99, 1e-12);
@@ -224,6 +232,120 @@ START_TEST(test_summary_hand_case)
 }
 END_TEST
 
+START_TEST(test_spilled_summary_hand_case)
+{
+	/* the values 1..100 again (two failed samples), kept 10 in memory and the rest spilled:
+	 * the same order statistics exactly (P1 1.99 ... P99 99.01, min 1, max 100, the Wilks
+	 * bounds 2 and 99), the mean and sd in index order, and the intervals of the exact
+	 * bootstrap: the order statistic nearest P5 is x_(6) (h = 4.95: the 6th smallest), and
+	 * its 2.5 % point is x_(i) = i for the smallest i with P(Binomial(100, i/100) >= 6) >=
+	 * 0.025, summed here term by term. */
+	static struct ap_disp_def d;
+	struct ap_disp_acc a;
+	struct ap_disp_stat st[AP_DISP_NOUT];
+	struct ap_disp_thr_stat ts[AP_DISP_MAX_THRESHOLDS];
+	struct ap_diag dg = { "" };
+	double q[3];
+	static const double pq[3] = { 0.05, 0.5, 0.95 };
+	size_t i, k, want[2] = { 0, 0 };
+
+	memset(&d, 0, sizeof d);
+	d.nout = AP_DISP_NOUT_1D;
+	ck_assert(ap_disp_acc_init_mem(&a, &d, 102, 10, NULL, &dg) == AP_OK);
+	ck_assert(a.spilled && a.mem == 10);
+	add_hand_case(&a);
+	ck_assert(ap_disp_acc_summary(&a, 42, st, ts, &dg) == AP_OK);
+	ck_assert_uint_eq(st[0].s.n, 100);
+	tu_assert_abs(st[0].s.q[0], 1.99, 1e-12);
+	tu_assert_abs(st[0].s.q[1], 5.95, 1e-12);
+	tu_assert_abs(st[0].s.q[2], 50.5, 1e-12);
+	tu_assert_abs(st[0].s.q[3], 95.05, 1e-12);
+	tu_assert_abs(st[0].s.q[4], 99.01, 1e-12);
+	tu_assert_abs(st[0].s.mean, 50.5, 1e-12);
+	tu_assert_abs(st[0].s.sd, sqrt(100.0 * 101.0 / 12.0), 1e-12);
+	ck_assert(st[0].s.min == 1 && st[0].s.max == 100);
+	ck_assert(st[0].wilks_p5_lo == 2 && st[0].wilks_p95_hi == 99 && st[0].rank_p5 == 2);
+	ck_assert(st[0].s.wilks_lo5 == 2 && st[0].s.wilks_hi95 == 99);
+	for (i = 1; i <= 100; i++) {
+		double pi = (double)i / 100, tail = 0;
+
+		for (k = 6; k <= 100 && i < 100; k++)
+			tail += exp(lgamma(101) - lgamma((double)k + 1) - lgamma((double)(100 - k) + 1) +
+			            (double)k * log(pi) + (double)(100 - k) * log1p(-pi));
+		if (i == 100)
+			tail = 1; /* every resample value is at or below the largest */
+		if (!want[0] && tail >= 0.025)
+			want[0] = i;
+		if (!want[1] && tail >= 0.975)
+			want[1] = i;
+	}
+	ck_assert_msg(st[0].s.q_lo[1] == (double)want[0] && st[0].s.q_hi[1] == (double)want[1],
+	              "P5's interval %g to %g, not %zu to %zu", st[0].s.q_lo[1], st[0].s.q_hi[1], want[0], want[1]);
+	/* the prefix quantiles: the first 30 samples are (37 i mod 100) + 1 for i < 30 */
+	ck_assert(ap_disp_acc_quantiles(&a, 0, 30, pq, 3, q, &dg) == AP_OK);
+	{
+		double v[30], h;
+
+		for (i = 0; i < 30; i++)
+			v[i] = (double)((i * 37) % 100 + 1);
+		for (i = 1; i < 30; i++) /* insertion sort */
+			for (k = i; k > 0 && v[k - 1] > v[k]; k--) {
+				double t = v[k];
+
+				v[k] = v[k - 1], v[k - 1] = t;
+			}
+		for (i = 0; i < 3; i++) {
+			h = 29 * pq[i];
+			tu_assert_abs(q[i], v[(size_t)h] + (h - floor(h)) * (v[(size_t)h + 1 < 30 ? (size_t)h + 1 : 29] -
+			                                                     v[(size_t)h]), 1e-12);
+		}
+	}
+	ap_disp_acc_free(&a);
+}
+END_TEST
+
+START_TEST(test_spilled_src_matches_in_memory)
+{
+	/* the regression coefficients from the streamed sums of a spilled run equal those of
+	 * the samples held in memory (stats.c's ap_src), to rounding: the outputs here a
+	 * known linear function of the inputs plus a wiggle */
+	static struct ap_disp_def d;
+	struct ap_disp_acc a, b;
+	struct ap_disp_src sa, sb;
+	struct tu_model m;
+	struct ap_diag dg = { "" };
+	double v[AP_DISP_MAX_INPUTS], out[AP_DISP_NOUT];
+	size_t i, k, j;
+
+	tu_model_load(&m, "data/vehicles/pegasus-xl.ini");
+	def_load_ok(&d, "tests/fixtures/dispersion-small.ini", &m);
+	d.samples = 3000;
+	ck_assert(ap_disp_acc_init_mem(&a, &d, 3000, 3000, NULL, &dg) == AP_OK && !a.spilled);
+	ck_assert(ap_disp_acc_init_mem(&b, &d, 3000, 100, NULL, &dg) == AP_OK && b.spilled);
+	for (i = 0; i < 3000; i++) {
+		ap_disp_sample_values(&d, i, v);
+		for (k = 0; k < d.nout; k++) {
+			out[k] = 1e6 * (double)(k + 1) + sin((double)i * (double)(k + 1));
+			for (j = 0; j < d.ninputs; j++)
+				out[k] += (double)(j + 1) * (d.input[j].scale ? 1e5 : 10) * v[j];
+		}
+		ap_disp_acc_add(&a, out, i % 97 == 5, "flight: simulation failed");
+		ap_disp_acc_add(&b, out, i % 97 == 5, "flight: simulation failed");
+	}
+	ck_assert(ap_disp_acc_src(&a, &d, &sa, &dg) == AP_OK);
+	ck_assert(ap_disp_acc_src(&b, &d, &sb, &dg) == AP_OK);
+	for (k = 0; k < d.nout; k++) {
+		ck_assert(isfinite(sa.r2[k]) && sa.r2[k] > 0.5);
+		tu_assert_abs(sb.r2[k], sa.r2[k], 1e-9);
+		for (j = 0; j < d.ninputs; j++)
+			tu_assert_abs(sb.src[k][j], sa.src[k][j], 1e-9);
+	}
+	ap_disp_acc_free(&a);
+	ap_disp_acc_free(&b);
+	tu_model_free(&m);
+}
+END_TEST
+
 START_TEST(test_summary_is_reproducible)
 {
 	/* the bootstrap is keyed by the definition's seed: two summaries of the same values
@@ -238,8 +360,8 @@ START_TEST(test_summary_is_reproducible)
 
 	memset(&d, 0, sizeof d);
 	d.nout = 1;
-	ck_assert(ap_disp_acc_init(&a, &d, 300, &dg) == AP_OK);
-	ck_assert(ap_disp_acc_init(&b, &d, 300, &dg) == AP_OK);
+	ck_assert(ap_disp_acc_init(&a, &d, 300, NULL, &dg) == AP_OK);
+	ck_assert(ap_disp_acc_init(&b, &d, 300, NULL, &dg) == AP_OK);
 	for (i = 0; i < 300; i++) {
 		out[0] = sin((double)i) * 100;
 		ap_disp_acc_add(&a, out, 0, "");
@@ -312,6 +434,8 @@ static Suite *dispersion_suite(void)
 	tcase_add_test(core, test_sample_values_are_nominal_plus_draw);
 	tcase_add_test(core, test_threads_and_strides_agree);
 	tcase_add_test(core, test_summary_hand_case);
+	tcase_add_test(core, test_spilled_summary_hand_case);
+	tcase_add_test(core, test_spilled_src_matches_in_memory);
 	tcase_add_test(core, test_summary_is_reproducible);
 	tcase_add_test(limits, test_definition_errors);
 	tcase_add_test(limits, test_hash_tells_definitions_apart);

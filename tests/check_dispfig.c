@@ -105,7 +105,7 @@ START_TEST(test_impact_plane)
 {
 	/* two points 1/100 degree of latitude either side of 30 N: 2 pi 6371 / 36000 km apart */
 	const double lat[3] = { 30.01, 29.99, NAN }, lon[3] = { 179.995, -179.995, 0 };
-	struct ap_disp_data d = { 3, NULL, 0, NULL, 0, lat, lon, 30, 179, NULL };
+	struct ap_disp_data d = { 3, NULL, 0, NULL, 0, lat, lon, 30, 179, NULL, 0, NULL, 0, NULL };
 	double e[3], n[3], lat0, lon0, km = 2 * M_PI * 6371 / 36000;
 
 	ck_assert_uint_eq(ap_disp_impact_en(&d, e, n, &lat0, &lon0), 2);
@@ -150,7 +150,7 @@ static void synth_fill(struct synth *s, size_t n, size_t nan_every, int impacts)
 	s->in[0] = (struct ap_disp_series){ "stage1.thrust_scale", "Stage 1 thrust scale", 1, s->ts, 1 };
 	s->in[1] = (struct ap_disp_series){ "cd_scale", "Cd scale", 1, s->cd, 1 };
 	s->d = (struct ap_disp_data){ n, s->out, 2, s->in, 2, impacts ? s->lat : NULL, impacts ? s->lon : NULL, 5.5,
-	                              -41, "test dispersion" };
+	                              -41, "test dispersion", 0, NULL, 0, NULL };
 }
 
 /* Draw 'f' wide and narrow, light and dark, on an image surface: nothing may crash, and

@@ -266,6 +266,109 @@ START_TEST(test_plan_proportion)
 }
 END_TEST
 
+/* A column over an array, read in pieces of at most 7 values (so the passes cross many
+ * reads). */
+static size_t array_read(void *user, size_t pos, double *buf, size_t max)
+{
+	const double *v = user;
+	size_t n = max < 7 ? max : 7;
+
+	memcpy(buf, v + pos, n * sizeof *buf);
+	return n;
+}
+
+START_TEST(test_select_ranks)
+{
+	enum { N = 100003 };
+	static double v[N];
+	struct ap_column c = { N, array_read, v };
+	size_t rank[8], i, m = 0;
+	double out[8];
+
+	/* v[i] = (i * 7919) mod N, a permutation of 0..N-1 (7919 and N = 100003 are prime),
+	 * with every 1000th replaced by NAN: the r-th smallest (0-based) of the rest is found
+	 * here by counting the values not removed. */
+	for (i = 0; i < N; i++)
+		v[i] = (double)((i * 7919ULL) % N);
+	for (i = 0; i < N; i += 1000)
+		v[i] = NAN;
+	for (i = 0; i < N; i++)
+		m += !isnan(v[i]);
+	rank[0] = 0, rank[1] = m - 1, rank[2] = 12345, rank[3] = m / 2, rank[4] = 99000, rank[5] = 1;
+	ck_assert_int_eq(ap_select_ranks(&c, rank, 6, out), 0);
+	{
+		/* the sorted non-NAN values: 0..N-1 without those at i = 0, 1000, ... : which values
+		 * are missing is known: (i * 7919) mod N for i multiple of 1000 */
+		static unsigned char gone[N];
+		size_t r, val, k;
+
+		memset(gone, 0, sizeof gone);
+		for (i = 0; i < N; i += 1000)
+			gone[(i * 7919ULL) % N] = 1;
+		for (k = 0; k < 6; k++) {
+			for (val = 0, r = 0;; val++)
+				if (!gone[val] && r++ == rank[k])
+					break;
+			ck_assert_msg(out[k] == (double)val, "rank %zu: %g, not %zu", rank[k], out[k], val);
+		}
+	}
+	/* ties and an outlier (they stretch the histogram's windows): v = -3 for 90,000
+	 * values, then 1e300, and 0.5 i for the rest */
+	for (i = 0; i < N; i++)
+		v[i] = i < 90000 ? -3 : i == 90000 ? 1e300 : 0.5 * (double)i;
+	rank[0] = 0, rank[1] = 89999, rank[2] = 90000, rank[3] = N - 1, rank[4] = N - 2;
+	ck_assert_int_eq(ap_select_ranks(&c, rank, 5, out), 0);
+	ck_assert(out[0] == -3 && out[1] == -3);
+	ck_assert(out[2] == 0.5 * 90001); /* the smallest above the cluster */
+	ck_assert(out[3] == 1e300 && out[4] == 0.5 * (N - 1));
+	/* a rank beyond the values is refused */
+	rank[0] = N;
+	ck_assert_int_eq(ap_select_ranks(&c, rank, 1, out), -1);
+}
+END_TEST
+
+/* P(Binomial(n, p) >= r) by direct summation of the probabilities (in logs). */
+static double binom_ge(size_t n, double p, size_t r)
+{
+	double s = 0;
+
+	for (size_t k = r; k <= n; k++)
+		s += exp(lgamma((double)n + 1) - lgamma((double)k + 1) - lgamma((double)(n - k) + 1) +
+		         (double)k * log(p) + (double)(n - k) * log1p(-p));
+	return s;
+}
+
+START_TEST(test_boot_os_index)
+{
+	/* the exact bootstrap distribution of the r-th smallest of n: the smallest i with
+	 * P(Binomial(n, i/n) >= r) >= prob, found here by scanning i */
+	static const size_t ns[] = { 1, 5, 20, 59, 200 };
+
+	for (size_t a = 0; a < sizeof ns / sizeof ns[0]; a++) {
+		size_t n = ns[a];
+
+		for (size_t r = 1; r <= n; r += n > 20 ? 7 : 1)
+			for (int b = 0; b < 2; b++) {
+				double prob = b ? 0.975 : 0.025;
+				size_t want = 0;
+
+				for (size_t i = 1; i <= n && !want; i++)
+					if (i == n || binom_ge(n, (double)i / (double)n, r) >= prob)
+						want = i;
+				ck_assert_msg(ap_boot_os_index(n, r, prob) == want, "n %zu r %zu prob %g: %zu, not %zu", n, r,
+				              prob, ap_boot_os_index(n, r, prob), want);
+			}
+	}
+	/* by hand, n = 2, r = 1 (the minimum of a resample of two): P(X*_(1) <= x_(1)) = 1 -
+	 * (1/2)^2 = 0.75: at least 0.025, so the 2.5 % point is x_(1); below 0.975, so the
+	 * 97.5 % point is x_(2) */
+	ck_assert_uint_eq(ap_boot_os_index(2, 1, 0.025), 1);
+	ck_assert_uint_eq(ap_boot_os_index(2, 1, 0.975), 2);
+	ck_assert_uint_eq(ap_boot_os_index(0, 1, 0.5), 0);
+	ck_assert_uint_eq(ap_boot_os_index(3, 4, 0.5), 0);
+}
+END_TEST
+
 START_TEST(test_src_of_a_linear_model)
 {
 	/* y = 2 x1 - x2 + 5 exactly: the regression recovers the slopes, so SRC_k = b_k
@@ -307,6 +410,8 @@ static Suite *stats_suite(void)
 	tcase_set_timeout(core, 60);
 	tcase_add_test(core, test_quantile_type7);
 	tcase_add_test(core, test_src_of_a_linear_model);
+	tcase_add_test(core, test_select_ranks);
+	tcase_add_test(core, test_boot_os_index);
 	tcase_add_test(core, test_summary_small);
 	tcase_add_test(core, test_wilks_n);
 	tcase_add_test(core, test_wilks_rank);

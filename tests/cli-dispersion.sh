@@ -11,11 +11,13 @@ command -v python3 >/dev/null || { echo "python3 is needed to check the JSON out
 D="$SCRATCH"
 SMALL="$FIX/dispersion-small.ini"
 
-# same_run A B: the two folders hold the same samples.jsonl, summary.json and definition.json
+# same_run A B: the two folders hold the same files, byte for byte: samples.jsonl,
+# summary.json, definition.json, sensitivity.json, dispersion.html and its figures
 same_run() {
-	for f in samples.jsonl summary.json definition.json; do
-		cmp -s "$1/$f" "$2/$f" || fail "$1/$f and $2/$f differ"
+	for f in samples.jsonl summary.json definition.json sensitivity.json dispersion.html; do
+		[ -s "$1/$f" ] || fail "$1/$f is missing"
 	done
+	diff -r "$1" "$2" >"$SCRATCH/diff" 2>&1 || fail "$1 and $2 differ: $(head -c 600 "$SCRATCH/diff")"
 }
 
 # --- help
@@ -74,7 +76,14 @@ done
 [ "$(wc -l <"$D/shard2/samples.jsonl")" -eq 10 ] || fail "shard 2/4 of 40 samples is not 10 lines"
 head -n 1 "$D/shard2/samples.jsonl" | grep -q '^{"sample": 1, ' || fail "shard 2/4 does not start at sample 1"
 expect 0 "" "$APOGEE" merge "$D/shard3" "$D/shard1" "$D/shard4" "$D/shard2" -o "$D/merged"
+[ -s "$SCRATCH/err" ] && fail "merge printed on stderr: $(cat "$SCRATCH/err")"
 same_run "$D/one" "$D/merged"
+# ... a merge on another vehicle than the shards' cannot fly their nominal flight and
+# tornado: it says so and writes the rest (the same samples and summary)
+expect 0 "not the one the shards were flown with" "$APOGEE" merge "$D/shard1" "$D/shard2" "$D/shard3" "$D/shard4" \
+	-o "$D/merged-other" --vehicle "$top_srcdir/data/vehicles/pegasus-xl-nozzles.ini"
+cmp -s "$D/one/summary.json" "$D/merged-other/summary.json" || fail "a merge on another vehicle changed summary.json"
+[ -e "$D/merged-other/sensitivity.json" ] && fail "a merge without the shards' model wrote sensitivity.json"
 
 # --- a killed run (samples.jsonl cut mid-line, no summary) resumed: the same bytes
 mkdir -p "$D/resumed"
@@ -120,6 +129,73 @@ else
 fi
 expect 0 "" "$APOGEE" dispersion "$LONG" -o "$D/long-stopped" --threads 1 --resume --quiet
 same_run "$D/long" "$D/long-stopped"
+
+# --- beyond the samples a summary keeps in memory (made 16 here, so that 40 samples
+# spill to temporary files): the same bytes on 1 and 2 threads, from 4 shards merged
+# and resumed; the order statistics exactly those of the samples (python sorts them
+# here), the intervals from the exact bootstrap (said in summary.json), and no
+# temporary file left behind
+APOGEE_DISP_MEM_SAMPLES=16
+export APOGEE_DISP_MEM_SAMPLES
+expect 0 "" "$APOGEE" dispersion "$SMALL" -o "$D/sp1" --threads 1 --quiet
+cp "$SCRATCH/out" "$D/sp1.txt"
+expect 0 "" "$APOGEE" dispersion "$SMALL" -o "$D/sp2" --threads 2 --quiet
+cmp -s "$D/sp1.txt" "$SCRATCH/out" || fail "spilled: the table differs on 2 threads"
+same_run "$D/sp1" "$D/sp2"
+for k in 1 2 3 4; do
+	expect 0 "" "$APOGEE" dispersion "$SMALL" -o "$D/spshard$k" --shard "$k/4" --quiet
+done
+expect 0 "" "$APOGEE" merge "$D/spshard2" "$D/spshard4" "$D/spshard1" "$D/spshard3" -o "$D/spmerged"
+cmp -s "$D/sp1.txt" "$SCRATCH/out" || fail "spilled: the merge's table differs"
+same_run "$D/sp1" "$D/spmerged"
+mkdir -p "$D/spresumed"
+cp "$D/sp1/definition.json" "$D/spresumed/"
+head -c 7000 "$D/sp1/samples.jsonl" >"$D/spresumed/samples.jsonl"
+expect 0 "" "$APOGEE" dispersion "$SMALL" -o "$D/spresumed" --resume --threads 2 --quiet
+same_run "$D/sp1" "$D/spresumed"
+ls -A "$D/sp1" "$D/spmerged" "$D/spresumed" | grep -q spill && fail "a spill file was left behind"
+unset APOGEE_DISP_MEM_SAMPLES
+python3 - "$D/sp1" "$D/one" <<'EOF' || fail "the spilled summary"
+import json, sys
+from math import comb
+sp = json.load(open(sys.argv[1] + "/summary.json"))
+mem = json.load(open(sys.argv[2] + "/summary.json"))
+assert sp["bootstrap_resamples"] == 0 and sp["bootstrap_method"].startswith("exact")
+assert "bootstrap_method" not in mem and mem["bootstrap_resamples"] == 1000
+rows = [json.loads(l) for l in open(sys.argv[1] + "/samples.jsonl")]
+def q7(a, p):
+    h = (len(a) - 1) * p; i = int(h)
+    return a[i] if i + 1 >= len(a) else a[i] + (h - i) * (a[i + 1] - a[i])
+def binom_ge(n, p, r):  # P(Binomial(n, p) >= r), summed term by term
+    return sum(comb(n, k) * p ** k * (1 - p) ** (n - k) for k in range(r, n + 1))
+for name, o in sp["outputs"].items():
+    a = sorted(r["outputs"][name] for r in rows)
+    n = len(a)
+    assert o["n"] == n and o["min"] == a[0] and o["max"] == a[-1]
+    assert abs(o["mean"] - sum(a) / n) <= 1e-12 * abs(a[-1])
+    for k, p in (("p1", .01), ("p5", .05), ("p50", .5), ("p95", .95), ("p99", .99)):
+        v = o["percentiles"][k]
+        # a sort's order statistics and type 7's arithmetic: the in-memory run's, to the bit
+        assert v["value"] == mem["outputs"][name]["percentiles"][k]["value"], (name, k)
+        assert abs(v["value"] - q7(a, p)) <= 1e-12 * abs(a[-1]), (name, k)
+        # the interval: the 2.5 % and 97.5 % points of the exact bootstrap distribution of
+        # the order statistic nearest the percentile, x_(r): the smallest i with
+        # P(Binomial(n, i/n) >= r) at least 0.025 (0.975)
+        h = (n - 1) * p
+        r = int(h) + (2 if h - int(h) >= 0.5 else 1)
+        lo = min(i for i in range(1, n + 1) if i == n or binom_ge(n, i / n, r) >= 0.025)
+        hi = min(i for i in range(1, n + 1) if i == n or binom_ge(n, i / n, r) >= 0.975)
+        assert (v["ci95_lo"], v["ci95_hi"]) == (a[lo - 1], a[hi - 1]), (name, k, v, a[lo - 1], a[hi - 1])
+    assert o["wilks95"] == mem["outputs"][name]["wilks95"]
+s1 = json.load(open(sys.argv[1] + "/sensitivity.json"))["outputs"]
+s2 = json.load(open(sys.argv[2] + "/sensitivity.json"))["outputs"]
+for name in s1:
+    assert abs(s1[name]["r2"] - s2[name]["r2"]) < 1e-9
+    for i in s1[name]["src"]:
+        assert abs(s1[name]["src"][i] - s2[name]["src"][i]) < 1e-9, (name, i)
+EOF
+grep -q "exact bootstrap distribution" "$D/sp1/dispersion.html" || fail "the spilled page does not say how its intervals came"
+grep -q "Drawn from the first 16 of the 40 samples" "$D/sp1/dispersion.html" || fail "the spilled page's captions"
 
 # --- merge refuses what does not belong together
 expect 0 "" "$APOGEE" dispersion "$FIX/dispersion-other-seed.ini" -o "$D/other1" --shard 1/4 --quiet

@@ -18,6 +18,7 @@
 #include <mpi.h>
 #endif
 
+#include <dirent.h>
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
@@ -38,7 +39,10 @@ static int usage(void)
 	       "distribution (reproducibly: sample i's draws depend only on the seed, i and the\n"
 	       "input's name), and write DIR/samples.jsonl (one line per sample, in index order),\n"
 	       "DIR/summary.json (mean, sd, P1..P99 with bootstrap intervals, Wilks bounds,\n"
-	       "thresholds with Wilson and Clopper-Pearson intervals) and DIR/definition.json.\n\n"
+	       "thresholds with Wilson and Clopper-Pearson intervals), DIR/definition.json, and\n"
+	       "DIR/dispersion.html with its figures and DIR/sensitivity.json. Beyond 65,536\n"
+	       "samples the outputs spill to temporary files in DIR (memory stays bounded) and\n"
+	       "the intervals come from the exact bootstrap distribution, not resampling.\n\n"
 	       "  -o, --output DIR  the output folder (created if missing)\n"
 	       "  --threads N       samples flown at once (default: the number of processors);\n"
 	       "                    the files are the same whatever N\n"
@@ -56,14 +60,17 @@ static int usage(void)
 
 static int merge_usage(void)
 {
-	printf("Usage: apogee merge DIR... -o DIR\n"
+	printf("Usage: apogee merge DIR... -o DIR [OPTION]...\n"
 	       "Join the shards of one dispersion (apogee dispersion --shard K/N, one folder each)\n"
-	       "into the samples.jsonl, summary.json and definition.json the whole run writes,\n"
-	       "byte for byte. Every shard 1/N .. N/N must be given once, each complete, all of\n"
-	       "the same definition.\n\n"
+	       "into the folder the whole run writes, byte for byte: samples.jsonl, summary.json,\n"
+	       "definition.json, and the page and sensitivity.json, for which it flies the nominal\n"
+	       "flight and the tornado on the vehicle the shards' definition.json names (found in\n"
+	       "the data folder by its name, or --vehicle FILE; the model options as the shards\n"
+	       "were flown with them). Every shard 1/N .. N/N must be given once, each complete,\n"
+	       "all of the same definition.\n\n"
 	       "  -o, --output DIR  the output folder (created if missing)\n"
-	       "  --quiet           nothing on stderr but errors\n"
-	       CLI_HELP_HELP);
+	       "  --quiet           nothing on stderr but errors\n\n%s",
+	       cli_common_help);
 	return cli_finish_stdout(EXIT_OK);
 }
 
@@ -145,6 +152,19 @@ static int read_line(FILE *f, char *buf, size_t size, size_t *len)
 		return 1;
 	}
 	return feof(f) ? -1 : -2;
+}
+
+/* The accumulator for 'cap' samples, spilling into 'dir' beyond AP_DISP_MEM_SAMPLES (or
+ * beyond APOGEE_DISP_MEM_SAMPLES, a smaller limit the tests set to exercise the spill). */
+static enum ap_status acc_init(struct ap_disp_acc *acc, const struct ap_disp_def *def, size_t cap, const char *dir,
+                               struct ap_diag *d)
+{
+	const char *e = getenv("APOGEE_DISP_MEM_SAMPLES");
+	unsigned long long mem = e ? strtoull(e, NULL, 10) : 0;
+
+	if (mem >= 1 && mem < AP_DISP_MEM_SAMPLES)
+		return ap_disp_acc_init_mem(acc, def, cap, (size_t)mem, dir, d);
+	return ap_disp_acc_init(acc, def, cap, dir, d);
 }
 
 /* --- the results --------------------------------------------------------------------- */
@@ -539,7 +559,7 @@ static int run_dispersion(const struct disp_args *a, struct cli_common *c, unsig
 	}
 	if ((st = write_echo(&r, &m.vehicle, a)) != EXIT_OK)
 		goto out;
-	if (ap_disp_acc_init(&acc, &r.def, shard_count(r.def.samples, shard_k, shard_n), &d) != AP_OK) {
+	if (acc_init(&acc, &r.def, shard_count(r.def.samples, shard_k, shard_n), a->out, &d) != AP_OK) {
 		cli_error("%s", d.msg);
 		st = EXIT_FAIL;
 		goto out;
@@ -858,7 +878,7 @@ static int run_merge(const char **dirs, size_t n, const char *out, int quiet, co
 		st = st ? st : EXIT_FAIL;
 		goto out;
 	}
-	if (ap_disp_acc_init(&acc, &def, def.samples, &d) != AP_OK) {
+	if (acc_init(&acc, page_def ? page_def : &def, def.samples, out, &d) != AP_OK) {
 		cli_error("%s", d.msg);
 		st = EXIT_FAIL;
 		goto out;
@@ -899,16 +919,125 @@ out:
 	return st;
 }
 
+/* The vehicle file in the data folder whose vehicle is named 'name', into 'out'; -1 if none. */
+static int find_vehicle(const struct cli_common *c, const char *name, char *out, size_t size)
+{
+	char dir[4200], vehicles[4300], motors[4300], file[4600];
+	struct dirent *e;
+	DIR *dp;
+	int found = -1;
+
+	if (cli_data_dir(dir, sizeof dir, c) != 0)
+		return -1;
+	snprintf(vehicles, sizeof vehicles, "%s/vehicles", dir);
+	snprintf(motors, sizeof motors, "%s/motors", dir);
+	if (!(dp = opendir(vehicles)))
+		return -1;
+	while (found != 0 && (e = readdir(dp)) != NULL) {
+		static struct ap_vehicle v;
+		struct ap_diag d;
+		size_t len = strlen(e->d_name);
+
+		if (len < 5 || strcmp(e->d_name + len - 4, ".ini") != 0)
+			continue;
+		snprintf(file, sizeof file, "%s/%s", vehicles, e->d_name);
+		if (ap_vehicle_load(&v, file, motors, &d) != AP_OK)
+			continue;
+		if (strcmp(v.name, name) == 0 && strlen(file) < size) {
+			snprintf(out, size, "%s", file);
+			found = 0;
+		}
+		ap_vehicle_free(&v);
+	}
+	closedir(dp);
+	return found;
+}
+
+/* merge: the model the shards were flown with, for the page's inputs, the nominal flight
+ * and the tornado: the definition their definition.json (in 'dir') describes, loaded as
+ * `apogee dispersion` loads one, on the vehicle it names (found among the data folder's
+ * vehicles by its name, unless --vehicle gives the file) with the command line's model
+ * options. 0 when it is the shards' own (the definition hashes agree); else -1, having
+ * said why (the merge then goes on without them). */
+static int merge_model(const char *dir, struct cli_common *c, struct run *r, struct cli_model *m, int quiet)
+{
+	static struct ap_disp_def echo_def;
+	char path[4200], tmp[4200], vname[256] = "", vfile[4200];
+	const char *tdir = getenv("TMPDIR") && *getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp", *why = NULL;
+	struct disp_args a = { NULL, NULL, 1, 0, 0, 1, 0, 0, 0, 1 };
+	uint64_t hash = 0;
+	char *echo;
+	FILE *f = NULL;
+	int fd, st = -1;
+
+	snprintf(path, sizeof path, "%s/definition.json", dir);
+	if (!(echo = slurp(path, 1 << 20)) || ap_disp_export_definition_read(echo, &echo_def, &hash) != 0) {
+		free(echo);
+		return -1; /* the merge says what is wrong with it */
+	}
+	snprintf(tmp, sizeof tmp, "%s/apogee-merge-XXXXXX", tdir);
+	if ((fd = mkstemp(tmp)) < 0 || !(f = fdopen(fd, "w"))) {
+		why = "no temporary file";
+		if (fd >= 0)
+			close(fd), unlink(tmp);
+		goto out;
+	}
+	st = ap_disp_export_definition_ini(f, echo, vname, sizeof vname);
+	if (fclose(f) != 0 || st != 0) {
+		why = "its definition.json could not be read back";
+		st = -1;
+		goto unlink_out;
+	}
+	st = -1;
+	if (!c->vehicle) {
+		if (find_vehicle(c, vname, vfile, sizeof vfile) != 0) {
+			why = "no vehicle of that name in the data folder (give --vehicle FILE)";
+			goto unlink_out;
+		}
+		c->vehicle = vfile;
+	}
+	a.file = tmp;
+	r->shard_k = r->shard_n = 1;
+	if (setup(r, m, c, &a) != EXIT_OK) {
+		why = "its model did not load";
+		goto unlink_out;
+	}
+	if (r->hash != hash) {
+		cli_model_free(m);
+		why = "the model found is not the one the shards were flown with (give merge the same model options)";
+		goto unlink_out;
+	}
+	st = 0;
+unlink_out:
+	unlink(tmp);
+out:
+	if (st != 0 && !quiet)
+		fprintf(stderr, "apogee: note: %s (vehicle '%s'): %s; the merged page goes without the inputs' figures, "
+		        "the nominal flight and the tornado, and without sensitivity.json\n", path, vname[0] ? vname : "?",
+		        why);
+	c->vehicle = NULL;
+	free(echo);
+	return st;
+}
+
 int cmd_merge(int argc, char **argv)
 {
 	static const struct option longopts[] = {
+		CLI_COMMON_LONGOPTS,
 		{ "output", required_argument, NULL, 'o' },
 		{ "quiet", no_argument, NULL, OPT_QUIET },
-		{ "help", no_argument, NULL, OPT_HELP },
 		{ NULL, 0, NULL, 0 }
 	};
+	static struct run r; /* large: the definition holds 64 inputs */
+	static struct ap_tornado_item tor[AP_DISP_MAX_INPUTS];
+	double nominal[AP_DISP_NOUT];
+	struct cli_common c;
+	struct cli_model m;
 	const char *out = NULL;
-	int opt, quiet = 0;
+	int opt, quiet = 0, st;
+	size_t nt;
+
+	cli_common_init(&c);
 
 	while ((opt = cli_getopt(argc, argv, "o:", longopts)) != -1) {
 		if (opt == OPT_HELP)
@@ -919,10 +1048,19 @@ int cmd_merge(int argc, char **argv)
 			out = optarg;
 		else if (opt == OPT_QUIET)
 			quiet = 1;
+		else if (cli_common_option(&c, opt, optarg) != 1)
+			return EXIT_USAGE;
 	}
 	if (optind >= argc)
 		return cli_usage_error("merge: no shard folders (apogee merge DIR... -o DIR)");
 	if (!out)
 		return cli_usage_error("merge: no output folder (-o DIR)");
-	return run_merge((const char **)argv + optind, (size_t)(argc - optind), out, quiet, NULL, NULL, 0, NULL);
+	memset(&r, 0, sizeof r);
+	if (merge_model(argv[optind], &c, &r, &m, quiet) != 0)
+		return run_merge((const char **)argv + optind, (size_t)(argc - optind), out, quiet, NULL, NULL, 0, NULL);
+	nt = tornado(&r, &m, tor, nominal);
+	st = run_merge((const char **)argv + optind, (size_t)(argc - optind), out, quiet, nominal, nt ? tor : NULL, nt,
+	               &r.def);
+	cli_model_free(&m);
+	return st;
 }

@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static const char *const output_names[AP_DISP_NOUT] = {
 	"apogee_m", "t_apogee_s", "q_max_ascent_pa", "accel_max_ascent_g0", "t_impact_s",
@@ -524,24 +525,102 @@ enum ap_status ap_disp_run(const struct ap_disp_def *d, const struct ap_vehicle 
 	return st;
 }
 
+/* The doubles of one output's regression sums (sums_add). */
+#define SUMS_PER_OUTPUT(p) (1 + ((p) + 1) + (p) * ((p) + 1) + (p) + 2)
+
 /* --- the summary -------------------------------------------------------------------- */
 
-enum ap_status ap_disp_acc_init(struct ap_disp_acc *a, const struct ap_disp_def *d, size_t cap,
-                                struct ap_diag *diag)
+enum ap_status ap_disp_acc_init_mem(struct ap_disp_acc *a, const struct ap_disp_def *d, size_t cap, size_t mem,
+                                    const char *dir, struct ap_diag *diag)
 {
-	size_t k;
+	size_t k, p = d->ninputs;
 
 	memset(a, 0, sizeof *a);
 	a->nout = d->nout;
 	a->nthresholds = d->nthresholds;
 	a->thr = d->threshold;
+	a->def = d;
 	a->cap = cap;
+	a->spilled = cap > mem;
+	a->mem = !a->spilled ? cap : mem < AP_DISP_DRAW_SAMPLES ? mem : AP_DISP_DRAW_SAMPLES;
 	for (k = 0; k < a->nout; k++)
-		if (!(a->x[k] = malloc((cap ? cap : 1) * sizeof *a->x[k]))) {
+		if (!(a->x[k] = malloc((a->mem ? a->mem : 1) * sizeof *a->x[k]))) {
 			ap_disp_acc_free(a);
 			return ap_diag_set(diag, AP_ENOMEM, "out of memory for the summary of %zu samples", cap);
 		}
+	if (!a->spilled)
+		return AP_OK;
+	if (p > 0 && cap == d->samples &&
+	    !(a->sums = calloc(a->nout * SUMS_PER_OUTPUT(p), sizeof *a->sums))) {
+		ap_disp_acc_free(a);
+		return ap_diag_set(diag, AP_ENOMEM, "out of memory for the summary of %zu samples", cap);
+	}
+	if (!dir)
+		dir = getenv("TMPDIR") && *getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp";
+	for (k = 0; k < a->nout; k++) {
+		char path[4200];
+		int fd;
+
+		snprintf(path, sizeof path, "%s/.spill-%s-XXXXXX", dir, ap_disp_output_name(k));
+		if ((fd = mkstemp(path)) < 0 || !(a->col[k] = fdopen(fd, "w+b"))) {
+			int e = errno;
+
+			if (fd >= 0) {
+				close(fd);
+				unlink(path);
+			}
+			ap_disp_acc_free(a);
+			return ap_diag_set(diag, AP_EIO, "%s: cannot make the summary's temporary file: %s", dir, strerror(e));
+		}
+		unlink(path); /* gone when closed, or when the process ends however it ends */
+	}
 	return AP_OK;
+}
+
+enum ap_status ap_disp_acc_init(struct ap_disp_acc *a, const struct ap_disp_def *d, size_t cap, const char *dir,
+                                struct ap_diag *diag)
+{
+	return ap_disp_acc_init_mem(a, d, cap, AP_DISP_MEM_SAMPLES, dir, diag);
+}
+
+/* A whole spilled run's regression sums for output k: used, then the shifts (the first
+ * used sample's inputs and output), then p rows of p + 1 (the products of the shifted
+ * inputs, k <= j, and with the shifted output), the shifted inputs' sums, the shifted
+ * output's sum and sum of squares. */
+static void sums_add(struct ap_disp_acc *a, const double *out)
+{
+	const struct ap_disp_def *d = a->def;
+	size_t p = d->ninputs, q = p + 1, k, j, i;
+	double x[AP_DISP_MAX_INPUTS], dx[AP_DISP_MAX_INPUTS];
+	int ok = 1;
+
+	ap_disp_sample_values(d, a->n, x);
+	for (j = 0; j < p && ok; j++)
+		ok = isfinite(x[j]);
+	for (k = 0; ok && k < a->nout; k++) {
+		double *s = a->sums + k * SUMS_PER_OUTPUT(p), *shift = s + 1, *cross = shift + q, *sx = cross + p * q;
+		double dy;
+
+		if (!isfinite(out[k]))
+			continue;
+		if (s[0] == 0) {
+			for (j = 0; j < p; j++)
+				shift[j] = x[j];
+			shift[p] = out[k];
+		}
+		s[0]++;
+		dy = out[k] - shift[p];
+		for (j = 0; j < p; j++)
+			dx[j] = x[j] - shift[j];
+		for (j = 0; j < p; j++) {
+			for (i = 0; i <= j; i++)
+				cross[j * q + i] += dx[j] * dx[i];
+			cross[j * q + p] += dx[j] * dy;
+			sx[j] += dx[j];
+		}
+		sx[p] += dy;
+		sx[p + 1] += dy * dy;
+	}
 }
 
 static int meets(const struct ap_disp_threshold *t, double x)
@@ -563,8 +642,16 @@ void ap_disp_acc_add(struct ap_disp_acc *a, const double *out, int failed, const
 
 	if (a->n == a->cap)
 		return; /* more than announced: the caller's error, never an overrun */
-	for (k = 0; k < a->nout; k++)
-		a->x[k][a->n] = failed ? NAN : out[k];
+	for (k = 0; k < a->nout; k++) {
+		double v = failed ? NAN : out[k];
+
+		if (a->n < a->mem)
+			a->x[k][a->n] = v;
+		if (a->spilled && fwrite(&v, sizeof v, 1, a->col[k]) != 1)
+			a->io_error = 1;
+	}
+	if (a->sums && !failed)
+		sums_add(a, out);
 	for (k = 0; k < a->nthresholds; k++)
 		if (!failed && meets(&a->thr[k], out[a->thr[k].output]))
 			a->meet[k]++;
@@ -594,7 +681,12 @@ void ap_disp_acc_free(struct ap_disp_acc *a)
 	for (k = 0; k < AP_DISP_NOUT; k++) {
 		free(a->x[k]);
 		a->x[k] = NULL;
+		if (a->col[k])
+			fclose(a->col[k]);
+		a->col[k] = NULL;
 	}
+	free(a->sums);
+	a->sums = NULL;
 }
 
 size_t ap_disp_boot_count(size_t n)
@@ -607,6 +699,232 @@ size_t ap_disp_boot_count(size_t n)
 uint64_t ap_disp_boot_seed(uint64_t seed, size_t k)
 {
 	return seed ^ ap_rng_name_hash(ap_disp_output_name(k)) ^ 0x626f6f7473747261ULL; /* "bootstra" */
+}
+
+static void thresholds_summary(const struct ap_disp_acc *a, struct ap_disp_thr_stat *ts);
+
+/* --- the spilled summary ---------------------------------------------------------------- */
+
+#define PASS_CHUNK 8192
+
+static size_t col_read(void *user, size_t pos, double *buf, size_t max)
+{
+	FILE *f = user;
+	ssize_t got = pread(fileno(f), buf, max * sizeof *buf, (off_t)(pos * sizeof *buf));
+
+	return got > 0 ? (size_t)got / sizeof *buf : 0;
+}
+
+/* Ready the spill of output 'k' for reading as a column of its first 'count' samples. */
+static int spill_column(const struct ap_disp_acc *a, size_t k, size_t count, struct ap_column *c)
+{
+	*c = (struct ap_column){ count, col_read, a->col[k] };
+	return a->io_error || fflush(a->col[k]) != 0 ? -1 : 0;
+}
+
+/* Over the column: the values that are not NAN ('*m'), the infinities below and above
+ * ('*nlo', '*nhi'), their mean in index order ('*mean') and the sum of the squared
+ * deviations from it ('*ss'; two passes). Returns 0, -1 on a read error. */
+static int column_moments(const struct ap_column *c, double *buf, size_t *m, size_t *nlo, size_t *nhi, double *mean,
+                          double *ss)
+{
+	double sum = 0;
+	size_t pos, got, i;
+	int pass;
+
+	*m = *nlo = *nhi = 0;
+	*ss = 0;
+	for (pass = 0; pass < 2; pass++) {
+		for (pos = 0; pos < c->n; pos += got) {
+			if ((got = c->read(c->user, pos, buf, c->n - pos < PASS_CHUNK ? c->n - pos : PASS_CHUNK)) == 0)
+				return -1;
+			for (i = 0; i < got; i++) {
+				double x = buf[i];
+
+				if (isnan(x))
+					continue;
+				if (pass) {
+					*ss += (x - *mean) * (x - *mean);
+					continue;
+				}
+				sum += x;
+				(*m)++;
+				*nlo += x == -INFINITY;
+				*nhi += x == INFINITY;
+			}
+		}
+		*mean = sum / (double)*m;
+	}
+	return 0;
+}
+
+/* Type 7 at 'p' from the order statistics at the 0-based ranks j and j + 1 (clamped):
+ * ap_quantile_sorted's arithmetic. */
+static void type7_ranks(size_t m, double p, size_t *j0, size_t *j1, double *f)
+{
+	double h = (double)(m - 1) * p;
+
+	*j0 = (size_t)h;
+	if (*j0 >= m - 1)
+		*j0 = m - 1;
+	*j1 = *j0 + 1 < m ? *j0 + 1 : m - 1;
+	*f = h - (double)*j0;
+}
+
+static double type7_value(double lo, double hi, size_t j0, size_t j1, double f)
+{
+	return j0 == j1 ? lo : lo + f * (hi - lo);
+}
+
+/* The statistics of one spilled output ('c', its column) into 'st'. */
+static enum ap_status spilled_output(const struct ap_column *c, double *buf, struct ap_disp_stat *st,
+                                     struct ap_diag *diag)
+{
+	struct ap_summary *s = &st->s;
+	size_t rank[4 + 4 * AP_STATS_NP + 6], m, nlo, nhi, mf, nr = 0, r, i, jq[AP_STATS_NP][2];
+	double v[sizeof rank / sizeof rank[0]], mean, ss, fq[AP_STATS_NP];
+	int k;
+
+	memset(st, 0, sizeof *st);
+	s->mean = s->sd = s->min = s->max = s->wilks_lo5 = s->wilks_hi95 = NAN;
+	for (k = 0; k < AP_STATS_NP; k++)
+		s->q[k] = s->q_lo[k] = s->q_hi[k] = NAN;
+	st->wilks_p1_lo = st->wilks_p5_lo = st->wilks_p95_hi = st->wilks_p99_hi = NAN;
+	if (column_moments(c, buf, &m, &nlo, &nhi, &mean, &ss) != 0)
+		return ap_diag_set(diag, AP_EIO, "reading the summary's temporary file: %s", strerror(errno ? errno : EIO));
+	s->n = m;
+	if (m == 0)
+		return AP_OK;
+	s->mean = mean;
+	s->sd = m > 1 ? sqrt(ss / (double)(m - 1)) : NAN;
+	rank[nr++] = 0;
+	rank[nr++] = m - 1;
+	for (k = 0; k < AP_STATS_NP; k++) {
+		size_t near;
+
+		type7_ranks(m, ap_stats_p[k], &jq[k][0], &jq[k][1], &fq[k]);
+		rank[nr++] = jq[k][0];
+		rank[nr++] = jq[k][1];
+		/* the interval: the exact bootstrap distribution of the order statistic nearest
+		 * the percentile (1-based 'near'), its 2.5 % and 97.5 % points */
+		near = (fq[k] >= 0.5 ? jq[k][0] + 2 : jq[k][0] + 1);
+		near = near > m ? m : near;
+		rank[nr++] = ap_boot_os_index(m, near, 0.025) - 1;
+		rank[nr++] = ap_boot_os_index(m, near, 0.975) - 1;
+	}
+	if ((r = ap_wilks_rank(m, 0.05, 0.95)) > 0) {
+		rank[nr++] = r - 1;
+		rank[nr++] = m - r;
+		s->wilks_lo5_rank = r;
+	}
+	mf = m - nlo - nhi; /* the Wilks bounds of the dispersion: of the finite values */
+	st->rank_p1 = mf ? ap_wilks_rank(mf, 0.01, 0.95) : 0;
+	st->rank_p5 = mf ? ap_wilks_rank(mf, 0.05, 0.95) : 0;
+	if (st->rank_p1) {
+		rank[nr++] = nlo + st->rank_p1 - 1;
+		rank[nr++] = nlo + mf - st->rank_p1;
+	}
+	if (st->rank_p5) {
+		rank[nr++] = nlo + st->rank_p5 - 1;
+		rank[nr++] = nlo + mf - st->rank_p5;
+	}
+	if (ap_select_ranks(c, rank, nr, v) != 0)
+		return ap_diag_set(diag, AP_EIO, "reading the summary's temporary file (or out of memory)");
+	i = 0;
+	s->min = v[i++];
+	s->max = v[i++];
+	for (k = 0; k < AP_STATS_NP; k++, i += 4) {
+		s->q[k] = type7_value(v[i], v[i + 1], jq[k][0], jq[k][1], fq[k]);
+		s->q_lo[k] = v[i + 2];
+		s->q_hi[k] = v[i + 3];
+	}
+	if (s->wilks_lo5_rank) {
+		s->wilks_lo5 = v[i++];
+		s->wilks_hi95 = v[i++];
+	}
+	if (st->rank_p1) {
+		st->wilks_p1_lo = v[i++];
+		st->wilks_p99_hi = v[i++];
+	}
+	if (st->rank_p5) {
+		st->wilks_p5_lo = v[i++];
+		st->wilks_p95_hi = v[i++];
+	}
+	return AP_OK;
+}
+
+static enum ap_status spilled_summary(const struct ap_disp_acc *a, struct ap_disp_stat *st,
+                                      struct ap_disp_thr_stat *ts, struct ap_diag *diag)
+{
+	double *buf = malloc(PASS_CHUNK * sizeof *buf);
+	enum ap_status rc = AP_OK;
+	struct ap_column c;
+	size_t k;
+
+	if (!buf)
+		return ap_diag_set(diag, AP_ENOMEM, "out of memory for the summary");
+	for (k = 0; k < a->nout && rc == AP_OK; k++)
+		rc = spill_column(a, k, a->n, &c) != 0
+		             ? ap_diag_set(diag, AP_EIO, "writing the summary's temporary file: %s", strerror(errno ? errno : EIO))
+		             : spilled_output(&c, buf, &st[k], diag);
+	free(buf);
+	if (rc == AP_OK)
+		thresholds_summary(a, ts);
+	return rc;
+}
+
+static int cmp_double(const void *pa, const void *pb)
+{
+	double x = *(const double *)pa, y = *(const double *)pb;
+
+	return (x > y) - (x < y);
+}
+
+enum ap_status ap_disp_acc_quantiles(const struct ap_disp_acc *a, size_t k, size_t count, const double *p,
+                                     size_t np, double *q, struct ap_diag *diag)
+{
+	size_t i, m = 0;
+
+	if (count > a->n)
+		count = a->n;
+	for (i = 0; i < np; i++)
+		q[i] = NAN;
+	if (k >= a->nout || count == 0)
+		return AP_OK;
+	if (count <= a->mem) {
+		double *v = malloc(count * sizeof *v);
+
+		if (!v)
+			return ap_diag_set(diag, AP_ENOMEM, "out of memory for the percentiles of %zu samples", count);
+		for (i = 0; i < count; i++)
+			if (!isnan(a->x[k][i]))
+				v[m++] = a->x[k][i];
+		qsort(v, m, sizeof *v, cmp_double);
+		for (i = 0; i < np; i++)
+			q[i] = ap_quantile_sorted(v, m, p[i]);
+		free(v);
+		return AP_OK;
+	} else {
+		struct ap_column c;
+		double *buf = malloc(PASS_CHUNK * sizeof *buf), mean, ss, v[2 * 16], f[16];
+		size_t nlo, nhi, rank[2 * 16], j0[16], j1[16];
+		enum ap_status rc = AP_OK;
+
+		if (!buf)
+			return ap_diag_set(diag, AP_ENOMEM, "out of memory for the percentiles");
+		if (np > 16 || spill_column(a, k, count, &c) != 0 || column_moments(&c, buf, &m, &nlo, &nhi, &mean, &ss) != 0)
+			rc = ap_diag_set(diag, AP_EIO, "reading the summary's temporary file");
+		for (i = 0; rc == AP_OK && m > 0 && i < np; i++) {
+			type7_ranks(m, p[i], &j0[i], &j1[i], &f[i]);
+			rank[2 * i] = j0[i], rank[2 * i + 1] = j1[i];
+		}
+		if (rc == AP_OK && m > 0 && ap_select_ranks(&c, rank, 2 * np, v) != 0)
+			rc = ap_diag_set(diag, AP_EIO, "reading the summary's temporary file (or out of memory)");
+		for (i = 0; rc == AP_OK && m > 0 && i < np; i++)
+			q[i] = type7_value(v[2 * i], v[2 * i + 1], j0[i], j1[i], f[i]);
+		free(buf);
+		return rc;
+	}
 }
 
 /* The Wilks bounds of 'st' from the 'm' sorted values of 'x' without their NANs (the
@@ -633,6 +951,10 @@ enum ap_status ap_disp_acc_summary(const struct ap_disp_acc *a, uint64_t seed, s
 
 	if (!work)
 		return ap_diag_set(diag, AP_ENOMEM, "out of memory for the summary of %zu samples", a->n);
+	if (a->spilled) {
+		free(work);
+		return spilled_summary(a, st, ts, diag);
+	}
 	for (k = 0; k < a->nout; k++) {
 		memset(&st[k], 0, sizeof st[k]);
 		/* 'work' receives the sorted values without their NANs */
@@ -644,6 +966,14 @@ enum ap_status ap_disp_acc_summary(const struct ap_disp_acc *a, uint64_t seed, s
 		wilks_bounds(work, st[k].s.n, &st[k]);
 	}
 	free(work);
+	thresholds_summary(a, ts);
+	return AP_OK;
+}
+
+static void thresholds_summary(const struct ap_disp_acc *a, struct ap_disp_thr_stat *ts)
+{
+	size_t k;
+
 	for (k = 0; k < a->nthresholds; k++) {
 		struct ap_disp_thr_stat *t = &ts[k];
 
@@ -652,6 +982,34 @@ enum ap_status ap_disp_acc_summary(const struct ap_disp_acc *a, uint64_t seed, s
 		t->p = a->n ? (double)a->meet[k] / (double)a->n : NAN;
 		ap_wilson(t->meet, t->n, 0.95, &t->wilson_lo, &t->wilson_hi);
 		ap_clopper_pearson(t->meet, t->n, 0.95, &t->cp_lo, &t->cp_hi);
+	}
+}
+
+/* The regression coefficients of a spilled run from its streamed sums (sums_add): the
+ * cross products about the shifts, centred by the sums. */
+static enum ap_status spilled_src(const struct ap_disp_acc *a, struct ap_disp_src *out)
+{
+	size_t p = out->nin, q = p + 1, k, j, i;
+	double m[AP_DISP_MAX_INPUTS * (AP_DISP_MAX_INPUTS + 1)];
+
+	for (k = 0; k < a->nout; k++) {
+		const double *s = a->sums ? a->sums + k * SUMS_PER_OUTPUT(p) : NULL, *cross, *sx;
+		double used = s ? s[0] : 0, syy;
+
+		for (j = 0; j < p; j++)
+			out->src[k][j] = NAN;
+		out->r2[k] = NAN;
+		if (!s || used < (double)(p + 2))
+			continue;
+		cross = s + 1 + q;
+		sx = cross + p * q;
+		for (j = 0; j < p; j++) {
+			for (i = 0; i <= j; i++)
+				m[j * q + i] = cross[j * q + i] - sx[j] * sx[i] / used;
+			m[j * q + p] = cross[j * q + p] - sx[j] * sx[p] / used;
+		}
+		syy = sx[p + 1] - sx[p] * sx[p] / used;
+		ap_src_solve(p, m, syy, out->src[k], &out->r2[k]);
 	}
 	return AP_OK;
 }
@@ -665,6 +1023,8 @@ enum ap_status ap_disp_acc_src(const struct ap_disp_acc *a, const struct ap_disp
 
 	memset(s, 0, sizeof *s);
 	s->nout = a->nout, s->nin = nin;
+	if (a->spilled)
+		return spilled_src(a, s);
 	if (!(iv = malloc((nin ? nin : 1) * (n ? n : 1) * sizeof *iv)))
 		return ap_diag_set(diag, AP_ENOMEM, "out of memory for the regression of %zu samples", n);
 	for (i = 0; i < n; i++) {

@@ -10,6 +10,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "flight.h"
 #include "inputs.h"
@@ -134,10 +135,28 @@ enum ap_status ap_disp_run(const struct ap_disp_def *d, const struct ap_vehicle 
                            void (*progress)(void *user, size_t done, size_t total), void *progress_user,
                            struct ap_diag *diag);
 
-/* The summary, accumulated sample by sample (one double per output per sample). */
+/* The samples whose outputs a summary keeps in memory. A run of more spills every
+ * output to a temporary file (one per output, 8 bytes a sample, in the folder the
+ * accumulator is given, unlinked at once so that nothing is left behind), and its
+ * statistics come from passes over those files: the memory stays bounded whatever the
+ * sample count. */
+#define AP_DISP_MEM_SAMPLES 65536
+/* A spilled run keeps the first this many in memory too: what its figures draw. */
+#define AP_DISP_DRAW_SAMPLES 20000
+
+/* The summary, accumulated sample by sample. */
 struct ap_disp_acc {
 	size_t nout, nthresholds, n, cap;
-	double *x[AP_DISP_NOUT];               /* owned */
+	double *x[AP_DISP_NOUT];               /* owned: the outputs of the first 'mem' samples (all
+	                                          of them unless 'spilled'; spilled, at most
+	                                          AP_DISP_DRAW_SAMPLES), in index order */
+	size_t mem;
+	int spilled;                           /* cap > mem: every output is in col[] too */
+	FILE *col[AP_DISP_NOUT];               /* spilled: the outputs, one double a sample */
+	int io_error;                          /* spilled: a write to col[] failed */
+	const struct ap_disp_def *def;         /* borrowed */
+	double *sums;                          /* spilled, a whole run with inputs: the streamed sums
+	                                          of the regression coefficients (ap_disp_acc_src) */
 	const struct ap_disp_threshold *thr;   /* borrowed */
 	size_t meet[AP_DISP_MAX_THRESHOLDS];
 	size_t failed;
@@ -147,14 +166,26 @@ struct ap_disp_acc {
 	size_t reason_count[AP_DISP_MAX_REASONS];
 };
 
-/* Ready 'a' for 'cap' samples of 'd' (allocated at once: AP_ENOMEM if it cannot). */
-enum ap_status ap_disp_acc_init(struct ap_disp_acc *a, const struct ap_disp_def *d, size_t cap,
+/* Ready 'a' for 'cap' samples of 'd' (the memory allocated at once: AP_ENOMEM if it
+ * cannot), keeping at most AP_DISP_MEM_SAMPLES in memory and spilling to folder 'dir'
+ * beyond (NULL: the system's temporary folder; AP_EIO naming it when it cannot). */
+enum ap_status ap_disp_acc_init(struct ap_disp_acc *a, const struct ap_disp_def *d, size_t cap, const char *dir,
                                 struct ap_diag *diag);
+/* The same keeping at most 'mem' (>= 1) samples in memory: for the tests of the spill. */
+enum ap_status ap_disp_acc_init_mem(struct ap_disp_acc *a, const struct ap_disp_def *d, size_t cap, size_t mem,
+                                    const char *dir, struct ap_diag *diag);
 /* Add a sample: its outputs (NAN skipped in the statistics; a failed sample's all NAN),
  * whether it failed and why. A sample meets a threshold only with its output finite and
- * on the right side; failed samples count in the denominator. */
+ * on the right side; failed samples count in the denominator. Sample i of a whole run
+ * (cap = d->samples) is the i-th added. */
 void ap_disp_acc_add(struct ap_disp_acc *a, const double *out, int failed, const char *reason);
 void ap_disp_acc_free(struct ap_disp_acc *a);
+
+/* The p-quantiles (type 7, ap_quantile_sorted; 'np' of them into 'q') of output 'k' over
+ * the first 'count' samples added, their NANs left out (NAN when none has a value): in
+ * memory or, spilled, by selection over the spill. AP_ENOMEM, AP_EIO. */
+enum ap_status ap_disp_acc_quantiles(const struct ap_disp_acc *a, size_t k, size_t count, const double *p,
+                                     size_t np, double *q, struct ap_diag *diag);
 
 struct ap_disp_stat {
 	struct ap_summary s;
@@ -178,8 +209,13 @@ size_t ap_disp_boot_count(size_t n);
 uint64_t ap_disp_boot_seed(uint64_t seed, size_t k);
 
 /* Compute every output's statistics ('st', a->nout of them) and the thresholds' ('ts').
- * 'a' is left as it was (the samples in index order, for the figures). AP_ENOMEM when
- * the scratch cannot be had. */
+ * 'a' is left as it was (the samples in index order, for the figures). Up to
+ * AP_DISP_MEM_SAMPLES samples (not spilled): sorted in memory, the mean and sd summed
+ * in sorted order, percentile bootstrap intervals from ap_disp_boot_count resamples.
+ * Spilled: the same order statistics exactly, by selection over the spill
+ * (ap_select_ranks), the mean and sd summed in index order, and the intervals from the
+ * exact bootstrap distribution of the order statistic nearest each percentile
+ * (ap_boot_os_index: no resampling). AP_ENOMEM, AP_EIO. */
 enum ap_status ap_disp_acc_summary(const struct ap_disp_acc *a, uint64_t seed, struct ap_disp_stat *st,
                                    struct ap_disp_thr_stat *ts, struct ap_diag *diag);
 

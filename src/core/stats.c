@@ -4,6 +4,7 @@
 #include <config.h>
 
 #include <float.h>
+#include <stdint.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -335,58 +336,24 @@ out:
 
 /* --- standardized regression coefficients ---------------------------------------------- */
 
-int ap_src(const double *const *x, size_t p, const double *y, size_t n, double *src, double *r2)
+int ap_src_solve(size_t p, double *a, double syy, double *src, double *r2)
 {
-	double *a = NULL, *m = NULL, *sd = NULL, my = 0, sy = 0;
-	size_t i, j, k, used = 0, q = p + 1;
+	double *sd = NULL, *r = NULL, sy = sqrt(syy);
+	size_t i, j, k, q = p + 1;
 	int rc = -1;
 
 	for (k = 0; k < p; k++)
 		src[k] = NAN;
 	*r2 = NAN;
-	if (p == 0 || !(a = calloc(p * q, sizeof *a)) || !(m = calloc(p, sizeof *m)) || !(sd = calloc(p, sizeof *sd)))
+	if (p == 0 || !(sd = calloc(p, sizeof *sd)) || !(r = calloc(p, sizeof *r)))
 		goto out;
-	/* means and standard deviations over the samples with a finite y and finite inputs */
-	for (i = 0; i < n; i++) {
-		int ok = isfinite(y[i]);
-
-		for (k = 0; k < p && ok; k++)
-			ok = isfinite(x[k][i]);
-		if (!ok)
-			continue;
-		used++;
-		my += y[i];
-		for (k = 0; k < p; k++)
-			m[k] += x[k][i];
-	}
-	if (used < p + 2)
-		goto out;
-	my /= (double)used;
-	for (k = 0; k < p; k++)
-		m[k] /= (double)used;
-	/* the covariances: [Sxx | Sxy] */
-	for (i = 0; i < n; i++) {
-		int ok = isfinite(y[i]);
-
-		for (k = 0; k < p && ok; k++)
-			ok = isfinite(x[k][i]);
-		if (!ok)
-			continue;
-		sy += (y[i] - my) * (y[i] - my);
-		for (j = 0; j < p; j++) {
-			double dj = x[j][i] - m[j];
-
-			for (k = 0; k <= j; k++)
-				a[j * q + k] += dj * (x[k][i] - m[k]);
-			a[j * q + p] += dj * (y[i] - my);
-		}
-	}
-	for (j = 0; j < p; j++)
+	for (j = 0; j < p; j++) {
 		for (k = 0; k < j; k++)
 			a[k * q + j] = a[j * q + k];
+		r[j] = a[j * q + p];
+	}
 	for (k = 0; k < p; k++)
 		sd[k] = sqrt(a[k * q + k]);
-	sy = sqrt(sy);
 	if (!(sy > 0))
 		goto out;
 	for (k = 0; k < p; k++)
@@ -429,27 +396,218 @@ int ap_src(const double *const *x, size_t p, const double *y, size_t n, double *
 	rc = 0;
 out:
 	if (rc == 0) {
-		/* R^2 = beta . r, with r the inputs' correlations with y (recomputed: a is reduced) */
-		double s = 0;
+		/* R^2 = beta . r, with r the inputs' correlations with y (from the cross products
+		 * kept before the reduction) */
+		double t = 0;
 
-		for (k = 0; k < p; k++) {
-			double c = 0;
-
-			for (i = 0; i < n; i++) {
-				int ok = isfinite(y[i]);
-
-				for (j = 0; j < p && ok; j++)
-					ok = isfinite(x[j][i]);
-				if (ok)
-					c += (x[k][i] - m[k]) * (y[i] - my);
-			}
-			s += src[k] * c / (sd[k] * sy);
-		}
-		*r2 = s;
+		for (k = 0; k < p; k++)
+			t += src[k] * r[k] / (sd[k] * sy);
+		*r2 = t;
 	} else {
 		for (k = 0; k < p; k++)
 			src[k] = NAN;
 	}
-	free(a), free(m), free(sd);
+	free(sd), free(r);
 	return rc;
+}
+
+/* Sample i has a finite y and finite inputs. */
+static int row_ok(const double *const *x, size_t p, const double *y, size_t i)
+{
+	size_t k;
+
+	if (!isfinite(y[i]))
+		return 0;
+	for (k = 0; k < p; k++)
+		if (!isfinite(x[k][i]))
+			return 0;
+	return 1;
+}
+
+int ap_src(const double *const *x, size_t p, const double *y, size_t n, double *src, double *r2)
+{
+	double *a = NULL, *m = NULL, my = 0, sy = 0;
+	size_t i, j, k, used = 0, q = p + 1;
+	int rc = -1;
+
+	for (k = 0; k < p; k++)
+		src[k] = NAN;
+	*r2 = NAN;
+	if (p == 0 || !(a = calloc(p * q, sizeof *a)) || !(m = calloc(p, sizeof *m)))
+		goto out;
+	/* means over the samples with a finite y and finite inputs */
+	for (i = 0; i < n; i++) {
+		if (!row_ok(x, p, y, i))
+			continue;
+		used++;
+		my += y[i];
+		for (k = 0; k < p; k++)
+			m[k] += x[k][i];
+	}
+	if (used < p + 2)
+		goto out;
+	my /= (double)used;
+	for (k = 0; k < p; k++)
+		m[k] /= (double)used;
+	/* the centred cross products: [Sxx | Sxy] */
+	for (i = 0; i < n; i++) {
+		if (!row_ok(x, p, y, i))
+			continue;
+		sy += (y[i] - my) * (y[i] - my);
+		for (j = 0; j < p; j++) {
+			double dj = x[j][i] - m[j];
+
+			for (k = 0; k <= j; k++)
+				a[j * q + k] += dj * (x[k][i] - m[k]);
+			a[j * q + p] += dj * (y[i] - my);
+		}
+	}
+	rc = ap_src_solve(p, a, sy, src, r2);
+out:
+	free(a), free(m);
+	return rc;
+}
+
+/* --- order statistics by selection --------------------------------------------------------- */
+
+/* An order-preserving map of the doubles (but NAN) to the unsigned integers, and back. */
+static uint64_t dkey(double x)
+{
+	uint64_t u;
+
+	memcpy(&u, &x, sizeof u);
+	return u >> 63 ? ~u : u | 0x8000000000000000ULL;
+}
+
+static double dval(uint64_t k)
+{
+	uint64_t u = k >> 63 ? k ^ 0x8000000000000000ULL : ~k;
+	double x;
+
+	memcpy(&x, &u, sizeof x);
+	return x;
+}
+
+#define SEL_BINS 1024
+#define SEL_COLLECT 4096
+#define SEL_CHUNK 8192
+
+struct sel_target {
+	size_t r, below, count;   /* the rank; the values below the window; in it (SIZE_MAX: unknown) */
+	uint64_t lo, hi;          /* the window of keys */
+	int done;
+	size_t *hist;             /* SEL_BINS counts, then the bins' smallest and largest keys */
+	uint64_t *bmin, *bmax;
+	double *buf;              /* collect: the window's values */
+	size_t nbuf;
+};
+
+int ap_select_ranks(const struct ap_column *c, const size_t *rank, size_t nr, double *out)
+{
+	struct sel_target *t = calloc(nr ? nr : 1, sizeof *t);
+	double *chunk = malloc(SEL_CHUNK * sizeof *chunk);
+	size_t i, k, left = nr;
+	int rc = -1;
+
+	if (!t || !chunk)
+		goto out;
+	for (k = 0; k < nr; k++) {
+		t[k] = (struct sel_target){ rank[k], 0, SIZE_MAX, 0, UINT64_MAX, 0, NULL, NULL, NULL, NULL, 0 };
+		out[k] = NAN;
+		if (!(t[k].hist = malloc(SEL_BINS * sizeof *t[k].hist)) ||
+		    !(t[k].bmin = malloc(2 * SEL_BINS * sizeof *t[k].bmin)) ||
+		    !(t[k].buf = malloc(SEL_COLLECT * sizeof *t[k].buf)))
+			goto out;
+		t[k].bmax = t[k].bmin + SEL_BINS;
+	}
+	while (left > 0) {
+		size_t pos = 0, got;
+
+		for (k = 0; k < nr; k++) { /* ready the pass */
+			t[k].nbuf = 0;
+			if (!t[k].done && t[k].count > SEL_COLLECT)
+				for (i = 0; i < SEL_BINS; i++)
+					t[k].hist[i] = 0, t[k].bmin[i] = UINT64_MAX, t[k].bmax[i] = 0;
+		}
+		while (pos < c->n) {
+			if ((got = c->read(c->user, pos, chunk, c->n - pos < SEL_CHUNK ? c->n - pos : SEL_CHUNK)) == 0)
+				goto out;
+			for (i = 0; i < got; i++) {
+				uint64_t key;
+
+				if (isnan(chunk[i]))
+					continue;
+				key = dkey(chunk[i]);
+				for (k = 0; k < nr; k++) {
+					struct sel_target *g = &t[k];
+
+					if (g->done || key < g->lo || key > g->hi)
+						continue;
+					if (g->count <= SEL_COLLECT) {
+						g->buf[g->nbuf++] = chunk[i];
+					} else {
+						size_t b = (size_t)((key - g->lo) / ((g->hi - g->lo) / SEL_BINS + 1));
+
+						g->hist[b]++;
+						if (key < g->bmin[b])
+							g->bmin[b] = key;
+						if (key > g->bmax[b])
+							g->bmax[b] = key;
+					}
+				}
+			}
+			pos += got;
+		}
+		for (k = 0; k < nr; k++) {
+			struct sel_target *g = &t[k];
+			size_t b, cum = g->below;
+
+			if (g->done)
+				continue;
+			if (g->count <= SEL_COLLECT) {
+				if (g->nbuf != g->count || g->r < g->below || g->r - g->below >= g->nbuf)
+					goto out; /* the column changed under us */
+				qsort(g->buf, g->nbuf, sizeof *g->buf, cmp_double);
+				out[k] = g->buf[g->r - g->below];
+				g->done = 1, left--;
+				continue;
+			}
+			for (b = 0; b < SEL_BINS && cum + g->hist[b] <= g->r; b++)
+				cum += g->hist[b];
+			if (b == SEL_BINS)
+				goto out; /* a rank beyond the values */
+			g->below = cum;
+			g->count = g->hist[b];
+			g->lo = g->bmin[b];
+			g->hi = g->bmax[b];
+			if (g->lo == g->hi) {
+				out[k] = dval(g->lo);
+				g->done = 1, left--;
+			}
+		}
+	}
+	rc = 0;
+out:
+	for (k = 0; t && k < nr; k++)
+		free(t[k].hist), free(t[k].bmin), free(t[k].buf);
+	free(t);
+	free(chunk);
+	return rc;
+}
+
+size_t ap_boot_os_index(size_t m, size_t r, double prob)
+{
+	size_t lo = 0, hi = m; /* the probability fails at lo (or lo = 0) and holds at hi */
+
+	if (m == 0 || r == 0 || r > m)
+		return 0;
+	while (hi - lo > 1) {
+		size_t mid = lo + (hi - lo) / 2;
+
+		if (binom_tail(m, (double)mid / (double)m, r) >= prob)
+			hi = mid;
+		else
+			lo = mid;
+	}
+	return hi;
 }

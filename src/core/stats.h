@@ -68,4 +68,35 @@ double ap_beta_inc_inv(double a, double b, double p);
  * that move together. */
 int ap_src(const double *const *x, size_t p, const double *y, size_t n, double *src, double *r2);
 
+/* The same from the centred cross products: 'a' holds p rows of p + 1, row j the sums
+ * over the samples of (x_j - mean x_j)(x_k - mean x_k) for k <= j (the rest of the row up
+ * to column p - 1 is filled here) and, in column p, (x_j - mean x_j)(y - mean y); 'syy'
+ * the sum of (y - mean y)^2. 'a' is overwritten. What ap_src solves, for sums streamed
+ * sample by sample (no sample count check here: the caller's). */
+int ap_src_solve(size_t p, double *a, double syy, double *src, double *r2);
+
+/* A column of 'n' doubles read in passes: 'read' puts the values from 'pos' (at most
+ * 'max' of them) into 'buf' and returns how many, 0 on a read error. */
+struct ap_column {
+	size_t n;
+	size_t (*read)(void *user, size_t pos, double *buf, size_t max);
+	void *user;
+};
+
+/* The order statistics at the 0-based ranks 'rank' ('nr' of them, each below the count
+ * of the column's values that are not NAN) of the non-NAN values of 'c', into 'out': the
+ * values a sort would put there, exactly, found by passes over the column with a fixed
+ * histogram of keys (an order-preserving map of the doubles to 64-bit integers, 1024
+ * bins a pass, then the last 4096 candidates sorted): memory O(nr), not O(n); a few
+ * passes (each cuts a window's keys by 1024). Returns 0, -1 out of memory, a read error
+ * or a rank beyond the values. */
+int ap_select_ranks(const struct ap_column *c, const size_t *rank, size_t nr, double *out);
+
+/* The exact bootstrap distribution of the r-th smallest (1-based) of a resample of 'm'
+ * sorted values x_(1) <= ... <= x_(m): P*(X*_(r) <= x_(i)) = P(Binomial(m, i/m) >= r)
+ * (the resample has r or more values at or below x_(i)). The smallest i (1..m) at which
+ * that probability reaches 'prob' (so x_(i) is the distribution's 'prob'-quantile); 0
+ * for a bad argument. */
+size_t ap_boot_os_index(size_t m, size_t r, double prob);
+
 #endif

@@ -13,6 +13,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* What a spilled run's summary.json says of its intervals. */
+#define AP_DISP_EXACT_BOOT "exact: the 2.5 % and 97.5 % points of the bootstrap distribution of the order " \
+	"statistic x_(r) nearest each percentile, P*(X*_(r) <= x_(i)) = P(Binomial(n, i/n) >= r), no resampling"
+
 /* --- small helpers ------------------------------------------------------------------ */
 
 static void put_num(FILE *f, double x)
@@ -179,6 +183,105 @@ bad:
 	return -1;
 }
 
+/* The value text of member line 's' ("  \"key\": value," -> "value"), into 'out'. */
+static void member_value(const char *s, char *out, size_t size)
+{
+	const char *v = strstr(s, "\": ");
+	size_t n;
+
+	v = v ? v + 3 : s;
+	n = strcspn(v, ",\n");
+	if (n && v[0] == '"') /* a string: without its quotes */
+		v++, n = n >= 2 ? n - 2 : 0;
+	snprintf(out, size, "%.*s", (int)(n < size ? n : size - 1), v);
+}
+
+int ap_disp_export_definition_ini(FILE *f, const char *text, char *vehicle_name, size_t vsize)
+{
+	char line[512], key[64], val[256], name[64] = "", dist[32] = "", sd[64] = "", lo[64] = "", mode[64] = "",
+	                                  hi[64] = "", method[32] = "", report[1024] = "";
+	const char *p = text, *q;
+	int in_inputs = 0, in_thr = 0, depth_obj = 0;
+
+	fputs("[dispersion]\n", f);
+	vehicle_name[0] = '\0';
+	while (*p) {
+		size_t n = (q = strchr(p, '\n')) ? (size_t)(q - p) : strlen(p);
+		const char *t = line;
+
+		snprintf(line, sizeof line, "%.*s", (int)(n < sizeof line ? n : sizeof line - 1), p);
+		p += n + (q != NULL);
+		while (*t == ' ')
+			t++;
+		if (sscanf(t, "\"%63[^\"]\"", key) != 1)
+			key[0] = '\0';
+		member_value(t, val, sizeof val);
+		if (in_thr) {
+			char *colon = strstr(val, ": ");
+
+			if (*t == ']')
+				in_thr = 0;
+			else if (colon)
+				fprintf(f, "threshold.%.*s = %s\n", (int)(colon - val), val, colon + 2);
+			continue;
+		}
+		if (in_inputs) {
+			if (*t == '{') {
+				depth_obj = 1, name[0] = dist[0] = sd[0] = lo[0] = mode[0] = hi[0] = '\0';
+			} else if (*t == '}') {
+				if (!depth_obj || !name[0] || !dist[0])
+					return -1;
+				fprintf(f, "%s = %s", name, dist);
+				if (sd[0])
+					fprintf(f, " %s", sd);
+				if (lo[0])
+					fprintf(f, " %s", lo);
+				if (mode[0])
+					fprintf(f, " %s", mode);
+				if (hi[0])
+					fprintf(f, " %s", hi);
+				fputc('\n', f);
+				depth_obj = 0;
+			} else if (*t == ']') {
+				in_inputs = 0;
+			} else if (strcmp(key, "name") == 0) {
+				snprintf(name, sizeof name, "%s", val);
+			} else if (strcmp(key, "distribution") == 0) {
+				snprintf(dist, sizeof dist, "%s", val);
+			} else if (strcmp(key, "sd") == 0) {
+				snprintf(sd, sizeof sd, "%s", val);
+			} else if (strcmp(key, "lo") == 0) {
+				snprintf(lo, sizeof lo, "%s", val);
+			} else if (strcmp(key, "mode") == 0) {
+				snprintf(mode, sizeof mode, "%s", val);
+			} else if (strcmp(key, "hi") == 0) {
+				snprintf(hi, sizeof hi, "%s", val);
+			}
+			continue;
+		}
+		if (strcmp(key, "samples") == 0 || strcmp(key, "seed") == 0) {
+			fprintf(f, "%s = %s\n", key, val);
+		} else if (strcmp(key, "vehicle") == 0) {
+			snprintf(vehicle_name, vsize, "%s", val);
+		} else if (strcmp(key, "method") == 0) {
+			snprintf(method, sizeof method, "%s", val);
+		} else if ((strcmp(key, "payload_kg") == 0 || strcmp(key, "dt_s") == 0 || strcmp(key, "rtol") == 0 ||
+		            strcmp(key, "atol") == 0) && strcmp(val, "null") != 0 && strlen(report) + 100 < sizeof report) {
+			size_t len = strlen(report);
+
+			snprintf(report + len, sizeof report - len, "%s = %s\n", key, val);
+		} else if (strcmp(key, "inputs") == 0) {
+			in_inputs = !strstr(t, "[]");
+		} else if (strcmp(key, "thresholds") == 0) {
+			in_thr = !strstr(t, "[]");
+		}
+	}
+	if (!method[0] || !vehicle_name[0])
+		return -1;
+	fprintf(f, "\n[report]\nmethod = %s\n%s", method, report);
+	return ferror(f) ? -1 : 0;
+}
+
 /* --- samples.jsonl ------------------------------------------------------------------ */
 
 void ap_disp_export_sample_line(FILE *f, const struct ap_disp_def *d, const struct ap_disp_sample *s)
@@ -333,7 +436,9 @@ void ap_disp_export_summary_json(FILE *f, const struct ap_disp_export *e)
 		ap_json_string(&j, "shard", buf);
 	}
 	ap_json_uint(&j, "samples", a->n);
-	ap_json_uint(&j, "bootstrap_resamples", ap_disp_boot_count(a->n));
+	ap_json_uint(&j, "bootstrap_resamples", a->spilled ? 0 : ap_disp_boot_count(a->n));
+	if (a->spilled)
+		ap_json_string(&j, "bootstrap_method", AP_DISP_EXACT_BOOT);
 	ap_json_object(&j, "failed");
 	ap_json_uint(&j, "count", a->failed);
 	ap_json_object(&j, "reasons");
@@ -461,9 +566,11 @@ enum ap_status ap_disp_export_page(const char *dir, const struct ap_disp_export 
 	static const char *const head[6] = { "output", "mean", "sd", "P5 [95 % interval]", "P50", "P95 [95 % interval]" };
 	char (*cells)[64] = NULL, title[160];
 	const char **rows = NULL;
-	double *iv = NULL, values[AP_DISP_MAX_INPUTS];
+	double *iv = NULL, values[AP_DISP_MAX_INPUTS], conv[AP_DISP_CONV_COLS * (AP_DISP_CONV_STEPS + 1)];
+	static const double pc[3] = { 0.05, 0.50, 0.95 };
+	size_t counts[AP_DISP_CONV_STEPS + 1], nconv = 0;
 	struct ap_disp_data dd;
-	size_t i, k, n = acc->n, nout = acc->nout, nin = def->ninputs;
+	size_t i, k, n = acc->spilled ? acc->mem : acc->n, nout = acc->nout, nin = def->ninputs;
 	enum ap_status st;
 
 	if (!(iv = malloc((nin ? nin : 1) * (n ? n : 1) * sizeof *iv)) || !(cells = malloc(nout * 6 * sizeof *cells)) ||
@@ -494,10 +601,25 @@ enum ap_status ap_disp_export_page(const char *dir, const struct ap_disp_export 
 		rows[k] = cells[k];
 	for (k = 0; k < nin; k++)
 		inp[k] = (struct ap_disp_series){ def->input[k].name, def->input[k].name, 1, iv + k * n, def->input[k].nominal };
-	snprintf(title, sizeof title, "Dispersion (%zu samples, seed %llu)", n, (unsigned long long)def->seed);
+	if (acc->spilled) { /* the figures draw the first samples; the convergence is over all */
+		size_t nk = ap_disp_conv_counts(acc->n, counts);
+
+		for (i = 0; i < nk; i++, nconv++) {
+			conv[AP_DISP_CONV_COLS * i] = (double)counts[i];
+			if ((st = ap_disp_acc_quantiles(acc, 0, counts[i], pc, 3, conv + AP_DISP_CONV_COLS * i + 1, diag)) !=
+			    AP_OK)
+				goto out;
+		}
+	}
+	snprintf(title, sizeof title, "Dispersion (%zu samples, seed %llu)", acc->n, (unsigned long long)def->seed);
 	dd = (struct ap_disp_data){ n, out, nout, inp, nin,
 		                    nout > AP_DISP_LATITUDE ? acc->x[AP_DISP_LATITUDE] : NULL,
-		                    nout > AP_DISP_LONGITUDE ? acc->x[AP_DISP_LONGITUDE] : NULL, NAN, NAN, title };
+		                    nout > AP_DISP_LONGITUDE ? acc->x[AP_DISP_LONGITUDE] : NULL, NAN, NAN, title,
+		                    acc->spilled ? acc->n : 0, nconv ? conv : NULL, nconv,
+		                    acc->spilled ? "The percentiles' 95 % intervals are the 2.5 % and 97.5 % points of the "
+		                                   "exact bootstrap distribution of the order statistic nearest each "
+		                                   "percentile (no resampling: the run has more samples than the summary "
+		                                   "keeps in memory)." : NULL };
 	st = ap_disp_page_write(dir, &dd, head, rows, nout, 6, e->tornado, e->ntornado, software, diag);
 out:
 	free(iv), free(cells), free(rows);

@@ -58,6 +58,14 @@ void ap_disp_export_definition_json(FILE *f, const struct ap_disp_def *d, const 
  * Returns 0, or -1 for a text that is not one of ours (the caller names the file). */
 int ap_disp_export_definition_read(const char *text, struct ap_disp_def *d, uint64_t *hash);
 
+/* The definition an echo describes, as a definition file for ap_disp_def_load: its
+ * [dispersion] (samples, seed, every input's distribution, every threshold) and its
+ * [report] model keys (method, payload_kg, dt_s, rtol, atol; not the vehicle), written
+ * to 'f' with the echo's numbers as they stand (they read back exactly); the vehicle's
+ * name (not its file) into 'vehicle_name'. What `apogee merge` flies the nominal flight
+ * and the tornado from. Returns 0, or -1 for an echo that is not one of ours. */
+int ap_disp_export_definition_ini(FILE *f, const char *text, char *vehicle_name, size_t vsize);
+
 /* The threshold's test as the definition writes it: "apogee_m >= 1100000". */
 void ap_disp_export_threshold_text(char *buf, size_t size, const struct ap_disp_threshold *t);
 

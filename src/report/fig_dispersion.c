@@ -253,7 +253,10 @@ int ap_fig_disp_histogram(struct ap_figure *f, const struct ap_disp_data *d, siz
 	if (!(s = ap_figure_alloc(f, d->n)))
 		return -1;
 	m = finite_sorted(o->v, d->n, sc, s);
-	valid_text(m, d->n, valid, sizeof valid);
+	if (d->n_all > d->n)
+		snprintf(valid, sizeof valid, "%zu of the first %zu samples", m, d->n);
+	else
+		valid_text(m, d->n, valid, sizeof valid);
 	snprintf(f->title, sizeof f->title, "Dispersion of %s: histogram and cumulative distribution", series_label(o));
 	if (m == 0) {
 		snprintf(f->caption, sizeof f->caption, "No sample of %s has a value (%s).", series_label(o), valid);
@@ -620,14 +623,31 @@ static void merge(const double *a, size_t na, const double *b, size_t nb, double
 		out[k++] = b[j++];
 }
 
-#define CONV_STEPS 60
+#define CONV_STEPS AP_DISP_CONV_STEPS
+
+size_t ap_disp_conv_counts(size_t n, size_t *k)
+{
+	size_t step, nk = 0, done = 0;
+
+	for (step = 0; step <= CONV_STEPS && done < n; step++) {
+		/* log-spaced counts from 10 (or n) to n */
+		double lo = log((double)(n < 10 ? n : 10)), hi = log((double)n);
+		size_t c = (size_t)llround(exp(lo + (hi - lo) * (double)step / CONV_STEPS));
+
+		if (c <= done)
+			continue;
+		k[nk++] = done = c;
+	}
+	return nk;
+}
 
 int ap_fig_disp_convergence(struct ap_figure *f, const struct ap_disp_data *d, size_t which)
 {
 	const struct ap_disp_series *o;
 	struct ap_chart *ch = &f->panel[0];
 	double *buf, *tmp, *chunk, *xs, *q, sc, nom;
-	size_t step, done = 0, m = 0, np = 0;
+	size_t step, done = 0, m = 0, np = 0, counts[CONV_STEPS + 1], nk, n = d->n;
+	int given = which == 0 && d->conv && d->nconv;
 
 	ap_figure_init(f, "disp-convergence", 1, 1, AP_FIGURE_WIDTH, FIG_H1);
 	if (which >= d->nout)
@@ -637,19 +657,30 @@ int ap_fig_disp_convergence(struct ap_figure *f, const struct ap_disp_data *d, s
 	nom = o->nominal * sc;
 	ap_chart_init(ch, NULL, "Samples drawn", ap_figure_label(f, "Percentile of %s", series_label(o)));
 	ch->x.log = 1;
-	if (!(buf = ap_figure_alloc(f, 3 * d->n)) || !(xs = ap_figure_alloc(f, 4 * (CONV_STEPS + 1))))
+	if (!(buf = ap_figure_alloc(f, given ? 1 : 3 * d->n)) || !(xs = ap_figure_alloc(f, 4 * (CONV_STEPS + 1))))
 		return -1;
 	tmp = buf + d->n;
 	chunk = tmp + d->n;
 	q = xs + CONV_STEPS + 1;
-	for (step = 0; step <= CONV_STEPS && done < d->n; step++) {
-		/* log-spaced counts from 10 (or n) to n */
-		double lo = log((double)(d->n < 10 ? d->n : 10)), hi = log((double)d->n);
-		size_t k = (size_t)llround(exp(lo + (hi - lo) * (double)step / CONV_STEPS)), nc;
+	if (given) { /* over all the samples, from the caller */
+		for (step = 0; step < d->nconv && step <= CONV_STEPS; step++) {
+			const double *row = d->conv + AP_DISP_CONV_COLS * step;
+
+			if (!isfinite(row[1]))
+				continue;
+			xs[np] = row[0];
+			q[np] = row[1] * sc;
+			q[CONV_STEPS + 1 + np] = row[2] * sc;
+			q[2 * (CONV_STEPS + 1) + np] = row[3] * sc;
+			np++;
+		}
+		n = d->n_all;
+	}
+	nk = given ? 0 : ap_disp_conv_counts(d->n, counts);
+	for (step = 0; step < nk; step++) {
+		size_t k = counts[step], nc;
 		double *t;
 
-		if (k <= done)
-			continue;
 		nc = finite_sorted(o->v + done, k - done, sc, chunk);
 		merge(buf, m, chunk, nc, tmp);
 		t = buf, buf = tmp, tmp = t;
@@ -676,7 +707,7 @@ int ap_fig_disp_convergence(struct ap_figure *f, const struct ap_disp_data *d, s
 		         "P5, P50 and P95 of %s over the first k samples (in the order they were drawn; failed samples "
 		         "left out), at %zu counts k from %.0f to %zu spaced evenly on the log axis. At all %zu samples: "
 		         "P5 %.5g, P50 %.5g, P95 %.5g. The curves settle as the sample grows; the tails (P5, P95) settle "
-		         "last.", series_label(o), np, xs[0], d->n, d->n, q[np - 1], q[CONV_STEPS + np],
+		         "last.", series_label(o), np, xs[0], n, n, q[np - 1], q[CONV_STEPS + np],
 		         q[2 * (CONV_STEPS + 1) + np - 1]);
 	else
 		snprintf(f->caption, sizeof f->caption, "No sample of %s has a value.", series_label(o));
@@ -1111,7 +1142,7 @@ static void page_figure(struct ap_buf *b, const struct ap_figure *f, size_t n)
 static int page_figures(const struct ap_disp_data *d, const struct ap_tornado_item *tornado, size_t ntornado,
                         struct ap_figure *fig)
 {
-	size_t n = 0;
+	size_t n = 0, i;
 	int rc = 0;
 
 	if (d->nout) {
@@ -1125,6 +1156,14 @@ static int page_figures(const struct ap_disp_data *d, const struct ap_tornado_it
 		rc |= ap_fig_disp_impacts(&fig[n++], d);
 	if (tornado && ntornado)
 		rc |= ap_fig_tornado(&fig[n++], tornado, ntornado, d->nout ? series_label(&d->out[0]) : NULL);
+	for (i = 0; !rc && d->n_all > d->n && i < n; i++) /* drawn from the first samples only */
+		if (strcmp(fig[i].id, "disp-tornado") != 0 && (strcmp(fig[i].id, "disp-convergence") != 0 || !d->conv)) {
+			size_t len = strlen(fig[i].caption);
+
+			snprintf(fig[i].caption + len, sizeof fig[i].caption - len,
+			         " Drawn from the first %zu of the %zu samples (the summary's numbers are of all of them).",
+			         d->n, d->n_all);
+		}
 	return rc ? -(int)n - 1 : (int)n;
 }
 
@@ -1172,8 +1211,13 @@ enum ap_status ap_disp_page_write(const char *dir, const struct ap_disp_data *d,
 	ap_buf_addf(&b, "</title>\n<style>\n%s</style>\n</head>\n<body>\n<header>\n<p class=\"kicker\">apogee "
 	            "dispersion</p>\n<h1>", page_css);
 	ap_buf_add_html(&b, title);
-	ap_buf_addf(&b, "</h1>\n<p>%zu samples, %zu outputs, %zu sampled inputs.</p>\n</header>\n<main>\n", d->n,
+	ap_buf_addf(&b, "</h1>\n<p>%zu samples, %zu outputs, %zu sampled inputs.", d->n_all > d->n ? d->n_all : d->n,
 	            d->nout, d->nin);
+	if (d->note) {
+		ap_buf_addf(&b, " ");
+		ap_buf_add_html(&b, d->note);
+	}
+	ap_buf_addf(&b, "</p>\n</header>\n<main>\n");
 	page_table(&b, head, rows, nrows, ncols);
 	ap_buf_addf(&b, "<section id=\"figures\">\n<h2>Figures</h2>\n");
 	for (i = 0; i < (size_t)nfig; i++)

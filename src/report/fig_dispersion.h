@@ -32,7 +32,21 @@ struct ap_disp_data {
 	                                          and came down (NAN where a sample did not) */
 	double launch_lat_deg, launch_lon_deg;
 	const char *title;                     /* "Dispersion of the Pegasus XL (10,000 samples)" */
+	/* a run too large to draw whole (disp_export.h): the figures draw the first 'n' of
+	 * 'n_all' samples (0: n is all), but the convergence of out[0] comes over all of them
+	 * as 'nconv' rows of AP_DISP_CONV_COLS: count, P5, P50, P95 (unscaled) */
+	size_t n_all;
+	const double *conv;
+	size_t nconv;
+	const char *note;                      /* a sentence for the page's header (NULL: none) */
 };
+
+#define AP_DISP_CONV_COLS 4
+/* The counts at which the convergence figure takes the percentiles of the first k of
+ * 'n' samples: log-spaced from 10 (or n) to n, at most AP_DISP_CONV_STEPS + 1 of them
+ * (increasing; the duplicates of small n left out). Returns how many, into 'k'. */
+#define AP_DISP_CONV_STEPS 60
+size_t ap_disp_conv_counts(size_t n, size_t *k);
 
 /* A trade factor scaled by its input's dispersion: the output's swing (in the output's
  * units) for the input at -1 and +1 standard deviation. */
