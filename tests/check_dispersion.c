@@ -346,6 +346,20 @@ START_TEST(test_spilled_src_matches_in_memory)
 }
 END_TEST
 
+START_TEST(test_stop_check_counts)
+{
+	/* the stopping rule's counts: 100, 200, 500 times the powers of ten */
+	static const size_t yes[] = { 100, 200, 500, 1000, 2000, 5000, 10000, 1000000, 500000000 };
+	static const size_t no[] = { 0, 1, 50, 99, 101, 150, 300, 400, 999, 1500, 2500, 20001 };
+	size_t i;
+
+	for (i = 0; i < sizeof yes / sizeof yes[0]; i++)
+		ck_assert_msg(ap_disp_is_check(yes[i]), "%zu", yes[i]);
+	for (i = 0; i < sizeof no / sizeof no[0]; i++)
+		ck_assert_msg(!ap_disp_is_check(no[i]), "%zu", no[i]);
+}
+END_TEST
+
 START_TEST(test_summary_is_reproducible)
 {
 	/* the bootstrap is keyed by the definition's seed: two summaries of the same values
@@ -434,6 +448,7 @@ static Suite *dispersion_suite(void)
 	tcase_add_test(core, test_sample_values_are_nominal_plus_draw);
 	tcase_add_test(core, test_threads_and_strides_agree);
 	tcase_add_test(core, test_summary_hand_case);
+	tcase_add_test(core, test_stop_check_counts);
 	tcase_add_test(core, test_spilled_summary_hand_case);
 	tcase_add_test(core, test_spilled_src_matches_in_memory);
 	tcase_add_test(core, test_summary_is_reproducible);

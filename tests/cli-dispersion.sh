@@ -78,10 +78,10 @@ head -n 1 "$D/shard2/samples.jsonl" | grep -q '^{"sample": 1, ' || fail "shard 2
 expect 0 "" "$APOGEE" merge "$D/shard3" "$D/shard1" "$D/shard4" "$D/shard2" -o "$D/merged"
 [ -s "$SCRATCH/err" ] && fail "merge printed on stderr: $(cat "$SCRATCH/err")"
 same_run "$D/one" "$D/merged"
-# ... a merge on another vehicle than the shards' cannot fly their nominal flight and
-# tornado: it says so and writes the rest (the same samples and summary)
+# ... a merge told another model than the shards' (another payload) cannot fly their
+# nominal flight and tornado: it says so and writes the rest (the same samples and summary)
 expect 0 "not the one the shards were flown with" "$APOGEE" merge "$D/shard1" "$D/shard2" "$D/shard3" "$D/shard4" \
-	-o "$D/merged-other" --vehicle "$top_srcdir/data/vehicles/pegasus-xl-nozzles.ini"
+	-o "$D/merged-other" --payload 2500
 cmp -s "$D/one/summary.json" "$D/merged-other/summary.json" || fail "a merge on another vehicle changed summary.json"
 [ -e "$D/merged-other/sensitivity.json" ] && fail "a merge without the shards' model wrote sensitivity.json"
 
@@ -196,6 +196,45 @@ for name in s1:
 EOF
 grep -q "exact bootstrap distribution" "$D/sp1/dispersion.html" || fail "the spilled page does not say how its intervals came"
 grep -q "Drawn from the first 16 of the 40 samples" "$D/sp1/dispersion.html" || fail "the spilled page's captions"
+
+# --- a stopping rule: stop = P50 apogee_m 5000 stops at the first check count (100, 200,
+# 500, ...) at which the P50's 95 % interval over the samples so far is narrower than
+# 5000 m. Runs of exactly 100, 200 and 500 samples (the rule removed) give those widths:
+# the stopped run must end at the first count where theirs is below 5000, and equal
+# that run's samples and numbers; the same on 2 threads and resumed.
+STOP="$FIX/dispersion-stop.ini"
+for n in 100 200 500; do
+	sed "/^stop/d; s/^samples = .*/samples = $n/" "$STOP" >"$D/nostop$n.ini"
+	expect 0 "" "$APOGEE" dispersion "$D/nostop$n.ini" -o "$D/nostop$n" --quiet
+done
+expect 0 "" "$APOGEE" dispersion "$STOP" -o "$D/stop1" --threads 1 --quiet
+out_has "stopped at 500 of 1000 samples (stop = P50 apogee_m 5000)"
+python3 - "$D" <<'EOF' || fail "the stopping rule"
+import json, sys
+d = sys.argv[1]
+def width(run):
+    p = json.load(open("%s/%s/summary.json" % (d, run)))["outputs"]["apogee_m"]["percentiles"]["p50"]
+    return p["ci95_hi"] - p["ci95_lo"]
+want = next(n for n in (100, 200, 500) if width("nostop%d" % n) < 5000)
+s = json.load(open(d + "/stop1/summary.json"))
+assert s["stop"] == {"rule": "P50 apogee_m 5000", "stopped_at": want}, (s["stop"], want)
+r = json.load(open("%s/nostop%d/summary.json" % (d, want)))
+for k in ("samples", "outputs", "thresholds", "failed"):
+    assert s[k] == r[k], k
+assert open(d + "/stop1/samples.jsonl").read() == open("%s/nostop%d/samples.jsonl" % (d, want)).read()
+assert s["definition"]["stop"] == "P50 apogee_m 5000" and s["definition"]["samples"] == 1000
+EOF
+expect 0 "" "$APOGEE" dispersion "$STOP" -o "$D/stop2" --threads 2 --quiet
+same_run "$D/stop1" "$D/stop2"
+mkdir -p "$D/stop3"
+cp "$D/stop1/definition.json" "$D/stop3/"
+head -c 20000 "$D/stop1/samples.jsonl" >"$D/stop3/samples.jsonl"
+expect 0 "" "$APOGEE" dispersion "$STOP" -o "$D/stop3" --resume --quiet
+same_run "$D/stop1" "$D/stop3"
+expect 2 "dispersion-stop.ini:9: stop: a stopping rule needs the whole run" \
+	"$APOGEE" dispersion "$STOP" -o "$D/x" --shard 1/2
+expect 2 "dispersion-bad-stop.ini:5: stop: 'P7 apogee_m 5' is not PERCENTILE OUTPUT WIDTH" \
+	"$APOGEE" dispersion "$FIX/dispersion-bad-stop.ini" -o "$D/x"
 
 # --- merge refuses what does not belong together
 expect 0 "" "$APOGEE" dispersion "$FIX/dispersion-other-seed.ini" -o "$D/other1" --shard 1/4 --quiet

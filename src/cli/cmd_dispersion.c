@@ -42,7 +42,9 @@ static int usage(void)
 	       "thresholds with Wilson and Clopper-Pearson intervals), DIR/definition.json, and\n"
 	       "DIR/dispersion.html with its figures and DIR/sensitivity.json. Beyond 65,536\n"
 	       "samples the outputs spill to temporary files in DIR (memory stays bounded) and\n"
-	       "the intervals come from the exact bootstrap distribution, not resampling.\n\n"
+	       "the intervals come from the exact bootstrap distribution, not resampling. A\n"
+	       "definition's 'stop = P5 apogee_m 500' ends the run at the first of 100, 200, 500,\n"
+	       "1000, ... samples at which P5's 95 %% interval is narrower than 500 m.\n\n"
 	       "  -o, --output DIR  the output folder (created if missing)\n"
 	       "  --threads N       samples flown at once (default: the number of processors);\n"
 	       "                    the files are the same whatever N\n"
@@ -227,6 +229,23 @@ struct sink {
 	struct ap_disp_acc *acc;
 };
 
+/* The definition's stopping rule after the samples added so far: 1 to stop, 0 to go on,
+ * -1 on an error (said). */
+static int stop_now(const struct ap_disp_acc *acc)
+{
+	struct ap_diag d;
+	double width;
+	int stop;
+
+	if (!acc->def->have_stop)
+		return 0;
+	if (ap_disp_acc_stop(acc, acc->def->seed, &stop, &width, &d) != AP_OK) {
+		cli_error("%s", d.msg);
+		return -1;
+	}
+	return stop;
+}
+
 static int sink_sample(void *user, const struct ap_disp_sample *s)
 {
 	struct sink *k = user;
@@ -235,7 +254,7 @@ static int sink_sample(void *user, const struct ap_disp_sample *s)
 	if (ferror(k->f))
 		return -1;
 	ap_disp_acc_add(k->acc, s->out, s->failed, s->reason);
-	return 0;
+	return stop_now(k->acc);
 }
 
 /* The samples of shard K/N of 'n': i = K - 1, K - 1 + N, ... below n. */
@@ -280,6 +299,12 @@ static int resume_scan(const char *path, const struct run *r, struct ap_disp_acc
 		ap_disp_acc_add(acc, out, failed, reason);
 		*good += (off_t)len;
 		(*done)++;
+		if ((rc = stop_now(acc)) != 0) { /* the run had stopped here: what follows goes */
+			*done = rc > 0 ? total : *done;
+			st = rc > 0 ? EXIT_OK : EXIT_FAIL;
+			rc = 0;
+			break;
+		}
 	}
 	if (st == EXIT_OK && rc == -2) {
 		cli_error("%s:%zu: a line too long, or a read error", path, lineno + 1);
@@ -458,7 +483,7 @@ static int write_echo(struct run *r, const struct ap_vehicle *v, const struct di
 static int fly_samples(struct run *r, const struct cli_model *m, const struct disp_args *a, struct ap_disp_acc *acc)
 {
 	char part[4200], final[4200];
-	size_t total = shard_count(r->def.samples, r->shard_k, r->shard_n), done = 0;
+	size_t total = shard_count(r->def.samples, r->shard_k, r->shard_n), done = 0, done0;
 	struct sink k = { NULL, &r->def, acc };
 	struct ap_diag d;
 	enum ap_status fs;
@@ -475,6 +500,7 @@ static int fly_samples(struct run *r, const struct cli_model *m, const struct di
 	}
 	t0 = cli_now();
 	cli_signals_poll(1);
+	done0 = acc->n;
 	fs = ap_disp_run(&r->def, &m->vehicle, &m->atm, &m->aero, &r->opts,
 	                 (uint64_t)r->shard_k - 1 + (uint64_t)done * r->shard_n, r->shard_n, total - done, a->threads,
 	                 sink_sample, &k, NULL, NULL, &d);
@@ -491,8 +517,8 @@ static int fly_samples(struct run *r, const struct cli_model *m, const struct di
 	if (!a->quiet) {
 		double secs = cli_now() - t0;
 
-		fprintf(stderr, "apogee: %zu samples in %.2f s on %u thread%s: %.1f samples/s\n", total - done, secs,
-		        a->threads, a->threads == 1 ? "" : "s", secs > 0 ? (double)(total - done) / secs : 0.0);
+		fprintf(stderr, "apogee: %zu samples in %.2f s on %u thread%s: %.1f samples/s\n", acc->n - done0, secs,
+		        a->threads, a->threads == 1 ? "" : "s", secs > 0 ? (double)(acc->n - done0) / secs : 0.0);
 	}
 	return EXIT_OK;
 }
@@ -548,6 +574,11 @@ static int run_dispersion(const struct disp_args *a, struct cli_common *c, unsig
 	r.shard_k = shard_k, r.shard_n = shard_n;
 	if ((st = setup(&r, &m, c, a)) != EXIT_OK)
 		return st;
+	if (r.def.have_stop && shard_n > 1) {
+		cli_model_free(&m);
+		return cli_usage_error("%s:%d: stop: a stopping rule needs the whole run in one process (not --shard K/N, "
+		                       "not mpirun)", r.def.path, r.def.stop_line);
+	}
 	if (a->plan) {
 		print_plan(&r);
 		cli_model_free(&m);

@@ -104,6 +104,27 @@ static int parse_whole(const char *text, unsigned long long max, unsigned long l
 	return errno == ERANGE || *end || *out > max ? -1 : 0;
 }
 
+/* stop = PNN OUTPUT WIDTH */
+static enum ap_status stop_key(struct ap_disp_def *d, const char *value, int line, struct ap_diag *diag)
+{
+	static const char *const pn[AP_STATS_NP] = { "P1", "P5", "P50", "P95", "P99" };
+	char p[16], out[64], w[64], extra[8];
+	size_t k;
+
+	if (sscanf(value, "%15s %63s %63s %7s", p, out, w, extra) == 3) {
+		for (k = 0; k < AP_STATS_NP && strcmp(p, pn[k]) != 0; k++)
+			;
+		if (k < AP_STATS_NP && ap_disp_output_parse(out) >= 0 && ap_parse_double(w, &d->stop_width) == 0 &&
+		    d->stop_width > 0 && isfinite(d->stop_width)) {
+			d->have_stop = 1, d->stop_line = line, d->stop_p = k, d->stop_output = ap_disp_output_parse(out);
+			snprintf(d->stop_text, sizeof d->stop_text, "%s %s %s", pn[k], out, w);
+			return AP_OK;
+		}
+	}
+	return ap_diag_set(diag, AP_EDATA, "stop: '%s' is not PERCENTILE OUTPUT WIDTH (PERCENTILE one of P1, P5, P50, "
+	                   "P95, P99; OUTPUT e.g. apogee_m; WIDTH a positive number in its units)", value);
+}
+
 static enum ap_status dispersion_key(struct ap_disp_def *d, const char *key, const char *value, int line,
                                      struct ap_diag *diag)
 {
@@ -135,6 +156,8 @@ static enum ap_status dispersion_key(struct ap_disp_def *d, const char *key, con
 		d->nthresholds++;
 		return AP_OK;
 	}
+	if (strcmp(key, "stop") == 0)
+		return stop_key(d, value, line, diag);
 	if (d->ninputs == AP_DISP_MAX_INPUTS)
 		return ap_diag_set(diag, AP_EDATA, "%s: more than %d uncertain inputs", key, AP_DISP_MAX_INPUTS);
 	in = &d->input[d->ninputs];
@@ -247,6 +270,10 @@ enum ap_status ap_disp_bind(struct ap_disp_def *d, const struct ap_vehicle *v, c
 			return ap_diag_set_at(diag, AP_EDATA, d->path, d->threshold[i].line,
 			                      "threshold.%s: %s is an output of a 3-DOF flight only (this one is vertical)",
 			                      d->threshold[i].name, ap_disp_output_name((size_t)d->threshold[i].output));
+	if (d->have_stop && (size_t)d->stop_output >= d->nout)
+		return ap_diag_set_at(diag, AP_EDATA, d->path, d->stop_line,
+		                      "stop: %s is an output of a 3-DOF flight only (this one is vertical)",
+		                      ap_disp_output_name((size_t)d->stop_output));
 	return AP_OK;
 }
 
@@ -288,6 +315,8 @@ uint64_t ap_disp_def_hash(const struct ap_disp_def *d, const struct ap_vehicle *
 	for (i = 0; i < d->nthresholds; i++)
 		h = fnv_addf(h, "thr %s %d %d %a;", d->threshold[i].name, d->threshold[i].output, (int)d->threshold[i].op,
 		             d->threshold[i].value);
+	if (d->have_stop)
+		h = fnv_addf(h, "stop %zu %d %a;", d->stop_p, d->stop_output, d->stop_width);
 	h = fnv_addf(h, "veh %s %zu %a %a;", v->name, v->nstages, v->payload, v->ref_area);
 	for (i = 0; i < v->nstages; i++)
 		h = fnv_addf(h, "st %a %a %a %a;", v->stage[i].m0, v->stage[i].mf, v->stage[i].motor.thrust,
@@ -417,11 +446,17 @@ static void finish_sample(struct disp_job *j, size_t n, const struct ap_disp_sam
 		size_t k = j->emitted % WINDOW;
 
 		j->ready[k] = 0;
-		if (j->fn && j->fn(j->fn_user, &j->ring[k]) != 0) {
+		int rc = j->fn ? j->fn(j->fn_user, &j->ring[k]) : 0;
+
+		if (rc < 0) {
 			job_fail_locked(j, AP_EIO, "writing a sample failed");
 			break;
 		}
 		j->emitted++;
+		if (rc > 0) { /* stopped: the workers end as on a failure, the status stays AP_OK */
+			job_fail_locked(j, AP_OK, "stopped");
+			break;
+		}
 	}
 	pthread_cond_broadcast(&j->moved);
 	pthread_mutex_unlock(&j->lock);
@@ -878,6 +913,49 @@ static int cmp_double(const void *pa, const void *pb)
 	double x = *(const double *)pa, y = *(const double *)pb;
 
 	return (x > y) - (x < y);
+}
+
+int ap_disp_is_check(size_t n)
+{
+	size_t m = 100;
+
+	for (; m <= n / 10 * 10 && m <= SIZE_MAX / 10; m *= 10)
+		if (n == m || n == 2 * m || n == 5 * m)
+			return 1;
+	return 0;
+}
+
+enum ap_status ap_disp_acc_stop(const struct ap_disp_acc *a, uint64_t seed, int *stop, double *width,
+                                struct ap_diag *diag)
+{
+	const struct ap_disp_def *d = a->def;
+	struct ap_disp_stat st;
+	size_t k;
+
+	*stop = 0;
+	*width = NAN;
+	if (!d || !d->have_stop || a->n >= d->samples || !ap_disp_is_check(a->n))
+		return AP_OK;
+	k = (size_t)d->stop_output;
+	if (a->spilled) { /* the spilled summary's way, over the samples so far */
+		double *buf = malloc(PASS_CHUNK * sizeof *buf);
+		struct ap_column c;
+		enum ap_status rc;
+
+		if (!buf)
+			return ap_diag_set(diag, AP_ENOMEM, "out of memory for the stopping rule");
+		rc = spill_column(a, k, a->n, &c) != 0 ? ap_diag_set(diag, AP_EIO, "writing the summary's temporary file")
+		                                       : spilled_output(&c, buf, &st, diag);
+		free(buf);
+		if (rc != AP_OK)
+			return rc;
+	} else if (ap_summary_compute(a->x[k], a->n, ap_disp_boot_count(a->n), ap_disp_boot_seed(seed, k), NULL,
+	                              &st.s) != 0) {
+		return ap_diag_set(diag, AP_ENOMEM, "out of memory for the stopping rule");
+	}
+	*width = st.s.q_hi[d->stop_p] - st.s.q_lo[d->stop_p];
+	*stop = *width < d->stop_width;
+	return AP_OK;
 }
 
 enum ap_status ap_disp_acc_quantiles(const struct ap_disp_acc *a, size_t k, size_t count, const double *p,

@@ -72,6 +72,14 @@ struct ap_disp_def {
 	size_t samples;        /* samples = N (1 .. AP_DISP_MAX_SAMPLES) */
 	uint64_t seed;         /* seed = S (0 .. 2^64 - 1) */
 	int have_seed;
+	/* stop = PNN OUTPUT WIDTH (optional): stop at the first check count (ap_disp_is_check)
+	 * at which that percentile's 95 % interval over the samples so far is narrower than
+	 * WIDTH (the output's units); a whole run only */
+	int have_stop, stop_line;
+	size_t stop_p;         /* its index in ap_stats_p */
+	int stop_output;
+	double stop_width;
+	char stop_text[96];    /* "P5 apogee_m 500" */
 	size_t ninputs;
 	struct ap_disp_input input[AP_DISP_MAX_INPUTS];
 	size_t nthresholds;
@@ -123,7 +131,8 @@ enum ap_status ap_disp_fly(const struct ap_disp_def *d, const struct ap_vehicle 
                            struct ap_disp_sample *s);
 
 /* Called with each sample in index order from whichever thread completes the order; a
- * nonzero return stops the run with AP_EIO (the function keeps its own message). */
+ * negative return stops the run with AP_EIO (the function keeps its own message), a
+ * positive one stops it there with AP_OK (no later sample is handed on). */
 typedef int (*ap_disp_sample_fn)(void *user, const struct ap_disp_sample *s);
 
 /* Fly the samples first, first + stride, ... ('count' of them) on 'threads' threads,
@@ -143,6 +152,10 @@ enum ap_status ap_disp_run(const struct ap_disp_def *d, const struct ap_vehicle 
 #define AP_DISP_MEM_SAMPLES 65536
 /* A spilled run keeps the first this many in memory too: what its figures draw. */
 #define AP_DISP_DRAW_SAMPLES 20000
+
+/* The sample counts at which a stopping rule is checked: 100, 200, 500, 1000, 2000,
+ * 5000, ... (fixed, so a stopped run is the same run on any number of threads). */
+int ap_disp_is_check(size_t n);
 
 /* The summary, accumulated sample by sample. */
 struct ap_disp_acc {
@@ -218,6 +231,13 @@ uint64_t ap_disp_boot_seed(uint64_t seed, size_t k);
  * (ap_boot_os_index: no resampling). AP_ENOMEM, AP_EIO. */
 enum ap_status ap_disp_acc_summary(const struct ap_disp_acc *a, uint64_t seed, struct ap_disp_stat *st,
                                    struct ap_disp_thr_stat *ts, struct ap_diag *diag);
+
+/* The stopping rule of a's definition at the samples added so far: '*stop' 1 when their
+ * count is a check count below the definition's samples and the rule's percentile's 95 %
+ * interval over them (as ap_disp_acc_summary would give it) is narrower than the rule's
+ * width, its width into '*width'; else 0. AP_ENOMEM, AP_EIO. */
+enum ap_status ap_disp_acc_stop(const struct ap_disp_acc *a, uint64_t seed, int *stop, double *width,
+                                struct ap_diag *diag);
 
 /* The standardized regression coefficients of every output on the inputs (ap_src). */
 struct ap_disp_src {

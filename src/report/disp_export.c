@@ -115,6 +115,8 @@ void ap_disp_export_definition_json(FILE *f, const struct ap_disp_def *d, const 
 		ap_json_string(&j, NULL, line);
 	}
 	ap_json_end(&j, ']');
+	if (d->have_stop)
+		ap_json_string(&j, "stop", d->stop_text);
 	ap_json_array(&j, "outputs");
 	for (i = 0; i < d->nout; i++)
 		ap_json_string(&j, NULL, ap_disp_output_name(i));
@@ -446,6 +448,15 @@ void ap_disp_export_summary_json(FILE *f, const struct ap_disp_export *e)
 		ap_json_uint(&j, a->reason[k], a->reason_count[k]);
 	ap_json_end(&j, '}');
 	ap_json_end(&j, '}');
+	if (e->def->have_stop) {
+		ap_json_object(&j, "stop");
+		ap_json_string(&j, "rule", e->def->stop_text);
+		if (a->n < e->def->samples)
+			ap_json_uint(&j, "stopped_at", a->n);
+		else
+			ap_json_number(&j, "stopped_at", NAN);
+		ap_json_end(&j, '}');
+	}
 	ap_json_object(&j, "outputs");
 	for (k = 0; k < a->nout; k++)
 		stat_json(&j, ap_disp_output_name(k), &e->st[k]);
@@ -517,6 +528,20 @@ void ap_disp_export_table(FILE *f, const struct ap_disp_export *e)
 	}
 	for (k = 0; k < a->nreasons; k++)
 		fprintf(f, " failed: %zu %s\n", a->reason_count[k], a->reason[k]);
+	if (e->def->have_stop) {
+		const struct ap_summary *s = &e->st[e->def->stop_output].s;
+		double w = s->q_hi[e->def->stop_p] - s->q_lo[e->def->stop_p];
+
+		double pc = 100 * ap_stats_p[e->def->stop_p];
+		const char *name = ap_disp_output_name((size_t)e->def->stop_output);
+
+		if (a->n < e->def->samples)
+			fprintf(f, " stopped at %zu of %zu samples (stop = %s): the 95 %% interval of P%g of %s is %.6g wide\n",
+			        a->n, e->def->samples, e->def->stop_text, pc, name, w);
+		else
+			fprintf(f, " not stopped (stop = %s): the 95 %% interval of P%g of %s is %.6g wide after all %zu samples\n",
+			        e->def->stop_text, pc, name, w, a->n);
+	}
 	for (k = 0; k < a->nthresholds; k++) {
 		const struct ap_disp_thr_stat *t = &e->ts[k];
 		char test[160];
