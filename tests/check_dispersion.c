@@ -179,6 +179,20 @@ static void add_hand_case(struct ap_disp_acc *a)
 	ap_disp_acc_add(a, out, 1, "flight: simulation failed");
 }
 
+/* The hand case's numbers (see test_summary_hand_case). */
+static void assert_hand_case(const struct ap_disp_stat *st)
+{
+	ck_assert_uint_eq(st->s.n, 100);
+	tu_assert_abs(st->s.q[0], 1.99, 1e-12);
+	tu_assert_abs(st->s.q[1], 5.95, 1e-12);
+	tu_assert_abs(st->s.q[2], 50.5, 1e-12);
+	tu_assert_abs(st->s.q[3], 95.05, 1e-12);
+	tu_assert_abs(st->s.q[4], 99.01, 1e-12);
+	tu_assert_abs(st->s.mean, 50.5, 1e-12);
+	tu_assert_abs(st->s.sd, sqrt(100.0 * 101.0 / 12.0), 1e-12);
+	ck_assert(st->s.min == 1 && st->s.max == 100);
+}
+
 START_TEST(test_summary_hand_case)
 {
 	/* the values 1, 2, ..., 100 (and two failed samples): type 7 percentiles
@@ -200,15 +214,7 @@ START_TEST(test_summary_hand_case)
 	ck_assert(ap_disp_acc_init(&a, &d, 102, NULL, &dg) == AP_OK);
 	add_hand_case(&a);
 	ck_assert(ap_disp_acc_summary(&a, 42, st, ts, &dg) == AP_OK);
-	ck_assert_uint_eq(st[0].s.n, 100);
-	tu_assert_abs(st[0].s.q[0], 1.99, 1e-12);
-	tu_assert_abs(st[0].s.q[1], 5.95, 1e-12);
-	tu_assert_abs(st[0].s.q[2], 50.5, 1e-12);
-	tu_assert_abs(st[0].s.q[3], 95.05, 1e-12);
-	tu_assert_abs(st[0].s.q[4], 99.01, 1e-12);
-	tu_assert_abs(st[0].s.mean, 50.5, 1e-12);
-	tu_assert_abs(st[0].s.sd, sqrt(100.0 * 101.0 / 12.0), 1e-12);
-	ck_assert(st[0].s.min == 1 && st[0].s.max == 100);
+	assert_hand_case(&st[0]);
 	ck_assert(st[0].s.q_lo[2] <= 50.5 && st[0].s.q_hi[2] >= 50.5 && st[0].s.q_hi[2] - st[0].s.q_lo[2] < 30);
 	ck_assert_uint_eq(st[0].rank_p5, 2);
 	ck_assert(st[0].wilks_p5_lo == 2 && st[0].wilks_p95_hi == 99);
@@ -255,15 +261,7 @@ START_TEST(test_spilled_summary_hand_case)
 	ck_assert(a.spilled && a.mem == 10);
 	add_hand_case(&a);
 	ck_assert(ap_disp_acc_summary(&a, 42, st, ts, &dg) == AP_OK);
-	ck_assert_uint_eq(st[0].s.n, 100);
-	tu_assert_abs(st[0].s.q[0], 1.99, 1e-12);
-	tu_assert_abs(st[0].s.q[1], 5.95, 1e-12);
-	tu_assert_abs(st[0].s.q[2], 50.5, 1e-12);
-	tu_assert_abs(st[0].s.q[3], 95.05, 1e-12);
-	tu_assert_abs(st[0].s.q[4], 99.01, 1e-12);
-	tu_assert_abs(st[0].s.mean, 50.5, 1e-12);
-	tu_assert_abs(st[0].s.sd, sqrt(100.0 * 101.0 / 12.0), 1e-12);
-	ck_assert(st[0].s.min == 1 && st[0].s.max == 100);
+	assert_hand_case(&st[0]);
 	ck_assert(st[0].wilks_p5_lo == 2 && st[0].wilks_p95_hi == 99 && st[0].rank_p5 == 2);
 	ck_assert(st[0].s.wilks_lo5 == 2 && st[0].s.wilks_hi95 == 99);
 	for (i = 1; i <= 100; i++) {
