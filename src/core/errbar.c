@@ -25,7 +25,8 @@ const char *ap_errbar_key_name(enum ap_errbar_key k)
 {
 	static const char *const names[AP_EB_NKEYS] = {
 		"apogee_m", "t_apogee_s", "t_karman_up_s", "t_karman_down_s", "t_impact_s", "q_max_ascent_pa",
-		"accel_max_ascent_g0", "mach_max_ascent", "mach_max_descent", "orbit_final_perigee_alt_m",
+		"accel_max_ascent_g0", "mach_max_ascent", "mach_max_descent", "v_impact_mps", "q_max_descent_pa",
+		"accel_max_descent_g0", "orbit_final_perigee_alt_m",
 		"orbit_final_apogee_alt_m"
 	};
 
@@ -44,6 +45,9 @@ static void headline(const struct ap_flight_result *r, double *x)
 	x[AP_EB_ACCEL_MAX_ASCENT] = r->accel_max_ascent_g0;
 	x[AP_EB_MACH_MAX_ASCENT] = r->mach_max_up;
 	x[AP_EB_MACH_MAX_DESCENT] = r->mach_max_down;
+	x[AP_EB_V_IMPACT] = r->v_impact;
+	x[AP_EB_Q_MAX_DESCENT] = r->q_max_descent;
+	x[AP_EB_ACCEL_MAX_DESCENT] = r->accel_max_descent_g0;
 	x[AP_EB_PERIGEE_FINAL] = r->three_dof ? r->orbit_final.perigee_alt_m : NAN;
 	x[AP_EB_APOGEE_FINAL] = r->three_dof ? r->orbit_final.apogee_alt_m : NAN;
 }

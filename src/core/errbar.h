@@ -25,6 +25,9 @@ enum ap_errbar_key {
 	AP_EB_ACCEL_MAX_ASCENT, /* accel_max_ascent_g0 */
 	AP_EB_MACH_MAX_ASCENT, /* mach_max_ascent */
 	AP_EB_MACH_MAX_DESCENT, /* mach_max_descent */
+	AP_EB_V_IMPACT,        /* v_impact_mps */
+	AP_EB_Q_MAX_DESCENT,   /* q_max_descent_pa */
+	AP_EB_ACCEL_MAX_DESCENT, /* accel_max_descent_g0 */
 	AP_EB_PERIGEE_FINAL,   /* 3-DOF: orbit_final perigee_alt_m */
 	AP_EB_APOGEE_FINAL,    /* 3-DOF: orbit_final apogee_alt_m */
 	AP_EB_NKEYS

@@ -593,15 +593,19 @@ static void build_flight(const struct ap_campaign *c, struct ap_report_summary *
 	event_row(s, "Impact (crash) time", r->t_impact, 2, "s");
 	row_err(s, e, er[AP_EB_T_IMPACT], 0, "s");
 	event_row(s, "Impact speed", r->v_impact, 1, "m/s");
+	row_err(s, e, er[AP_EB_V_IMPACT], 0, "m/s");
 	load_row(s, "Maximum dynamic pressure, ascent", r->q_max_ascent, r->t_q_max_ascent, r->h_q_max_ascent, 1);
 	row_err(s, e, r->q_max_ascent < 1e6 ? er[AP_EB_Q_MAX_ASCENT] / 1e3 : er[AP_EB_Q_MAX_ASCENT] / 1e6, 0,
 	        r->q_max_ascent < 1e6 ? "kPa" : "MPa");
 	load_row(s, "Maximum dynamic pressure, descent", r->q_max_descent, r->t_q_max_descent, r->h_q_max_descent, 1);
+	row_err(s, e, r->q_max_descent < 1e6 ? er[AP_EB_Q_MAX_DESCENT] / 1e3 : er[AP_EB_Q_MAX_DESCENT] / 1e6, 0,
+	        r->q_max_descent < 1e6 ? "kPa" : "MPa");
 	load_row(s, "Maximum acceleration, ascent", r->accel_max_ascent_g0, r->t_accel_max_ascent, r->h_accel_max_ascent,
 	         0);
 	row_err(s, e, er[AP_EB_ACCEL_MAX_ASCENT], 0, "g\u2080");
 	load_row(s, "Maximum acceleration, descent", r->accel_max_descent_g0, r->t_accel_max_descent,
 	         r->h_accel_max_descent, 0);
+	row_err(s, e, er[AP_EB_ACCEL_MAX_DESCENT], 0, "g\u2080");
 	snprintf(b, sizeof b, "%llu", r->steps);
 	add_row(s, "Integration steps", b, "");
 }
