@@ -2,6 +2,7 @@
 #include <config.h>
 
 #include "campaign.h"
+#include "campaign_disp.h"
 #include "inifile.h"
 
 #include <ctype.h>
@@ -9,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 /* A list of positive time steps ('tol' = 0) or of tolerances between 0 and 1. */
 static enum ap_status parse_steps(const char *value, double *out, size_t max, size_t *n, int tol,
@@ -112,7 +114,6 @@ static enum ap_status def_handler(void *user, const char *section, const char *k
 	char *end;
 	long n;
 
-	(void)line;
 	if (strcmp(section, "report") == 0)
 		return report_key(d, key, value, diag);
 	if (strcmp(section, "convergence") == 0) {
@@ -139,6 +140,8 @@ static enum ap_status def_handler(void *user, const char *section, const char *k
 			return ap_diag_set(diag, AP_EDATA, "rtol: '%s' is not a tolerance between 0 and 1", value);
 		return AP_OK;
 	}
+	if (strcmp(section, "dispersion") == 0)
+		return ap_campaign_disp_key(d, key, value, line, report_key, diag);
 	if (strcmp(section, "stage sweeps") == 0) {
 		if (strcmp(key, "range") != 0)
 			return ap_diag_set(diag, AP_EDATA, "unknown key '%s' in [stage sweeps] (expected range)", key);
@@ -146,7 +149,8 @@ static enum ap_status def_handler(void *user, const char *section, const char *k
 		return AP_OK;
 	}
 	return ap_diag_set(diag, AP_EDATA,
-	                   "unknown section [%s] (expected [report], [convergence], [grid], [stage sweeps] or [verification])",
+	                   "unknown section [%s] (expected [report], [convergence], [grid], [stage sweeps], [verification] "
+	                   "or [dispersion])",
 	                   section);
 }
 
@@ -166,7 +170,10 @@ enum ap_status ap_campaign_def_load(struct ap_campaign_def *d, const char *path,
 	ap_flight_opts_default(&d->opts);
 	d->opts.trace_interval = 0.1;
 	d->verify_rtol = 1e-10;
+	d->disp_opts = d->opts;
 	st = ap_ini_parse(path, def_handler, d, diag);
+	if (st == AP_OK && d->have_dispersion)
+		st = ap_campaign_disp_load(d, diag);
 	if (st == AP_OK && !d->title[0])
 		snprintf(d->title, sizeof d->title, "apogee report: %s", d->name);
 	return st;
@@ -335,6 +342,16 @@ enum ap_status ap_campaign_count(const struct ap_campaign_def *def, const struct
 	    (def->stage_sweep[0] && (st = stage_ranges(c, def, diag)) != AP_OK) ||
 	    (st = sweep_flights(c, def, flights, diag)) != AP_OK)
 		goto out;
+	if (def->have_dispersion) { /* its inputs named on the vehicle before anything flies */
+		struct ap_disp_def *dd = malloc(sizeof *dd);
+
+		st = dd ? ap_campaign_disp_bind(def, &c->vehicle, &def->opts, dd, diag)
+		        : ap_diag_set(diag, AP_ENOMEM, "out of memory");
+		free(dd);
+		if (st != AP_OK)
+			goto out;
+		*flights += ap_campaign_disp_flights(def);
+	}
 	if (first) {
 		*first = c->vehicle;
 		for (i = 0; def->have_grid && i < c->vehicle.nstages; i++)
@@ -372,7 +389,7 @@ enum ap_status ap_campaign_run(struct ap_campaign *c, const struct ap_campaign_d
 	conv_list(def, &c->opts, &conv, &nconv);
 	if ((st = sweep_flights(c, def, &pc.total, diag)) != AP_OK)
 		return st;
-	pc.total += 1 + nconv + (nconv > 0);
+	pc.total += 1 + nconv + (nconv > 0) + ap_campaign_disp_flights(def);
 	if ((st = ap_flight_run(&c->vehicle, atm, aero, &c->opts, &c->flight, &c->trace, diag)) != AP_OK)
 		return st;
 	pc.offset = 1;
@@ -388,6 +405,11 @@ enum ap_status ap_campaign_run(struct ap_campaign *c, const struct ap_campaign_d
 	}
 	if (def->stage_sweep[0] && (st = run_stage_sweeps(c, atm, aero, threads, &pc, diag)) != AP_OK)
 		return st;
+	if (def->have_dispersion) {
+		if ((st = ap_campaign_disp_run(c, def, atm, aero, threads, forward_progress, &pc, diag)) != AP_OK)
+			return st;
+		pc.offset += ap_campaign_disp_flights(def);
+	}
 	if (progress)
 		progress(user, pc.offset, pc.total);
 	return AP_OK;
@@ -403,6 +425,8 @@ void ap_campaign_free(struct ap_campaign *c)
 	ap_sweep_free(&c->grid);
 	for (k = 0; k < AP_MAX_STAGES; k++)
 		ap_sweep_free(&c->stage[k]);
+	ap_campaign_disp_free(c->disp);
+	c->disp = NULL;
 }
 
 enum ap_status ap_campaign_verify(struct ap_campaign *c, const struct ap_campaign_def *def,
@@ -436,10 +460,30 @@ enum ap_status ap_campaign_verify(struct ap_campaign *c, const struct ap_campaig
 	return AP_OK;
 }
 
-/* Integration contract (issue 12/13): replaced by the report's dispersion run; until a
- * campaign runs a dispersion there is none to read. */
 int ap_campaign_disp_value(const struct ap_campaign *c, const char *key, const char *stat, double *v)
 {
-	(void)c, (void)key, (void)stat, (void)v;
-	return -1;
+	static const char *const pname[AP_STATS_NP] = { "P1", "P5", "P50", "P95", "P99" };
+	const struct ap_summary *s;
+	int k = c && c->disp ? ap_disp_output_parse(key) : -1;
+	size_t i;
+
+	if (k < 0 || (size_t)k >= c->disp->nout || !stat)
+		return -1;
+	s = &c->disp->st[k].s;
+	if (strcasecmp(stat, "mean") == 0)
+		*v = s->mean;
+	else if (strcasecmp(stat, "sd") == 0)
+		*v = s->sd;
+	else if (strcasecmp(stat, "min") == 0)
+		*v = s->min;
+	else if (strcasecmp(stat, "max") == 0)
+		*v = s->max;
+	else {
+		for (i = 0; i < AP_STATS_NP && strcasecmp(stat, pname[i]) != 0; i++)
+			;
+		if (i == AP_STATS_NP)
+			return -1;
+		*v = s->q[i];
+	}
+	return 0;
 }

@@ -5,9 +5,13 @@
 #ifndef AP_CAMPAIGN_H
 #define AP_CAMPAIGN_H
 
+#include "dispersion.h"
 #include "study.h"
 
 #define AP_CAMPAIGN_MAX_DT 32
+/* the most keys a [dispersion] section holds besides the model options: samples, seed,
+ * every input and every threshold */
+#define AP_CAMPAIGN_DISP_KEYS (2 + AP_DISP_MAX_INPUTS + AP_DISP_MAX_THRESHOLDS)
 /* dopri5's convergence tolerances when a definition gives none: 1e-4 down to 1e-11 */
 #define AP_CAMPAIGN_DEFAULT_RTOLS { 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11 }
 /* The converged value a convergence study's errors are measured against: DOPRI5 at this
@@ -40,6 +44,15 @@ struct ap_campaign_def {
 	int log_density;        /* interpolate log(density) in the table */
 	int verify;             /* run the [verification] studies */
 	double verify_rtol;     /* their DOPRI5 tolerance (atol = rtol x 1e-3) */
+	/* [dispersion]: a Monte Carlo dispersion of the reference vehicle (the keys of
+	 * `apogee dispersion`, read by its parser, ap_disp_def_load), flown with the report's
+	 * options; 'method', 'dt_s', 'rtol' and 'atol' in the section override those */
+	int have_dispersion;
+	struct ap_disp_def disp;
+	struct ap_flight_opts disp_opts;  /* the overrides (given: the flags below) */
+	int disp_method_given, disp_dt_given, disp_rtol_given, disp_atol_given;
+	int disp_line[AP_CAMPAIGN_DISP_KEYS];  /* the lines of the section's other keys */
+	size_t ndisp_lines;
 };
 
 /* Load a report definition. Errors (AP_EDATA) read "path:line: ...". */
@@ -65,6 +78,40 @@ struct ap_campaign {
 	struct ap_flight_opts verify_opts;
 	struct ap_flight_result converged;
 	struct ap_flight_result atm_linear, atm_log, atm_us1976;
+	struct ap_campaign_disp *disp;    /* the [dispersion] run; NULL without one */
+};
+
+/* A report's dispersion (def->have_dispersion): every sample's inputs and outputs in
+ * index order, the summary, the nominal flight, the tornado and the regression
+ * coefficients, for the report to draw and write. */
+struct ap_campaign_disp_fail {
+	uint64_t index;
+	char reason[64];
+	char error[AP_DIAG_MAX];
+};
+
+struct ap_campaign_disp {
+	struct ap_disp_def def;           /* bound on the reference vehicle */
+	struct ap_flight_opts opts;       /* the options the samples flew (cancel: NULL) */
+	uint64_t hash;                    /* ap_disp_def_hash */
+	size_t n, nout, nin;              /* samples, outputs, sampled inputs */
+	double *value;                    /* nin x n: input k of sample i at [k * n + i] */
+	double *out;                      /* nout x n: output k of sample i at [k * n + i], NAN
+	                                     for a failed sample or an event not reached */
+	unsigned char *failed;            /* n */
+	struct ap_campaign_disp_fail *fail; /* the failed samples, in index order */
+	size_t nfail;
+	struct ap_disp_acc acc;           /* the summary's accumulator (its arrays sorted) */
+	struct ap_disp_stat st[AP_DISP_NOUT];
+	struct ap_disp_thr_stat ts[AP_DISP_MAX_THRESHOLDS];
+	double nominal[AP_DISP_NOUT];     /* the nominal flight's outputs (NAN: it failed) */
+	/* the tornado: the apogee's change (m) with each input alone at its distribution's
+	 * mean -1 and +1 standard deviation; 'tornado_input' the input of each item */
+	size_t ntornado;
+	size_t tornado_input[AP_DISP_MAX_INPUTS];
+	double tornado_lo[AP_DISP_MAX_INPUTS], tornado_hi[AP_DISP_MAX_INPUTS];
+	/* standardized regression coefficients of each output on all the inputs (stats.h) */
+	double src[AP_DISP_NOUT][AP_DISP_MAX_INPUTS], r2[AP_DISP_NOUT];
 };
 
 /* The atmospheres the verification compares; us1976 may be NULL (not compared). */

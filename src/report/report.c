@@ -10,6 +10,7 @@
 #include "figures.h"
 #include "report_html.h"
 #include "report_io.h"
+#include "report_disp.h"
 #include "report_pdf.h"
 #include "report_sections.h"
 
@@ -202,6 +203,7 @@ struct pool {
 	const struct ap_figure *fig;
 	size_t nfig;
 	const char *tmp;
+	size_t nfig_main;            /* fig[nfig_main..] are the Dispersion section's */
 	const char *create_date;     /* ap_writer_create_date, read once */
 	struct job *job;
 	size_t njobs;
@@ -221,6 +223,7 @@ static enum ap_status run_job(struct pool *p, struct job *j)
 {
 	const struct ap_figure *f = &p->fig[j->fig];
 	struct ap_writer_meta meta = { p->o->software, f->caption, p->create_date };
+	const char *sub = j->fig < p->nfig_main ? "figures" : AP_REPORT_DISP_FIG_DIR;
 	char path[4300];
 
 	switch (j->kind) {
@@ -230,18 +233,18 @@ static enum ap_status run_job(struct pool *p, struct job *j)
 	case JOB_DATA:
 		return write_data(p->c, p->tmp, &j->diag);
 	case JOB_PNG:
-		snprintf(path, sizeof path, "%s/figures/%s.png", p->tmp, f->id);
+		snprintf(path, sizeof path, "%s/%s/%s.png", p->tmp, sub, f->id);
 		return ap_figure_write_png_timed(f, path, p->o->png_scale, 0, &meta, &j->t, &j->diag);
 	case JOB_PNG_NARROW:
 		/* the phone-sized variant the page offers below 40rem: one panel a row, the same type
 		 * size at 360 pt */
-		snprintf(path, sizeof path, "%s/figures/%s-narrow.png", p->tmp, f->id);
+		snprintf(path, sizeof path, "%s/%s/%s-narrow.png", p->tmp, sub, f->id);
 		return ap_figure_write_png_timed(f, path, p->o->png_scale, AP_PNG_NARROW, &meta, &j->t, &j->diag);
 	case JOB_FIG_PDF:
-		snprintf(path, sizeof path, "%s/figures/%s.pdf", p->tmp, f->id);
+		snprintf(path, sizeof path, "%s/%s/%s.pdf", p->tmp, sub, f->id);
 		return ap_figure_write_pdf(f, path, &meta, &j->diag);
 	case JOB_FIG_SVG:
-		snprintf(path, sizeof path, "%s/figures/%s.svg", p->tmp, f->id);
+		snprintf(path, sizeof path, "%s/%s/%s.svg", p->tmp, sub, f->id);
 		return ap_figure_write_svg(f, path, &meta, &j->diag);
 	}
 	return AP_OK;
@@ -345,7 +348,8 @@ static enum ap_status write_files(const struct ap_campaign *c, const struct ap_r
                                   const struct ap_report_summary *s, const struct ap_figure *fig, size_t nfig,
                                   const char *tmp, struct ap_diag *diag)
 {
-	struct pool p = { c, o, s, fig, nfig, tmp, ap_writer_create_date(), NULL, 0, 0, 0 };
+	size_t ndisp = s->disp ? s->disp->nfig : 0;
+	struct pool p = { c, o, s, fig, nfig, tmp, nfig - ndisp, ap_writer_create_date(), NULL, 0, 0, 0 };
 	struct ap_figure_fonts fonts = { { NULL, NULL } };
 	char path[4300];
 	enum ap_status st;
@@ -357,6 +361,9 @@ static enum ap_status write_files(const struct ap_campaign *c, const struct ap_r
 		return st;
 	snprintf(path, sizeof path, "%s/data", tmp);
 	if ((st = ap_report_mkdir_p(path, diag)) != AP_OK)
+		return st;
+	snprintf(path, sizeof path, "%s/" AP_REPORT_DISP_FIG_DIR, tmp);
+	if (s->disp && (st = ap_report_mkdir_p(path, diag)) != AP_OK)
 		return st;
 	if (!(p.job = calloc(2 + 4 * nfig, sizeof *p.job)))
 		return ap_diag_set(diag, AP_ENOMEM, "out of memory");
@@ -445,14 +452,15 @@ static enum ap_status make_tmp(const char *dir, char *tmp, size_t size, struct a
 
 /* A self-contained page holds the PNGs and the data files: remove them from 'tmp' (the
  * figures' PDF and SVG files stay when asked for). */
-static enum ap_status drop_embedded(const struct ap_figure *fig, size_t nfig, const struct ap_report_opts *o,
-                                    const char *tmp, struct ap_diag *diag)
+static enum ap_status drop_embedded(const struct ap_figure *fig, size_t nfig, size_t ndisp,
+                                    const struct ap_report_opts *o, const char *tmp, struct ap_diag *diag)
 {
 	char path[4300];
 	size_t i;
 
 	for (i = 0; i < 2 * nfig; i++) {
-		snprintf(path, sizeof path, "%s/figures/%s%s.png", tmp, fig[i / 2].id, i % 2 ? "-narrow" : "");
+		snprintf(path, sizeof path, "%s/%s/%s%s.png", tmp, i / 2 < nfig - ndisp ? "figures" : AP_REPORT_DISP_FIG_DIR,
+		         fig[i / 2].id, i % 2 ? "-narrow" : "");
 		if (remove(path) != 0)
 			return ap_diag_set(diag, AP_EIO, "%s: cannot remove: %s", path, strerror(errno));
 	}
@@ -461,37 +469,50 @@ static enum ap_status drop_embedded(const struct ap_figure *fig, size_t nfig, co
 		return ap_diag_set(diag, AP_EIO, "%s: cannot remove: %s", path, strerror(errno));
 	snprintf(path, sizeof path, "%s/data", tmp);
 	ap_report_rm_rf(path);
+	snprintf(path, sizeof path, "%s/dispersion", tmp);
+	if (ndisp && !o->pdf && !o->svg)
+		ap_report_rm_rf(path);
 	return AP_OK;
 }
 
 static enum ap_status write_all(const struct ap_campaign *c, const struct ap_report_opts *o, const char *tmp,
-                                struct ap_figure *fig, size_t nfig, struct ap_diag *diag)
+                                struct ap_figure *fig, size_t nfig, size_t ndisp, struct ap_diag *diag)
 {
 	struct ap_report_summary *s = malloc(sizeof *s);
+	struct ap_report_disp *disp = c->disp ? malloc(sizeof *disp) : NULL;
 	enum ap_status st;
 	double t0;
 
-	if (!s)
+	if (!s || (c->disp && !disp)) {
+		free(s);
+		free(disp);
 		return ap_diag_set(diag, AP_ENOMEM, "out of memory");
+	}
 	ap_report_summary_build(c, o->def, o->reference, s);
+	if (disp) {
+		ap_report_disp_build(c, disp);
+		disp->nfig = ndisp;
+		s->disp = disp;
+	}
 	if ((st = write_files(c, o, s, fig, nfig, tmp, diag)) != AP_OK || cancelled(o))
 		goto out;
 	t0 = thread_cpu();
 	if ((st = ap_report_html_write(c, o, s, fig, nfig, tmp, diag)) == AP_OK && o->self_contained)
-		st = drop_embedded(fig, nfig, o, tmp, diag);
+		st = drop_embedded(fig, nfig, ndisp, o, tmp, diag);
 	if (o->times)
 		o->times->files += thread_cpu() - t0;
 out:
 	free(s);
+	free(disp);
 	return st;
 }
 
 enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_report_opts *o, char *index,
                                size_t isize, struct ap_diag *diag)
 {
-	struct ap_figure *fig = calloc(AP_FIGURES_MAX, sizeof *fig);
+	struct ap_figure *fig = calloc(AP_FIGURES_MAX + AP_REPORT_DISP_FIGS, sizeof *fig);
 	char tmp[4200] = "", target[4096];
-	size_t nfig = 0, i;
+	size_t nfig = 0, ndisp = 0, i;
 	enum ap_status st;
 	struct timespec w0, w1;
 	double t0 = thread_cpu();
@@ -500,9 +521,14 @@ enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_repo
 	if (!fig)
 		return ap_diag_set(diag, AP_ENOMEM, "out of memory");
 	nfig = ap_figures_build(c, fig, diag);
+	if (nfig && (ndisp = ap_report_disp_figures(c, fig + nfig, diag)) == (size_t)-1)
+		ndisp = 0, st = AP_ENOMEM;
+	else
+		st = AP_OK;
+	nfig += ndisp;
 	if (o->times)
 		o->times->build += thread_cpu() - t0;
-	if (nfig == 0) {
+	if (nfig == 0 || st != AP_OK) {
 		st = AP_ENOMEM;
 		goto out;
 	}
@@ -510,7 +536,7 @@ enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_repo
 	if ((st = ap_atomic_resolve(o->out_dir, target, sizeof target, diag)) != AP_OK ||
 	    (st = make_tmp(target, tmp, sizeof tmp, diag)) != AP_OK)
 		goto out;
-	st = write_all(c, o, tmp, fig, nfig, diag);
+	st = write_all(c, o, tmp, fig, nfig, ndisp, diag);
 	if (st == AP_OK && cancelled(o))
 		st = ap_diag_set(diag, AP_ECANCEL, "interrupted: %s left as it was", o->out_dir);
 	if (st == AP_OK)

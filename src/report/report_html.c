@@ -4,6 +4,7 @@
 
 #include "report_html.h"
 #include "figures.h"
+#include "report_disp.h"
 #include "report_io.h"
 #include "template.h"
 
@@ -99,7 +100,7 @@ static enum ap_status tpl_uri(struct ap_tpl *it, const char *key, const char *pa
 /* A link to the figure 'id' as 'ext' (pdf, svg): its file, or in a self-contained page
  * its content. */
 static enum ap_status tpl_format(struct ap_tpl *links, const struct ap_report_opts *o, const char *tmp,
-                                 const char *id, const char *ext, struct ap_diag *diag)
+                                 const char *sub, const char *id, const char *ext, struct ap_diag *diag)
 {
 	struct ap_tpl *f = ap_tpl_add(links, "formats");
 	char path[4300];
@@ -108,48 +109,51 @@ static enum ap_status tpl_format(struct ap_tpl *links, const struct ap_report_op
 		return ap_diag_set(diag, AP_ENOMEM, "out of memory");
 	ap_tpl_set(f, "label", "%s", strcmp(ext, "pdf") == 0 ? "PDF" : "SVG");
 	if (!o->self_contained) {
-		ap_tpl_set(f, "href", "figures/%s.%s", id, ext);
+		ap_tpl_set(f, "href", "%s/%s.%s", sub, id, ext);
 		return AP_OK;
 	}
 	ap_tpl_set(f, "download", "%s.%s", id, ext);
-	snprintf(path, sizeof path, "%s/figures/%s.%s", tmp, id, ext);
+	snprintf(path, sizeof path, "%s/%s/%s.%s", tmp, sub, id, ext);
 	return tpl_uri(f, "href", path, strcmp(ext, "pdf") == 0 ? "application/pdf" : "image/svg+xml", diag);
 }
 
-static enum ap_status tpl_figures(struct ap_tpl *t, const struct ap_figure *fig, size_t nfig,
-                                  const struct ap_report_opts *o, const char *tmp, struct ap_diag *diag)
+/* The figures as the template's list 'list', their files in 'sub' of the report's
+ * folder, numbered 'prefix'1, 'prefix'2, ... */
+static enum ap_status tpl_figures(struct ap_tpl *t, const char *list, const char *sub, const char *prefix,
+                                  const struct ap_figure *fig, size_t nfig, const struct ap_report_opts *o,
+                                  const char *tmp, struct ap_diag *diag)
 {
 	enum ap_status st = AP_OK;
 	char path[4300];
 	size_t i;
 
 	for (i = 0; i < nfig; i++) {
-		struct ap_tpl *it = ap_tpl_add(t, "figures"), *fl;
+		struct ap_tpl *it = ap_tpl_add(t, list), *fl;
 
 		if (!it)
 			return ap_diag_set(diag, AP_ENOMEM, "out of memory");
 		ap_tpl_set(it, "id", "%s", fig[i].id);
-		ap_tpl_set(it, "n", "%zu", i + 1);
+		ap_tpl_set(it, "n", "%s%zu", prefix, i + 1);
 		ap_tpl_set(it, "title", "%s", fig[i].title);
 		ap_tpl_set(it, "caption", "%s", fig[i].caption);
 		ap_tpl_set(it, "alt", "%s", fig[i].alt);
 		ap_tpl_set(it, "width", "%.0f", fig[i].width);
 		ap_tpl_set(it, "height", "%.0f", fig[i].height);
 		if (o->self_contained) {
-			snprintf(path, sizeof path, "%s/figures/%s.png", tmp, fig[i].id);
+			snprintf(path, sizeof path, "%s/%s/%s.png", tmp, sub, fig[i].id);
 			if ((st = tpl_uri(it, "src", path, "image/png", diag)) != AP_OK)
 				return st;
-			snprintf(path, sizeof path, "%s/figures/%s-narrow.png", tmp, fig[i].id);
+			snprintf(path, sizeof path, "%s/%s/%s-narrow.png", tmp, sub, fig[i].id);
 			if ((st = tpl_uri(it, "narrow", path, "image/png", diag)) != AP_OK)
 				return st;
 		} else {
-			ap_tpl_set(it, "src", "figures/%s.png", fig[i].id);
-			ap_tpl_set(it, "href", "figures/%s.png", fig[i].id); /* the image links to its full size */
-			ap_tpl_set(it, "narrow", "figures/%s-narrow.png", fig[i].id);
+			ap_tpl_set(it, "src", "%s/%s.png", sub, fig[i].id);
+			ap_tpl_set(it, "href", "%s/%s.png", sub, fig[i].id); /* the image links to its full size */
+			ap_tpl_set(it, "narrow", "%s/%s-narrow.png", sub, fig[i].id);
 		}
 		if ((o->pdf || o->svg) && (fl = ap_tpl_add(it, "links")) &&
-		    ((o->pdf && (st = tpl_format(fl, o, tmp, fig[i].id, "pdf", diag)) != AP_OK) ||
-		     (o->svg && (st = tpl_format(fl, o, tmp, fig[i].id, "svg", diag)) != AP_OK)))
+		    ((o->pdf && (st = tpl_format(fl, o, tmp, sub, fig[i].id, "pdf", diag)) != AP_OK) ||
+		     (o->svg && (st = tpl_format(fl, o, tmp, sub, fig[i].id, "svg", diag)) != AP_OK)))
 			return st;
 	}
 	return AP_OK;
@@ -220,6 +224,22 @@ static void tpl_verification(struct ap_tpl *t, const struct ap_campaign *c, cons
 	ap_tpl_set(t, "v_evals", "%llu", v->rhs_evals);
 	ap_tpl_set(t, "e_evals", "%llu", e->rhs_evals);
 	ap_tpl_set(t, "apogee_diff_m", "%.1f", e->apogee - v->apogee);
+}
+
+/* The Dispersion section's text and tables (its figures: tpl_figures). */
+static void tpl_dispersion(struct ap_tpl *t, const struct ap_report_disp *d)
+{
+	ap_tpl_set(t, "have_dispersion", "%s", d ? "1" : "");
+	if (!d)
+		return;
+	ap_tpl_set(t, "disp_intro", "%s", d->intro);
+	ap_tpl_set(t, "disp_summary_note", "%s", d->summary_note);
+	ap_tpl_set(t, "disp_failed_note", "%s", d->failed_note);
+	ap_tpl_set(t, "disp_thresholds_note", "%s", d->thresholds_note);
+	ap_tpl_set(t, "disp_src_note", "%s", d->src_note);
+	tpl_table(t, "disp_summary", &d->summary);
+	tpl_table(t, "disp_thresholds", &d->thresholds);
+	tpl_table(t, "disp_src", &d->src);
 }
 
 /* Files larger than this are not embedded in a self-contained page. */
@@ -345,6 +365,7 @@ enum ap_status ap_report_html_write(const struct ap_campaign *c, const struct ap
 	struct ap_buf tpl, css, out;
 	struct ap_tpl *t = ap_tpl_new();
 	enum ap_status st;
+	size_t ndisp;
 
 	ap_buf_init(&tpl);
 	ap_buf_init(&css);
@@ -363,7 +384,12 @@ enum ap_status ap_report_html_write(const struct ap_campaign *c, const struct ap
 	ap_tpl_set(t, "css", "%s", css.p ? css.p : "");
 	tpl_sections(t, c, s);
 	tpl_verification(t, c, s);
-	if ((st = tpl_files(t, c, o, dir, diag)) != AP_OK || (st = tpl_figures(t, fig, nfig, o, dir, diag)) != AP_OK)
+	tpl_dispersion(t, s->disp);
+	ndisp = s->disp ? s->disp->nfig : 0;
+	if ((st = tpl_files(t, c, o, dir, diag)) != AP_OK ||
+	    (st = tpl_figures(t, "figures", "figures", "", fig, nfig - ndisp, o, dir, diag)) != AP_OK ||
+	    (st = tpl_figures(t, "disp_figures", AP_REPORT_DISP_FIG_DIR, "D", fig + (nfig - ndisp), ndisp, o, dir,
+	                      diag)) != AP_OK)
 		goto out;
 	snprintf(path, sizeof path, "%s/report.html", o->template_dir);
 	if ((st = ap_tpl_render(tpl.p ? tpl.p : "", path, t, &out, diag)) != AP_OK)

@@ -9,6 +9,7 @@
 
 #include "report_pdf.h"
 #include "atomic.h"
+#include "report_disp.h"
 
 #include <cairo-pdf.h>
 #include <math.h>
@@ -362,17 +363,17 @@ static void pdf_tables(struct pdf *p)
 	pdf_table(p, &s->atmos);
 }
 
-static void pdf_figure_page(struct pdf *p, const struct ap_figure *f, size_t n, int parent)
+static void pdf_figure_page(struct pdf *p, const struct ap_figure *f, const char *n, int parent)
 {
 	cairo_t *cr = p->cr;
 	char b[1400];
 	double scale, y, caption;
 
 	pdf_new_page(p);
-	snprintf(b, sizeof b, "Figure %zu. %s", n, f->title);
+	snprintf(b, sizeof b, "Figure %s. %s", n, f->title);
 	pdf_outline(p, parent, b);
 	/* the figure as large as the page allows once its caption has room above the footer */
-	snprintf(b, sizeof b, "Figure %zu. %s. %s", n, f->title, f->caption);
+	snprintf(b, sizeof b, "Figure %s. %s. %s", n, f->title, f->caption);
 	pdf_font(cr, 10, 0);
 	caption = wrap(cr, 40, 0, PAGE_W - 80, 13, b, 0);
 	scale = fmin((PAGE_W - 60) / f->width, (BOTTOM - 30 - 22 - caption) / f->height);
@@ -388,21 +389,57 @@ static void pdf_figure_page(struct pdf *p, const struct ap_figure *f, size_t n, 
 }
 
 
+/* The Dispersion section: its text and tables, then (not in the counting pass, which
+ * adds a page a figure) a page for each of its figures 'fig', 'nfig'. */
+static void pdf_dispersion(struct pdf *p, const struct ap_figure *fig, size_t nfig)
+{
+	const struct ap_report_disp *d = p->s->disp;
+	char n[16];
+	size_t i;
+	int id;
+
+	id = pdf_section(p, "Dispersion", 60, 0);
+	pdf_para(p, d->intro);
+	pdf_table(p, &d->summary);
+	pdf_para(p, d->summary_note);
+	if (d->failed_note[0])
+		pdf_para(p, d->failed_note);
+	if (d->thresholds.nrows) {
+		pdf_section(p, "Thresholds", 60, id);
+		pdf_para(p, d->thresholds_note);
+		pdf_table(p, &d->thresholds);
+	}
+	if (d->src.nrows) {
+		pdf_section(p, "Sensitivities", 60, id);
+		pdf_para(p, d->src_note);
+		pdf_table(p, &d->src);
+	}
+	for (i = 0; i < nfig; i++) {
+		snprintf(n, sizeof n, "D%zu", i + 1);
+		pdf_figure_page(p, &fig[i], n, id);
+	}
+}
+
 static void pdf_all(struct pdf *p, const struct ap_figure *fig, size_t nfig)
 {
-	size_t i;
+	size_t ndisp = p->s->disp ? p->s->disp->nfig : 0, i;
+	char n[16];
 	int id = 0;
 
 	pdf_new_page(p);
 	pdf_first_page(p);
 	pdf_tables(p);
+	if (p->s->disp)
+		pdf_dispersion(p, nfig ? fig + (nfig - ndisp) : NULL, nfig ? ndisp : 0);
+	nfig = nfig ? nfig - ndisp : 0;
 	for (i = 0; i < nfig; i++) {
 		if (i == 0 && p->outline) {
 			p->page++; /* the figures' entry points at the first figure's page */
 			id = pdf_outline(p, 0, "Figures");
 			p->page--;
 		}
-		pdf_figure_page(p, &fig[i], i + 1, id);
+		snprintf(n, sizeof n, "%zu", i + 1);
+		pdf_figure_page(p, &fig[i], n, id);
 	}
 	pdf_footer(p);
 	cairo_show_page(p->cr);

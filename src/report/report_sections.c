@@ -73,6 +73,11 @@ static void table_init(struct ap_report_table *t, size_t ncols, const char *cons
 	}
 }
 
+void ap_report_table_init(struct ap_report_table *t, size_t ncols, const char *const *cols)
+{
+	table_init(t, ncols, cols);
+}
+
 /* Append a row of t->ncols cells, one string argument each. A full table drops it. */
 static void table_row(struct ap_report_table *t, ...)
 {

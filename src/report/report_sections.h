@@ -31,6 +31,8 @@ struct ap_report_table {
 	char cell[AP_REPORT_ROWS][AP_REPORT_COLS][AP_REPORT_CELL];
 };
 
+struct ap_report_disp; /* report_disp.h */
+
 struct ap_report_summary {
 	char method[128];                 /* "Euler, dt = 0.01 s", "DOPRI5, rtol 1e-09, atol 1e-06" */
 	char model[128];                  /* "inverse-square gravity, drag on" */
@@ -66,6 +68,7 @@ struct ap_report_summary {
 	char orbit_intro[384];            /* what the orbit table shows */
 	struct ap_report_table orbit;
 	char orbit_note[512];
+	const struct ap_report_disp *disp; /* the Dispersion section; NULL: none (report.c sets it) */
 };
 
 /* 'x' with 'dec' decimals into 'buf' (returned), or an em dash when it is not a number. */
@@ -74,6 +77,9 @@ const char *ap_report_num(char *buf, size_t size, double x, int dec);
 /* A signed difference, without a sign when it rounds to zero. */
 void ap_report_signed_num(char *buf, size_t size, double x, int dec);
 
+
+/* Start 't' with its columns, "class:header" each ("num:Apogee (km)", ":Quantity"). */
+void ap_report_table_init(struct ap_report_table *t, size_t ncols, const char *const *cols);
 
 /* Fill 's' for 'c'; 'ref' (may be NULL: no comparison) is compared only when 'c' flew
  * its run. 's' is large: allocate it. */
