@@ -94,7 +94,7 @@ nobase_dist_pkgdata_DATA = \
 	data/atmosphere/us1976-molecular-weight.csv \
 	data/aero/v2.csv \
 	data/reference/paper.ini \
-	reports/paper.ini \
+	reports/paper.ini reports/dispersion.ini \
 	templates/report.html \
 	templates/report.css
 
@@ -123,6 +123,7 @@ check_PROGRAMS = \
 	tests/check_trade tests/check_optimize \
 	tests/check_flight3 \
 	tests/check_inputs \
+	tests/check_campaign_disp \
 	tests/check_rng \
 	tests/check_stats \
 	tests/check_dispfig
@@ -198,6 +199,9 @@ tests_check_optimize_LDADD = $(TEST_LIBS)
 tests_check_inputs_SOURCES = tests/check_inputs.c tests/testutil.h
 tests_check_inputs_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_inputs_LDADD = $(TEST_LIBS)
+tests_check_campaign_disp_SOURCES = tests/check_campaign_disp.c tests/testutil.h
+tests_check_campaign_disp_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_campaign_disp_LDADD = $(TEST_LIBS)
 
 SHELL_TESTS = \
 	tests/cli-commands.sh \
@@ -214,7 +218,8 @@ SHELL_TESTS = \
 	tests/report-methods.sh \
 	tests/report-layout.sh \
 	tests/report-css.sh \
-	tests/report-thrust.sh
+	tests/report-thrust.sh \
+	tests/report-dispersion.sh
 TESTS = $(check_PROGRAMS) $(SHELL_TESTS)
 AM_TESTS_ENVIRONMENT = \
 	top_srcdir='$(abs_top_srcdir)'; top_builddir='$(abs_top_builddir)'; \
