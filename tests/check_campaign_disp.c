@@ -97,19 +97,20 @@ START_TEST(test_percentiles)
 	ck_assert_uint_eq(n, 200);
 	for (k = 0; k < camp.disp->nout; k++)
 		for (i = 0; i < 5; i++) {
-			want = type7(camp.disp->out + k * n, n, p[i]);
+			want = type7(camp.disp->acc.x[k], n, p[i]);
 			ck_assert_int_eq(ap_campaign_disp_value(&camp, ap_disp_output_name(k), stat[i], &v), 0);
 			tu_assert_rel(v, want, 1e-14);
 		}
 	for (i = 0; i < n; i++)
-		sum += camp.disp->out[i];
+		sum += camp.disp->acc.x[0][i];
 	ck_assert_int_eq(ap_campaign_disp_value(&camp, "apogee_m", "mean", &v), 0);
 	tu_assert_rel(v, sum / (double)n, 1e-12);
 	ck_assert_int_eq(ap_campaign_disp_value(&camp, "apogee_m", "min", &v), 0);
-	ck_assert_msg(v == type7(camp.disp->out, n, 0), "min %.17g", v);
+	ck_assert_msg(v == type7(camp.disp->acc.x[0], n, 0), "min %.17g", v);
 	/* the same samples on two threads, bit for bit */
 	ck_assert_msg(ap_campaign_run(&camp2, &def, &m.v, &m.atm, &m.aero, 2, NULL, NULL, NULL) == AP_OK, "run");
-	ck_assert_int_eq(memcmp(camp.disp->out, camp2.disp->out, camp.disp->nout * n * sizeof(double)), 0);
+	for (k = 0; k < camp.disp->nout; k++)
+		ck_assert_int_eq(memcmp(camp.disp->acc.x[k], camp2.disp->acc.x[k], n * sizeof(double)), 0);
 	ck_assert_int_eq(memcmp(camp.disp->value, camp2.disp->value, camp.disp->nin * n * sizeof(double)), 0);
 	ck_assert_int_eq(memcmp(camp.disp->st, camp2.disp->st, sizeof camp.disp->st), 0);
 	ap_campaign_free(&camp);

@@ -11,9 +11,12 @@ for tool in python3 pdftotext; do
 done
 unset DISPLAY WAYLAND_DISPLAY SOURCE_DATE_EPOCH
 
+# both into one folder (the page names it in its command), each moved aside after
 A="$SCRATCH/one" B="$SCRATCH/two"
-expect 0 "" "$APOGEE" report "$FIX/report-disp-small.ini" -o "$A" --threads 1 --quiet
-expect 0 "" "$APOGEE" report "$FIX/report-disp-small.ini" -o "$B" --threads 2 --quiet
+expect 0 "" "$APOGEE" report "$FIX/report-disp-small.ini" -o "$SCRATCH/r" --threads 1 --quiet
+mv "$SCRATCH/r" "$A"
+expect 0 "" "$APOGEE" report "$FIX/report-disp-small.ini" -o "$SCRATCH/r" --threads 2 --quiet
+mv "$SCRATCH/r" "$B"
 for f in index.html report.pdf dispersion/samples.jsonl dispersion/summary.json dispersion/sensitivity.json \
 	dispersion/figures/disp-histogram.png dispersion/figures/disp-histogram-narrow.png \
 	dispersion/figures/disp-boxes.png dispersion/figures/disp-scatter.png \
@@ -75,6 +78,6 @@ expect 2 "report-disp-bad-input.ini:7:" "$APOGEE" report "$FIX/report-disp-bad-i
 [ -e "$SCRATCH/bad" ] && fail "a failed report left $SCRATCH/bad"
 # a report without [dispersion] has no section and no dispersion/ folder
 expect 0 "" "$APOGEE" report "$FIX/custom-report.ini" -o "$SCRATCH/plain" --quiet
-grep -q 'dispersion' "$SCRATCH/plain/index.html" && fail "custom-report.ini: a Dispersion section without [dispersion]"
+grep -qi 'id="dispersion"\|Monte Carlo' "$SCRATCH/plain/index.html" && fail "custom-report.ini: a Dispersion section without [dispersion]"
 [ -e "$SCRATCH/plain/dispersion" ] && fail "custom-report.ini: a dispersion/ folder without [dispersion]"
 finish

@@ -96,12 +96,12 @@ struct ap_campaign_disp {
 	uint64_t hash;                    /* ap_disp_def_hash */
 	size_t n, nout, nin;              /* samples, outputs, sampled inputs */
 	double *value;                    /* nin x n: input k of sample i at [k * n + i] */
-	double *out;                      /* nout x n: output k of sample i at [k * n + i], NAN
-	                                     for a failed sample or an event not reached */
 	unsigned char *failed;            /* n */
 	struct ap_campaign_disp_fail *fail; /* the failed samples, in index order */
 	size_t nfail;
-	struct ap_disp_acc acc;           /* the summary's accumulator (its arrays sorted) */
+	struct ap_disp_acc acc;           /* the samples' outputs in index order: output k of
+	                                     sample i is acc.x[k][i] (NAN for a failed sample or
+	                                     an event not reached) */
 	struct ap_disp_stat st[AP_DISP_NOUT];
 	struct ap_disp_thr_stat ts[AP_DISP_MAX_THRESHOLDS];
 	double nominal[AP_DISP_NOUT];     /* the nominal flight's outputs (NAN: it failed) */
@@ -110,8 +110,7 @@ struct ap_campaign_disp {
 	size_t ntornado;
 	size_t tornado_input[AP_DISP_MAX_INPUTS];
 	double tornado_lo[AP_DISP_MAX_INPUTS], tornado_hi[AP_DISP_MAX_INPUTS];
-	/* standardized regression coefficients of each output on all the inputs (stats.h) */
-	double src[AP_DISP_NOUT][AP_DISP_MAX_INPUTS], r2[AP_DISP_NOUT];
+	struct ap_disp_src src;           /* the regression coefficients (ap_disp_acc_src) */
 };
 
 /* The atmospheres the verification compares; us1976 may be NULL (not compared). */

@@ -149,8 +149,6 @@ static int keep_sample(void *user, const struct ap_disp_sample *s)
 
 	for (k = 0; k < d->nin; k++)
 		d->value[k * d->n + i] = s->value[k];
-	for (k = 0; k < d->nout; k++)
-		d->out[k * d->n + i] = s->failed ? NAN : s->out[k];
 	d->failed[i] = (unsigned char)s->failed;
 	if (s->failed) {
 		struct ap_campaign_disp_fail *f = realloc(d->fail, (d->nfail + 1) * sizeof *f);
@@ -225,10 +223,8 @@ enum ap_status ap_campaign_disp_run(struct ap_campaign *c, const struct ap_campa
                                     struct ap_diag *diag)
 {
 	struct ap_campaign_disp *d = calloc(1, sizeof *d);
-	const double *xs[AP_DISP_MAX_INPUTS];
 	struct ap_flight_opts o;
 	enum ap_status st;
-	size_t k;
 
 	if (!d)
 		return ap_diag_set(diag, AP_ENOMEM, "out of memory for the dispersion");
@@ -243,9 +239,8 @@ enum ap_status ap_campaign_disp_run(struct ap_campaign *c, const struct ap_campa
 	d->nout = d->def.nout;
 	d->nin = d->def.ninputs;
 	d->value = malloc((d->nin ? d->nin : 1) * d->n * sizeof *d->value);
-	d->out = malloc(d->nout * d->n * sizeof *d->out);
 	d->failed = calloc(d->n, 1);
-	if (!d->value || !d->out || !d->failed)
+	if (!d->value || !d->failed)
 		return ap_diag_set(diag, AP_ENOMEM, "[dispersion]: out of memory for %zu samples", d->n);
 	if ((st = ap_disp_acc_init(&d->acc, &d->def, d->n, diag)) != AP_OK)
 		return st;
@@ -257,11 +252,8 @@ enum ap_status ap_campaign_disp_run(struct ap_campaign *c, const struct ap_campa
 		                        : ap_diag_set(diag, st, "out of memory for the dispersion's nominal flight");
 	if (progress)
 		progress(user, d->n + 1 + 2 * d->nin, d->n + 1 + 2 * d->nin);
-	for (k = 0; k < d->nin; k++)
-		xs[k] = d->value + k * d->n;
-	for (k = 0; k < d->nout; k++)
-		ap_src(xs, d->nin, d->out + k * d->n, d->n, d->src[k], &d->r2[k]);
-	/* last: the summary sorts the accumulator's copy of the outputs */
+	if ((st = ap_disp_acc_src(&d->acc, &d->def, &d->src, diag)) != AP_OK)
+		return st;
 	return ap_disp_acc_summary(&d->acc, d->def.seed, d->st, d->ts, diag);
 }
 
@@ -271,7 +263,6 @@ void ap_campaign_disp_free(struct ap_campaign_disp *d)
 		return;
 	ap_disp_acc_free(&d->acc);
 	free(d->value);
-	free(d->out);
 	free(d->failed);
 	free(d->fail);
 	free(d);

@@ -178,7 +178,7 @@ static enum ap_status write_data(const struct ap_campaign *c, const char *tmp, s
 		if ((st = ap_report_write_file(dir, name, put_sweep, &c->stage[k], diag)) != AP_OK)
 			return st;
 	}
-	return AP_OK;
+	return ap_report_disp_write_data(c, tmp, diag);
 }
 
 /* --- the files, written on several threads ----------------------------------------------- */
@@ -469,6 +469,12 @@ static enum ap_status drop_embedded(const struct ap_figure *fig, size_t nfig, si
 		return ap_diag_set(diag, AP_EIO, "%s: cannot remove: %s", path, strerror(errno));
 	snprintf(path, sizeof path, "%s/data", tmp);
 	ap_report_rm_rf(path);
+	for (i = 0; i < 4 && ndisp; i++) { /* the dispersion's data too; its figures' PDF and SVG stay */
+		static const char *const name[] = { "definition.json", "samples.jsonl", "summary.json", "sensitivity.json" };
+
+		snprintf(path, sizeof path, "%s/dispersion/%s", tmp, name[i]);
+		remove(path);
+	}
 	snprintf(path, sizeof path, "%s/dispersion", tmp);
 	if (ndisp && !o->pdf && !o->svg)
 		ap_report_rm_rf(path);

@@ -2,8 +2,10 @@
 #include <config.h>
 
 #include "report_disp.h"
+#include "disp_export.h"
 #include "fig_dispersion.h"
 #include "figures.h"
+#include "report_io.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -180,8 +182,8 @@ static void src_order(const struct ap_campaign_disp *d, size_t *order)
 		order[a] = a;
 	for (a = 0; a < d->nin; a++)
 		for (b = a + 1; b < d->nin; b++)
-			if (fabs(d->src[0][order[b]]) > fabs(d->src[0][order[a]]) ||
-			    (!isfinite(d->src[0][order[a]]) && isfinite(d->src[0][order[b]]))) {
+			if (fabs(d->src.src[0][order[b]]) > fabs(d->src.src[0][order[a]]) ||
+			    (!isfinite(d->src.src[0][order[a]]) && isfinite(d->src.src[0][order[b]]))) {
 				size_t t = order[a];
 
 				order[a] = order[b], order[b] = t;
@@ -203,9 +205,9 @@ static void build_src(const struct ap_campaign_disp *d, struct ap_report_disp *r
 
 		cellf(c[0], "%s", d->def.input[k].name);
 		cellf(c[1], "%s", d->def.input[k].dist_text);
-		ap_report_signed_num(c[2], AP_REPORT_CELL, d->src[0][k], 3);
-		ap_report_signed_num(c[3], AP_REPORT_CELL, d->src[AP_DISP_Q_MAX][k], 3);
-		ap_report_signed_num(c[4], AP_REPORT_CELL, d->src[AP_DISP_ACCEL_MAX][k], 3);
+		ap_report_signed_num(c[2], AP_REPORT_CELL, d->src.src[0][k], 3);
+		ap_report_signed_num(c[3], AP_REPORT_CELL, d->src.src[AP_DISP_Q_MAX][k], 3);
+		ap_report_signed_num(c[4], AP_REPORT_CELL, d->src.src[AP_DISP_ACCEL_MAX][k], 3);
 		cellf(c[5], "\u2014");
 		cellf(c[6], "\u2014");
 		for (j = 0; j < d->ntornado; j++)
@@ -220,7 +222,7 @@ static void build_src(const struct ap_campaign_disp *d, struct ap_report_disp *r
 	         "standard deviations per standard deviation of the input (R\u00b2 of the fits: apogee %.4f, max q "
 	         "%.4f, max acceleration %.4f). The last two columns are the tornado's: the apogee's change from the "
 	         "nominal flight with that input alone one standard deviation below and above its mean.",
-	         d->r2[0], d->r2[AP_DISP_Q_MAX], d->r2[AP_DISP_ACCEL_MAX]);
+	         d->src.r2[0], d->src.r2[AP_DISP_Q_MAX], d->src.r2[AP_DISP_ACCEL_MAX]);
 }
 
 void ap_report_disp_build(const struct ap_campaign *c, struct ap_report_disp *r)
@@ -279,7 +281,7 @@ size_t ap_report_disp_figures(const struct ap_campaign *c, struct ap_figure *out
 		return 0;
 	for (k = 0; k < d->nout; k++)
 		os[k] = (struct ap_disp_series){ ap_disp_output_name(k), outputs[k].label, outputs[k].scale,
-			                         d->out + k * d->n, d->nominal[k] };
+			                         d->acc.x[k], d->nominal[k] };
 	for (k = 0; k < d->nin; k++)
 		is[k] = (struct ap_disp_series){ d->def.input[k].name, d->def.input[k].name, 1, d->value + k * d->n,
 			                         d->def.input[k].nominal };
@@ -288,8 +290,8 @@ size_t ap_report_disp_figures(const struct ap_campaign *c, struct ap_figure *out
 			                           d->tornado_hi[k] / 1e3 };
 	snprintf(title, sizeof title, "Dispersion of the %s (%s samples)", c->vehicle.name, grouped(ns, sizeof ns, d->n));
 	dd = (struct ap_disp_data){ d->n, os, d->nout, is, d->nin,
-		                    d->nout > AP_DISP_LATITUDE ? d->out + AP_DISP_LATITUDE * d->n : NULL,
-		                    d->nout > AP_DISP_LONGITUDE ? d->out + AP_DISP_LONGITUDE * d->n : NULL, NAN, NAN, title };
+		                    d->nout > AP_DISP_LATITUDE ? d->acc.x[AP_DISP_LATITUDE] : NULL,
+		                    d->nout > AP_DISP_LONGITUDE ? d->acc.x[AP_DISP_LONGITUDE] : NULL, NAN, NAN, title };
 	rc |= ap_fig_disp_histogram(&out[n++], &dd, AP_DISP_APOGEE);
 	rc |= ap_fig_disp_boxes(&out[n++], &dd);
 	if (d->nin)
@@ -312,4 +314,89 @@ size_t ap_report_disp_figures(const struct ap_campaign *c, struct ap_figure *out
 		         ns, (unsigned long long)d->def.seed);
 	}
 	return n;
+}
+
+/* --- the files ----------------------------------------------------------------------- */
+
+/* What the dispersion's files say, through disp_export.h (the writers of `apogee
+ * dispersion`, so the files read as that command's would). */
+struct disp_files {
+	const struct ap_campaign_disp *d;
+	struct ap_disp_export e;
+	struct ap_tornado_item tor[AP_DISP_MAX_INPUTS];
+};
+
+static void put_samples(FILE *f, const void *arg)
+{
+	const struct ap_campaign_disp *d = ((const struct disp_files *)arg)->d;
+	struct ap_disp_sample one, *s = &one; /* about 1.2 kB */
+	size_t i, k, j = 0;
+
+	for (i = 0; i < d->n; i++) {
+		memset(s, 0, sizeof *s);
+		s->index = i;
+		for (k = 0; k < d->nin; k++)
+			s->value[k] = d->value[k * d->n + i];
+		for (k = 0; k < AP_DISP_NOUT; k++)
+			s->out[k] = k < d->nout ? d->acc.x[k][i] : NAN;
+		if ((s->failed = d->failed[i]) != 0 && j < d->nfail && d->fail[j].index == i) {
+			snprintf(s->reason, sizeof s->reason, "%s", d->fail[j].reason);
+			snprintf(s->error, sizeof s->error, "%s", d->fail[j].error);
+			j++;
+		}
+		ap_disp_export_sample_line(f, &d->def, s);
+	}
+}
+
+static void put_definition(FILE *f, const void *arg)
+{
+	fputs(((const struct disp_files *)arg)->e.echo, f);
+}
+
+static void put_summary(FILE *f, const void *arg)
+{
+	ap_disp_export_summary_json(f, &((const struct disp_files *)arg)->e);
+}
+
+static void put_sensitivity(FILE *f, const void *arg)
+{
+	ap_disp_export_sensitivity_json(f, &((const struct disp_files *)arg)->e);
+}
+
+enum ap_status ap_report_disp_write_data(const struct ap_campaign *c, const char *dir, struct ap_diag *diag)
+{
+	const struct ap_campaign_disp *d = c->disp;
+	struct disp_files *x;
+	char path[4200], *echo = NULL;
+	size_t size = 0, k;
+	enum ap_status st;
+	FILE *mem;
+
+	if (!d)
+		return AP_OK;
+	if (!(x = calloc(1, sizeof *x)) || !(mem = open_memstream(&echo, &size))) {
+		free(x);
+		return ap_diag_set(diag, AP_ENOMEM, "out of memory for the dispersion's files");
+	}
+	ap_disp_export_definition_json(mem, &d->def, &c->vehicle, &d->opts, d->hash);
+	if (fclose(mem) != 0 || !echo) {
+		free(echo);
+		free(x);
+		return ap_diag_set(diag, AP_ENOMEM, "out of memory for the dispersion's files");
+	}
+	for (k = 0; k < d->ntornado; k++)
+		x->tor[k] = (struct ap_tornado_item){ d->def.input[d->tornado_input[k]].name, d->tornado_lo[k] / 1e3,
+			                              d->tornado_hi[k] / 1e3 };
+	x->d = d;
+	x->e = (struct ap_disp_export){ &d->def, echo, 1, 1, &d->acc, d->st, d->ts, d->nin ? &d->src : NULL,
+		                        d->nominal, d->ntornado ? x->tor : NULL, d->ntornado };
+	snprintf(path, sizeof path, "%s/dispersion", dir);
+	if ((st = ap_report_mkdir_p(path, diag)) == AP_OK &&
+	    (st = ap_report_write_file(path, "definition.json", put_definition, x, diag)) == AP_OK &&
+	    (st = ap_report_write_file(path, "samples.jsonl", put_samples, x, diag)) == AP_OK &&
+	    (st = ap_report_write_file(path, "summary.json", put_summary, x, diag)) == AP_OK && d->nin)
+		st = ap_report_write_file(path, "sensitivity.json", put_sensitivity, x, diag);
+	free(echo);
+	free(x);
+	return st;
 }

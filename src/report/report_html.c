@@ -318,6 +318,19 @@ static enum ap_status tpl_files(struct ap_tpl *t, const struct ap_campaign *c, c
 		if ((st = tpl_file(t, o, dir, name, "text/csv", what, diag)) != AP_OK)
 			return st;
 	}
+	if (c->disp && ((st = tpl_file(t, o, dir, "dispersion/samples.jsonl", "application/jsonl", "the dispersion's "
+	                               "samples, one JSON line each in index order: inputs and outputs, or why it "
+	                               "failed (as apogee dispersion writes them)", diag)) != AP_OK ||
+	                (st = tpl_file(t, o, dir, "dispersion/summary.json", "application/json", "the dispersion's "
+	                               "statistics: mean, sd, P1 to P99 with bootstrap intervals, Wilks bounds, "
+	                               "thresholds", diag)) != AP_OK ||
+	                (st = tpl_file(t, o, dir, "dispersion/definition.json", "application/json", "what decides the "
+	                               "samples: the inputs and their distributions, the seed, the vehicle, the "
+	                               "flight options", diag)) != AP_OK ||
+	                (c->disp->nin && (st = tpl_file(t, o, dir, "dispersion/sensitivity.json", "application/json",
+	                                                "the standardized regression coefficients of every output",
+	                                                diag)) != AP_OK)))
+		return st;
 	return AP_OK;
 }
 
