@@ -267,6 +267,38 @@ void ap_report_disp_build(const struct ap_campaign *c, struct ap_report_disp *r)
 
 /* --- the figures --------------------------------------------------------------------- */
 
+/* An input's short label for the figures' panel titles and axes ("stage 1 thrust" for
+ * stage1.thrust_scale: a panel a third of the figure wide holds about 22 characters).
+ * The charts borrow their labels, so these are constants (or the input's own name). */
+#define STAGE_LABELS(n) { "stage " #n " thrust", "stage " #n " prop.", "stage " #n " inert", "stage " #n " burn time" }
+static const char *const stage_labels[][4] = {
+	STAGE_LABELS(1), STAGE_LABELS(2), STAGE_LABELS(3), STAGE_LABELS(4), STAGE_LABELS(5), STAGE_LABELS(6),
+	STAGE_LABELS(7), STAGE_LABELS(8), STAGE_LABELS(9), STAGE_LABELS(10), STAGE_LABELS(11), STAGE_LABELS(12),
+	STAGE_LABELS(13), STAGE_LABELS(14), STAGE_LABELS(15), STAGE_LABELS(16),
+};
+_Static_assert(sizeof stage_labels / sizeof stage_labels[0] == AP_MAX_STAGES, "a label row per stage");
+
+static const char *input_label(const char *name)
+{
+	static const char *const suffix[4] = { ".thrust_scale", ".propellant_scale", ".inert_scale", ".burn_time_scale" };
+	unsigned stage;
+	size_t i, len = strlen(name);
+	char dot;
+
+	if (strcmp(name, "cd_scale") == 0)
+		return "Cd scale";
+	if (strcmp(name, "density_scale") == 0)
+		return "density scale";
+	if (strcmp(name, "payload_kg") == 0)
+		return "payload (kg)";
+	if (sscanf(name, "stage%u%c", &stage, &dot) == 2 && dot == '.' && stage >= 1 &&
+	    stage <= sizeof stage_labels / sizeof stage_labels[0])
+		for (i = 0; i < 4; i++)
+			if (len > strlen(suffix[i]) && strcmp(name + len - strlen(suffix[i]), suffix[i]) == 0)
+				return stage_labels[stage - 1][i];
+	return name;
+}
+
 size_t ap_report_disp_figures(const struct ap_campaign *c, struct ap_figure *out, struct ap_diag *diag)
 {
 	const struct ap_campaign_disp *d = c->disp;
@@ -282,9 +314,10 @@ size_t ap_report_disp_figures(const struct ap_campaign *c, struct ap_figure *out
 	for (k = 0; k < d->nout; k++)
 		os[k] = (struct ap_disp_series){ ap_disp_output_name(k), outputs[k].label, outputs[k].scale,
 			                         d->acc.x[k], d->nominal[k] };
-	for (k = 0; k < d->nin; k++)
-		is[k] = (struct ap_disp_series){ d->def.input[k].name, d->def.input[k].name, 1, d->value + k * d->n,
+	for (k = 0; k < d->nin; k++) {
+		is[k] = (struct ap_disp_series){ d->def.input[k].name, input_label(d->def.input[k].name), 1, d->value + k * d->n,
 			                         d->def.input[k].nominal };
+	}
 	for (k = 0; k < d->ntornado; k++)
 		tor[k] = (struct ap_tornado_item){ d->def.input[d->tornado_input[k]].name, d->tornado_lo[k] / 1e3,
 			                           d->tornado_hi[k] / 1e3 };
