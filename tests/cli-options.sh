@@ -164,6 +164,9 @@ expect 2 "unknown section [bogus]" "$APOGEE" report "$SCRATCH/keys.ini"
 cp "$SCRATCH/err" "$SCRATCH/sections"
 for sec in $(grep -o '\[[a-z ]*\]' "$SCRATCH/sections" | grep -v bogus | tr ' ' '_'); do
 	sec=$(echo "$sec" | tr '_' ' ' | tr -d '[]')
+	# [dispersion]'s keys are open-ended (the inputs' names, bound on the vehicle): its fixed
+	# keys are checked below against the README and reports/dispersion.ini instead
+	[ "$sec" = dispersion ] && continue
 	printf '[%s]\nzzz = 1\n' "$sec" >"$SCRATCH/keys.ini"
 	expect 2 "unknown key 'zzz' in [$sec]" "$APOGEE" report "$SCRATCH/keys.ini"
 	python3 - "$sec" "$SCRATCH/err" "$top_srcdir/README.md" "$top_srcdir/reports/paper.ini" >"$SCRATCH/undoc" <<'PY' ||
@@ -193,6 +196,18 @@ print(" ".join(missing))
 sys.exit(1 if missing else 0)
 PY
 		fail "[$sec] keys not documented: $(cat "$SCRATCH/undoc")"
+done
+grep -qF '[dispersion]' "$SCRATCH/sections" || fail "the unknown-section message lacks [dispersion]"
+for key in samples seed threshold.NAME method dt_s rtol atol; do
+	sed -n '/^\[dispersion\]/,$p' "$top_srcdir/reports/dispersion.ini" | grep -q "^;.*\b${key%.NAME}\b" ||
+		fail "reports/dispersion.ini does not document [dispersion]'s $key"
+	python3 - "$key" "$top_srcdir/README.md" <<'PY' || fail "the README's Report definitions table lacks [dispersion]'s $key"
+import sys
+doc = open(sys.argv[2]).read().partition("## Report definitions")[2].split("\n## ")[0]
+rows = [r for r in doc.splitlines() if r.startswith("|")]
+i = [k for k, r in enumerate(rows) if r.startswith("| `[dispersion]`")]
+sys.exit(0 if i and any("`%s" % sys.argv[1].split(".")[0] in r for r in rows[i[0]:i[0] + 2]) else 1)
+PY
 done
 
 # --- ./bootstrap's autoreconf: no autoconf warning (AC_USE_SYSTEM_EXTENSIONS before LT_INIT)

@@ -73,8 +73,8 @@ sys.exit(0 if ok else 1)
 PY
 
 # bad [dispersion] input: the file and line
-expect 2 "report-disp-bad.ini:8: cd_scale:" "$APOGEE" report "$FIX/report-disp-bad.ini" -o "$SCRATCH/bad" --quiet
-expect 2 "report-disp-bad-input.ini:7:" "$APOGEE" report "$FIX/report-disp-bad-input.ini" -o "$SCRATCH/bad" --quiet
+expect 2 "apogee: $FIX/report-disp-bad.ini:8: cd_scale: distribution 'normal -0.1'" "$APOGEE" report "$FIX/report-disp-bad.ini" -o "$SCRATCH/bad" --quiet
+expect 2 "apogee: $FIX/report-disp-bad-input.ini:7: input 'stage4.thrust_scale'" "$APOGEE" report "$FIX/report-disp-bad-input.ini" -o "$SCRATCH/bad" --quiet
 [ -e "$SCRATCH/bad" ] && fail "a failed report left $SCRATCH/bad"
 # a report without [dispersion] has no section and no dispersion/ folder
 expect 0 "" "$APOGEE" report "$FIX/custom-report.ini" -o "$SCRATCH/plain" --quiet

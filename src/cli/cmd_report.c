@@ -18,10 +18,11 @@ static int usage(void)
 	printf("Usage: apogee report [REPORT.ini] [OPTION]...\n"
 	       "Run every study of a report definition and write the report: DIR/index.html, the\n"
 	       "figures (figures/*.png, and .pdf/.svg with --format), report.pdf and data/ (the\n"
-	       "trajectory and sweep CSVs, summary.json). The default definition is the paper's\n"
-	       "(reports/paper.ini); a bare name is looked up among the installed definitions. The\n"
-	       "report is written into a temporary folder and moved into place at the end, so a run\n"
-	       "that fails or is interrupted leaves the previous report as it was.\n\n"
+	       "trajectory and sweep CSVs, summary.json), and dispersion/ (the samples, their\n"
+	       "statistics and figures) for a [dispersion] section. The default definition is the\n"
+	       "paper's (reports/paper.ini); a bare name is looked up among the installed\n"
+	       "definitions. The report is written into a temporary folder and moved into place at\n"
+	       "the end, so a run that fails or is interrupted leaves the previous report as it was.\n\n"
 	       "  -o, --output DIR      the report folder (default: reports/out/NAME)\n"
 	       "      --format LIST     figure formats: png (always), pdf, svg; e.g. png,pdf,svg\n"
 	       "      --self-contained  one index.html with the CSS inline and the PNGs as data URIs\n"
@@ -176,7 +177,13 @@ static int estimate(const struct run_args *a, const struct ap_campaign_def *def,
 	int st;
 
 	if (ap_campaign_count(def, &m->vehicle, &flights, &first, &d) != AP_OK) {
-		cli_error("%s: %s", def->path, d.msg);
+		size_t n = strlen(def->path);
+
+		/* a [dispersion] input's error names its line already ("path:line: ...") */
+		if (strncmp(d.msg, def->path, n) == 0 && d.msg[n] == ':')
+			cli_error("%s", d.msg);
+		else
+			cli_error("%s: %s", def->path, d.msg);
 		return EXIT_USAGE;
 	}
 	if ((st = cli_flight_estimate(m, &first, &def->opts, &one)) != EXIT_OK)

@@ -82,6 +82,14 @@ static const char *grouped(char *buf, size_t size, size_t n)
 	return buf;
 }
 
+/* "st", "nd", "rd" or "th" after 'n' (1st, 12th, 22nd). */
+static const char *ordinal(size_t n)
+{
+	if (n % 100 >= 11 && n % 100 <= 13)
+		return "th";
+	return n % 10 == 1 ? "st" : n % 10 == 2 ? "nd" : n % 10 == 3 ? "rd" : "th";
+}
+
 static void build_summary(const struct ap_campaign_disp *d, struct ap_report_disp *r)
 {
 	const char *cols[1 + AP_DISP_NOUT];
@@ -137,10 +145,8 @@ static void build_summary(const struct ap_campaign_disp *d, struct ap_report_dis
 	         "Percentiles are type 7 (linear between order statistics); their 95 %% intervals are percentile "
 	         "bootstraps of %zu resamples. The Wilks rows are one-sided distribution-free bounds at 95 %% "
 	         "confidence: P5 lies above the %zu%s smallest sample and P95 below the %zu%s largest. Failed samples are "
-	         "left out of every statistic.", ap_disp_boot_count(d->n), d->st[0].rank_p5,
-	         d->st[0].rank_p5 == 1 ? "st" : d->st[0].rank_p5 == 2 ? "nd" : d->st[0].rank_p5 == 3 ? "rd" : "th",
-	         d->st[0].rank_p5,
-	         d->st[0].rank_p5 == 1 ? "st" : d->st[0].rank_p5 == 2 ? "nd" : d->st[0].rank_p5 == 3 ? "rd" : "th");
+	         "left out of every statistic.", ap_disp_boot_count(d->n), d->st[0].rank_p5, ordinal(d->st[0].rank_p5),
+	         d->st[0].rank_p5, ordinal(d->st[0].rank_p5));
 	if (d->st[0].rank_p5 == 0)
 		snprintf(r->summary_note, sizeof r->summary_note,
 		         "Percentiles are type 7 (linear between order statistics); their 95 %% intervals are percentile "
