@@ -318,7 +318,12 @@ static void print_written(const char *out, double seconds)
 	snprintf(sub, sizeof sub, "%s/data", dir);
 	ndata = count_files(sub, &dummy, exts, sizeof exts);
 	if (ndata > 0)
-		snprintf(top + len, sizeof top - len, "%s%d data file%s", len ? ", " : "", ndata, ndata == 1 ? "" : "s");
+		len += (size_t)snprintf(top + len, sizeof top - len, "%s%d data file%s", len ? ", " : "", ndata,
+		                        ndata == 1 ? "" : "s");
+	snprintf(sub, sizeof sub, "%s/dispersion/figures", dir);
+	if (len < sizeof top && count_files(sub, &stems, exts, sizeof exts) > 0) /* a [dispersion]'s folder */
+		snprintf(top + len, sizeof top - len, ", the dispersion's samples, statistics and %d figure%s in "
+		         "dispersion/", stems, stems == 1 ? "" : "s");
 	cli_format_duration(when, sizeof when, seconds);
 	fprintf(stderr, "apogee: wrote %s/ (%s) in %s\n", dir, top, when);
 }
