@@ -227,24 +227,41 @@ static enum ap_status def_handler(void *user, const char *section, const char *k
 	                   section);
 }
 
-enum ap_status ap_disp_def_load(struct ap_disp_def *d, const char *path, struct ap_diag *diag)
+void ap_disp_def_init(struct ap_disp_def *d, const char *path)
 {
-	enum ap_status st;
-
 	memset(d, 0, sizeof *d);
 	snprintf(d->path, sizeof d->path, "%s", path);
 	d->payload = NAN;
 	ap_flight_opts_default(&d->opts);
 	d->opts.method = AP_METHOD_DOPRI5;
-	if ((st = ap_ini_parse(path, def_handler, d, diag)) != AP_OK)
-		return st;
+}
+
+enum ap_status ap_disp_def_key(struct ap_disp_def *d, const char *key, const char *value, int line,
+                               struct ap_diag *diag)
+{
+	return dispersion_key(d, key, value, line, diag);
+}
+
+enum ap_status ap_disp_def_finish(struct ap_disp_def *d, struct ap_diag *diag)
+{
 	if (d->samples == 0)
-		return ap_diag_set_at(diag, AP_EDATA, path, 0, "no 'samples = N' in a [dispersion] section (N from 1 to %.0e)",
+		return ap_diag_set_at(diag, AP_EDATA, d->path, 0,
+		                      "no 'samples = N' in a [dispersion] section (N from 1 to %.0e)",
 		                      (double)AP_DISP_MAX_SAMPLES);
 	if (!d->have_seed)
-		return ap_diag_set_at(diag, AP_EDATA, path, 0,
+		return ap_diag_set_at(diag, AP_EDATA, d->path, 0,
 		                      "no 'seed = S' in a [dispersion] section (S a whole number from 0 to 2^64 - 1)");
 	return AP_OK;
+}
+
+enum ap_status ap_disp_def_load(struct ap_disp_def *d, const char *path, struct ap_diag *diag)
+{
+	enum ap_status st;
+
+	ap_disp_def_init(d, path);
+	if ((st = ap_ini_parse(path, def_handler, d, diag)) != AP_OK)
+		return st;
+	return ap_disp_def_finish(d, diag);
 }
 
 enum ap_status ap_disp_bind(struct ap_disp_def *d, const struct ap_vehicle *v, const struct ap_flight_opts *o,

@@ -98,6 +98,15 @@ struct ap_disp_def {
  * unknown section or key, a bad distribution, a threshold that is not OUTPUT OP VALUE. */
 enum ap_status ap_disp_def_load(struct ap_disp_def *d, const char *path, struct ap_diag *diag);
 
+/* The same a key at a time, for a [dispersion] section inside another file (a report
+ * definition, whose parser calls these): 'd' ready for the keys of file 'path', one
+ * [dispersion] key (its error without the "path:line: " the caller's parser adds), and
+ * the check that samples and seed were given (an error naming 'path'). */
+void ap_disp_def_init(struct ap_disp_def *d, const char *path);
+enum ap_status ap_disp_def_key(struct ap_disp_def *d, const char *key, const char *value, int line,
+                               struct ap_diag *diag);
+enum ap_status ap_disp_def_finish(struct ap_disp_def *d, struct ap_diag *diag);
+
 /* Resolve the inputs' names on the nominal vehicle 'v' with options 'o' (their nominal
  * values, which outputs the flight has). AP_EDATA naming the file and line of an unknown
  * input, or of a threshold on a 3-DOF output of a vertical flight. */
