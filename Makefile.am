@@ -38,6 +38,7 @@ src_core_libapcore_la_LIBADD = $(INIH_LIBS) $(EXPAT_LIBS)
 # --- the report library: machine-readable writers now, charts and the HTML report later
 src_report_libapreport_la_SOURCES = \
 	src/report/export.c src/report/export.h \
+	src/report/sha256.c src/report/sha256.h \
 	src/report/dtoa.c src/report/dtoa.h \
 	src/report/atomic.c src/report/atomic.h \
 	src/report/ticks.c src/report/ticks.h \
@@ -124,7 +125,8 @@ check_PROGRAMS = \
 	tests/check_inputs \
 	tests/check_rng \
 	tests/check_stats \
-	tests/check_dispfig
+	tests/check_dispfig \
+	tests/check_sha256
 tests_check_table_SOURCES = tests/check_table.c tests/testutil.h
 tests_check_table_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_table_LDADD = $(TEST_LIBS)
@@ -197,6 +199,9 @@ tests_check_optimize_LDADD = $(TEST_LIBS)
 tests_check_inputs_SOURCES = tests/check_inputs.c tests/testutil.h
 tests_check_inputs_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_inputs_LDADD = $(TEST_LIBS)
+tests_check_sha256_SOURCES = tests/check_sha256.c tests/testutil.h
+tests_check_sha256_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_sha256_LDADD = $(TEST_LIBS)
 
 SHELL_TESTS = \
 	tests/cli-commands.sh \
