@@ -227,6 +227,7 @@ START_TEST(test_motor_names)
 	              strstr(d.msg, "known motors: orion-38, orion-50-xl, orion-50s-xl"), "%s", d.msg);
 	ck_assert_int_eq(ap_motor_catalog_load(&m, tu_path("data/motors"), "orion-38", NULL, 0, &d), AP_OK);
 	ck_assert_str_eq(m.name, "Orion 38");
+	ap_motor_free(&m);
 }
 END_TEST
 

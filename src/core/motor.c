@@ -93,7 +93,11 @@ void ap_motor_init(struct ap_motor *m, const char *name)
 
 void ap_motor_free(struct ap_motor *m)
 {
-	if (!m || !m->curve)
+	if (!m)
+		return;
+	free(m->path);
+	m->path = NULL;
+	if (!m->curve)
 		return;
 	ap_curve_free(m->curve);
 	free(m->curve);
@@ -429,6 +433,8 @@ enum ap_status ap_motor_load(struct ap_motor *m, const char *path, struct ap_dia
 	}
 	if (st == AP_OK && ap_motor_finish(m, &local) != AP_OK)
 		st = ap_diag_set_at(diag, AP_EDATA, path, 0, "%s", local.msg);
+	if (st == AP_OK && !(m->path = strdup(path)))
+		st = ap_diag_set(diag, AP_ENOMEM, "out of memory");
 	if (st != AP_OK)
 		ap_motor_free(m);
 	free(c);

@@ -37,6 +37,9 @@ struct ap_motor {
 	                           constant average thrust (the paper's). Owned by the vehicle
 	                           or motor it was loaded into (ap_vehicle_free, ap_motor_free);
 	                           struct copies borrow it. */
+	char *path;           /* the motor file read (ap_motor_load, ap_motor_catalog_load):
+	                         malloc'd, owned and borrowed as 'curve' is; NULL for a motor
+	                         a vehicle file defines itself ([motor NAME]) */
 	unsigned set;         /* which keys were given (internal bookkeeping) */
 	int line[16];         /* the line each was given at, 0 if unknown (internal) */
 };
@@ -44,8 +47,8 @@ struct ap_motor {
 /* Reset 'm' to an empty motor named 'name'. */
 void ap_motor_init(struct ap_motor *m, const char *name);
 
-/* Release the thrust curve 'm' owns (a motor loaded by ap_motor_load or
- * ap_motor_catalog_load) and set m->curve to NULL. A motor without a curve, or NULL, is
+/* Release the thrust curve and path 'm' owns (a motor loaded by ap_motor_load or
+ * ap_motor_catalog_load) and set them to NULL. A motor without a curve, or NULL, is
  * fine. Never call it on a struct copy that borrows its curve. */
 void ap_motor_free(struct ap_motor *m);
 

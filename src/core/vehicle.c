@@ -343,7 +343,7 @@ static enum ap_status inline_motor_key(struct load_ctx *c, const char *id, const
 
 static void steer_default(struct ap_steering *s)
 {
-	*s = (struct ap_steering){ AP_STEER_VERTICAL, 90, NAN, NAN, NAN, 0, NULL };
+	*s = (struct ap_steering){ AP_STEER_VERTICAL, 90, NAN, NAN, NAN, 0, NULL, NULL };
 }
 
 static enum ap_status vehicle_handler(void *user, const char *section, const char *key,
@@ -487,6 +487,7 @@ static enum ap_status build_steering(struct ap_stage *st, const struct stage_spe
 		return AP_EDATA;
 	st->steer = s->steer;
 	st->steer.pitch = NULL;
+	st->steer.pitch_path = NULL;
 	if (s->steer.kind != AP_STEER_PITCH_PROGRAM)
 		return AP_OK;
 	if (ap_vehicle_table_path(file, sizeof file, path, data_dir, "pitch", s->pitch, &local) != AP_OK)
@@ -499,6 +500,8 @@ static enum ap_status build_steering(struct ap_stage *st, const struct stage_spe
 		return ap_diag_set_at(diag, AP_EDATA, path, s->steer_key_line[K_PITCH], "[stage %zu] pitch_program: %s",
 		                      i + 1, local.msg);
 	}
+	if (!(st->steer.pitch_path = strdup(file)))
+		return ap_diag_set(diag, AP_ENOMEM, "out of memory");
 	return AP_OK;
 }
 
@@ -618,6 +621,7 @@ enum ap_status ap_vehicle_load(struct ap_vehicle *v, const char *path, const cha
 	ap_planet_def_default(&v->planet);
 	v->body_cd = NAN;
 	data_dir_of(data_dir, sizeof data_dir, motor_dir);
+	ap_text_copy(v->path, sizeof v->path, path);
 	snprintf(v->name, sizeof v->name, "unnamed vehicle");
 	snprintf(v->atmosphere, sizeof v->atmosphere, "paper");
 	snprintf(v->aero, sizeof v->aero, "v2");
@@ -672,6 +676,8 @@ void ap_vehicle_free(struct ap_vehicle *v)
 			free(v->stage[i].steer.pitch);
 			v->stage[i].steer.pitch = NULL;
 		}
+		free(v->stage[i].steer.pitch_path);
+		v->stage[i].steer.pitch_path = NULL;
 	}
 }
 

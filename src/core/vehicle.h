@@ -78,6 +78,8 @@ struct ap_steering {
 	struct ap_table *pitch;       /* PITCH_PROGRAM: x time since launch (s), column 0 pitch
 	                                 (deg above the local horizontal, -90..90); owned by the
 	                                 stage; NULL otherwise */
+	char *pitch_path;             /* PITCH_PROGRAM: the file 'pitch' was read from
+	                                 (malloc'd, owned with 'pitch'); NULL otherwise */
 };
 
 /* "vertical", "fixed", "gravity_turn" or "pitch_program"; "?" for another value. */
@@ -101,6 +103,7 @@ struct ap_stage {
 };
 
 struct ap_vehicle {
+	char path[4096];     /* the file it was loaded from (ap_vehicle_load) */
 	char name[128];
 	char atmosphere[64]; /* atmosphere table: a name (data/atmosphere/<name>.csv) or a
 	                        path relative to the vehicle file's folder (ap_vehicle_table_path) */
