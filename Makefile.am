@@ -39,6 +39,7 @@ src_core_libapcore_la_LIBADD = $(INIH_LIBS) $(EXPAT_LIBS)
 src_report_libapreport_la_SOURCES = \
 	src/report/export.c src/report/export.h \
 	src/report/sha256.c src/report/sha256.h \
+	src/report/manifest.c src/report/manifest.h \
 	src/report/dtoa.c src/report/dtoa.h \
 	src/report/atomic.c src/report/atomic.h \
 	src/report/ticks.c src/report/ticks.h \
@@ -56,6 +57,23 @@ src_report_libapreport_la_SOURCES = \
 	src/report/report_pdf.c src/report/report_pdf.h
 src_report_libapreport_la_CFLAGS = $(AM_CFLAGS) $(CAIRO_CFLAGS) $(PNG_CFLAGS)
 src_report_libapreport_la_LIBADD = src/core/libapcore.la $(CAIRO_LIBS) $(PNG_LIBS) -lm
+
+# The program's git commit, for the report's manifest: `git describe --always --dirty` of
+# the source tree when that is the top of a git work tree, else "unknown" (a tarball's
+# build, also one unpacked inside another checkout, as make distcheck does). Made on
+# every make, but the header is replaced only when its text changes, so an unchanged tree
+# recompiles and relinks nothing.
+BUILT_SOURCES = apogee-commit.h
+nodist_src_report_libapreport_la_SOURCES = apogee-commit.h
+apogee-commit.h: FORCE
+	@commit=unknown; \
+	top=`cd $(srcdir) && git rev-parse --show-toplevel 2>/dev/null` && \
+	  test "`cd "$$top" && pwd -P`" = "`cd $(srcdir) && pwd -P`" && \
+	  c=`cd $(srcdir) && git describe --always --dirty 2>/dev/null` && commit=$$c; \
+	echo "#define AP_GIT_COMMIT \"$$commit\"" >$@.tmp; \
+	if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv -f $@.tmp $@; echo "  GEN      $@ ($$commit)"; fi
+FORCE:
+.PHONY: FORCE
 
 # --- the CLI: parses, wires, prints
 bin_PROGRAMS = src/apogee
@@ -356,7 +374,7 @@ if HAVE_GSL
 bench_bench_peers_CPPFLAGS += -DAP_HAVE_GSL=1 $(GSL_CFLAGS)
 bench_bench_peers_LDADD += $(GSL_LIBS)
 endif
-CLEANFILES = $(EXTRA_PROGRAMS)
+CLEANFILES = $(EXTRA_PROGRAMS) apogee-commit.h
 clean-local:
 	rm -rf bench/report-out tests/*.tmp
 	rm -rf tests/fuzz/obj tests/fuzz/corpus tests/fuzz/libfuzzcore.a tests/fuzz/fuzz_*.log $(FUZZ_PROGS)

@@ -98,5 +98,14 @@ AC_SUBST([HAVE_MPI_TEXT], [$have_mpi])
 AC_PATH_PROG([MPIRUN], [mpirun])
 AC_MSG_NOTICE([MPI dispersions: $have_mpi])
 
+# The report's manifest names the compiler and flags the program was built with: the first
+# line of $CC --version and the final CFLAGS (without quotes and backslashes, which the C
+# string would need escaped).
+AP_COMPILER=$($CC --version 2>/dev/null | sed 1q | tr -d '"\\')
+AS_IF([test -z "$AP_COMPILER"], [AP_COMPILER="$CC"])
+AP_CFLAGS_TEXT=$(printf '%s' "$CFLAGS" | tr -d '"\\')
+AC_DEFINE_UNQUOTED([AP_COMPILER], ["$AP_COMPILER"], [The compiler, as the first line of its --version.])
+AC_DEFINE_UNQUOTED([AP_CFLAGS], ["$AP_CFLAGS_TEXT"], [The CFLAGS the program was built with.])
+
 AC_CONFIG_FILES([Makefile])
 AC_OUTPUT

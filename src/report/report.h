@@ -21,6 +21,23 @@ struct ap_report_times {
 	double wall;     /* ap_report_write from start to end */
 };
 
+/* What a report read besides what its campaign and definition record (the vehicle, its
+ * motors, curves and pitch tables, the flown atmosphere), and how it was started: the
+ * manifest's sources (manifest.h). Every field may be NULL. */
+struct ap_report_sources {
+	const char *share_dir;          /* paths below it are recorded relative to it
+	                                   ("data/vehicles/pegasus-xl.ini") */
+	const char *data_dir;           /* the data folder (US 1976's table is in its atmosphere/) */
+	const struct ap_aero *aero;     /* the drag table flown (a constant Cd reads none) */
+	const struct ap_atmos *verify_atm[2]; /* the verification's atmospheres */
+	const char *wind_path;          /* the wind table read ("" or NULL: none) */
+	const char *reference_path;     /* the reference results read */
+	const char *const *argv;        /* the words of the command that reproduces the report */
+	size_t argc;
+};
+
+struct ap_manifest;
+
 struct ap_report_opts {
 	const char *out_dir;         /* the report's folder, e.g. reports/out/paper */
 	const char *template_dir;    /* holds report.html and report.css */
@@ -35,6 +52,8 @@ struct ap_report_opts {
 	unsigned threads;                     /* files written at once (0: one); the output is
 	                                         the same whatever the number */
 	struct ap_report_times *times;        /* filled when not NULL */
+	const struct ap_report_sources *sources; /* for the manifest; may be NULL */
+	const struct ap_manifest *manifest;   /* set by ap_report_write for its writers: leave NULL */
 };
 
 /* Write the report of 'c': the figures' files, report.pdf and the data files on
