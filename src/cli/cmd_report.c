@@ -4,9 +4,13 @@
 #include <config.h>
 
 #include "cli.h"
+#include "json_read.h"
+#include "manifest.h"
 #include "report.h"
+#include "report_io.h"
 
 #include <dirent.h>
+#include <errno.h>
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
@@ -31,6 +35,12 @@ static int usage(void)
 	       "      --quiet           no progress bar or summary on stderr\n"
 	       "      --yes             run a report estimated to take over three minutes (a large\n"
 	       "                        [grid]) without asking\n"
+	       "      --check DIR       rerun the report in DIR from its manifest (data/summary.json:\n"
+	       "                        the same definition and options, SOURCE_DATE_EPOCH as then)\n"
+	       "                        into a temporary folder and compare every file byte for byte;\n"
+	       "                        list the files that differ and the inputs whose SHA-256\n"
+	       "                        changed. Exit 0 when identical, 3 when not. DIR is not\n"
+	       "                        modified; run it from the folder the report was made in\n"
 	       "      --help            show this help and exit\n\n"
 	       "Overrides of the definition's [report] keys (every study uses them):\n"
 	       "      --vehicle FILE    vehicle (a path, or a name in the data folder's vehicles/)\n"
@@ -74,6 +84,9 @@ static int parse_formats(const char *arg, int *pdf, int *svg)
 
 struct run_args {
 	const char *def_arg, *out, *formats, *data_dir;
+	const char *out_arg;             /* -o as given, for the reproducing command */
+	const char *check_dir;           /* --check DIR */
+	int checking;                    /* this run is --check's rerun: stdout stays open */
 	int pdf, svg, self_contained, quiet, assume_yes;
 	unsigned threads;
 	struct cli_common over;          /* the overrides, parsed and checked */
@@ -84,17 +97,44 @@ struct run_args {
 
 #define GIVEN(a, opt) (((a)->given >> ((opt) - OPT_VEHICLE)) & 1u)
 
-static void command_text(char *buf, size_t size, const struct run_args *a)
-{
-	size_t len, i;
+/* The words of the command that reproduces the report (at most 12 + 2 MAX_OVERRIDES;
+ * the option names point into 'names', which has room for MAX_OVERRIDES), in the order
+ * they were always written. Returns their count. */
+#define MAX_WORDS (12 + 2 * MAX_OVERRIDES)
 
-	len = (size_t)snprintf(buf, size, "apogee report%s%s%s%s%s%s%s", a->def_arg ? " " : "",
-	                       a->def_arg ? a->def_arg : "", a->out ? " -o " : "", a->out ? a->out : "",
-	                       a->formats ? " --format " : "", a->formats ? a->formats : "",
-	                       a->self_contained ? " --self-contained" : "");
-	for (i = 0; i < a->nargs && len < size; i++)
-		len += (size_t)snprintf(buf + len, size - len, " --%s%s%s", a->arg_name[i], a->arg_value[i] ? " " : "",
-		                        a->arg_value[i] ? a->arg_value[i] : "");
+static size_t command_argv(const struct run_args *a, const char **w, char (*names)[32])
+{
+	size_t n = 0, i;
+
+	w[n++] = "apogee";
+	w[n++] = "report";
+	if (a->def_arg)
+		w[n++] = a->def_arg;
+	if (a->out_arg)
+		w[n++] = "-o", w[n++] = a->out_arg;
+	if (a->formats)
+		w[n++] = "--format", w[n++] = a->formats;
+	if (a->self_contained)
+		w[n++] = "--self-contained";
+	if (a->data_dir)
+		w[n++] = "--data-dir", w[n++] = a->data_dir;
+	for (i = 0; i < a->nargs; i++) {
+		snprintf(names[i], sizeof names[i], "--%s", a->arg_name[i]);
+		w[n++] = names[i];
+		if (a->arg_value[i])
+			w[n++] = a->arg_value[i];
+	}
+	return n;
+}
+
+/* The words joined by spaces, as the page shows the command. */
+static void command_text(char *buf, size_t size, const char *const *w, size_t n)
+{
+	size_t len = 0, i;
+
+	buf[0] = '\0';
+	for (i = 0; i < n && len < size; i++)
+		len += (size_t)snprintf(buf + len, size - len, "%s%s", i ? " " : "", w[i]);
 }
 
 /* The atmospheres the verification compares: the definition's table (or the vehicle's,
@@ -222,12 +262,12 @@ static int apply_mr(struct cli_model *m, const struct run_args *a, const struct 
 	return EXIT_OK;
 }
 
-static int load_reference(struct ap_reference *ref, const struct ap_campaign_def *def, const char *data_dir)
+static int load_reference(struct ap_reference *ref, const struct ap_campaign_def *def, const char *data_dir,
+                          char *path, size_t size)
 {
-	char path[4300];
 	struct ap_diag d;
 
-	snprintf(path, sizeof path, "%s/reference/%s.ini", data_dir, def->reference);
+	snprintf(path, size, "%s/reference/%s.ini", data_dir, def->reference);
 	if (ap_reference_load(ref, path, &d) != AP_OK) {
 		cli_error("%s", d.msg);
 		return EXIT_USAGE;
@@ -336,6 +376,9 @@ static int run(const struct run_args *a)
 	struct cli_progress prog;
 	struct ap_diag d;
 	char path[4300], reports[4200], out[4300], tdir[4300], cmd[8192], software[64], index[4400], vehicle[8400];
+	char refpath[4300] = "", names[MAX_OVERRIDES][32];
+	const char *words[MAX_WORDS];
+	struct ap_report_sources src;
 	int st;
 
 	/* the studies and the writer check the flag: a signal stops them, the temporary folder
@@ -362,7 +405,7 @@ static int run(const struct run_args *a)
 		return st;
 	if ((st = apply_mr(&m, a, &def)) != EXIT_OK)
 		goto out;
-	if (def.reference[0] && (st = load_reference(&ref, &def, m.data_dir)) != EXIT_OK)
+	if (def.reference[0] && (st = load_reference(&ref, &def, m.data_dir, refpath, sizeof refpath)) != EXIT_OK)
 		goto out;
 	if (def.verify && (st = verification_atmospheres(&m, &vtable, &vus, &atms)) != EXIT_OK)
 		goto out;
@@ -388,9 +431,11 @@ static int run(const struct run_args *a)
 	}
 	snprintf(tdir, sizeof tdir, "%s/templates", cli_share_dir());
 	snprintf(software, sizeof software, "apogee %s", PACKAGE_VERSION);
-	command_text(cmd, sizeof cmd, a);
+	src = (struct ap_report_sources){ cli_share_dir(), m.data_dir, &m.aero, { atms.table, atms.us1976 },
+	                                  m.wind_path, refpath, words, command_argv(a, words, names) };
+	command_text(cmd, sizeof cmd, words, src.argc);
 	o = (struct ap_report_opts){ out, tdir, a->pdf, a->svg, a->self_contained, 2.0, software, cmd, &def,
-	                             def.reference[0] ? &ref : NULL, &cli_cancel, a->threads, NULL };
+	                             def.reference[0] ? &ref : NULL, &cli_cancel, a->threads, NULL, &src, NULL };
 	if (ap_report_write(&camp, &o, index, sizeof index, &d) != AP_OK) {
 		cli_error("%s", d.msg);
 		st = EXIT_FAIL;
@@ -398,7 +443,7 @@ static int run(const struct run_args *a)
 	}
 	if (!a->quiet)
 		print_written(out, cli_now() - prog.t_start);
-	st = cli_finish_stdout(EXIT_OK);
+	st = a->checking ? EXIT_OK : cli_finish_stdout(EXIT_OK);
 out:
 	ap_campaign_free(&camp);
 	cli_model_free(&m);
@@ -423,7 +468,15 @@ static int override_option(struct run_args *a, int opt, const char *name, const 
 	return EXIT_OK;
 }
 
-int cmd_report(int argc, char **argv)
+/* Not one of cli.h's shared codes: report's alone. */
+#define OPT_CHECK 1000
+#ifndef EXIT_UNMET
+#define EXIT_UNMET 3  /* DESIGN.md: a requirement or tolerance not met (--check: not identical) */
+#endif
+
+/* Parse report's options into 'a' (zeroed here). Returns EXIT_OK, EXIT_USAGE after the
+ * error, or -1 for --help. */
+static int parse_args(struct run_args *a, int argc, char **argv)
 {
 	static const struct option longopts[] = {
 		{ "output", required_argument, NULL, 'o' },
@@ -446,35 +499,37 @@ int cmd_report(int argc, char **argv)
 		{ "density-interp", required_argument, NULL, OPT_DENSITY_INTERP },
 		{ "max-steps", required_argument, NULL, OPT_MAX_STEPS },
 		{ "yes", no_argument, NULL, OPT_ASSUME_YES },
+		{ "check", required_argument, NULL, OPT_CHECK },
 		{ "help", no_argument, NULL, OPT_HELP },
 		{ NULL, 0, NULL, 0 }
 	};
-	static struct run_args a;
 	const struct option *lo;
 	int opt;
 
-	memset(&a, 0, sizeof a);
-	cli_common_init(&a.over);
-	a.threads = cli_default_threads();
+	memset(a, 0, sizeof *a);
+	cli_common_init(&a->over);
+	a->threads = cli_default_threads();
+	optind = 0; /* glibc: start afresh (--check parses a second command line) */
 	while ((opt = cli_getopt(argc, argv, "o:", longopts)) != -1) {
 		switch (opt) {
-		case OPT_HELP: return usage();
+		case OPT_HELP: return -1;
 		case 'o':
 			if (!optarg[0])
 				return cli_usage_error("-o: an empty folder name");
-			a.out = optarg;
+			a->out = a->out_arg = optarg;
 			break;
 		case OPT_CSV:
-			if (parse_formats(optarg, &a.pdf, &a.svg) != EXIT_OK)
+			if (parse_formats(optarg, &a->pdf, &a->svg) != EXIT_OK)
 				return EXIT_USAGE;
-			a.formats = optarg;
+			a->formats = optarg;
 			break;
-		case OPT_YES: a.self_contained = 1; break;
-		case OPT_DATA_DIR: a.data_dir = optarg; break;
-		case OPT_QUIET: a.quiet = 1; break;
-		case OPT_ASSUME_YES: a.assume_yes = 1; break;
+		case OPT_YES: a->self_contained = 1; break;
+		case OPT_DATA_DIR: a->data_dir = optarg; break;
+		case OPT_QUIET: a->quiet = 1; break;
+		case OPT_ASSUME_YES: a->assume_yes = 1; break;
+		case OPT_CHECK: a->check_dir = optarg; break;
 		case OPT_THREADS:
-			if (cli_threads(optarg, &a.threads) != 0)
+			if (cli_threads(optarg, &a->threads) != 0)
 				return EXIT_USAGE;
 			break;
 		case OPT_VEHICLE: case OPT_PAYLOAD: case OPT_MR: case OPT_METHOD: case OPT_DT: case OPT_T_MAX:
@@ -482,15 +537,132 @@ int cmd_report(int argc, char **argv)
 		case OPT_DENSITY_INTERP: case OPT_MAX_STEPS:
 			for (lo = longopts; lo->val != opt; lo++)
 				;
-			if (override_option(&a, opt, lo->name, lo->has_arg ? optarg : NULL) != EXIT_OK)
+			if (override_option(a, opt, lo->name, lo->has_arg ? optarg : NULL) != EXIT_OK)
 				return EXIT_USAGE;
 			break;
 		default: return EXIT_USAGE;
 		}
 	}
 	if (optind < argc)
-		a.def_arg = argv[optind++];
+		a->def_arg = argv[optind++];
 	if (optind < argc)
 		return cli_usage_error("report: unexpected argument '%s'", argv[optind]);
+	return EXIT_OK;
+}
+
+/* SOURCE_DATE_EPOCH as the manifest of 'doc' recorded it: set to its value, or unset. */
+static void recorded_epoch(const struct ap_jdoc *doc)
+{
+	const struct ap_jleaf *l = ap_jdoc_get(doc, "manifest.source_date_epoch");
+	char v[32];
+
+	if (l && l->type == AP_JNUM) {
+		snprintf(v, sizeof v, "%.0f", l->num);
+		setenv("SOURCE_DATE_EPOCH", v, 1);
+	} else if (l && l->type == AP_JSTR) {
+		setenv("SOURCE_DATE_EPOCH", l->str, 1);
+	} else {
+		unsetenv("SOURCE_DATE_EPOCH");
+	}
+}
+
+/* The recorded command's words ("apogee", "report", ...) from 'doc' into 'w' (at most
+ * 'max'); returns their count, or 0 after the error when there is none. */
+static size_t recorded_command(const struct ap_jdoc *doc, const char *file, char **w, size_t max)
+{
+	char key[64];
+	size_t n;
+
+	for (n = 0; n < max; n++) {
+		const char *s;
+
+		snprintf(key, sizeof key, "manifest.command[%zu]", n);
+		if (!(s = ap_jdoc_string(doc, key)))
+			break;
+		w[n] = (char *)s;
+	}
+	if (n < 2 || strcmp(w[0], "apogee") != 0 || strcmp(w[1], "report") != 0) {
+		cli_error("%s: no manifest.command of an 'apogee report' (a report made before manifests, or "
+		          "not one of apogee's)", file);
+		return 0;
+	}
+	w[n] = NULL;
+	return n;
+}
+
+/* --check DIR: rerun the report DIR's manifest recorded into a temporary folder, compare. */
+static int check_report(const char *dir, unsigned threads)
+{
+	static struct run_args a;
+	struct ap_manifest_diffs diffs = { NULL, 0, 0, 0 };
+	struct ap_jdoc doc = { NULL, 0, 0 };
+	char file[4300], err[600], tmp[4200], out[4300], *w[MAX_WORDS + 2];
+	const char *tdir = getenv("TMPDIR");
+	struct ap_diag d;
+	size_t n, i;
+	int st;
+
+	snprintf(file, sizeof file, "%s/data/summary.json", dir);
+	if (ap_json_read_file(file, &doc, err, sizeof err) != 0) {
+		cli_error("--check: %s (DIR must be a report folder with its data/)", err);
+		return EXIT_USAGE;
+	}
+	if (!(n = recorded_command(&doc, file, w, MAX_WORDS + 1))) {
+		ap_jdoc_free(&doc);
+		return EXIT_USAGE;
+	}
+	/* "report" stands for the program's name as getopt sees it */
+	if ((st = parse_args(&a, (int)n - 1, w + 1)) != EXIT_OK) {
+		cli_error("%s: the recorded command cannot be rerun", file);
+		ap_jdoc_free(&doc);
+		return EXIT_USAGE;
+	}
+	snprintf(tmp, sizeof tmp, "%s/apogee-check-XXXXXX", tdir && tdir[0] ? tdir : "/tmp");
+	if (!mkdtemp(tmp)) {
+		cli_error("--check: cannot create a temporary folder %s: %s", tmp, strerror(errno));
+		ap_jdoc_free(&doc);
+		return EXIT_FAIL;
+	}
+	snprintf(out, sizeof out, "%s/report", tmp);
+	a.out = out;
+	a.quiet = a.assume_yes = a.checking = 1;
+	a.threads = threads;
+	recorded_epoch(&doc);
+	st = run(&a);
+	if (st == EXIT_OK && ap_manifest_compare(dir, out, &diffs, &d) != AP_OK) {
+		cli_error("--check: %s", d.msg);
+		st = EXIT_FAIL;
+	} else if (st == EXIT_OK) {
+		for (i = 0; i < diffs.n; i++)
+			printf("%s: %s\n", dir, diffs.line[i]);
+		if (diffs.n)
+			printf("%s: %zu difference%s from its rerun\n", dir, diffs.n, diffs.n == 1 ? "" : "s");
+		else
+			printf("%s: byte-identical to its rerun\n", dir);
+		st = diffs.n ? EXIT_UNMET : EXIT_OK;
+	} else {
+		cli_error("--check: the rerun of %s failed", dir);
+	}
+	ap_report_rm_rf(tmp);
+	ap_manifest_diffs_free(&diffs);
+	ap_jdoc_free(&doc);
+	return cli_finish_stdout(st);
+}
+
+int cmd_report(int argc, char **argv)
+{
+	static struct run_args a;
+	int st = parse_args(&a, argc, argv);
+
+	if (st == -1)
+		return usage();
+	if (st != EXIT_OK)
+		return st;
+	if (a.check_dir) {
+		if (a.def_arg || a.out || a.given || a.formats || a.self_contained || a.data_dir)
+			return cli_usage_error("--check DIR reruns the report as DIR's manifest records it: it takes no "
+			                       "definition, -o or model options");
+		return check_report(a.check_dir, a.threads);
+	}
 	return run(&a);
 }

@@ -268,3 +268,264 @@ void ap_manifest_digest(const struct ap_manifest *m, char hex[AP_SHA256_HEX])
 	for (i = 0; i < AP_SHA256_BYTES; i++)
 		snprintf(hex + 2 * i, 3, "%02x", d[i]);
 }
+
+/* --- --check: a report against its rerun ------------------------------------------------ */
+
+static void diff_add(struct ap_manifest_diffs *d, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+static void diff_add(struct ap_manifest_diffs *d, const char *fmt, ...)
+{
+	va_list ap;
+	char *s = NULL;
+	int n;
+
+	if (d->oom)
+		return;
+	if (d->n == d->cap) {
+		size_t cap = d->cap ? 2 * d->cap : 16;
+		char **p = realloc(d->line, cap * sizeof *p);
+
+		if (!p) {
+			d->oom = 1;
+			return;
+		}
+		d->line = p;
+		d->cap = cap;
+	}
+	va_start(ap, fmt);
+	n = vasprintf(&s, fmt, ap);
+	va_end(ap);
+	if (n < 0) {
+		d->oom = 1;
+		return;
+	}
+	d->line[d->n++] = s;
+}
+
+void ap_manifest_diffs_free(struct ap_manifest_diffs *d)
+{
+	size_t i;
+
+	for (i = 0; i < d->n; i++)
+		free(d->line[i]);
+	free(d->line);
+	memset(d, 0, sizeof *d);
+}
+
+/* The string at "manifest.inputs[i].KEY" of 'doc', or NULL. */
+static const char *input_field(const struct ap_jdoc *doc, size_t i, const char *key)
+{
+	char path[96];
+
+	snprintf(path, sizeof path, "manifest.inputs[%zu].%s", i, key);
+	return ap_jdoc_string(doc, path);
+}
+
+/* The input of 'doc' read in 'role' from 'path' (its index), or -1. */
+static long find_input(const struct ap_jdoc *doc, const char *role, const char *path)
+{
+	const char *r, *p;
+	size_t i;
+
+	for (i = 0; (r = input_field(doc, i, "role")) != NULL; i++)
+		if ((p = input_field(doc, i, "path")) && strcmp(r, role) == 0 && strcmp(p, path) == 0)
+			return (long)i;
+	return -1;
+}
+
+static void compare_inputs(const struct ap_jdoc *a, const struct ap_jdoc *b, struct ap_manifest_diffs *out)
+{
+	const char *role, *path, *sa, *sb;
+	size_t i;
+	long k;
+
+	for (i = 0; (role = input_field(a, i, "role")) != NULL; i++) {
+		path = input_field(a, i, "path");
+		sa = input_field(a, i, "sha256");
+		if (!path || !sa)
+			continue;
+		if ((k = find_input(b, role, path)) < 0)
+			diff_add(out, "%s %s was read then, not now", role, path);
+		else if ((sb = input_field(b, (size_t)k, "sha256")) && strcmp(sa, sb) != 0)
+			diff_add(out, "%s %s changed (sha256 %s -> %s)", role, path, sa, sb);
+	}
+	for (i = 0; (role = input_field(b, i, "role")) != NULL; i++)
+		if ((path = input_field(b, i, "path")) && find_input(a, role, path) < 0)
+			diff_add(out, "%s %s is read now, not then", role, path);
+}
+
+static void compare_program(const struct ap_jdoc *a, const struct ap_jdoc *b, struct ap_manifest_diffs *out)
+{
+	static const char *const key[] = { "version", "commit", "compiler", "cflags" };
+	char path[64];
+	size_t i;
+
+	for (i = 0; i < sizeof key / sizeof key[0]; i++) {
+		const char *va, *vb;
+
+		snprintf(path, sizeof path, "manifest.program.%s", key[i]);
+		va = ap_jdoc_string(a, path);
+		vb = ap_jdoc_string(b, path);
+		if (!va || !vb || strcmp(va, vb) != 0)
+			diff_add(out, "program %s %s -> %s", key[i], va ? va : "(none)", vb ? vb : "(none)");
+	}
+}
+
+struct names {
+	char **name;
+	size_t n, cap;
+};
+
+static int cmp_names(const void *x, const void *y)
+{
+	return strcmp(*(char *const *)x, *(char *const *)y);
+}
+
+/* The files below 'top'/'rel' (their paths below 'top') appended to 'list'; folders are
+ * descended into, symbolic links listed as files. -1 when one cannot be read. */
+static int list_files(const char *top, const char *rel, struct names *list)
+{
+	char dir[4300], sub[4300], full[8700];
+	struct dirent *e;
+	struct stat st;
+	DIR *d;
+	int rc = 0;
+
+	snprintf(dir, sizeof dir, "%s%s%s", top, rel[0] ? "/" : "", rel);
+	if (!(d = opendir(dir)))
+		return -1;
+	while (rc == 0 && (e = readdir(d)) != NULL) {
+		if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+			continue;
+		snprintf(sub, sizeof sub, "%s%s%s", rel, rel[0] ? "/" : "", e->d_name);
+		snprintf(full, sizeof full, "%s/%s", dir, e->d_name);
+		if (lstat(full, &st) != 0) {
+			rc = -1;
+			break;
+		}
+		if (S_ISDIR(st.st_mode)) {
+			rc = list_files(top, sub, list);
+			continue;
+		}
+		if (list->n == list->cap) {
+			size_t cap = list->cap ? 2 * list->cap : 64;
+			char **p = realloc(list->name, cap * sizeof *p);
+
+			if (!p) {
+				rc = -1;
+				break;
+			}
+			list->name = p;
+			list->cap = cap;
+		}
+		if (!(list->name[list->n] = strdup(sub))) {
+			rc = -1;
+			break;
+		}
+		list->n++;
+	}
+	closedir(d);
+	return rc;
+}
+
+static void names_free(struct names *l)
+{
+	size_t i;
+
+	for (i = 0; i < l->n; i++)
+		free(l->name[i]);
+	free(l->name);
+}
+
+/* 1 when the two files hold the same bytes, 0 when not, -1 when one cannot be read. */
+static int same_bytes(const char *pa, const char *pb)
+{
+	static char ba[65536], bb[65536];
+	FILE *fa = fopen(pa, "rb"), *fb = fopen(pb, "rb");
+	size_t na, nb;
+	int same = 1;
+
+	if (!fa || !fb) {
+		if (fa)
+			fclose(fa);
+		if (fb)
+			fclose(fb);
+		return -1;
+	}
+	do {
+		na = fread(ba, 1, sizeof ba, fa);
+		nb = fread(bb, 1, sizeof bb, fb);
+		if (na != nb || memcmp(ba, bb, na) != 0)
+			same = 0;
+	} while (same && na > 0);
+	if (ferror(fa) || ferror(fb))
+		same = -1;
+	fclose(fa);
+	fclose(fb);
+	return same;
+}
+
+static enum ap_status compare_files(const char *a, const char *b, struct ap_manifest_diffs *out, struct ap_diag *diag)
+{
+	struct names la = { NULL, 0, 0 }, lb = { NULL, 0, 0 };
+	enum ap_status st = AP_OK;
+	size_t i = 0, k = 0;
+
+	if (list_files(a, "", &la) != 0 || list_files(b, "", &lb) != 0) {
+		st = ap_diag_set(diag, AP_EIO, "cannot list the files of %s or of its rerun: %s", a, strerror(errno));
+		goto out;
+	}
+	qsort(la.name, la.n, sizeof *la.name, cmp_names);
+	qsort(lb.name, lb.n, sizeof *lb.name, cmp_names);
+	while (i < la.n || k < lb.n) {
+		int c = i == la.n ? 1 : k == lb.n ? -1 : strcmp(la.name[i], lb.name[k]);
+
+		if (c < 0) {
+			diff_add(out, "only in the report: %s", la.name[i++]);
+		} else if (c > 0) {
+			diff_add(out, "only in the rerun: %s", lb.name[k++]);
+		} else {
+			char pa[8700], pb[8700];
+			int same;
+
+			snprintf(pa, sizeof pa, "%s/%s", a, la.name[i]);
+			snprintf(pb, sizeof pb, "%s/%s", b, lb.name[k]);
+			if ((same = same_bytes(pa, pb)) < 0) {
+				st = ap_diag_set(diag, AP_EIO, "%s: cannot read: %s", pa, strerror(errno));
+				goto out;
+			}
+			if (!same)
+				diff_add(out, "differs: %s", la.name[i]);
+			i++, k++;
+		}
+	}
+out:
+	names_free(&la);
+	names_free(&lb);
+	return st;
+}
+
+enum ap_status ap_manifest_compare(const char *orig, const char *rerun, struct ap_manifest_diffs *out,
+                                   struct ap_diag *diag)
+{
+	struct ap_jdoc a = { NULL, 0, 0 }, b = { NULL, 0, 0 };
+	char path[4300], err[512];
+	enum ap_status st = AP_OK;
+
+	snprintf(path, sizeof path, "%s/data/summary.json", orig);
+	if (ap_json_read_file(path, &a, err, sizeof err) != 0)
+		return ap_diag_set(diag, AP_EDATA, "%s", err);
+	snprintf(path, sizeof path, "%s/data/summary.json", rerun);
+	if (ap_json_read_file(path, &b, err, sizeof err) != 0) {
+		ap_jdoc_free(&a);
+		return ap_diag_set(diag, AP_EDATA, "%s", err);
+	}
+	compare_inputs(&a, &b, out);
+	compare_program(&a, &b, out);
+	st = compare_files(orig, rerun, out, diag);
+	ap_jdoc_free(&a);
+	ap_jdoc_free(&b);
+	if (st == AP_OK && out->oom)
+		st = ap_diag_set(diag, AP_ENOMEM, "out of memory");
+	return st;
+}

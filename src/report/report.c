@@ -8,6 +8,7 @@
 #include "atomic.h"
 #include "export.h"
 #include "figures.h"
+#include "manifest.h"
 #include "report_html.h"
 #include "report_io.h"
 #include "report_pdf.h"
@@ -95,9 +96,15 @@ static void json_sweep_range(struct ap_json *j, const struct ap_sweep *s)
 	ap_json_number(j, "mr_overall_at_max", s->point[s->best].mr_overall);
 }
 
+struct summary_arg {
+	const struct ap_campaign *c;
+	const struct ap_report_opts *o;
+};
+
 static void put_summary(FILE *f, const void *arg)
 {
-	const struct ap_campaign *c = arg;
+	const struct summary_arg *sa = arg;
+	const struct ap_campaign *c = sa->c;
 	struct ap_json j;
 	size_t i;
 
@@ -142,18 +149,22 @@ static void put_summary(FILE *f, const void *arg)
 		ap_json_uint(&j, "rhs_evals", c->conv_ref.rhs_evals);
 		ap_json_end(&j, '}');
 	}
+	if (sa->o->manifest)
+		ap_manifest_json(&j, sa->o->manifest, c, sa->o);
 	ap_json_end(&j, '}');
 }
 
-static enum ap_status write_data(const struct ap_campaign *c, const char *tmp, struct ap_diag *diag)
+static enum ap_status write_data(const struct ap_campaign *c, const struct ap_report_opts *o, const char *tmp,
+                                 struct ap_diag *diag)
 {
+	struct summary_arg sa = { c, o };
 	char dir[4200], name[64];
 	enum ap_status st;
 	size_t k;
 
 	snprintf(dir, sizeof dir, "%s/data", tmp);
 	if ((st = ap_report_mkdir_p(dir, diag)) != AP_OK ||
-	    (st = ap_report_write_file(dir, "summary.json", put_summary, c, diag)) != AP_OK ||
+	    (st = ap_report_write_file(dir, "summary.json", put_summary, &sa, diag)) != AP_OK ||
 	    (st = ap_report_write_file(dir, "trajectory.csv", put_trace, &c->trace, diag)) != AP_OK)
 		return st;
 	if (c->atm) {
@@ -228,7 +239,7 @@ static enum ap_status run_job(struct pool *p, struct job *j)
 		snprintf(path, sizeof path, "%s/report.pdf", p->tmp);
 		return ap_report_pdf_write(path, p->c, p->o, p->s, p->fig, p->nfig, &j->diag);
 	case JOB_DATA:
-		return write_data(p->c, p->tmp, &j->diag);
+		return write_data(p->c, p->o, p->tmp, &j->diag);
 	case JOB_PNG:
 		snprintf(path, sizeof path, "%s/figures/%s.png", p->tmp, f->id);
 		return ap_figure_write_png_timed(f, path, p->o->png_scale, 0, &meta, &j->t, &j->diag);
@@ -486,9 +497,11 @@ out:
 	return st;
 }
 
-enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_report_opts *o, char *index,
+enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_report_opts *opts, char *index,
                                size_t isize, struct ap_diag *diag)
 {
+	struct ap_manifest *man = malloc(sizeof *man);
+	struct ap_report_opts with = *opts, *o = &with; /* the writers see the manifest */
 	struct ap_figure *fig = calloc(AP_FIGURES_MAX, sizeof *fig);
 	char tmp[4200] = "", target[4096];
 	size_t nfig = 0, i;
@@ -497,8 +510,14 @@ enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_repo
 	double t0 = thread_cpu();
 
 	clock_gettime(CLOCK_MONOTONIC, &w0);
-	if (!fig)
+	if (!fig || !man) {
+		free(fig);
+		free(man);
 		return ap_diag_set(diag, AP_ENOMEM, "out of memory");
+	}
+	if ((st = ap_manifest_build(man, c, o, diag)) != AP_OK)
+		goto out;
+	with.manifest = man;
 	nfig = ap_figures_build(c, fig, diag);
 	if (o->times)
 		o->times->build += thread_cpu() - t0;
@@ -522,6 +541,7 @@ out:
 	for (i = 0; i < nfig; i++)
 		ap_figure_free(&fig[i]);
 	free(fig);
+	free(man);
 	clock_gettime(CLOCK_MONOTONIC, &w1);
 	if (o->times)
 		o->times->wall += (double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec);
