@@ -4,6 +4,7 @@
 
 #include "report_html.h"
 #include "figures.h"
+#include "manifest.h"
 #include "report_io.h"
 #include "template.h"
 
@@ -301,6 +302,35 @@ static enum ap_status tpl_files(struct ap_tpl *t, const struct ap_campaign *c, c
 	return AP_OK;
 }
 
+/* The footer's manifest: the program, a digest of the inputs and their list (full hashes
+ * in data/summary.json; the page shows the first 16 hex digits, which wrap on a phone). */
+static void tpl_manifest(struct ap_tpl *t, const struct ap_report_opts *o)
+{
+	const struct ap_manifest *m = o->manifest;
+	char digest[AP_SHA256_HEX];
+	size_t i;
+
+	if (!m)
+		return;
+	ap_manifest_digest(m, digest);
+	ap_tpl_set(t, "manifest_commit", "%s", m->commit);
+	ap_tpl_set(t, "manifest_compiler", "%s", m->compiler);
+	ap_tpl_set(t, "manifest_cflags", "%s", m->cflags);
+	ap_tpl_set(t, "manifest_count", "%zu", m->n);
+	ap_tpl_set(t, "manifest_digest", "%.16s", digest);
+	ap_tpl_set(t, "manifest_epoch", "%s", m->source_date_epoch);
+	for (i = 0; i < m->n; i++) {
+		struct ap_tpl *it = ap_tpl_add(t, "manifest_inputs");
+
+		if (!it)
+			return;
+		ap_tpl_set(it, "role", "%s", m->in[i].role);
+		ap_tpl_set(it, "path", "%s", m->in[i].path);
+		ap_tpl_set(it, "sha256", "%s", m->in[i].sha256);
+		ap_tpl_set(it, "sha_short", "%.16s", m->in[i].sha256);
+	}
+}
+
 static void tpl_main(struct ap_tpl *t, const struct ap_campaign *c, const struct ap_report_opts *o,
                      const struct ap_report_summary *s)
 {
@@ -360,6 +390,7 @@ enum ap_status ap_report_html_write(const struct ap_campaign *c, const struct ap
 	if ((st = ap_report_read_file(path, &css, diag)) != AP_OK)
 		goto out;
 	tpl_main(t, c, o, s);
+	tpl_manifest(t, o);
 	ap_tpl_set(t, "css", "%s", css.p ? css.p : "");
 	tpl_sections(t, c, s);
 	tpl_verification(t, c, s);

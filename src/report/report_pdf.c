@@ -8,6 +8,7 @@
 #include <config.h>
 
 #include "report_pdf.h"
+#include "manifest.h"
 #include "atomic.h"
 
 #include <cairo-pdf.h>
@@ -388,6 +389,78 @@ static void pdf_figure_page(struct pdf *p, const struct ap_figure *f, size_t n, 
 }
 
 
+/* 'path' from (x, y) in lines no wider than 'w', broken after a '/' where it must be (a
+ * segment longer than a line is cut anywhere); returns the y after the last line. */
+static double path_lines(cairo_t *cr, double x, double y, double w, double lead, const char *path)
+{
+	char line[4300];
+	cairo_text_extents_t e;
+	size_t len = strlen(path), start = 0, i, slash;
+
+	if (len >= sizeof line)
+		len = sizeof line - 1;
+	while (start < len) {
+		/* the longest piece from 'start' that fits, at least one byte */
+		for (i = start + 1, slash = 0; i <= len; i++) {
+			snprintf(line, sizeof line, "%.*s", (int)(i - start), path + start);
+			cairo_text_extents(cr, line, &e);
+			if (e.x_advance > w && i > start + 1)
+				break;
+			if (path[i - 1] == '/')
+				slash = i;
+		}
+		if (i <= len && slash > start) /* it did not all fit: break after the last '/' */
+			i = slash;
+		else if (i <= len)
+			i--;
+		else
+			i = len;
+		snprintf(line, sizeof line, "%.*s", (int)(i - start), path + start);
+		pdf_text(cr, x, y, line, 0);
+		y += lead;
+		start = i;
+	}
+	return y;
+}
+
+/* The last page: the manifest (manifest.h), every input with its full SHA-256. */
+static void pdf_manifest(struct pdf *p)
+{
+	const struct ap_manifest *m = p->o->manifest;
+	double hash_w, path_x = MARGIN + 80, y;
+	cairo_text_extents_t e;
+	char b[4400], digest[AP_SHA256_HEX];
+	size_t i;
+
+	if (!m)
+		return;
+	pdf_new_page(p);
+	pdf_section(p, "Provenance", 40, 0);
+	ap_manifest_digest(m, digest);
+	snprintf(b, sizeof b, "%s (commit %s), built with %s, CFLAGS %s. %zu input files (digest %.16s)%s%s. "
+	         "apogee report --check DIR reruns the report from data/summary.json's manifest and compares every file.",
+	         p->o->software, m->commit, m->compiler, m->cflags, m->n, digest,
+	         m->source_date_epoch[0] ? "; SOURCE_DATE_EPOCH " : "", m->source_date_epoch);
+	pdf_para(p, b);
+	p->y += 8;
+	cairo_select_font_face(p->cr, "DejaVu Sans Mono", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+	cairo_set_font_size(p->cr, 8);
+	cairo_text_extents(p->cr, digest, &e); /* 64 hex digits, as every hash */
+	hash_w = e.x_advance;
+	for (i = 0; i < m->n; i++) {
+		pdf_need(p, 12);
+		pdf_font(p->cr, 8.5, 0);
+		cairo_set_source_rgb(p->cr, 0.35, 0.35, 0.35);
+		pdf_text(p->cr, MARGIN, p->y, m->in[i].role, 0);
+		cairo_set_source_rgb(p->cr, 0.1, 0.1, 0.1);
+		y = path_lines(p->cr, path_x, p->y, PAGE_W - MARGIN - hash_w - 14 - path_x, 11, m->in[i].path);
+		cairo_select_font_face(p->cr, "DejaVu Sans Mono", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+		cairo_set_font_size(p->cr, 8);
+		pdf_text(p->cr, PAGE_W - MARGIN, p->y, m->in[i].sha256, 1);
+		p->y = y + 2;
+	}
+}
+
 static void pdf_all(struct pdf *p, const struct ap_figure *fig, size_t nfig)
 {
 	size_t i;
@@ -404,6 +477,7 @@ static void pdf_all(struct pdf *p, const struct ap_figure *fig, size_t nfig)
 		}
 		pdf_figure_page(p, &fig[i], i + 1, id);
 	}
+	pdf_manifest(p);
 	pdf_footer(p);
 	cairo_show_page(p->cr);
 }
