@@ -243,7 +243,8 @@ SHELL_TESTS = \
 	tests/report-methods.sh \
 	tests/report-layout.sh \
 	tests/report-css.sh \
-	tests/report-thrust.sh
+	tests/report-thrust.sh \
+	tests/report-check.sh
 TESTS = $(check_PROGRAMS) $(SHELL_TESTS)
 AM_TESTS_ENVIRONMENT = \
 	top_srcdir='$(abs_top_srcdir)'; top_builddir='$(abs_top_builddir)'; \
