@@ -271,6 +271,25 @@ void ap_manifest_digest(const struct ap_manifest *m, char hex[AP_SHA256_HEX])
 
 /* --- --check: a report against its rerun ------------------------------------------------ */
 
+/* Append the malloc'd string 's' to the growing array '*v' ('*n' used of '*cap'); on
+ * failure 's' is freed and -1 returned. */
+static int push(char ***v, size_t *n, size_t *cap, char *s)
+{
+	if (*n == *cap) {
+		size_t c = *cap ? 2 * *cap : 32;
+		char **p = realloc(*v, c * sizeof *p);
+
+		if (!p) {
+			free(s);
+			return -1;
+		}
+		*v = p;
+		*cap = c;
+	}
+	(*v)[(*n)++] = s;
+	return 0;
+}
+
 static void diff_add(struct ap_manifest_diffs *d, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 static void diff_add(struct ap_manifest_diffs *d, const char *fmt, ...)
@@ -281,25 +300,11 @@ static void diff_add(struct ap_manifest_diffs *d, const char *fmt, ...)
 
 	if (d->oom)
 		return;
-	if (d->n == d->cap) {
-		size_t cap = d->cap ? 2 * d->cap : 16;
-		char **p = realloc(d->line, cap * sizeof *p);
-
-		if (!p) {
-			d->oom = 1;
-			return;
-		}
-		d->line = p;
-		d->cap = cap;
-	}
 	va_start(ap, fmt);
 	n = vasprintf(&s, fmt, ap);
 	va_end(ap);
-	if (n < 0) {
+	if (n < 0 || push(&d->line, &d->n, &d->cap, s) != 0)
 		d->oom = 1;
-		return;
-	}
-	d->line[d->n++] = s;
 }
 
 void ap_manifest_diffs_free(struct ap_manifest_diffs *d)
@@ -407,22 +412,10 @@ static int list_files(const char *top, const char *rel, struct names *list)
 			rc = list_files(top, sub, list);
 			continue;
 		}
-		if (list->n == list->cap) {
-			size_t cap = list->cap ? 2 * list->cap : 64;
-			char **p = realloc(list->name, cap * sizeof *p);
-
-			if (!p) {
-				rc = -1;
-				break;
-			}
-			list->name = p;
-			list->cap = cap;
-		}
-		if (!(list->name[list->n] = strdup(sub))) {
+		if (push(&list->name, &list->n, &list->cap, strdup(sub)) != 0 || !list->name[list->n - 1]) {
 			rc = -1;
 			break;
 		}
-		list->n++;
 	}
 	closedir(d);
 	return rc;
