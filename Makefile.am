@@ -22,6 +22,7 @@ src_core_libapcore_la_SOURCES = \
 	src/core/flight.c src/core/flight.h src/core/flight_model.h src/core/fastmath.h \
 	src/core/flight_batch.c src/core/flight_batch.h \
 	src/core/accuracy.c src/core/accuracy.h \
+	src/core/verify.c src/core/verify.h \
 	src/core/ode.c src/core/ode.h src/core/dopri5.h \
 	src/core/study.c src/core/study.h \
 	src/core/campaign.c src/core/campaign.h \
@@ -40,6 +41,8 @@ src_report_libapreport_la_SOURCES = \
 	src/report/export.c src/report/export.h \
 	src/report/json_read.c src/report/json_read.h \
 	src/report/junit.c src/report/junit.h \
+	src/report/diff.c src/report/diff.h \
+	src/report/report_baseline.c src/report/report_baseline.h \
 	src/report/sha256.c src/report/sha256.h \
 	src/report/manifest.c src/report/manifest.h \
 	src/report/dtoa.c src/report/dtoa.h \
@@ -52,6 +55,7 @@ src_report_libapreport_la_SOURCES = \
 	src/report/fig_dispersion.c src/report/fig_dispersion.h \
 	src/report/disp_export.c src/report/disp_export.h \
 	src/report/reference.c src/report/reference.h \
+	src/report/verify_report.c src/report/verify_report.h \
 	src/report/template.c src/report/template.h \
 	src/report/report.c src/report/report.h \
 	src/report/report_io.c src/report/report_io.h \
@@ -90,9 +94,11 @@ src_apogee_SOURCES = \
 	src/cli/cmd_sweep.c \
 	src/cli/cmd_dispersion.c \
 	src/cli/cmd_converge.c \
+	src/cli/cmd_verify.c \
 	src/cli/cmd_trade.c src/cli/cmd_optimize.c \
 	src/cli/cmd_interactive.c \
-	src/cli/cmd_report.c
+	src/cli/cmd_report.c \
+	src/cli/cmd_diff.c
 src_apogee_CPPFLAGS = $(AM_CPPFLAGS) \
 	-DAP_SRCDIR='"$(abs_top_srcdir)"' -DAP_BUILDDIR='"$(abs_top_builddir)"' \
 	-DAP_PKGDATADIR='"$(pkgdatadir)"'
@@ -139,6 +145,7 @@ check_PROGRAMS = \
 	tests/check_curve \
 	tests/check_dtoa \
 	tests/check_json \
+	tests/check_diff \
 	tests/check_batch \
 	tests/check_ode \
 	tests/check_geo \
@@ -194,6 +201,9 @@ tests_check_verify_LDADD = $(TEST_LIBS)
 tests_check_curve_SOURCES = tests/check_curve.c tests/testutil.h
 tests_check_curve_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_curve_LDADD = $(TEST_LIBS)
+tests_check_diff_SOURCES = tests/check_diff.c tests/testutil.h
+tests_check_diff_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_diff_LDADD = $(TEST_LIBS)
 tests_check_json_SOURCES = tests/check_json.c tests/testutil.h
 tests_check_json_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_json_LDADD = $(TEST_LIBS)
@@ -239,11 +249,13 @@ SHELL_TESTS = \
 	tests/cli-limits.sh \
 	tests/cli-motor.sh \
 	tests/cli-trade.sh \
+	tests/cli-verify.sh \
 	tests/report.sh \
 	tests/report-methods.sh \
 	tests/report-layout.sh \
 	tests/report-css.sh \
 	tests/report-thrust.sh \
+	tests/report-baseline.sh \
 	tests/report-check.sh
 TESTS = $(check_PROGRAMS) $(SHELL_TESTS)
 AM_TESTS_ENVIRONMENT = \

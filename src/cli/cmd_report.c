@@ -29,6 +29,11 @@ static int usage(void)
 	       "  -o, --output DIR      the report folder (default: reports/out/NAME)\n"
 	       "      --format LIST     figure formats: png (always), pdf, svg; e.g. png,pdf,svg\n"
 	       "      --self-contained  one index.html with the CSS inline and the PNGs as data URIs\n"
+	       "      --baseline DIR    compare with the report in DIR (an earlier run's folder): a\n"
+	       "                        \"Changes since the baseline\" section (every value of\n"
+	       "                        data/summary.json that changed, as apogee diff lists them) and\n"
+	       "                        the baseline's trajectory drawn under this run's in new\n"
+	       "                        figures; DIR missing or not a report is an error (exit 2)\n"
 	       "      --data-dir DIR    data folder (motors/, vehicles/, atmosphere/, aero/, reference/)\n"
 	       "      --threads N       flights flown, and files written, at once (default: the\n"
 	       "                        number of processors); the report is the same whatever N\n"
@@ -83,7 +88,7 @@ static int parse_formats(const char *arg, int *pdf, int *svg)
 #define MAX_OVERRIDES 16
 
 struct run_args {
-	const char *def_arg, *out, *formats, *data_dir;
+	const char *def_arg, *out, *formats, *data_dir, *baseline;
 	const char *out_arg;             /* -o as given, for the reproducing command */
 	const char *check_dir;           /* --check DIR */
 	int checking;                    /* this run is --check's rerun: stdout stays open */
@@ -116,6 +121,8 @@ static size_t command_argv(const struct run_args *a, const char **w, char (*name
 		w[n++] = "--format", w[n++] = a->formats;
 	if (a->self_contained)
 		w[n++] = "--self-contained";
+	if (a->baseline)
+		w[n++] = "--baseline", w[n++] = a->baseline;
 	if (a->data_dir)
 		w[n++] = "--data-dir", w[n++] = a->data_dir;
 	for (i = 0; i < a->nargs; i++) {
@@ -356,6 +363,20 @@ static void print_written(const char *out, double seconds)
 	fprintf(stderr, "apogee: wrote %s/ (%s) in %s\n", dir, top, when);
 }
 
+/* Read the baseline report 'dir': EXIT_USAGE when it is missing or not a report, EXIT_FAIL
+ * when its files cannot be read (the message names the file and line). */
+static int load_baseline(struct ap_baseline *b, const char *dir)
+{
+	struct ap_diag d;
+	enum ap_status st = ap_baseline_load(b, dir, &d);
+
+	if (st == AP_OK)
+		return EXIT_OK;
+	cli_error("%s", d.msg);
+	ap_baseline_free(b);
+	return st == AP_EINVAL ? EXIT_USAGE : EXIT_FAIL;
+}
+
 /* A signal stopped the run: say so (main then ends the program by the signal). */
 static int interrupted(const char *out)
 {
@@ -368,6 +389,7 @@ static int run(const struct run_args *a)
 	static struct ap_campaign camp;
 	static struct ap_reference ref;
 	static struct ap_atmos vtable, vus;
+	static struct ap_baseline base;
 	struct ap_campaign_atmospheres atms = { NULL, NULL };
 	struct ap_campaign_def def;
 	struct ap_report_opts o;
@@ -384,6 +406,9 @@ static int run(const struct run_args *a)
 	/* the studies and the writer check the flag: a signal stops them, the temporary folder
 	 * is removed, the previous report stays, and main ends the program by the signal */
 	cli_signals_poll(1);
+	/* the baseline first: a bad one is named before any study runs, and nothing is written */
+	if (a->baseline && (st = load_baseline(&base, a->baseline)) != EXIT_OK)
+		return st;
 	snprintf(reports, sizeof reports, "%s/reports", cli_share_dir());
 	cli_named_file(path, sizeof path, reports, a->def_arg ? a->def_arg : "paper");
 	if (ap_campaign_def_load(&def, path, &d) != AP_OK) {
@@ -401,8 +426,10 @@ static int run(const struct run_args *a)
 	c.atmosphere = def.atmosphere[0] ? def.atmosphere : NULL;
 	c.log_density = def.log_density;
 	c.data_dir = a->data_dir;
-	if ((st = cli_model_load(&m, &c)) != EXIT_OK)
+	if ((st = cli_model_load(&m, &c)) != EXIT_OK) {
+		ap_baseline_free(&base);
 		return st;
+	}
 	if ((st = apply_mr(&m, a, &def)) != EXIT_OK)
 		goto out;
 	if (def.reference[0] && (st = load_reference(&ref, &def, m.data_dir, refpath, sizeof refpath)) != EXIT_OK)
@@ -435,7 +462,8 @@ static int run(const struct run_args *a)
 	                                  m.wind_path, refpath, words, command_argv(a, words, names) };
 	command_text(cmd, sizeof cmd, words, src.argc);
 	o = (struct ap_report_opts){ out, tdir, a->pdf, a->svg, a->self_contained, 2.0, software, cmd, &def,
-	                             def.reference[0] ? &ref : NULL, &cli_cancel, a->threads, NULL, &src, NULL };
+	                             def.reference[0] ? &ref : NULL, &cli_cancel, a->threads, NULL,
+	                             a->baseline ? &base : NULL, &src, NULL };
 	if (ap_report_write(&camp, &o, index, sizeof index, &d) != AP_OK) {
 		cli_error("%s", d.msg);
 		st = EXIT_FAIL;
@@ -445,6 +473,7 @@ static int run(const struct run_args *a)
 		print_written(out, cli_now() - prog.t_start);
 	st = a->checking ? EXIT_OK : cli_finish_stdout(EXIT_OK);
 out:
+	ap_baseline_free(&base);
 	ap_campaign_free(&camp);
 	cli_model_free(&m);
 	if (atms.table == &vtable)
@@ -482,6 +511,7 @@ static int parse_args(struct run_args *a, int argc, char **argv)
 		{ "output", required_argument, NULL, 'o' },
 		{ "format", required_argument, NULL, OPT_CSV },
 		{ "self-contained", no_argument, NULL, OPT_YES },
+		{ "baseline", required_argument, NULL, OPT_SAMPLE },
 		{ "data-dir", required_argument, NULL, OPT_DATA_DIR },
 		{ "threads", required_argument, NULL, OPT_THREADS },
 		{ "quiet", no_argument, NULL, OPT_QUIET },
@@ -524,6 +554,11 @@ static int parse_args(struct run_args *a, int argc, char **argv)
 			a->formats = optarg;
 			break;
 		case OPT_YES: a->self_contained = 1; break;
+		case OPT_SAMPLE:
+			if (!optarg[0])
+				return cli_usage_error("--baseline: an empty folder name");
+			a->baseline = optarg;
+			break;
 		case OPT_DATA_DIR: a->data_dir = optarg; break;
 		case OPT_QUIET: a->quiet = 1; break;
 		case OPT_ASSUME_YES: a->assume_yes = 1; break;
@@ -659,7 +694,7 @@ int cmd_report(int argc, char **argv)
 	if (st != EXIT_OK)
 		return st;
 	if (a.check_dir) {
-		if (a.def_arg || a.out || a.given || a.formats || a.self_contained || a.data_dir)
+		if (a.def_arg || a.out || a.given || a.formats || a.self_contained || a.data_dir || a.baseline)
 			return cli_usage_error("--check DIR reruns the report as DIR's manifest records it: it takes no "
 			                       "definition, -o or model options");
 		return check_report(a.check_dir, a.threads);

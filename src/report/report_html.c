@@ -4,6 +4,7 @@
 
 #include "report_html.h"
 #include "figures.h"
+#include "report_baseline.h"
 #include "manifest.h"
 #include "report_io.h"
 #include "template.h"
@@ -198,6 +199,8 @@ static void tpl_sections(struct ap_tpl *t, const struct ap_campaign *c, const st
 	tpl_table(t, "verify", &s->verify);
 	tpl_table(t, "budget", &s->budget);
 	tpl_table(t, "atmos", &s->atmos);
+	tpl_table(t, "checks", &s->checks);
+	ap_tpl_set(t, "checks_text", "%s", s->checks_text);
 	ap_tpl_set(t, "flown", "%s", s->flown);
 	if (s->three_dof) {
 		tpl_table(t, "orbit", &s->orbit);
@@ -394,6 +397,7 @@ enum ap_status ap_report_html_write(const struct ap_campaign *c, const struct ap
 	ap_tpl_set(t, "css", "%s", css.p ? css.p : "");
 	tpl_sections(t, c, s);
 	tpl_verification(t, c, s);
+	ap_baseline_tpl(t, o->baseline, fig, nfig); /* "Changes since the baseline" (--baseline) */
 	if ((st = tpl_files(t, c, o, dir, diag)) != AP_OK || (st = tpl_figures(t, fig, nfig, o, dir, diag)) != AP_OK)
 		goto out;
 	snprintf(path, sizeof path, "%s/report.html", o->template_dir);

@@ -14,6 +14,7 @@
 #include <cairo-pdf.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define PAGE_W 842.0 /* A4 landscape, points */
@@ -313,6 +314,30 @@ static void pdf_first_page(struct pdf *p)
 	p->y += 8;
 }
 
+/* --baseline: the changes since the baseline (report_baseline.h), the flight's then the
+ * studies', each table in parts of AP_REPORT_ROWS rows. */
+static void pdf_baseline(struct pdf *p)
+{
+	const struct ap_baseline *b = p->o->baseline;
+	struct ap_report_table *t;
+	char b1[5000];
+	int id, part;
+	size_t first, n;
+
+	if (!b || !b->compared || !(t = malloc(sizeof *t)))
+		return;
+	id = pdf_section(p, "Changes since the baseline", 60, 0);
+	ap_baseline_intro(b, b1, sizeof b1);
+	pdf_para(p, b1);
+	for (part = 0; part < 2; part++)
+		for (first = 0; (n = ap_baseline_table(b, part, first, t)) > first; first += AP_REPORT_ROWS) {
+			if (first == 0)
+				pdf_section(p, part ? "The studies" : "The flight", 40, id);
+			pdf_table(p, t);
+		}
+	free(t);
+}
+
 static void pdf_tables(struct pdf *p)
 {
 	const struct ap_report_summary *s = p->s;
@@ -322,6 +347,7 @@ static void pdf_tables(struct pdf *p)
 
 	pdf_section(p, "Stages", 60, 0);
 	pdf_table(p, &s->stages);
+	pdf_baseline(p);
 	if (s->three_dof) {
 		pdf_section(p, "Orbit", 60, 0);
 		snprintf(b, sizeof b, "%s %s", s->orbit_intro, s->orbit_note);
@@ -357,6 +383,9 @@ static void pdf_tables(struct pdf *p)
 	         c->flight.apogee - c->converged.apogee);
 	pdf_para(p, b);
 	pdf_table(p, &s->verify);
+	pdf_section(p, "Checks", 60, id);
+	pdf_para(p, s->checks_text);
+	pdf_table(p, &s->checks);
 	pdf_section(p, "Delta-v budget (converged)", 60, id);
 	pdf_table(p, &s->budget);
 	pdf_section(p, "Atmosphere (DOPRI5)", 60, id);
