@@ -247,6 +247,13 @@ struct run {
 	struct ap_diff *d;
 };
 
+/* summary.json's "manifest" (manifest.h) is where the results came from, not a result:
+ * `apogee report --check` compares it, diff and --baseline leave it out. */
+static int provenance(const char *path)
+{
+	return strncmp(path, "manifest.", 9) == 0;
+}
+
 /* The old leaf 'k' if it disappeared (not in the new document, not ignored, its path's
  * first place): an entry. */
 static int removed(struct run *r, size_t k)
@@ -255,7 +262,8 @@ static int removed(struct run *r, size_t k)
 	const struct ap_diff_tol *t = ap_diff_tol_find(r->ts, l->path);
 	struct ap_diff_entry e = { AP_DIFF_REMOVED, l, NULL, 0, NAN, NAN, NULL, 1 };
 
-	if ((t && t->ignore) || index_find(&r->in, l->path) >= 0 || index_find(&r->io, l->path) != (long)k)
+	if (provenance(l->path) || (t && t->ignore) || index_find(&r->in, l->path) >= 0 ||
+	    index_find(&r->io, l->path) != (long)k)
 		return 0;
 	r->d->compared++;
 	judge(&e, t);
@@ -271,7 +279,7 @@ static int visit(struct run *r, size_t i, size_t *next)
 	struct ap_diff_entry e = { AP_DIFF_ADDED, NULL, l, 0, NAN, NAN, NULL, 1 };
 	long k;
 
-	if ((t && t->ignore) || index_find(&r->in, l->path) != (long)i)
+	if (provenance(l->path) || (t && t->ignore) || index_find(&r->in, l->path) != (long)i)
 		return 0;
 	r->d->compared++;
 	if ((k = index_find(&r->io, l->path)) >= 0) {

@@ -526,9 +526,10 @@ enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_repo
 		goto out;
 	}
 	if (o->baseline) { /* the changes since the baseline, and its trajectory under this run's */
+		struct summary_arg sa = { c, o };
 		size_t nb = 0;
 
-		if ((st = ap_baseline_compare(o->baseline, put_summary, c, diag)) != AP_OK ||
+		if ((st = ap_baseline_compare(o->baseline, put_summary, &sa, diag)) != AP_OK ||
 		    (st = ap_baseline_figures(o->baseline, c, fig + nfig, &nb, diag)) != AP_OK)
 			goto out;
 		nfig += nb;
