@@ -45,6 +45,8 @@ src_report_libapreport_la_SOURCES = \
 	src/report/junit.c src/report/junit.h \
 	src/report/diff.c src/report/diff.h \
 	src/report/report_baseline.c src/report/report_baseline.h \
+	src/report/sha256.c src/report/sha256.h \
+	src/report/manifest.c src/report/manifest.h \
 	src/report/dtoa.c src/report/dtoa.h \
 	src/report/atomic.c src/report/atomic.h \
 	src/report/ticks.c src/report/ticks.h \
@@ -65,6 +67,23 @@ src_report_libapreport_la_SOURCES = \
 	src/report/report_disp.c src/report/report_disp.h
 src_report_libapreport_la_CFLAGS = $(AM_CFLAGS) $(CAIRO_CFLAGS) $(PNG_CFLAGS)
 src_report_libapreport_la_LIBADD = src/core/libapcore.la $(CAIRO_LIBS) $(PNG_LIBS) -lm
+
+# The program's git commit, for the report's manifest: `git describe --always --dirty` of
+# the source tree when that is the top of a git work tree, else "unknown" (a tarball's
+# build, also one unpacked inside another checkout, as make distcheck does). Made on
+# every make, but the header is replaced only when its text changes, so an unchanged tree
+# recompiles and relinks nothing.
+BUILT_SOURCES = apogee-commit.h
+nodist_src_report_libapreport_la_SOURCES = apogee-commit.h
+apogee-commit.h: FORCE
+	@commit=unknown; \
+	top=`cd $(srcdir) && git rev-parse --show-toplevel 2>/dev/null` && \
+	  test "`cd "$$top" && pwd -P`" = "`cd $(srcdir) && pwd -P`" && \
+	  c=`cd $(srcdir) && git describe --always --dirty 2>/dev/null` && commit=$$c; \
+	echo "#define AP_GIT_COMMIT \"$$commit\"" >$@.tmp; \
+	if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv -f $@.tmp $@; echo "  GEN      $@ ($$commit)"; fi
+FORCE:
+.PHONY: FORCE
 
 # --- the CLI: parses, wires, prints
 bin_PROGRAMS = src/apogee
@@ -140,7 +159,8 @@ check_PROGRAMS = \
 	tests/check_campaign_disp \
 	tests/check_rng \
 	tests/check_stats \
-	tests/check_dispfig
+	tests/check_dispfig \
+	tests/check_sha256
 tests_check_table_SOURCES = tests/check_table.c tests/testutil.h
 tests_check_table_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_table_LDADD = $(TEST_LIBS)
@@ -225,6 +245,9 @@ tests_check_inputs_LDADD = $(TEST_LIBS)
 tests_check_campaign_disp_SOURCES = tests/check_campaign_disp.c tests/testutil.h
 tests_check_campaign_disp_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_campaign_disp_LDADD = $(TEST_LIBS)
+tests_check_sha256_SOURCES = tests/check_sha256.c tests/testutil.h
+tests_check_sha256_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_sha256_LDADD = $(TEST_LIBS)
 
 SHELL_TESTS = \
 	tests/cli-commands.sh \
@@ -245,7 +268,8 @@ SHELL_TESTS = \
 	tests/report-css.sh \
 	tests/report-thrust.sh \
 	tests/report-baseline.sh \
-	tests/report-dispersion.sh
+	tests/report-dispersion.sh \
+	tests/report-check.sh
 TESTS = $(check_PROGRAMS) $(SHELL_TESTS)
 AM_TESTS_ENVIRONMENT = \
 	top_srcdir='$(abs_top_srcdir)'; top_builddir='$(abs_top_builddir)'; \
@@ -384,7 +408,7 @@ if HAVE_GSL
 bench_bench_peers_CPPFLAGS += -DAP_HAVE_GSL=1 $(GSL_CFLAGS)
 bench_bench_peers_LDADD += $(GSL_LIBS)
 endif
-CLEANFILES = $(EXTRA_PROGRAMS)
+CLEANFILES = $(EXTRA_PROGRAMS) apogee-commit.h
 clean-local:
 	rm -rf bench/report-out tests/*.tmp
 	rm -rf tests/fuzz/obj tests/fuzz/corpus tests/fuzz/libfuzzcore.a tests/fuzz/fuzz_*.log $(FUZZ_PROGS)
