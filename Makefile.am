@@ -25,6 +25,7 @@ src_core_libapcore_la_SOURCES = \
 	src/core/ode.c src/core/ode.h src/core/dopri5.h \
 	src/core/study.c src/core/study.h \
 	src/core/campaign.c src/core/campaign.h \
+	src/core/requirements.c src/core/requirements.h \
 	src/core/geo.c src/core/geo.h \
 	src/core/trade.c src/core/trade.h src/core/optimize.c src/core/optimize.h \
 	src/core/flight3.c src/core/flight3.h \
@@ -245,7 +246,8 @@ FUZZ_LIB_SRCS = src/core/status.c src/core/text.c src/core/table.c src/core/inif
 	src/core/curve.c src/core/curve_eng.c src/core/curve_rse.c src/core/curve_csv.c src/core/curve_write.c \
 	src/core/vehicle.c src/core/atmos.c src/core/us1976.c src/core/flight.c src/core/flight_batch.c src/core/study.c \
 	src/core/flight3.c src/core/ode.c src/core/geo.c \
-	src/core/campaign.c src/report/template.c tests/fuzz/fuzz.c
+	src/core/campaign.c src/core/requirements.c src/core/dispersion.c src/core/inputs.c src/core/rng.c \
+	src/core/stats.c src/report/template.c tests/fuzz/fuzz.c
 FUZZ_CFLAGS = -std=c11 -g -O1 -fno-omit-frame-pointer \
 	-fsanitize=address,undefined -fno-sanitize-recover=all $(DEFS) -I$(top_builddir) \
 	-I$(top_srcdir)/src/core -I$(top_srcdir)/src/report -I$(top_srcdir)/tests/fuzz \

@@ -112,7 +112,6 @@ static enum ap_status def_handler(void *user, const char *section, const char *k
 	char *end;
 	long n;
 
-	(void)line;
 	if (strcmp(section, "report") == 0)
 		return report_key(d, key, value, diag);
 	if (strcmp(section, "convergence") == 0) {
@@ -145,9 +144,11 @@ static enum ap_status def_handler(void *user, const char *section, const char *k
 		snprintf(d->stage_sweep, sizeof d->stage_sweep, "%s", value);
 		return AP_OK;
 	}
+	if (strcmp(section, "requirements") == 0)
+		return ap_req_parse_line(&d->requirements, key, value, line, diag);
 	return ap_diag_set(diag, AP_EDATA,
-	                   "unknown section [%s] (expected [report], [convergence], [grid], [stage sweeps] or [verification])",
-	                   section);
+	                   "unknown section [%s] (expected [report], [convergence], [grid], [stage sweeps], [verification] "
+	                   "or [requirements])", section);
 }
 
 enum ap_status ap_campaign_def_load(struct ap_campaign_def *d, const char *path, struct ap_diag *diag)
@@ -167,6 +168,8 @@ enum ap_status ap_campaign_def_load(struct ap_campaign_def *d, const char *path,
 	d->opts.trace_interval = 0.1;
 	d->verify_rtol = 1e-10;
 	st = ap_ini_parse(path, def_handler, d, diag);
+	if (st == AP_OK)
+		st = ap_req_set_finish(&d->requirements, path, diag);
 	if (st == AP_OK && !d->title[0])
 		snprintf(d->title, sizeof d->title, "apogee report: %s", d->name);
 	return st;

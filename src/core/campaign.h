@@ -5,6 +5,7 @@
 #ifndef AP_CAMPAIGN_H
 #define AP_CAMPAIGN_H
 
+#include "requirements.h"
 #include "study.h"
 
 #define AP_CAMPAIGN_MAX_DT 32
@@ -40,6 +41,7 @@ struct ap_campaign_def {
 	int log_density;        /* interpolate log(density) in the table */
 	int verify;             /* run the [verification] studies */
 	double verify_rtol;     /* their DOPRI5 tolerance (atol = rtol x 1e-3) */
+	struct ap_req_set requirements; /* [requirements] (requirements.h); n = 0: none */
 };
 
 /* Load a report definition. Errors (AP_EDATA) read "path:line: ...". */
