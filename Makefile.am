@@ -55,7 +55,8 @@ src_report_libapreport_la_SOURCES = \
 	src/report/report_io.c src/report/report_io.h \
 	src/report/report_sections.c src/report/report_sections.h \
 	src/report/report_html.c src/report/report_html.h \
-	src/report/report_pdf.c src/report/report_pdf.h
+	src/report/report_pdf.c src/report/report_pdf.h \
+	src/report/report_req.c src/report/report_req.h
 src_report_libapreport_la_CFLAGS = $(AM_CFLAGS) $(CAIRO_CFLAGS) $(PNG_CFLAGS)
 src_report_libapreport_la_LIBADD = src/core/libapcore.la $(CAIRO_LIBS) $(PNG_LIBS) -lm
 

@@ -142,7 +142,7 @@ static double report_once(const struct report_inputs *in, unsigned threads, int 
 	snprintf(tdir, sizeof tdir, "%s/templates", in->src);
 	memset(t, 0, sizeof *t);
 	o = (struct ap_report_opts){ "bench/report-out", tdir, all, all, 0, 2.0, "apogee bench", "make bench", &in->def,
-	                             &in->ref, NULL, threads, t };
+	                             &in->ref, NULL, threads, t, NULL };
 	if (ap_report_write(&camp, &o, index, sizeof index, &d) != AP_OK)
 		bench_die("bench", &d);
 	ap_campaign_free(&camp);

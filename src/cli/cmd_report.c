@@ -5,6 +5,7 @@
 
 #include "cli.h"
 #include "report.h"
+#include "report_req.h"
 
 #include <dirent.h>
 #include <limits.h>
@@ -12,6 +13,11 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+
+/* A requirement of the definition not met (DESIGN.md's status 3): the report is written. */
+#define EXIT_NOT_MET 3
+
+enum { OPT_JUNIT = OPT_MR_N + 64 }; /* past the sweep's --mr<k> */
 
 static int usage(void)
 {
@@ -25,6 +31,8 @@ static int usage(void)
 	       "  -o, --output DIR      the report folder (default: reports/out/NAME)\n"
 	       "      --format LIST     figure formats: png (always), pdf, svg; e.g. png,pdf,svg\n"
 	       "      --self-contained  one index.html with the CSS inline and the PNGs as data URIs\n"
+	       "      --junit FILE      also write JUnit XML to FILE: a test case per requirement and per\n"
+	       "                        verification row\n"
 	       "      --data-dir DIR    data folder (motors/, vehicles/, atmosphere/, aero/, reference/)\n"
 	       "      --threads N       flights flown, and files written, at once (default: the\n"
 	       "                        number of processors); the report is the same whatever N\n"
@@ -45,7 +53,12 @@ static int usage(void)
 	       "      --gravity MODEL   inverse-square, uniform or none (gravity)\n"
 	       "      --atmosphere A    paper (the vehicle's table), us1976 or a table's name (atmosphere)\n"
 	       "      --density-interp I  linear or log (density_interp)\n"
-	       "      --max-steps N     fail a flight that takes more than N steps (default 1e8)\n");
+	       "      --max-steps N     fail a flight that takes more than N steps (default 1e8)\n\n"
+	       "A definition's [requirements] (R-001 = apogee_m >= 1000 km, ... at P5) open the report\n"
+	       "with a compliance table; DIR/summary.md sums the report up for a pull request.\n"
+	       "Exit status: 0 when the report is written and every requirement passes; 3 when one\n"
+	       "fails or is not evaluated (a statistic without a dispersion), the report written all\n"
+	       "the same; 1 when the run or a file fails; 2 for misuse or a bad definition.\n");
 	return cli_finish_stdout(EXIT_OK);
 }
 
@@ -73,7 +86,7 @@ static int parse_formats(const char *arg, int *pdf, int *svg)
 #define MAX_OVERRIDES 16
 
 struct run_args {
-	const char *def_arg, *out, *formats, *data_dir;
+	const char *def_arg, *out, *formats, *data_dir, *junit;
 	int pdf, svg, self_contained, quiet, assume_yes;
 	unsigned threads;
 	struct cli_common over;          /* the overrides, parsed and checked */
@@ -316,6 +329,24 @@ static void print_written(const char *out, double seconds)
 	fprintf(stderr, "apogee: wrote %s/ (%s) in %s\n", dir, top, when);
 }
 
+/* The requirements' verdict on stderr (a failure even with --quiet) and the exit status. */
+static int requirements_status(const struct ap_campaign_def *def, const struct ap_req_eval *req, int quiet)
+{
+	struct ap_req_table *t;
+	int pass = ap_req_all_pass(req);
+
+	if (def->requirements.n == 0 || (quiet && pass))
+		return EXIT_OK;
+	if (!(t = malloc(sizeof *t))) {
+		cli_error("out of memory");
+		return EXIT_FAIL;
+	}
+	ap_report_req_table(def, req, t);
+	fprintf(stderr, "apogee: requirements: %s\n", t->verdict);
+	free(t);
+	return pass ? EXIT_OK : EXIT_NOT_MET;
+}
+
 /* A signal stopped the run: say so (main then ends the program by the signal). */
 static int interrupted(const char *out)
 {
@@ -327,6 +358,7 @@ static int run(const struct run_args *a)
 {
 	static struct ap_campaign camp;
 	static struct ap_reference ref;
+	static struct ap_req_eval req;
 	static struct ap_atmos vtable, vus;
 	struct ap_campaign_atmospheres atms = { NULL, NULL };
 	struct ap_campaign_def def;
@@ -386,19 +418,29 @@ static int run(const struct run_args *a)
 		st = interrupted(out);
 		goto out;
 	}
+	if (ap_report_req_evaluate(&camp, &def, &req, &d) != AP_OK) {
+		cli_error("%s", d.msg);
+		st = EXIT_USAGE;
+		goto out;
+	}
 	snprintf(tdir, sizeof tdir, "%s/templates", cli_share_dir());
 	snprintf(software, sizeof software, "apogee %s", PACKAGE_VERSION);
 	command_text(cmd, sizeof cmd, a);
 	o = (struct ap_report_opts){ out, tdir, a->pdf, a->svg, a->self_contained, 2.0, software, cmd, &def,
-	                             def.reference[0] ? &ref : NULL, &cli_cancel, a->threads, NULL };
+	                             def.reference[0] ? &ref : NULL, &cli_cancel, a->threads, NULL, &req };
 	if (ap_report_write(&camp, &o, index, sizeof index, &d) != AP_OK) {
+		cli_error("%s", d.msg);
+		st = EXIT_FAIL;
+		goto out;
+	}
+	if (a->junit && ap_report_junit_write(a->junit, &camp, &def, &req, NULL, 0, &d) != AP_OK) {
 		cli_error("%s", d.msg);
 		st = EXIT_FAIL;
 		goto out;
 	}
 	if (!a->quiet)
 		print_written(out, cli_now() - prog.t_start);
-	st = cli_finish_stdout(EXIT_OK);
+	st = cli_finish_stdout(requirements_status(&def, &req, a->quiet));
 out:
 	ap_campaign_free(&camp);
 	cli_model_free(&m);
@@ -429,6 +471,7 @@ int cmd_report(int argc, char **argv)
 		{ "output", required_argument, NULL, 'o' },
 		{ "format", required_argument, NULL, OPT_CSV },
 		{ "self-contained", no_argument, NULL, OPT_YES },
+		{ "junit", required_argument, NULL, OPT_JUNIT },
 		{ "data-dir", required_argument, NULL, OPT_DATA_DIR },
 		{ "threads", required_argument, NULL, OPT_THREADS },
 		{ "quiet", no_argument, NULL, OPT_QUIET },
@@ -471,6 +514,11 @@ int cmd_report(int argc, char **argv)
 			break;
 		case OPT_YES: a.self_contained = 1; break;
 		case OPT_DATA_DIR: a.data_dir = optarg; break;
+		case OPT_JUNIT:
+			if (!optarg[0])
+				return cli_usage_error("--junit: an empty file name");
+			a.junit = optarg;
+			break;
 		case OPT_QUIET: a.quiet = 1; break;
 		case OPT_ASSUME_YES: a.assume_yes = 1; break;
 		case OPT_THREADS:

@@ -11,6 +11,7 @@
 #include "report_html.h"
 #include "report_io.h"
 #include "report_pdf.h"
+#include "report_req.h"
 #include "report_sections.h"
 
 #include <errno.h>
@@ -95,9 +96,9 @@ static void json_sweep_range(struct ap_json *j, const struct ap_sweep *s)
 	ap_json_number(j, "mr_overall_at_max", s->point[s->best].mr_overall);
 }
 
-static void put_summary(FILE *f, const void *arg)
+void ap_report_summary_json(FILE *f, const struct ap_campaign *c, const struct ap_campaign_def *def,
+                            const struct ap_req_eval *req)
 {
-	const struct ap_campaign *c = arg;
 	struct ap_json j;
 	size_t i;
 
@@ -142,18 +143,34 @@ static void put_summary(FILE *f, const void *arg)
 		ap_json_uint(&j, "rhs_evals", c->conv_ref.rhs_evals);
 		ap_json_end(&j, '}');
 	}
+	if (req && def && def->requirements.n)
+		ap_report_req_json(&j, def, req);
 	ap_json_end(&j, '}');
 }
 
-static enum ap_status write_data(const struct ap_campaign *c, const char *tmp, struct ap_diag *diag)
+struct summary_arg {
+	const struct ap_campaign *c;
+	const struct ap_report_opts *o;
+};
+
+static void put_summary(FILE *f, const void *arg)
 {
+	const struct summary_arg *a = arg;
+
+	ap_report_summary_json(f, a->c, a->o->def, a->o->requirements);
+}
+
+static enum ap_status write_data(const struct ap_campaign *c, const struct ap_report_opts *o, const char *tmp,
+                                 struct ap_diag *diag)
+{
+	struct summary_arg sa = { c, o };
 	char dir[4200], name[64];
 	enum ap_status st;
 	size_t k;
 
 	snprintf(dir, sizeof dir, "%s/data", tmp);
 	if ((st = ap_report_mkdir_p(dir, diag)) != AP_OK ||
-	    (st = ap_report_write_file(dir, "summary.json", put_summary, c, diag)) != AP_OK ||
+	    (st = ap_report_write_file(dir, "summary.json", put_summary, &sa, diag)) != AP_OK ||
 	    (st = ap_report_write_file(dir, "trajectory.csv", put_trace, &c->trace, diag)) != AP_OK)
 		return st;
 	if (c->atm) {
@@ -228,7 +245,7 @@ static enum ap_status run_job(struct pool *p, struct job *j)
 		snprintf(path, sizeof path, "%s/report.pdf", p->tmp);
 		return ap_report_pdf_write(path, p->c, p->o, p->s, p->fig, p->nfig, &j->diag);
 	case JOB_DATA:
-		return write_data(p->c, p->tmp, &j->diag);
+		return write_data(p->c, p->o, p->tmp, &j->diag);
 	case JOB_PNG:
 		snprintf(path, sizeof path, "%s/figures/%s.png", p->tmp, f->id);
 		return ap_figure_write_png_timed(f, path, p->o->png_scale, 0, &meta, &j->t, &j->diag);
@@ -468,16 +485,20 @@ static enum ap_status write_all(const struct ap_campaign *c, const struct ap_rep
                                 struct ap_figure *fig, size_t nfig, struct ap_diag *diag)
 {
 	struct ap_report_summary *s = malloc(sizeof *s);
+	struct ap_report_md md;
 	enum ap_status st;
 	double t0;
 
 	if (!s)
 		return ap_diag_set(diag, AP_ENOMEM, "out of memory");
 	ap_report_summary_build(c, o->def, o->reference, s);
+	ap_report_req_table(o->def, o->requirements, &s->req);
 	if ((st = write_files(c, o, s, fig, nfig, tmp, diag)) != AP_OK || cancelled(o))
 		goto out;
 	t0 = thread_cpu();
-	if ((st = ap_report_html_write(c, o, s, fig, nfig, tmp, diag)) == AP_OK && o->self_contained)
+	md = (struct ap_report_md){ c, o->def, &s->req, NULL };
+	if ((st = ap_report_html_write(c, o, s, fig, nfig, tmp, diag)) == AP_OK &&
+	    (st = ap_report_write_file(tmp, "summary.md", ap_report_req_put_md, &md, diag)) == AP_OK && o->self_contained)
 		st = drop_embedded(fig, nfig, o, tmp, diag);
 	if (o->times)
 		o->times->files += thread_cpu() - t0;

@@ -6,6 +6,7 @@
 #define AP_REPORT_H
 
 #include <signal.h>
+#include <stdio.h>
 
 #include "campaign.h"
 #include "reference.h"
@@ -35,6 +36,9 @@ struct ap_report_opts {
 	unsigned threads;                     /* files written at once (0: one); the output is
 	                                         the same whatever the number */
 	struct ap_report_times *times;        /* filled when not NULL */
+	/* the definition's requirements evaluated (ap_report_req_evaluate): the compliance
+	 * table, summary.json's "requirements" and summary.md; NULL: none evaluated */
+	const struct ap_req_eval *requirements;
 };
 
 /* Write the report of 'c': the figures' files, report.pdf and the data files on
@@ -46,5 +50,10 @@ struct ap_report_opts {
  * is .NAME.tmp-PID-XXXXXX; those of runs that were killed are removed first. */
 enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_report_opts *o, char *index,
                                size_t isize, struct ap_diag *diag);
+
+/* data/summary.json of 'c' to 'f': the flight's members (apogee fly --json), the studies'
+ * ranges and, when 'req' is not NULL and 'def' has requirements, their "requirements". */
+void ap_report_summary_json(FILE *f, const struct ap_campaign *c, const struct ap_campaign_def *def,
+                            const struct ap_req_eval *req);
 
 #endif

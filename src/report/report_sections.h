@@ -9,6 +9,7 @@
 
 #include "campaign.h"
 #include "reference.h"
+#include "report_req.h"
 
 #define AP_REPORT_COLS 13
 #define AP_REPORT_ROWS 64
@@ -66,6 +67,7 @@ struct ap_report_summary {
 	char orbit_intro[384];            /* what the orbit table shows */
 	struct ap_report_table orbit;
 	char orbit_note[512];
+	struct ap_req_table req;          /* the compliance table (report_req.h); n = 0: no requirements */
 };
 
 /* 'x' with 'dec' decimals into 'buf' (returned), or an em dash when it is not a number. */
