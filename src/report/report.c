@@ -497,8 +497,9 @@ static enum ap_status write_all(const struct ap_campaign *c, const struct ap_rep
 		goto out;
 	t0 = thread_cpu();
 	md = (struct ap_report_md){ c, o->def, &s->req, NULL };
-	if ((st = ap_report_html_write(c, o, s, fig, nfig, tmp, diag)) == AP_OK &&
-	    (st = ap_report_write_file(tmp, "summary.md", ap_report_req_put_md, &md, diag)) == AP_OK && o->self_contained)
+	/* summary.md before index.html, which embeds it in a self-contained page */
+	if ((st = ap_report_write_file(tmp, "summary.md", ap_report_req_put_md, &md, diag)) == AP_OK &&
+	    (st = ap_report_html_write(c, o, s, fig, nfig, tmp, diag)) == AP_OK && o->self_contained)
 		st = drop_embedded(fig, nfig, o, tmp, diag);
 	if (o->times)
 		o->times->files += thread_cpu() - t0;

@@ -207,6 +207,35 @@ static void tpl_sections(struct ap_tpl *t, const struct ap_campaign *c, const st
 	}
 }
 
+/* The compliance table (report_req.h): empty when the definition states no requirements. */
+static void tpl_requirements(struct ap_tpl *t, const struct ap_req_table *req)
+{
+	size_t i;
+
+	ap_tpl_set(t, "have_requirements", "%s", req->n ? "1" : "");
+	if (!req->n)
+		return;
+	ap_tpl_set(t, "req_cls", "%s", req->all_pass ? "pass" : "fail");
+	ap_tpl_set(t, "req_word", "%s", req->all_pass ? "\u2713 PASS" : "\u2717 FAIL");
+	ap_tpl_set(t, "req_verdict", "%s", req->verdict);
+	for (i = 0; i < req->n; i++) {
+		const struct ap_req_row *r = &req->row[i];
+		struct ap_tpl *it = ap_tpl_add(t, "req_rows");
+
+		if (!it)
+			return;
+		ap_tpl_set(it, "id", "%s", r->id);
+		ap_tpl_set(it, "text", "%s", r->text);
+		ap_tpl_set(it, "required", "%s", r->required);
+		ap_tpl_set(it, "achieved", "%s", r->achieved);
+		ap_tpl_set(it, "note", "%s", strcmp(r->margin, "\u2014") == 0 ? "1" : "");
+		ap_tpl_set(it, "margin", "%s", r->margin);
+		ap_tpl_set(it, "margin_pct", "%s", r->margin_pct);
+		ap_tpl_set(it, "verdict", "%s", r->verdict);
+		ap_tpl_set(it, "cls", "%s", r->cls);
+	}
+}
+
 static void tpl_verification(struct ap_tpl *t, const struct ap_campaign *c, const struct ap_report_summary *s)
 {
 	const struct ap_flight_result *e = &c->flight, *v = &c->converged;
@@ -272,6 +301,8 @@ static enum ap_status tpl_files(struct ap_tpl *t, const struct ap_campaign *c, c
 
 	if ((st = tpl_file(t, o, dir, "report.pdf", NULL, "this report as PDF: the inputs, the flight data and every "
 	                   "table, then every figure as a vector page", diag)) != AP_OK ||
+	    (st = tpl_file(t, o, dir, "summary.md", "text/markdown", "this report summed up in Markdown for a "
+	                   "pull-request comment: the verdict, the requirements, the headline numbers", diag)) != AP_OK ||
 	    (st = tpl_file(t, o, dir, "data/summary.json", "application/json", "the flight's results (the keys of apogee "
 	                   "fly --json) and the studies' ranges", diag)) != AP_OK ||
 	    (st = tpl_file(t, o, dir, "data/trajectory.csv", "text/csv", c->trace.three_dof ? "the reference flight's "
@@ -363,6 +394,7 @@ enum ap_status ap_report_html_write(const struct ap_campaign *c, const struct ap
 	ap_tpl_set(t, "css", "%s", css.p ? css.p : "");
 	tpl_sections(t, c, s);
 	tpl_verification(t, c, s);
+	tpl_requirements(t, &s->req);
 	if ((st = tpl_files(t, c, o, dir, diag)) != AP_OK || (st = tpl_figures(t, fig, nfig, o, dir, diag)) != AP_OK)
 		goto out;
 	snprintf(path, sizeof path, "%s/report.html", o->template_dir);

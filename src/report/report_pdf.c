@@ -291,6 +291,176 @@ static void pdf_inputs(struct pdf *p)
 	p->y += 8;
 }
 
+/* --- the compliance table (report_req.h) --------------------------------------------- */
+
+static void status_colours(const char *cls, double *line, double *fill)
+{
+	static const double pass[6] = { 0, 0.447, 0.698, 0.863, 0.922, 0.961 };   /* #0072b2 on #dcebf5 */
+	static const double fail[6] = { 0.835, 0.369, 0, 0.980, 0.890, 0.839 };   /* #d55e00 on #fae3d6 */
+	static const double not[6] = { 0.690, 0.471, 0, 0.984, 0.933, 0.824 };    /* #b07800 on #fbeed2 */
+	const double *c = strcmp(cls, "pass") == 0 ? pass : strcmp(cls, "fail") == 0 ? fail : not;
+
+	memcpy(line, c, 3 * sizeof *line);
+	memcpy(fill, c + 3, 3 * sizeof *fill);
+}
+
+/* A status badge: a tint with a rule of its colour (dashed when not evaluated) and the
+ * text ("\u2713 PASS") in the page's text colour, so it reads without the colour. */
+static void pdf_badge(cairo_t *cr, double x, double y, double fs, const char *text, const char *cls)
+{
+	static const double dash[] = { 2.5, 1.5 };
+	double line[3], fill[3];
+	cairo_text_extents_t e;
+
+	status_colours(cls, line, fill);
+	pdf_font(cr, fs, 1);
+	cairo_text_extents(cr, text, &e);
+	cairo_rectangle(cr, x, y - fs - 1, e.x_advance + 8, fs + 5);
+	cairo_set_source_rgb(cr, fill[0], fill[1], fill[2]);
+	cairo_fill_preserve(cr);
+	cairo_set_source_rgb(cr, line[0], line[1], line[2]);
+	cairo_set_line_width(cr, 1.2);
+	cairo_set_dash(cr, dash, strcmp(cls, "not") == 0 ? 2 : 0, 0);
+	cairo_stroke(cr);
+	cairo_set_dash(cr, NULL, 0, 0);
+	cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+	pdf_text(cr, x + 4, y, text, 0);
+	pdf_font(cr, fs, 0);
+}
+
+static void pdf_verdict(struct pdf *p, const struct ap_req_table *t)
+{
+	double line[3], fill[3], y = p->y;
+	cairo_text_extents_t e;
+	const char *word = t->all_pass ? "\u2713 PASS" : "\u2717 FAIL";
+
+	status_colours(t->all_pass ? "pass" : "fail", line, fill);
+	cairo_set_source_rgb(p->cr, fill[0], fill[1], fill[2]);
+	cairo_rectangle(p->cr, MARGIN, y - 12, PAGE_W - 2 * MARGIN, 18);
+	cairo_fill(p->cr);
+	cairo_set_source_rgb(p->cr, line[0], line[1], line[2]);
+	cairo_rectangle(p->cr, MARGIN, y - 12, 4, 18);
+	cairo_fill(p->cr);
+	cairo_set_source_rgb(p->cr, 0.1, 0.1, 0.1);
+	pdf_font(p->cr, 10, 1);
+	pdf_text(p->cr, MARGIN + 10, y, word, 0);
+	cairo_text_extents(p->cr, word, &e);
+	pdf_font(p->cr, 10, 0);
+	pdf_text(p->cr, MARGIN + 16 + e.x_advance, y, t->verdict, 0);
+	p->y += 22;
+}
+
+#define REQ_COLS 7
+
+static const char *req_cell(const struct ap_req_row *r, size_t k)
+{
+	const char *c[REQ_COLS] = { r->id, r->text, r->required, r->achieved, r->margin, r->margin_pct, r->verdict };
+
+	return c[k];
+}
+
+/* 1 when the row's achieved cell is a note (no value: not reached, not evaluated). */
+static int req_note(const struct ap_req_row *r)
+{
+	return strcmp(r->margin, "\u2014") == 0;
+}
+
+/* Column widths at 'fs': each the widest of its header and cells; the requirement's text
+ * (column 1) takes what is left, at least 150 pt. Returns 0 when they do not fit. */
+static int req_widths(cairo_t *cr, const struct ap_req_table *t, const char *const *head, double fs, double *w)
+{
+	cairo_text_extents_t e;
+	double rest = PAGE_W - 2 * MARGIN;
+	size_t i, k;
+
+	for (k = 0; k < REQ_COLS; k++) {
+		if (k == 1)
+			continue;
+		pdf_font(cr, fs, 1);
+		cairo_text_extents(cr, head[k], &e);
+		w[k] = e.x_advance;
+		pdf_font(cr, fs, k == 0 || k == 6);
+		for (i = 0; i < t->n; i++) {
+			if (k == 3 && req_note(&t->row[i]))
+				continue; /* wrapped in its column */
+			cairo_text_extents(cr, req_cell(&t->row[i], k), &e);
+			w[k] = fmax(w[k], e.x_advance + (k == 6 ? 8 : 0));
+		}
+		w[k] = k == 3 ? fmax(w[k], 100) + 12 : w[k] + 12;
+		rest -= w[k];
+	}
+	w[1] = rest;
+	return rest >= 150;
+}
+
+static void req_header(struct pdf *p, const char *const *head, const double *x, const double *w, double fs)
+{
+	size_t k;
+
+	pdf_font(p->cr, fs, 1);
+	for (k = 0; k < REQ_COLS; k++) {
+		int right = k >= 2 && k <= 5;
+
+		pdf_text(p->cr, right ? x[k] + w[k] - 12 : x[k], p->y, head[k], right);
+	}
+	cairo_set_line_width(p->cr, 0.6);
+	cairo_move_to(p->cr, MARGIN, p->y + 4);
+	cairo_line_to(p->cr, PAGE_W - MARGIN, p->y + 4);
+	cairo_stroke(p->cr);
+	p->y += fs + 8;
+	pdf_font(p->cr, fs, 0);
+}
+
+static void pdf_requirements(struct pdf *p, const struct ap_req_table *t)
+{
+	static const char *const head[REQ_COLS] = { "ID", "Requirement", "Required", "Achieved", "Margin", "Margin (%)",
+		                                    "Status" };
+	double w[REQ_COLS], x[REQ_COLS], fs = 9.5, lead, h;
+	size_t i, k;
+
+	if (!t->n)
+		return;
+	pdf_section(p, "Requirements", 60, 0);
+	pdf_verdict(p, t);
+	while (!req_widths(p->cr, t, head, fs, w) && fs > 6.5)
+		fs -= 0.5;
+	lead = fs + 3.5;
+	for (k = 0; k < REQ_COLS; k++)
+		x[k] = k ? x[k - 1] + w[k - 1] : MARGIN;
+	pdf_need(p, 3 * lead + 10);
+	req_header(p, head, x, w, fs);
+	for (i = 0; i < t->n; i++) {
+		const struct ap_req_row *r = &t->row[i];
+
+		pdf_font(p->cr, fs, 0);
+		h = wrap(p->cr, x[1], 0, w[1] - 12, lead, r->text, 0);
+		if (req_note(r))
+			h = fmax(h, wrap(p->cr, x[3], 0, w[3] - 12, lead, r->achieved, 0));
+		if (p->y + h - lead + fs > BOTTOM) {
+			pdf_new_page(p);
+			req_header(p, head, x, w, fs);
+		}
+		pdf_font(p->cr, fs, 1);
+		pdf_text(p->cr, x[0], p->y, r->id, 0);
+		pdf_font(p->cr, fs, 0);
+		wrap(p->cr, x[1], p->y, w[1] - 12, lead, r->text, 1);
+		for (k = 2; k <= 5; k++) {
+			if (k == 3 && req_note(r))
+				wrap(p->cr, x[3], p->y, w[3] - 12, lead, r->achieved, 1);
+			else
+				pdf_text(p->cr, x[k] + w[k] - 12, p->y, req_cell(r, k), 1);
+		}
+		pdf_badge(p->cr, x[6], p->y, fs, r->verdict, r->cls);
+		p->y += h + 4;
+	}
+	pdf_font(p->cr, 8.5, 0);
+	cairo_set_source_rgb(p->cr, 0.35, 0.35, 0.35);
+	p->y = pdf_wrap(p->cr, MARGIN, p->y + 2, PAGE_W - 2 * MARGIN, 11, "Margin: how far the achieved value is on the "
+	                "right side of the limit (negative: short of it). A requirement on a dispersion statistic the "
+	                "report did not run is not evaluated and counts as not met.") + 8;
+	cairo_set_source_rgb(p->cr, 0.1, 0.1, 0.1);
+}
+
 static void pdf_first_page(struct pdf *p)
 {
 	char b[8400];
@@ -305,6 +475,7 @@ static void pdf_first_page(struct pdf *p)
 	snprintf(b, sizeof b, "%s \u00b7 report '%s' \u00b7 reproduce with: %s", p->o->software, p->o->def->name,
 	         p->o->command);
 	p->y = pdf_wrap(p->cr, MARGIN, y + 20, PAGE_W - 2 * MARGIN, 12.5, b) + 10;
+	pdf_requirements(p, &p->s->req);
 	pdf_inputs(p);
 	pdf_section(p, "Flight data", 40, 0);
 	for (i = 0; i < p->s->nflight; i++)
