@@ -98,6 +98,7 @@ nobase_dist_pkgdata_DATA = \
 	data/aero/v2.csv \
 	data/reference/paper.ini \
 	reports/paper.ini \
+	reports/design-review.ini \
 	templates/report.html \
 	templates/report.css
 
@@ -129,7 +130,11 @@ check_PROGRAMS = \
 	tests/check_inputs \
 	tests/check_rng \
 	tests/check_stats \
-	tests/check_dispfig
+	tests/check_dispfig \
+	tests/check_requirements
+tests_check_requirements_SOURCES = tests/check_requirements.c tests/testutil.h
+tests_check_requirements_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_requirements_LDADD = $(TEST_LIBS)
 tests_check_table_SOURCES = tests/check_table.c tests/testutil.h
 tests_check_table_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_table_LDADD = $(TEST_LIBS)
@@ -221,7 +226,8 @@ SHELL_TESTS = \
 	tests/report-methods.sh \
 	tests/report-layout.sh \
 	tests/report-css.sh \
-	tests/report-thrust.sh
+	tests/report-thrust.sh \
+	tests/report-requirements.sh
 TESTS = $(check_PROGRAMS) $(SHELL_TESTS)
 AM_TESTS_ENVIRONMENT = \
 	top_srcdir='$(abs_top_srcdir)'; top_builddir='$(abs_top_builddir)'; \

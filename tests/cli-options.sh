@@ -164,6 +164,8 @@ expect 2 "unknown section [bogus]" "$APOGEE" report "$SCRATCH/keys.ini"
 cp "$SCRATCH/err" "$SCRATCH/sections"
 for sec in $(grep -o '\[[a-z ]*\]' "$SCRATCH/sections" | grep -v bogus | tr ' ' '_'); do
 	sec=$(echo "$sec" | tr '_' ' ' | tr -d '[]')
+	# [requirements] takes requirement ids, not keys: README's "Requirements" documents it
+	[ "$sec" = requirements ] && continue
 	printf '[%s]\nzzz = 1\n' "$sec" >"$SCRATCH/keys.ini"
 	expect 2 "unknown key 'zzz' in [$sec]" "$APOGEE" report "$SCRATCH/keys.ini"
 	python3 - "$sec" "$SCRATCH/err" "$top_srcdir/README.md" "$top_srcdir/reports/paper.ini" >"$SCRATCH/undoc" <<'PY' ||

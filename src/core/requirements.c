@@ -139,8 +139,8 @@ static enum ap_status parse_unit(const char *tok, const char *key, double *scale
 	size_t i;
 
 	if (!d)
-		return ap_diag_set(diag, AP_EDATA, "'%s': %s takes no unit (it is a number without one: write the "
-		                   "limit alone)", tok, key);
+		return ap_diag_set(diag, AP_EDATA, "'%s': %s takes no unit (its name ends in none of _m, _s, _pa, _g0, "
+		                   "_mps, _kg, _ns, _deg: write the limit alone, or check the key)", tok, key);
 	for (i = 0; i < 3 && d->name[i]; i++)
 		if (strcmp(tok, d->name[i]) == 0) {
 			*scale = d->scale[i];
