@@ -334,6 +334,45 @@ START_TEST(test_null_fails)
 }
 END_TEST
 
+/* A dispersion that ran, standing in for ap_campaign_disp_value: it knows apogee_m only
+ * (a vertical flight's outputs have no impact point), P5 = 1100 km and sd = 20 km. */
+static int fake_disp(void *user, const char *key, const char *stat, double *x)
+{
+	(void)user;
+	if (strcmp(key, "apogee_m") != 0)
+		return -1;
+	if (strcmp(stat, "P5") == 0)
+		*x = 1100e3;
+	else if (strcmp(stat, "sd") == 0)
+		*x = 20e3;
+	else if (strcmp(stat, "mean") == 0)
+		*x = 1140e3;
+	else
+		return -1;
+	return 0;
+}
+
+START_TEST(test_statistics)
+{
+	static struct ap_req_eval ev;
+	struct ap_diag d = { "" };
+
+	memset(&set, 0, sizeof set);
+	parse_ok("R-1", "apogee_m >= 1000 km at P5");
+	parse_ok("R-2", "apogee_m <= 15 km at sd");
+	parse_ok("R-3", "impact_downrange_m <= 100 km at P95");
+	ck_assert(ap_req_set_finish(&set, "x.ini", &d) == AP_OK);
+	ck_assert(ap_req_evaluate(&set, NULL, 0, fake_disp, NULL, "x.ini", &ev, &d) == AP_OK);
+	ck_assert_int_eq(ev.r[0].verdict, AP_REQ_PASS);
+	ck_assert(ev.r[0].achieved == 1100e3 && ev.r[0].margin == 100e3);
+	tu_assert_rel(ev.r[0].margin_pct, 10, 1e-12);
+	ck_assert_int_eq(ev.r[1].verdict, AP_REQ_FAIL);
+	ck_assert(ev.r[1].margin == -5e3);
+	ck_assert_int_eq(ev.r[2].verdict, AP_REQ_NOT_EVALUATED);
+	ck_assert_str_eq(ev.r[2].note, "not evaluated: the dispersion has no impact_downrange_m");
+}
+END_TEST
+
 /* summary.md stays the size of a pull-request comment with 20 requirements. */
 START_TEST(test_summary_md_size)
 {
@@ -375,6 +414,7 @@ static Suite *requirements_suite(void)
 	tcase_add_test(core, test_definition);
 	tcase_add_test(limits, test_parse_errors);
 	tcase_add_test(limits, test_null_fails);
+	tcase_add_test(limits, test_statistics);
 	tcase_add_unchecked_fixture(flight, flight_setup, flight_teardown);
 	tcase_add_test(flight, test_paper_margins);
 	tcase_add_test(flight, test_statistic_without_dispersion);

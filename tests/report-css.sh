@@ -49,6 +49,18 @@ END {
 		printf "%s %s: %s %s on %s %s: %.2f:1\n", (r >= 4.5 ? "ok  " : "FAIL:"), th, text[i], f, bg[j], b, r
 		if (r < 4.5) bad++
 	}
+	# the tints of the compliance table carry --fg and --muted text only
+	ntext = split("--fg --muted", text, " "); nbg = split("--pass-bg --fail-bg --not-bg", bg, " ")
+	for (t = 1; t <= nt; t++) for (i = 1; i <= ntext; i++) for (j = 1; j <= nbg; j++) {
+		th = themes[t]
+		f = ((th, text[i]) in var) ? var[th, text[i]] : var["light", text[i]]
+		b = ((th, bg[j]) in var) ? var[th, bg[j]] : var["light", bg[j]]
+		if (f == "" || b == "") { printf "FAIL: %s: %s or %s has no colour\n", th, text[i], bg[j]; bad++; continue }
+		lf = lum(f); lb = lum(b)
+		r = lf > lb ? (lf + 0.05) / (lb + 0.05) : (lb + 0.05) / (lf + 0.05)
+		printf "%s %s: %s %s on %s %s: %.2f:1\n", (r >= 4.5 ? "ok  " : "FAIL:"), th, text[i], f, bg[j], b, r
+		if (r < 4.5) bad++
+	}
 	exit bad ? 1 : 0
 }' "$CSS" >"$SCRATCH/ratios"
 st=$?
@@ -56,5 +68,5 @@ checks=$((checks + 1))
 [ "${CSS_VERBOSE:-0}" = 1 ] && cat "$SCRATCH/ratios"
 grep '^FAIL' "$SCRATCH/ratios"
 [ "$st" -eq 0 ] || fail "contrast below WCAG AA (4.5:1): see above"
-[ "$(grep -c '^ok' "$SCRATCH/ratios")" -eq 18 ] || fail "expected 18 colour pairs, got: $(cat "$SCRATCH/ratios")"
+[ "$(grep -c '^ok' "$SCRATCH/ratios")" -eq 36 ] || fail "expected 36 colour pairs, got: $(cat "$SCRATCH/ratios")"
 finish

@@ -386,8 +386,15 @@ static enum ap_status eval_one(const struct ap_req *r, const struct ap_req_value
 	res->achieved = res->margin = res->margin_pct = NAN;
 	if (r->stat[0]) {
 		if (!stat || stat(user, r->key, r->stat, &x) != 0) {
+			/* a dispersion that ran answers for its first output: then it lacks this one
+			 * (a 3-DOF output of a vertical flight) */
+			int ran = stat && stat(user, ap_disp_output_name(0), "mean", &x) == 0;
+
 			res->verdict = AP_REQ_NOT_EVALUATED;
-			snprintf(res->note, sizeof res->note, "not evaluated: the report ran no dispersion");
+			if (ran)
+				snprintf(res->note, sizeof res->note, "not evaluated: the dispersion has no %s", r->key);
+			else
+				snprintf(res->note, sizeof res->note, "not evaluated: the report ran no dispersion");
 			return AP_OK;
 		}
 		judge(r, res, x);

@@ -460,8 +460,8 @@ static enum ap_status make_tmp(const char *dir, char *tmp, size_t size, struct a
 	return AP_OK;
 }
 
-/* A self-contained page holds the PNGs and the data files: remove them from 'tmp' (the
- * figures' PDF and SVG files stay when asked for). */
+/* A self-contained page holds the PNGs, summary.md and the data files: remove them from
+ * 'tmp' (the figures' PDF and SVG files stay when asked for). */
 static enum ap_status drop_embedded(const struct ap_figure *fig, size_t nfig, const struct ap_report_opts *o,
                                     const char *tmp, struct ap_diag *diag)
 {
@@ -475,6 +475,9 @@ static enum ap_status drop_embedded(const struct ap_figure *fig, size_t nfig, co
 	}
 	snprintf(path, sizeof path, "%s/figures", tmp);
 	if (!o->pdf && !o->svg && rmdir(path) != 0)
+		return ap_diag_set(diag, AP_EIO, "%s: cannot remove: %s", path, strerror(errno));
+	snprintf(path, sizeof path, "%s/summary.md", tmp); /* embedded too: the page is the one file */
+	if (remove(path) != 0)
 		return ap_diag_set(diag, AP_EIO, "%s: cannot remove: %s", path, strerror(errno));
 	snprintf(path, sizeof path, "%s/data", tmp);
 	ap_report_rm_rf(path);
