@@ -36,31 +36,26 @@ inroot {
 	}
 	if ($0 ~ /\}/) inroot = 0
 }
+# every text colour of 'texts' on every background of 'bgs' in every theme; returns the
+# pairs below 4.5:1
+function pairs(texts, bgs,   nt, ntext, nbg, themes, text, bg, t, i, j, th, f, b, lf, lb, r, bad) {
+	nt = split("light dark print", themes, " "); ntext = split(texts, text, " "); nbg = split(bgs, bg, " ")
+	for (t = 1; t <= nt; t++) for (i = 1; i <= ntext; i++) for (j = 1; j <= nbg; j++) {
+		th = themes[t]
+		f = ((th, text[i]) in var) ? var[th, text[i]] : var["light", text[i]]
+		b = ((th, bg[j]) in var) ? var[th, bg[j]] : var["light", bg[j]]
+		if (f == "" || b == "") { printf "FAIL: %s: %s or %s has no colour\n", th, text[i], bg[j]; bad++; continue }
+		lf = lum(f); lb = lum(b)
+		r = lf > lb ? (lf + 0.05) / (lb + 0.05) : (lb + 0.05) / (lf + 0.05)
+		printf "%s %s: %s %s on %s %s: %.2f:1\n", (r >= 4.5 ? "ok  " : "FAIL:"), th, text[i], f, bg[j], b, r
+		if (r < 4.5) bad++
+	}
+	return bad
+}
 END {
-	nt = split("light dark print", themes, " "); ntext = split("--fg --muted --accent", text, " "); nbg = split("--bg --panel", bg, " ")
-	bad = 0
-	for (t = 1; t <= nt; t++) for (i = 1; i <= ntext; i++) for (j = 1; j <= nbg; j++) {
-		th = themes[t]
-		f = ((th, text[i]) in var) ? var[th, text[i]] : var["light", text[i]]
-		b = ((th, bg[j]) in var) ? var[th, bg[j]] : var["light", bg[j]]
-		if (f == "" || b == "") { printf "FAIL: %s: %s or %s has no colour\n", th, text[i], bg[j]; bad++; continue }
-		lf = lum(f); lb = lum(b)
-		r = lf > lb ? (lf + 0.05) / (lb + 0.05) : (lb + 0.05) / (lf + 0.05)
-		printf "%s %s: %s %s on %s %s: %.2f:1\n", (r >= 4.5 ? "ok  " : "FAIL:"), th, text[i], f, bg[j], b, r
-		if (r < 4.5) bad++
-	}
+	bad = pairs("--fg --muted --accent", "--bg --panel")
 	# the tints of the compliance table carry --fg and --muted text only
-	ntext = split("--fg --muted", text, " "); nbg = split("--pass-bg --fail-bg --not-bg", bg, " ")
-	for (t = 1; t <= nt; t++) for (i = 1; i <= ntext; i++) for (j = 1; j <= nbg; j++) {
-		th = themes[t]
-		f = ((th, text[i]) in var) ? var[th, text[i]] : var["light", text[i]]
-		b = ((th, bg[j]) in var) ? var[th, bg[j]] : var["light", bg[j]]
-		if (f == "" || b == "") { printf "FAIL: %s: %s or %s has no colour\n", th, text[i], bg[j]; bad++; continue }
-		lf = lum(f); lb = lum(b)
-		r = lf > lb ? (lf + 0.05) / (lb + 0.05) : (lb + 0.05) / (lf + 0.05)
-		printf "%s %s: %s %s on %s %s: %.2f:1\n", (r >= 4.5 ? "ok  " : "FAIL:"), th, text[i], f, bg[j], b, r
-		if (r < 4.5) bad++
-	}
+	bad += pairs("--fg --muted", "--pass-bg --fail-bg --not-bg")
 	exit bad ? 1 : 0
 }' "$CSS" >"$SCRATCH/ratios"
 st=$?
