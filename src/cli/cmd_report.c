@@ -32,7 +32,7 @@ static int usage(void)
 	       "      --format LIST     figure formats: png (always), pdf, svg; e.g. png,pdf,svg\n"
 	       "      --self-contained  one index.html with the CSS inline and the PNGs as data URIs\n"
 	       "      --junit FILE      also write JUnit XML to FILE: a test case per requirement and per\n"
-	       "                        verification row\n"
+	       "                        verification check (as apogee verify --junit)\n"
 	       "      --data-dir DIR    data folder (motors/, vehicles/, atmosphere/, aero/, reference/)\n"
 	       "      --threads N       flights flown, and files written, at once (default: the\n"
 	       "                        number of processors); the report is the same whatever N\n"
@@ -433,7 +433,7 @@ static int run(const struct run_args *a)
 		st = EXIT_FAIL;
 		goto out;
 	}
-	if (a->junit && ap_report_junit_write(a->junit, &camp, &def, &req, NULL, 0, &d) != AP_OK) {
+	if (a->junit && ap_report_junit_write(a->junit, &camp, &def, def.reference[0] ? &ref : NULL, &req, NULL, 0, &d) != AP_OK) {
 		cli_error("%s", d.msg);
 		st = EXIT_FAIL;
 		goto out;

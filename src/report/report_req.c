@@ -7,6 +7,7 @@
 #include "json_read.h"
 #include "report.h"
 #include "report_sections.h"
+#include "verify_report.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -376,7 +377,7 @@ size_t ap_report_req_junit_cases(const struct ap_campaign_def *def, const struct
 	if (!t)
 		return 0;
 	ap_report_req_table(def, ev, t);
-	for (i = 0; i < t->n && n < max && n < AP_REQ_MAX * 2; i++, n++) {
+	for (i = 0; i < t->n && n < max && n < AP_REQ_MAX; i++, n++) {
 		const struct ap_req *q = &def->requirements.req[i];
 		const struct ap_req_row *r = &t->row[i];
 
@@ -398,58 +399,31 @@ size_t ap_report_req_junit_cases(const struct ap_campaign_def *def, const struct
 	return n;
 }
 
-size_t ap_report_verify_junit_cases(const struct ap_campaign *c, const struct ap_campaign_def *def,
-                                    struct ap_junit_case *cases, size_t max, struct ap_report_junit_store *store,
-                                    size_t used)
-{
-	struct ap_report_summary *s;
-	const struct ap_report_table *v;
-	size_t i, n = 0;
-
-	if (!c->verified || !(s = malloc(sizeof *s)))
-		return 0;
-	ap_report_summary_build(c, def, NULL, s);
-	v = &s->verify;
-	for (i = 0; i < v->nrows && n < max && used + n < AP_REQ_MAX * 2; i++, n++) {
-		size_t k = used + n;
-		/* the rows compare values; what fails is one flight reaching an event the other does not */
-		int a = strcmp(v->cell[i][1], "\u2014") != 0, b = strcmp(v->cell[i][2], "\u2014") != 0;
-
-		memset(&cases[n], 0, sizeof cases[n]);
-		cases[n].classname = "apogee.verification";
-		cases[n].name = sfmt(store->name[k], sizeof store->name[k], "%s", v->cell[i][0]);
-		if (a == b)
-			continue;
-		cases[n].failed = 1;
-		cases[n].message = sfmt(store->message[k], sizeof store->message[k], "this report %s %s, converged %s %s: "
-		                        "only one of the flights reaches it", v->cell[i][1], v->cell[i][4], v->cell[i][2],
-		                        v->cell[i][4]);
-	}
-	free(s);
-	return n;
-}
-
 enum ap_status ap_report_junit_write(const char *path, const struct ap_campaign *c, const struct ap_campaign_def *def,
-                                     const struct ap_req_eval *ev, const struct ap_junit_suite *more, size_t nmore,
-                                     struct ap_diag *diag)
+                                     const struct ap_reference *ref, const struct ap_req_eval *ev,
+                                     const struct ap_junit_suite *more, size_t nmore, struct ap_diag *diag)
 {
 	struct ap_report_junit_store *store = malloc(sizeof *store);
-	struct ap_junit_case *cases = calloc(AP_REQ_MAX * 2, sizeof *cases);
+	struct ap_junit_case *cases = calloc(AP_REQ_MAX, sizeof *cases);
 	struct ap_junit_suite *suites = calloc(2 + nmore, sizeof *suites);
+	struct ap_verify_suite *vs = malloc(sizeof *vs);
+	struct ap_verify_junit *vj = malloc(sizeof *vj);
 	struct ap_atomic_file a;
 	enum ap_status st;
-	size_t nr, nv, ns = 0, i;
+	size_t ns = 0, i;
 	char name[128];
 
-	if (!store || !cases || !suites) {
+	if (!store || !cases || !suites || !vs || !vj) {
 		st = ap_diag_set(diag, AP_ENOMEM, "out of memory");
 		goto out;
 	}
-	nr = ap_report_req_junit_cases(def, ev, cases, AP_REQ_MAX, store);
-	nv = ap_report_verify_junit_cases(c, def, cases + nr, AP_REQ_MAX, store, nr);
-	suites[ns++] = (struct ap_junit_suite){ "requirements", cases, nr };
-	if (c->verified)
-		suites[ns++] = (struct ap_junit_suite){ "verification", cases + nr, nv };
+	suites[ns++] = (struct ap_junit_suite){ "requirements", cases,
+		                                ap_report_req_junit_cases(def, ev, cases, AP_REQ_MAX, store) };
+	if (c->verified) { /* the report's verification checks, as apogee verify --junit writes them */
+		ap_verify_campaign_suite(vs, c, ref, def->reference);
+		ap_verify_junit_cases(vs, vj);
+		suites[ns++] = vj->suite;
+	}
 	for (i = 0; i < nmore; i++)
 		suites[ns++] = more[i];
 	snprintf(name, sizeof name, "apogee report %s", def->name);
@@ -465,5 +439,7 @@ out:
 	free(store);
 	free(cases);
 	free(suites);
+	free(vs);
+	free(vj);
 	return st;
 }

@@ -2,7 +2,8 @@
  * numbers of its own data/summary.json (written to memory and read back, so a requirement
  * key and a summary.json key can never disagree), the compliance table's text (index.html
  * and report.pdf both lay it out), summary.json's "requirements" array, summary.md (a
- * Markdown summary for a pull-request comment) and the JUnit XML of --junit. */
+ * Markdown summary for a pull-request comment) and the JUnit XML of --junit (with the
+ * verification checks of verify_report.h). */
 #ifndef AP_REPORT_REQ_H
 #define AP_REPORT_REQ_H
 
@@ -11,6 +12,7 @@
 #include "campaign.h"
 #include "export.h"
 #include "junit.h"
+#include "reference.h"
 #include "requirements.h"
 
 /* Evaluate the requirements of 'def' on 'c' (after ap_campaign_run and any verification):
@@ -59,26 +61,24 @@ struct ap_report_md {
  * writer for ap_report_write_file ('arg' a struct ap_report_md). */
 void ap_report_req_put_md(FILE *f, const void *arg);
 
-/* The JUnit cases of the requirements ("apogee.requirements") and of the report's
- * verification rows ("apogee.verification": one fails when one flight reaches an event the
- * other does not), with their texts in 'store' (the caller's, alive while the cases are
+/* The JUnit cases of the requirements (classname "apogee.requirements", name "R-001
+ * apogee_m >= 1000 km"; a failing or not evaluated one with a <failure> saying what was
+ * required and achieved), their texts in 'store' (the caller's, alive while the cases are
  * used). Returns the cases written ('max' at most). */
 struct ap_report_junit_store {
-	char name[AP_REQ_MAX * 2][256];
-	char message[AP_REQ_MAX * 2][320];
-	char detail[AP_REQ_MAX * 2][512];
+	char name[AP_REQ_MAX][256];
+	char message[AP_REQ_MAX][320];
+	char detail[AP_REQ_MAX][512];
 };
 size_t ap_report_req_junit_cases(const struct ap_campaign_def *def, const struct ap_req_eval *ev,
                                  struct ap_junit_case *cases, size_t max, struct ap_report_junit_store *store);
-size_t ap_report_verify_junit_cases(const struct ap_campaign *c, const struct ap_campaign_def *def,
-                                    struct ap_junit_case *cases, size_t max, struct ap_report_junit_store *store,
-                                    size_t used);
 
-/* Write 'path' atomically: the suites "requirements" and (when the report verified)
- * "verification", then 'more' ('nmore' suites, e.g. apogee verify's checks; may be NULL).
- * AP_EIO naming the file, AP_ENOMEM. */
+/* Write 'path' atomically: the suite "requirements", then (when the report verified) the
+ * suite "verification" of its checks (verify_report.h: as apogee verify --junit, 'ref' the
+ * definition's reference or NULL), then 'more' ('nmore' suites; may be NULL). AP_EIO
+ * naming the file, AP_ENOMEM. */
 enum ap_status ap_report_junit_write(const char *path, const struct ap_campaign *c, const struct ap_campaign_def *def,
-                                     const struct ap_req_eval *ev, const struct ap_junit_suite *more, size_t nmore,
-                                     struct ap_diag *diag);
+                                     const struct ap_reference *ref, const struct ap_req_eval *ev,
+                                     const struct ap_junit_suite *more, size_t nmore, struct ap_diag *diag);
 
 #endif
