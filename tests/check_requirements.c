@@ -373,7 +373,8 @@ START_TEST(test_statistics)
 }
 END_TEST
 
-/* summary.md stays the size of a pull-request comment with 20 requirements. */
+/* summary.md stays the size of a pull-request comment: 15 requirements with long texts are
+ * listed (texts cut), of 20 only the 5 that fail (1150 to 1190 km, above the paper's 1,145). */
 START_TEST(test_summary_md_size)
 {
 	static struct ap_req_eval ev;
@@ -384,9 +385,10 @@ START_TEST(test_summary_md_size)
 	size_t len = 0, i, n = 0, used = 0;
 	FILE *f;
 
-	for (i = 0; i < 20; i++)
-		used += (size_t)snprintf(lines + used, sizeof lines - used, "R-%03zu = apogee_m >= %zu km\n", i + 1,
-		                         1000 + 10 * i);
+	for (i = 0; i < 15; i++)
+		used += (size_t)snprintf(lines + used, sizeof lines - used, "R-%03zu = apogee_m >= %zu km\nR-%03zu.text = "
+		                         "%s\n", i + 1, 1000 + 10 * i, i + 1, "The apogee of the reference flight stays "
+		                         "above the limit the mission analysis sets for the payload's experiment");
 	def_with(lines);
 	ck_assert_msg(ap_report_req_evaluate(&camp, &def, &ev, &d) == AP_OK, "%s", d.msg);
 	ap_report_req_table(&def, &ev, &t);
@@ -396,10 +398,26 @@ START_TEST(test_summary_md_size)
 	for (i = 0; i < len; i++)
 		n += text[i] == '\n';
 	ck_assert_msg(n < 60 && len < 4096, "summary.md: %zu lines, %zu bytes", n, len);
-	ck_assert_ptr_nonnull(strstr(text, "| \u2705 PASS | R-001 |"));
-	ck_assert_ptr_nonnull(strstr(text, "| \u274c FAIL | R-020 |")); /* 1190 km: above the paper's 1,145 */
+	ck_assert_ptr_nonnull(strstr(text, "| \u2705 PASS | R-001 | The apogee of the reference flight stays above the "
+	                                   "limit the mission analysis se\u2026 |")); /* 80 bytes */
+	ck_assert_ptr_nonnull(strstr(text, "| \u2705 PASS | R-015 |")); /* 1140 km */
 	ck_assert_ptr_nonnull(strstr(text, "| Apogee time |"));
 	ck_assert_ptr_nonnull(strstr(text, "| Stage 3 delta-v |"));
+	free(text);
+	text = NULL;
+	for (i = 0, used = 0; i < 20; i++)
+		used += (size_t)snprintf(lines + used, sizeof lines - used, "R-%03zu = apogee_m >= %zu km\n", i + 1,
+		                         1000 + 10 * i);
+	def_with(lines);
+	ck_assert_msg(ap_report_req_evaluate(&camp, &def, &ev, &d) == AP_OK, "%s", d.msg);
+	ap_report_req_table(&def, &ev, &t);
+	ck_assert_ptr_nonnull(f = open_memstream(&text, &len));
+	ap_report_req_put_md(f, &md);
+	ck_assert_int_eq(fclose(f), 0);
+	ck_assert_ptr_null(strstr(text, "R-015 |"));
+	ck_assert_ptr_nonnull(strstr(text, "| \u274c FAIL | R-016 |"));
+	ck_assert_ptr_nonnull(strstr(text, "| \u274c FAIL | R-020 |"));
+	ck_assert_ptr_nonnull(strstr(text, "15 more (passing) in the report's compliance table."));
 	free(text);
 }
 END_TEST

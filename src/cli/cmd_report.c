@@ -54,8 +54,8 @@ static int usage(void)
 	       "      --atmosphere A    paper (the vehicle's table), us1976 or a table's name (atmosphere)\n"
 	       "      --density-interp I  linear or log (density_interp)\n"
 	       "      --max-steps N     fail a flight that takes more than N steps (default 1e8)\n\n"
-	       "A definition's [requirements] (R-001 = apogee_m >= 1000 km, ... at P5) open the report\n"
-	       "with a compliance table; DIR/summary.md sums the report up for a pull request.\n"
+	       "A definition's [requirements] section (R-001 = apogee_m >= 1000 km, ... at P5) opens\n"
+	       "the report with a compliance table; DIR/summary.md sums the report up for a pull request.\n"
 	       "Exit status: 0 when the report is written and every requirement passes; 3 when one\n"
 	       "fails or is not evaluated (a statistic without a dispersion), the report written all\n"
 	       "the same; 1 when the run or a file fails; 2 for misuse or a bad definition.\n");

@@ -246,10 +246,17 @@ void ap_report_req_json(struct ap_json *j, const struct ap_campaign_def *def, co
 
 /* --- summary.md --------------------------------------------------------------------------- */
 
-/* Markdown table cell text: '|' escaped, line breaks as blanks. */
-static void md_cell(FILE *f, const char *s)
+/* Markdown table cell text: '|' escaped, line breaks as blanks, cut with an ellipsis after
+ * 'max' bytes (0: never) at a character's start. */
+static void md_cell(FILE *f, const char *s, size_t max)
 {
-	for (; *s; s++) {
+	size_t n;
+
+	for (n = 0; *s; s++, n++) {
+		if (max && n >= max && ((unsigned char)*s & 0xc0) != 0x80) {
+			fputs("\u2026", f);
+			return;
+		}
 		if (*s == '|')
 			fputs("\\|", f);
 		else
@@ -257,8 +264,10 @@ static void md_cell(FILE *f, const char *s)
 	}
 }
 
-/* The most requirement rows summary.md lists in full (about 60 lines in all). */
-#define MD_ROWS 20
+/* The most requirement rows summary.md lists, and the bytes of a requirement's text there:
+ * with 16 stages' delta-v it stays under 60 lines and 4 KB. */
+#define MD_ROWS 15
+#define MD_TEXT 80
 
 static void md_requirements(FILE *f, const struct ap_req_table *t)
 {
@@ -277,9 +286,9 @@ static void md_requirements(FILE *f, const struct ap_req_table *t)
 		}
 		fprintf(f, "| %s | %s | ", strcmp(r->cls, "pass") == 0 ? "\u2705 PASS" : strcmp(r->cls, "fail") == 0
 		        ? "\u274c FAIL" : "\u2753 NOT EVALUATED", r->id);
-		md_cell(f, r->text);
+		md_cell(f, r->text, MD_TEXT);
 		fprintf(f, " | %s | ", r->required);
-		md_cell(f, r->achieved);
+		md_cell(f, r->achieved, 0);
 		if (strcmp(r->margin, "\u2014") == 0)
 			fputs(" | \u2014 |\n", f);
 		else
@@ -342,7 +351,7 @@ void ap_report_req_put_md(FILE *f, const void *arg)
 	const struct ap_req_table *t = m->req;
 
 	fputs("## ", f);
-	md_cell(f, m->def->title);
+	md_cell(f, m->def->title, 0);
 	fputs("\n\n", f);
 	if (t->n)
 		fprintf(f, "**%s** %s\n", t->all_pass ? "\u2705 PASS" : "\u274c FAIL", t->verdict);

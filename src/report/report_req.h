@@ -57,8 +57,9 @@ struct ap_report_md {
 /* summary.md: the title, a one-line verdict, the requirements, the headline numbers (apogee
  * and its time, the 100 km crossings, the impact, max q, max acceleration, each stage's
  * delta-v) and the baseline deltas, sized for a pull-request comment (under 60 lines and
- * 4 KB with up to 20 requirements; beyond that only those not passing are listed). A
- * writer for ap_report_write_file ('arg' a struct ap_report_md). */
+ * 4 KB: up to 15 requirements listed, each text cut at 80 bytes; beyond 15 only those not
+ * passing, the others counted). A writer for ap_report_write_file ('arg' a struct
+ * ap_report_md). */
 void ap_report_req_put_md(FILE *f, const void *arg);
 
 /* The JUnit cases of the requirements (classname "apogee.requirements", name "R-001
