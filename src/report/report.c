@@ -105,6 +105,8 @@ void ap_report_summary_json(FILE *f, const struct ap_campaign *c, const struct a
 	ap_json_init(&j, f);
 	ap_json_object(&j, NULL);
 	ap_export_flight_members(&j, &c->vehicle, &c->opts, &c->flight);
+	ap_export_validity(&j, &c->validity);
+	ap_export_errbar(&j, &c->errbar);
 	if (c->grid.n) {
 		ap_json_object(&j, "grid");
 		json_sweep_range(&j, &c->grid);
@@ -499,7 +501,7 @@ static enum ap_status write_all(const struct ap_campaign *c, const struct ap_rep
 	if ((st = write_files(c, o, s, fig, nfig, tmp, diag)) != AP_OK || cancelled(o))
 		goto out;
 	t0 = thread_cpu();
-	md = (struct ap_report_md){ c, o->def, &s->req, NULL };
+	md = (struct ap_report_md){ c, o->def, &s->req, o->baseline };
 	/* summary.md before index.html, which embeds it in a self-contained page */
 	if ((st = ap_report_write_file(tmp, "summary.md", ap_report_req_put_md, &md, diag)) == AP_OK &&
 	    (st = ap_report_html_write(c, o, s, fig, nfig, tmp, diag)) == AP_OK && o->self_contained)
@@ -514,7 +516,7 @@ out:
 enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_report_opts *o, char *index,
                                size_t isize, struct ap_diag *diag)
 {
-	struct ap_figure *fig = calloc(AP_FIGURES_MAX, sizeof *fig);
+	struct ap_figure *fig = calloc(AP_FIGURES_MAX + AP_BASELINE_FIGURES, sizeof *fig);
 	char tmp[4200] = "", target[4096];
 	size_t nfig = 0, i;
 	enum ap_status st;
@@ -530,6 +532,15 @@ enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_repo
 	if (nfig == 0) {
 		st = AP_ENOMEM;
 		goto out;
+	}
+	if (o->baseline) { /* the changes since the baseline, and its trajectory under this run's */
+		struct summary_arg sa = { c, o }; /* summary.json as written, requirements too */
+		size_t nb = 0;
+
+		if ((st = ap_baseline_compare(o->baseline, put_summary, &sa, diag)) != AP_OK ||
+		    (st = ap_baseline_figures(o->baseline, c, fig + nfig, &nb, diag)) != AP_OK)
+			goto out;
+		nfig += nb;
 	}
 	/* -o through a symbolic link replaces the folder it leads to; the link stays */
 	if ((st = ap_atomic_resolve(o->out_dir, target, sizeof target, diag)) != AP_OK ||

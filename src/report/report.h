@@ -10,6 +10,7 @@
 
 #include "campaign.h"
 #include "reference.h"
+#include "report_baseline.h"
 
 /* Where ap_report_write's time went (for benchmarks): CPU seconds summed over its
  * threads, and the wall time of the whole call. Each call adds to the fields. */
@@ -39,6 +40,8 @@ struct ap_report_opts {
 	/* the definition's requirements evaluated (ap_report_req_evaluate): the compliance
 	 * table, summary.json's "requirements" and summary.md; NULL: none evaluated */
 	const struct ap_req_eval *requirements;
+	struct ap_baseline *baseline;         /* --baseline: loaded (report_baseline.h), compared
+	                                         with this run by ap_report_write; NULL: none */
 };
 
 /* Write the report of 'c': the figures' files, report.pdf and the data files on

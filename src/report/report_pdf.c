@@ -13,6 +13,7 @@
 #include <cairo-pdf.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define PAGE_W 842.0 /* A4 landscape, points */
@@ -478,20 +479,59 @@ static void pdf_first_page(struct pdf *p)
 	pdf_requirements(p, &p->s->req);
 	pdf_inputs(p);
 	pdf_section(p, "Flight data", 40, 0);
-	for (i = 0; i < p->s->nflight; i++)
-		pdf_kv(p, p->s->flight[i].label, p->s->flight[i].value, p->s->flight[i].unit);
+	for (i = 0; i < p->s->nflight; i++) {
+		const struct ap_report_row *r = &p->s->flight[i];
+		char u[160];
+
+		snprintf(u, sizeof u, "%s%s%s%s", r->unit, r->err[0] ? " (" : "", r->err, r->err[0] ? ")" : "");
+		pdf_kv(p, r->label, r->value, u);
+	}
+	if (p->s->errbar_note[0])
+		pdf_para(p, p->s->errbar_note);
 	p->y += 8;
+}
+
+/* --baseline: the changes since the baseline (report_baseline.h), the flight's then the
+ * studies', each table in parts of AP_REPORT_ROWS rows. */
+static void pdf_baseline(struct pdf *p)
+{
+	const struct ap_baseline *b = p->o->baseline;
+	struct ap_report_table *t;
+	char b1[5000];
+	int id, part;
+	size_t first, n;
+
+	if (!b || !b->compared || !(t = malloc(sizeof *t)))
+		return;
+	id = pdf_section(p, "Changes since the baseline", 60, 0);
+	ap_baseline_intro(b, b1, sizeof b1);
+	pdf_para(p, b1);
+	for (part = 0; part < 2; part++)
+		for (first = 0; (n = ap_baseline_table(b, part, first, t)) > first; first += AP_REPORT_ROWS) {
+			if (first == 0)
+				pdf_section(p, part ? "The studies" : "The flight", 40, id);
+			pdf_table(p, t);
+		}
+	free(t);
 }
 
 static void pdf_tables(struct pdf *p)
 {
 	const struct ap_report_summary *s = p->s;
 	const struct ap_campaign *c = p->c;
-	char b[1024];
+	char b[1600];
 	int id;
 
 	pdf_section(p, "Stages", 60, 0);
 	pdf_table(p, &s->stages);
+	pdf_section(p, "Model validity", 40, 0);
+	pdf_para(p, s->validity_note);
+	for (size_t i = 0; i < s->nvalidity; i++) {
+		snprintf(b, sizeof b, "\u2022 %s, from %s s to %s s, at %s km.", s->validity[i].text, s->validity[i].from,
+		         s->validity[i].to, s->validity[i].alt);
+		pdf_para(p, b);
+	}
+	pdf_baseline(p);
 	if (s->three_dof) {
 		pdf_section(p, "Orbit", 60, 0);
 		snprintf(b, sizeof b, "%s %s", s->orbit_intro, s->orbit_note);

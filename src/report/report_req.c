@@ -6,6 +6,7 @@
 #include "atomic.h"
 #include "json_read.h"
 #include "report.h"
+#include "report_baseline.h"
 #include "report_sections.h"
 #include "verify_report.h"
 
@@ -337,12 +338,13 @@ static void md_headline(FILE *f, const struct ap_campaign *c)
 	}
 }
 
-/* The baseline deltas' place (--baseline): nothing without a baseline. */
+/* The baseline deltas (--baseline, report_baseline.h): nothing without a baseline. */
 static void baseline_md(FILE *f, const struct ap_report_md *m)
 {
-	(void)f;
 	if (!m->baseline)
 		return;
+	fputc('\n', f);
+	ap_baseline_write_md(f, m->baseline);
 }
 
 void ap_report_req_put_md(FILE *f, const void *arg)

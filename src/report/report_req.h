@@ -15,6 +15,8 @@
 #include "reference.h"
 #include "requirements.h"
 
+struct ap_baseline;
+
 /* Evaluate the requirements of 'def' on 'c' (after ap_campaign_run and any verification):
  * a flight key against ap_report_summary_json's numbers (without the requirements), a
  * statistic through ap_campaign_disp_value. AP_EDATA "path:line: ..." for a key summary.json
@@ -45,13 +47,12 @@ void ap_report_req_table(const struct ap_campaign_def *def, const struct ap_req_
  * evaluated (then 'achieved' is null and 'note' says why). */
 void ap_report_req_json(struct ap_json *j, const struct ap_campaign_def *def, const struct ap_req_eval *ev);
 
-/* What summary.md is made of. 'baseline' is the hook for the baseline deltas (--baseline,
- * not there yet): NULL writes nothing in their place. */
+/* What summary.md is made of; 'baseline' (--baseline, report_baseline.h) adds its deltas. */
 struct ap_report_md {
 	const struct ap_campaign *c;
 	const struct ap_campaign_def *def;
 	const struct ap_req_table *req;
-	const void *baseline;
+	const struct ap_baseline *baseline;  /* NULL: none */
 };
 
 /* summary.md: the title, a one-line verdict, the requirements, the headline numbers (apogee
