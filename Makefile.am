@@ -28,6 +28,7 @@ src_core_libapcore_la_SOURCES = \
 	src/core/ode.c src/core/ode.h src/core/dopri5.h \
 	src/core/study.c src/core/study.h \
 	src/core/campaign.c src/core/campaign.h src/core/campaign_disp.c src/core/campaign_disp.h \
+	src/core/requirements.c src/core/requirements.h \
 	src/core/geo.c src/core/geo.h \
 	src/core/trade.c src/core/trade.h src/core/optimize.c src/core/optimize.h \
 	src/core/flight3.c src/core/flight3.h \
@@ -64,7 +65,8 @@ src_report_libapreport_la_SOURCES = \
 	src/report/report_sections.c src/report/report_sections.h \
 	src/report/report_html.c src/report/report_html.h \
 	src/report/report_pdf.c src/report/report_pdf.h \
-	src/report/report_disp.c src/report/report_disp.h
+	src/report/report_disp.c src/report/report_disp.h \
+	src/report/report_req.c src/report/report_req.h
 src_report_libapreport_la_CFLAGS = $(AM_CFLAGS) $(CAIRO_CFLAGS) $(PNG_CFLAGS)
 src_report_libapreport_la_LIBADD = src/core/libapcore.la $(CAIRO_LIBS) $(PNG_LIBS) -lm
 
@@ -125,6 +127,7 @@ nobase_dist_pkgdata_DATA = \
 	data/aero/v2.csv \
 	data/reference/paper.ini \
 	reports/paper.ini reports/dispersion.ini \
+	reports/design-review.ini \
 	templates/report.html \
 	templates/report.css
 
@@ -160,7 +163,11 @@ check_PROGRAMS = \
 	tests/check_rng \
 	tests/check_stats \
 	tests/check_dispfig \
-	tests/check_sha256
+	tests/check_sha256 \
+	tests/check_requirements
+tests_check_requirements_SOURCES = tests/check_requirements.c tests/testutil.h
+tests_check_requirements_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+tests_check_requirements_LDADD = $(TEST_LIBS)
 tests_check_table_SOURCES = tests/check_table.c tests/testutil.h
 tests_check_table_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
 tests_check_table_LDADD = $(TEST_LIBS)
@@ -269,7 +276,8 @@ SHELL_TESTS = \
 	tests/report-thrust.sh \
 	tests/report-baseline.sh \
 	tests/report-dispersion.sh \
-	tests/report-check.sh
+	tests/report-check.sh \
+	tests/report-requirements.sh
 TESTS = $(check_PROGRAMS) $(SHELL_TESTS)
 AM_TESTS_ENVIRONMENT = \
 	top_srcdir='$(abs_top_srcdir)'; top_builddir='$(abs_top_builddir)'; \
@@ -301,7 +309,7 @@ FUZZ_LIB_SRCS = src/core/status.c src/core/text.c src/core/table.c src/core/inif
 	src/core/curve.c src/core/curve_eng.c src/core/curve_rse.c src/core/curve_csv.c src/core/curve_write.c \
 	src/core/vehicle.c src/core/atmos.c src/core/us1976.c src/core/flight.c src/core/flight_batch.c src/core/study.c \
 	src/core/flight3.c src/core/ode.c src/core/geo.c \
-	src/core/campaign.c src/core/campaign_disp.c src/core/dispersion.c src/core/inputs.c src/core/rng.c \
+	src/core/campaign.c src/core/campaign_disp.c src/core/requirements.c src/core/dispersion.c src/core/inputs.c src/core/rng.c \
 	src/core/stats.c src/report/template.c tests/fuzz/fuzz.c
 FUZZ_CFLAGS = -std=c11 -g -O1 -fno-omit-frame-pointer \
 	-fsanitize=address,undefined -fno-sanitize-recover=all $(DEFS) -I$(top_builddir) \

@@ -167,6 +167,8 @@ for sec in $(grep -o '\[[a-z ]*\]' "$SCRATCH/sections" | grep -v bogus | tr ' ' 
 	# [dispersion]'s keys are open-ended (the inputs' names, bound on the vehicle): its fixed
 	# keys are checked below against the README and reports/dispersion.ini instead
 	[ "$sec" = dispersion ] && continue
+	# [requirements] takes requirement ids, not keys: README's "Requirements" documents it
+	[ "$sec" = requirements ] && continue
 	printf '[%s]\nzzz = 1\n' "$sec" >"$SCRATCH/keys.ini"
 	expect 2 "unknown key 'zzz' in [$sec]" "$APOGEE" report "$SCRATCH/keys.ini"
 	python3 - "$sec" "$SCRATCH/err" "$top_srcdir/README.md" "$top_srcdir/reports/paper.ini" >"$SCRATCH/undoc" <<'PY' ||

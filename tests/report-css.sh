@@ -36,9 +36,10 @@ inroot {
 	}
 	if ($0 ~ /\}/) inroot = 0
 }
-END {
-	nt = split("light dark print", themes, " "); ntext = split("--fg --muted --accent", text, " "); nbg = split("--bg --panel", bg, " ")
-	bad = 0
+# every text colour of 'texts' on every background of 'bgs' in every theme; returns the
+# pairs below 4.5:1
+function pairs(texts, bgs,   nt, ntext, nbg, themes, text, bg, t, i, j, th, f, b, lf, lb, r, bad) {
+	nt = split("light dark print", themes, " "); ntext = split(texts, text, " "); nbg = split(bgs, bg, " ")
 	for (t = 1; t <= nt; t++) for (i = 1; i <= ntext; i++) for (j = 1; j <= nbg; j++) {
 		th = themes[t]
 		f = ((th, text[i]) in var) ? var[th, text[i]] : var["light", text[i]]
@@ -49,6 +50,12 @@ END {
 		printf "%s %s: %s %s on %s %s: %.2f:1\n", (r >= 4.5 ? "ok  " : "FAIL:"), th, text[i], f, bg[j], b, r
 		if (r < 4.5) bad++
 	}
+	return bad
+}
+END {
+	bad = pairs("--fg --muted --accent", "--bg --panel")
+	# the tints of the compliance table carry --fg and --muted text only
+	bad += pairs("--fg --muted", "--pass-bg --fail-bg --not-bg")
 	exit bad ? 1 : 0
 }' "$CSS" >"$SCRATCH/ratios"
 st=$?
@@ -56,5 +63,5 @@ checks=$((checks + 1))
 [ "${CSS_VERBOSE:-0}" = 1 ] && cat "$SCRATCH/ratios"
 grep '^FAIL' "$SCRATCH/ratios"
 [ "$st" -eq 0 ] || fail "contrast below WCAG AA (4.5:1): see above"
-[ "$(grep -c '^ok' "$SCRATCH/ratios")" -eq 18 ] || fail "expected 18 colour pairs, got: $(cat "$SCRATCH/ratios")"
+[ "$(grep -c '^ok' "$SCRATCH/ratios")" -eq 36 ] || fail "expected 36 colour pairs, got: $(cat "$SCRATCH/ratios")"
 finish

@@ -8,6 +8,7 @@
 #include "manifest.h"
 #include "report.h"
 #include "report_io.h"
+#include "report_req.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -16,6 +17,11 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+
+/* A requirement of the definition not met (DESIGN.md's status 3): the report is written. */
+#define EXIT_NOT_MET 3
+
+enum { OPT_JUNIT = OPT_MR_N + 64 }; /* past the sweep's --mr<k> */
 
 static int usage(void)
 {
@@ -30,6 +36,8 @@ static int usage(void)
 	       "  -o, --output DIR      the report folder (default: reports/out/NAME)\n"
 	       "      --format LIST     figure formats: png (always), pdf, svg; e.g. png,pdf,svg\n"
 	       "      --self-contained  one index.html with the CSS inline and the PNGs as data URIs\n"
+	       "      --junit FILE      also write JUnit XML to FILE: a test case per requirement and per\n"
+	       "                        verification check (as apogee verify --junit)\n"
 	       "      --baseline DIR    compare with the report in DIR (an earlier run's folder): a\n"
 	       "                        \"Changes since the baseline\" section (every value of\n"
 	       "                        data/summary.json that changed, as apogee diff lists them) and\n"
@@ -61,7 +69,12 @@ static int usage(void)
 	       "      --gravity MODEL   inverse-square, uniform or none (gravity)\n"
 	       "      --atmosphere A    paper (the vehicle's table), us1976 or a table's name (atmosphere)\n"
 	       "      --density-interp I  linear or log (density_interp)\n"
-	       "      --max-steps N     fail a flight that takes more than N steps (default 1e8)\n");
+	       "      --max-steps N     fail a flight that takes more than N steps (default 1e8)\n\n"
+	       "A definition's [requirements] section (R-001 = apogee_m >= 1000 km, ... at P5) opens\n"
+	       "the report with a compliance table; DIR/summary.md sums the report up for a pull request.\n"
+	       "Exit status: 0 when the report is written and every requirement passes; 3 when one\n"
+	       "fails or is not evaluated (a statistic without a dispersion), the report written all\n"
+	       "the same; 1 when the run or a file fails; 2 for misuse or a bad definition.\n");
 	return cli_finish_stdout(EXIT_OK);
 }
 
@@ -89,7 +102,7 @@ static int parse_formats(const char *arg, int *pdf, int *svg)
 #define MAX_OVERRIDES 16
 
 struct run_args {
-	const char *def_arg, *out, *formats, *data_dir, *baseline;
+	const char *def_arg, *out, *formats, *data_dir, *junit, *baseline;
 	const char *out_arg;             /* -o as given, for the reproducing command */
 	const char *check_dir;           /* --check DIR */
 	int checking;                    /* this run is --check's rerun: stdout stays open */
@@ -375,6 +388,24 @@ static void print_written(const char *out, double seconds)
 	fprintf(stderr, "apogee: wrote %s/ (%s) in %s\n", dir, top, when);
 }
 
+/* The requirements' verdict on stderr (a failure even with --quiet) and the exit status. */
+static int requirements_status(const struct ap_campaign_def *def, const struct ap_req_eval *req, int quiet)
+{
+	struct ap_req_table *t;
+	int pass = ap_req_all_pass(req);
+
+	if (def->requirements.n == 0 || (quiet && pass))
+		return EXIT_OK;
+	if (!(t = malloc(sizeof *t))) {
+		cli_error("out of memory");
+		return EXIT_FAIL;
+	}
+	ap_report_req_table(def, req, t);
+	fprintf(stderr, "apogee: requirements: %s\n", t->verdict);
+	free(t);
+	return pass ? EXIT_OK : EXIT_NOT_MET;
+}
+
 /* Read the baseline report 'dir': EXIT_USAGE when it is missing or not a report, EXIT_FAIL
  * when its files cannot be read (the message names the file and line). */
 static int load_baseline(struct ap_baseline *b, const char *dir)
@@ -400,6 +431,7 @@ static int run(const struct run_args *a)
 {
 	static struct ap_campaign camp;
 	static struct ap_reference ref;
+	static struct ap_req_eval req;
 	static struct ap_atmos vtable, vus;
 	static struct ap_baseline base;
 	struct ap_campaign_atmospheres atms = { NULL, NULL };
@@ -468,22 +500,33 @@ static int run(const struct run_args *a)
 		st = interrupted(out);
 		goto out;
 	}
+	if (ap_report_req_evaluate(&camp, &def, &req, &d) != AP_OK) {
+		cli_error("%s", d.msg);
+		st = EXIT_USAGE;
+		goto out;
+	}
 	snprintf(tdir, sizeof tdir, "%s/templates", cli_share_dir());
 	snprintf(software, sizeof software, "apogee %s", PACKAGE_VERSION);
 	src = (struct ap_report_sources){ cli_share_dir(), m.data_dir, &m.aero, { atms.table, atms.us1976 },
 	                                  m.wind_path, refpath, words, command_argv(a, words, names) };
 	command_text(cmd, sizeof cmd, words, src.argc);
 	o = (struct ap_report_opts){ out, tdir, a->pdf, a->svg, a->self_contained, 2.0, software, cmd, &def,
-	                             def.reference[0] ? &ref : NULL, &cli_cancel, a->threads, NULL,
+	                             def.reference[0] ? &ref : NULL, &cli_cancel, a->threads, NULL, &req,
 	                             a->baseline ? &base : NULL, &src, NULL };
 	if (ap_report_write(&camp, &o, index, sizeof index, &d) != AP_OK) {
 		cli_error("%s", d.msg);
 		st = EXIT_FAIL;
 		goto out;
 	}
+	if (a->junit && ap_report_junit_write(a->junit, &camp, &def, def.reference[0] ? &ref : NULL, &req, NULL, 0, &d) != AP_OK) {
+		cli_error("%s", d.msg);
+		st = EXIT_FAIL;
+		goto out;
+	}
 	if (!a->quiet)
 		print_written(out, cli_now() - prog.t_start);
-	st = a->checking ? EXIT_OK : cli_finish_stdout(EXIT_OK);
+	/* --check's rerun compares bytes: the requirements' verdict is in them, not its status */
+	st = a->checking ? EXIT_OK : cli_finish_stdout(requirements_status(&def, &req, a->quiet));
 out:
 	ap_baseline_free(&base);
 	ap_campaign_free(&camp);
@@ -523,6 +566,7 @@ static int parse_args(struct run_args *a, int argc, char **argv)
 		{ "output", required_argument, NULL, 'o' },
 		{ "format", required_argument, NULL, OPT_CSV },
 		{ "self-contained", no_argument, NULL, OPT_YES },
+		{ "junit", required_argument, NULL, OPT_JUNIT },
 		{ "baseline", required_argument, NULL, OPT_SAMPLE },
 		{ "data-dir", required_argument, NULL, OPT_DATA_DIR },
 		{ "threads", required_argument, NULL, OPT_THREADS },
@@ -572,6 +616,11 @@ static int parse_args(struct run_args *a, int argc, char **argv)
 			a->baseline = optarg;
 			break;
 		case OPT_DATA_DIR: a->data_dir = optarg; break;
+		case OPT_JUNIT:
+			if (!optarg[0])
+				return cli_usage_error("--junit: an empty file name");
+			a->junit = optarg;
+			break;
 		case OPT_QUIET: a->quiet = 1; break;
 		case OPT_ASSUME_YES: a->assume_yes = 1; break;
 		case OPT_CHECK: a->check_dir = optarg; break;

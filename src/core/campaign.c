@@ -148,10 +148,11 @@ static enum ap_status def_handler(void *user, const char *section, const char *k
 		snprintf(d->stage_sweep, sizeof d->stage_sweep, "%s", value);
 		return AP_OK;
 	}
+	if (strcmp(section, "requirements") == 0)
+		return ap_req_parse_line(&d->requirements, key, value, line, diag);
 	return ap_diag_set(diag, AP_EDATA,
-	                   "unknown section [%s] (expected [report], [convergence], [grid], [stage sweeps], [verification] "
-	                   "or [dispersion])",
-	                   section);
+	                   "unknown section [%s] (expected [report], [convergence], [grid], [stage sweeps], [verification], "
+	                   "[dispersion] or [requirements])", section);
 }
 
 enum ap_status ap_campaign_def_load(struct ap_campaign_def *d, const char *path, struct ap_diag *diag)
@@ -174,6 +175,8 @@ enum ap_status ap_campaign_def_load(struct ap_campaign_def *d, const char *path,
 	st = ap_ini_parse(path, def_handler, d, diag);
 	if (st == AP_OK && d->have_dispersion)
 		st = ap_campaign_disp_load(d, diag);
+	if (st == AP_OK)
+		st = ap_req_set_finish(&d->requirements, path, diag);
 	if (st == AP_OK && !d->title[0])
 		snprintf(d->title, sizeof d->title, "apogee report: %s", d->name);
 	return st;

@@ -5,6 +5,7 @@
 #ifndef AP_CAMPAIGN_H
 #define AP_CAMPAIGN_H
 
+#include "requirements.h"
 #include "errbar.h"
 #include "dispersion.h"
 #include "study.h"
@@ -53,6 +54,7 @@ struct ap_campaign_def {
 	struct ap_flight_opts disp_opts;  /* the overrides (given: the flags below) */
 	int disp_method_given, disp_dt_given, disp_rtol_given, disp_atol_given;
 	int disp_started;                 /* 'disp' is being read (ap_disp_def_init done) */
+	struct ap_req_set requirements; /* [requirements] (requirements.h); n = 0: none */
 };
 
 /* Load a report definition. Errors (AP_EDATA) read "path:line: ...". */

@@ -13,6 +13,7 @@
 #include "report_io.h"
 #include "report_disp.h"
 #include "report_pdf.h"
+#include "report_req.h"
 #include "report_sections.h"
 
 #include <errno.h>
@@ -97,15 +98,9 @@ static void json_sweep_range(struct ap_json *j, const struct ap_sweep *s)
 	ap_json_number(j, "mr_overall_at_max", s->point[s->best].mr_overall);
 }
 
-struct summary_arg {
-	const struct ap_campaign *c;
-	const struct ap_report_opts *o;
-};
-
-static void put_summary(FILE *f, const void *arg)
+void ap_report_summary_json(FILE *f, const struct ap_campaign *c, const struct ap_campaign_def *def,
+                            const struct ap_req_eval *req, const struct ap_report_opts *o)
 {
-	const struct summary_arg *sa = arg;
-	const struct ap_campaign *c = sa->c;
 	struct ap_json j;
 	size_t i;
 
@@ -152,9 +147,23 @@ static void put_summary(FILE *f, const void *arg)
 		ap_json_uint(&j, "rhs_evals", c->conv_ref.rhs_evals);
 		ap_json_end(&j, '}');
 	}
-	if (sa->o->manifest)
-		ap_manifest_json(&j, sa->o->manifest, c, sa->o);
+	if (req && def && def->requirements.n)
+		ap_report_req_json(&j, def, req);
+	if (o && o->manifest)
+		ap_manifest_json(&j, o->manifest, c, o);
 	ap_json_end(&j, '}');
+}
+
+struct summary_arg {
+	const struct ap_campaign *c;
+	const struct ap_report_opts *o;
+};
+
+static void put_summary(FILE *f, const void *arg)
+{
+	const struct summary_arg *a = arg;
+
+	ap_report_summary_json(f, a->c, a->o->def, a->o->requirements, a->o);
 }
 
 static enum ap_status write_data(const struct ap_campaign *c, const struct ap_report_opts *o, const char *tmp,
@@ -463,8 +472,8 @@ static enum ap_status make_tmp(const char *dir, char *tmp, size_t size, struct a
 	return AP_OK;
 }
 
-/* A self-contained page holds the PNGs and the data files: remove them from 'tmp' (the
- * figures' PDF and SVG files stay when asked for). */
+/* A self-contained page holds the PNGs, summary.md and the data files: remove them from
+ * 'tmp' (the figures' PDF and SVG files stay when asked for). */
 static enum ap_status drop_embedded(const struct ap_figure *fig, size_t nfig, size_t ndisp,
                                     const struct ap_report_opts *o, const char *tmp, struct ap_diag *diag)
 {
@@ -479,6 +488,9 @@ static enum ap_status drop_embedded(const struct ap_figure *fig, size_t nfig, si
 	}
 	snprintf(path, sizeof path, "%s/figures", tmp);
 	if (!o->pdf && !o->svg && rmdir(path) != 0)
+		return ap_diag_set(diag, AP_EIO, "%s: cannot remove: %s", path, strerror(errno));
+	snprintf(path, sizeof path, "%s/summary.md", tmp); /* embedded too: the page is the one file */
+	if (remove(path) != 0)
 		return ap_diag_set(diag, AP_EIO, "%s: cannot remove: %s", path, strerror(errno));
 	snprintf(path, sizeof path, "%s/data", tmp);
 	ap_report_rm_rf(path);
@@ -499,6 +511,7 @@ static enum ap_status write_all(const struct ap_campaign *c, const struct ap_rep
 {
 	struct ap_report_summary *s = malloc(sizeof *s);
 	struct ap_report_disp *disp = c->disp ? malloc(sizeof *disp) : NULL;
+	struct ap_report_md md;
 	enum ap_status st;
 	double t0;
 
@@ -513,10 +526,14 @@ static enum ap_status write_all(const struct ap_campaign *c, const struct ap_rep
 		disp->nfig = ndisp;
 		s->disp = disp;
 	}
+	ap_report_req_table(o->def, o->requirements, &s->req);
 	if ((st = write_files(c, o, s, fig, nfig, tmp, diag)) != AP_OK || cancelled(o))
 		goto out;
 	t0 = thread_cpu();
-	if ((st = ap_report_html_write(c, o, s, fig, nfig, tmp, diag)) == AP_OK && o->self_contained)
+	md = (struct ap_report_md){ c, o->def, &s->req, o->baseline };
+	/* summary.md before index.html, which embeds it in a self-contained page */
+	if ((st = ap_report_write_file(tmp, "summary.md", ap_report_req_put_md, &md, diag)) == AP_OK &&
+	    (st = ap_report_html_write(c, o, s, fig, nfig, tmp, diag)) == AP_OK && o->self_contained)
 		st = drop_embedded(fig, nfig, ndisp, o, tmp, diag);
 	if (o->times)
 		o->times->files += thread_cpu() - t0;
@@ -554,7 +571,7 @@ enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_repo
 	}
 	if (o->baseline) { /* the changes since the baseline, and its trajectory under this run's:
 	                      in figures/ after the report's own, so their numbers do not move */
-		struct summary_arg sa = { c, o };
+		struct summary_arg sa = { c, o }; /* summary.json as written, requirements too */
 		size_t nb = 0;
 
 		if ((st = ap_baseline_compare(o->baseline, put_summary, &sa, diag)) != AP_OK ||

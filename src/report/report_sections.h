@@ -9,6 +9,7 @@
 
 #include "campaign.h"
 #include "reference.h"
+#include "report_req.h"
 
 #define AP_REPORT_COLS 13
 #define AP_REPORT_ROWS 64
@@ -89,6 +90,7 @@ struct ap_report_summary {
 	size_t nvalidity;
 	char validity_note[512];
 	const struct ap_report_disp *disp; /* the Dispersion section; NULL: none (report.c sets it) */
+	struct ap_req_table req;          /* the compliance table (report_req.h); n = 0: no requirements */
 };
 
 /* 'x' with 'dec' decimals into 'buf' (returned), or an em dash when it is not a number. */
