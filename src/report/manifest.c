@@ -238,7 +238,10 @@ void ap_manifest_json(struct ap_json *j, const struct ap_manifest *m, const stru
 	}
 	ap_json_end(j, ']');
 	json_solver(j, c);
-	ap_json_number(j, "seed", NAN); /* no report definition runs a dispersion yet */
+	if (c->disp) /* the [dispersion]'s: it decides every sample */
+		ap_json_uint(j, "seed", c->disp->def.seed);
+	else
+		ap_json_number(j, "seed", NAN);
 	json_epoch(j, m->source_date_epoch);
 	ap_json_array(j, "command");
 	for (i = 0; o->sources && i < o->sources->argc; i++)
