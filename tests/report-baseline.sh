@@ -69,8 +69,11 @@ expect 3 "" "$APOGEE" diff "$BASE" "$NEW" --ignore '*' --tol "apogee_m=$down%"
 out_has "1 change, 1 past tolerance"
 expect 3 "" "$APOGEE" diff "$BASE" "$NEW" --ignore '*' --tol "apogee_m=1%"
 expect 0 "" "$APOGEE" diff "$BASE" "$NEW" --ignore '*' --tol "apogee_m=$dm"
-# a default of 100 % covers every number that was not 0 (stage 3's delta-v grows 69 %)
-expect 0 "" "$APOGEE" diff "$BASE" "$NEW" --tol '100%' --ignore 'final.*' --ignore '*pressure_loss_mps'
+# a default of 100 % covers every number that was not 0 (stage 3's delta-v grows 69 %); the
+# validity ledger's spans are a list whose entries shift (the lighter rocket dips below the
+# Cd table's last Mach once more: a span more), so it is left out
+expect 0 "" "$APOGEE" diff "$BASE" "$NEW" --tol '100%' --ignore 'final.*' --ignore '*pressure_loss_mps' \
+	--ignore 'validity*'
 # identical reports
 expect 0 "" "$APOGEE" diff "$BASE" "$BASE"
 out_has "no changes"
@@ -108,7 +111,8 @@ page_has() {
 }
 page_has "Changes since the baseline"
 n=$(python3 -c "import json; print(json.load(open('$SCRATCH/diff.json'))['changes'])")
-page_has "Compared with the baseline report in $BASE (its data/summary.json), $n of the 162 values changed"
+total=$(python3 -c "import json; print(json.load(open('$SCRATCH/diff.json'))['compared'])")
+page_has "Compared with the baseline report in $BASE (its data/summary.json), $n of the $total values changed"
 page_has "payload_kg kg 3000.0 2900.0 -100.0 -3.33 %"
 # apogee_m in km as the report prints it, from the summaries
 row=$(py "a, b = old['apogee_m'] / 1000, new['apogee_m'] / 1000
@@ -138,7 +142,9 @@ grep -q 'id="baseline"' "$BASE/index.html" && fail "a baseline section without -
 
 # a baseline equal to the run: nothing changed
 expect 0 "" "$APOGEE" report --baseline "$BASE" -o "$SCRATCH/same" --quiet --yes
-grep -q "none of the 162 values changed" "$SCRATCH/same/index.html" || fail "a report equal to its baseline"
+expect 0 "" "$APOGEE" diff "$BASE" "$BASE" --json
+total=$(printf '%s' "$(cat "$SCRATCH/out")" | python3 -c "import json, sys; print(json.load(sys.stdin)['compared'])")
+grep -q "none of the $total values changed" "$SCRATCH/same/index.html" || fail "a report equal to its baseline"
 
 # a bad baseline: an error naming it, nothing written
 expect 2 "--baseline $SCRATCH/none: No such file or directory" "$APOGEE" report --baseline "$SCRATCH/none" \
