@@ -77,6 +77,10 @@ src_report_libapreport_la_LIBADD = src/core/libapcore.la $(CAIRO_LIBS) $(PNG_LIB
 # recompiles and relinks nothing.
 BUILT_SOURCES = apogee-commit.h
 nodist_src_report_libapreport_la_SOURCES = apogee-commit.h
+# BUILT_SOURCES is made first only by all, check and install: 'make report' (the README's
+# quick start) and the other targets that build src/apogee need the header before the
+# report library's objects too
+$(src_report_libapreport_la_OBJECTS): apogee-commit.h
 apogee-commit.h: FORCE
 	@commit=unknown; \
 	top=`cd $(srcdir) && git rev-parse --show-toplevel 2>/dev/null` && \
