@@ -312,7 +312,7 @@ EXTRA_DIST += $(FUZZ_HARNESS_SRCS) tests/fuzz/seeds tests/lsan.supp
 FUZZ_LIB_SRCS = src/core/status.c src/core/text.c src/core/table.c src/core/inifile.c src/core/motor.c \
 	src/core/curve.c src/core/curve_eng.c src/core/curve_rse.c src/core/curve_csv.c src/core/curve_write.c \
 	src/core/vehicle.c src/core/atmos.c src/core/us1976.c src/core/flight.c src/core/flight_batch.c src/core/study.c \
-	src/core/flight3.c src/core/ode.c src/core/geo.c \
+	src/core/flight3.c src/core/ode.c src/core/geo.c src/core/validity.c src/core/errbar.c src/core/verify.c \
 	src/core/campaign.c src/core/campaign_disp.c src/core/requirements.c src/core/dispersion.c src/core/inputs.c src/core/rng.c \
 	src/core/stats.c src/report/template.c tests/fuzz/fuzz.c
 FUZZ_CFLAGS = -std=c11 -g -O1 -fno-omit-frame-pointer \

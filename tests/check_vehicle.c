@@ -39,6 +39,7 @@ START_TEST(test_catalog_in_si)
 	/* reference area: pi (1.27 m / 2)^2, the largest diameter */
 	tu_assert_rel(v.ref_area, 1.2667686977437442, 1e-12);
 	tu_assert_rel(v.payload, 3000, 0);
+	ap_vehicle_free(&v);
 }
 END_TEST
 
@@ -68,6 +69,7 @@ START_TEST(test_mass_model_at_maxima)
 	/* staging times: 69.1, 69.1 + 69.7, + 67.7 s */
 	tu_assert_abs(v.stage[1].t_ignite, 69.1, 1e-12);
 	tu_assert_abs(v.stage[2].t_burnout, 206.5, 1e-12);
+	ap_vehicle_free(&v);
 }
 END_TEST
 
@@ -86,6 +88,7 @@ START_TEST(test_set_mr_half)
 	/* The paper's halves 7.4037, 5.7757 (sic; 5.7767 by the formula) and 4.0453 */
 	tu_assert_abs(v.stage[0].mr, 7.4037, 5e-5);
 	tu_assert_abs(v.stage[2].mr, 4.0453, 5e-5);
+	ap_vehicle_free(&v);
 }
 END_TEST
 
@@ -113,6 +116,7 @@ START_TEST(test_set_mr_errors)
 	ck_assert_int_eq(ap_vehicle_set_payload(&v, -3, &d), AP_EINVAL);
 	ck_assert_int_eq(ap_vehicle_set_payload(&v, INFINITY, &d), AP_EINVAL);
 	tu_assert_rel(v.payload, 3000, 0);
+	ap_vehicle_free(&v);
 }
 END_TEST
 
@@ -128,12 +132,14 @@ START_TEST(test_any_number_of_stages)
 	tu_assert_rel(v.stage[0].mf, 20, 1e-12);       /* 80/4 */
 	tu_assert_rel(ap_vehicle_mr_overall(&v), 6, 1e-12); /* (20 + 100) / 20 */
 
+	ap_vehicle_free(&v);
 	load(&v, "tests/fixtures/four-stage.ini");
 	ck_assert_uint_eq(v.nstages, 4);
 	tu_assert_rel(v.stage[1].mr, 10, 0);
 	tu_assert_rel(v.stage[2].mr, 1966.0 / 243.0 / 2, 1e-15);
 	tu_assert_rel(v.stage[3].mr, 1966.0 / 243.0, 1e-15);
 	tu_assert_abs(v.stage[3].t_burnout, 69.1 + 69.7 + 67.7 + 67.7, 1e-9);
+	ap_vehicle_free(&v);
 }
 END_TEST
 
@@ -160,6 +166,7 @@ START_TEST(test_set_mr_text)
 	ck_assert_msg(strstr(d.msg, "exceeds the motor's maximum 14.8073"), "%s", d.msg);
 	/* unchanged after the errors */
 	tu_assert_rel(v.stage[1].mr, 10, 0);
+	ap_vehicle_free(&v);
 }
 END_TEST
 
@@ -176,11 +183,13 @@ START_TEST(test_specific_impulse)
 	tu_assert_abs(ap_motor_isp(&v.stage[2].motor), 491000.0 / 1699.0, 0.01);
 	ck_assert_int_eq(v.stage[2].motor.impulse_derived, 0);
 	/* a motor without a total impulse: 20,000 N x 10 s / (80 kg x 9.80665) */
+	ap_vehicle_free(&v);
 	load(&v, "tests/fixtures/single-stage.ini");
 	tu_assert_rel(v.stage[0].motor.total_impulse, 200000, 1e-15);
 	ck_assert_int_eq(v.stage[0].motor.impulse_derived, 1);
 	tu_assert_rel(ap_motor_isp(&v.stage[0].motor), 200000 / (80 * 9.80665), 1e-12);
 	ck_assert(v.stage[0].motor.length == 0);
+	ap_vehicle_free(&v);
 }
 END_TEST
 
@@ -204,6 +213,7 @@ START_TEST(test_unit_case)
 	              d.msg);
 	ck_assert_int_eq(ap_motor_set_key(&m, "length_ft", "1", &d), AP_EINVAL);
 	ck_assert_msg(strstr(d.msg, "(expected length_in or length_m"), "%s", d.msg);
+	ap_vehicle_free(&v);
 }
 END_TEST
 
@@ -325,8 +335,10 @@ START_TEST(test_names_cut_at_characters)
 	load(&v, "tests/fixtures/long-name.ini");
 	ck_assert_uint_eq(strlen(v.name), 126);
 	ck_assert(v.name[125] == 'n');
+	ap_vehicle_free(&v);
 	load(&v, "tests/fixtures/rounded-motor.ini"); /* 80 + 20.05 kg within 0.1 % of 100 kg */
 	tu_assert_rel(v.stage[0].motor.m_burnout, 20.05, 0);
+	ap_vehicle_free(&v);
 }
 END_TEST
 
@@ -346,6 +358,7 @@ START_TEST(test_table_paths)
 	ck_assert_int_eq(ap_vehicle_table_path(path, sizeof path, "dir/v.ini", "DATA", "aero", "v2", &d), AP_OK);
 	ck_assert_str_eq(path, "DATA/aero/v2.csv");
 	ck_assert_int_eq(ap_vehicle_table_path(path, 8, "dir/v.ini", "DATA", "aero", "v2", &d), AP_EDATA);
+	ap_vehicle_free(&v);
 }
 END_TEST
 
@@ -591,6 +604,7 @@ START_TEST(test_launch_defaults)
 		ck_assert_ptr_null(v.stage[i].steer.pitch);
 	}
 	ck_assert_int_eq(ap_vehicle_is_3dof(&v), 0);
+	ap_vehicle_free(&v);
 }
 END_TEST
 
@@ -938,6 +952,7 @@ START_TEST(test_steer_names_and_3dof)
 	v.stage[2].steer.kind = AP_STEER_VERTICAL;
 	ck_assert_int_eq(ap_vehicle_is_3dof(&v), 0);
 	/* any [launch] key sets it, even one at its default */
+	ap_vehicle_free(&v);
 	load_path(&v, tmp_vehicle("[launch]\nflight_path_angle_deg = 90\n"));
 	ck_assert_int_eq(v.launch.set, 1);
 	ck_assert_int_eq(ap_vehicle_is_3dof(&v), 1);

@@ -58,6 +58,8 @@ void ap_sha256_update(struct ap_sha256 *s, const void *data, size_t n)
 {
 	const unsigned char *p = data;
 
+	if (n == 0) /* 'data' may then be NULL, which memcpy may not take */
+		return;
 	s->bytes += n;
 	if (s->fill) {
 		size_t take = 64 - s->fill < n ? 64 - s->fill : n;
