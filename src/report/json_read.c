@@ -275,6 +275,18 @@ static int path_push(struct parser *p, const char *key, size_t index, size_t *ol
 
 static int value(struct parser *p, int depth);
 
+/* After a member or an element: 1 at a ',' (another follows), 0 at 'close' (the end),
+ * -1 (an error naming 'what') at anything else. */
+static int next_item(struct parser *p, char close, const char *what)
+{
+	char tmp[16];
+
+	skip_ws(p);
+	if (p->s < p->end && (*p->s == ',' || *p->s == close))
+		return *p->s++ == ',';
+	return fail(p, "expected ',' or '%c' in %s, found %s", close, what, seen(p, tmp, sizeof tmp));
+}
+
 static int object(struct parser *p, int depth)
 {
 	char tmp[16];
@@ -306,23 +318,15 @@ static int object(struct parser *p, int depth)
 		if (value(p, depth + 1) != 0)
 			return -1;
 		p->plen = old;
-		skip_ws(p);
-		if (p->s < p->end && *p->s == ',') {
-			p->s++;
-			continue;
-		}
-		if (p->s < p->end && *p->s == '}') {
-			p->s++;
-			return 0;
-		}
-		return fail(p, "expected ',' or '}' in an object, found %s", seen(p, tmp, sizeof tmp));
+		if ((rc = next_item(p, '}', "an object")) <= 0)
+			return rc;
 	}
 }
 
 static int array(struct parser *p, int depth)
 {
-	char tmp[16];
 	size_t i;
+	int rc;
 
 	p->s++;
 	skip_ws(p);
@@ -336,16 +340,8 @@ static int array(struct parser *p, int depth)
 		if (path_push(p, NULL, i, &old) != 0 || value(p, depth + 1) != 0)
 			return -1;
 		p->plen = old;
-		skip_ws(p);
-		if (p->s < p->end && *p->s == ',') {
-			p->s++;
-			continue;
-		}
-		if (p->s < p->end && *p->s == ']') {
-			p->s++;
-			return 0;
-		}
-		return fail(p, "expected ',' or ']' in an array, found %s", seen(p, tmp, sizeof tmp));
+		if ((rc = next_item(p, ']', "an array")) <= 0)
+			return rc;
 	}
 }
 
