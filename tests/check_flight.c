@@ -912,6 +912,23 @@ START_TEST(test_dopri5_error_falls_with_tolerance)
 		tu_assert_rel(r.q_max_ascent, ref.q_max_ascent, 1e-5);
 		tu_assert_rel(r.accel_max_ascent_g0, ref.accel_max_ascent_g0, 1e-5);
 	}
+	/* atol = rtol, the bench's ladder: the error falls decade by decade from rtol 1e-3,
+	 * and from 1e-6 on at least 4x a decade, with no plateau (a step that lands on a knot
+	 * flies one side's segment throughout, holds_pin, and a predicted landing is moved onto
+	 * the knot, land_on_knot: without them the error sat at 0.29-0.40 m from rtol 1e-6 to
+	 * 1e-7 and at 2 mm from 1e-9 to 3e-11, whatever the tolerance) */
+	prev = INFINITY;
+	for (rtol = 1e-3; rtol > 0.5e-11; rtol /= 10) {
+		o.rtol = o.atol = rtol;
+		o.until = AP_UNTIL_APOGEE;
+		ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);
+		err = fabs(r.apogee - ref.apogee);
+		ck_assert_msg(err < (rtol < 0.5e-6 ? prev / 4 : prev), "atol = rtol %g: apogee off by %g m, after %g m",
+		              rtol, err, prev);
+		if (rtol < 0.5e-4)
+			ck_assert_msg(err < 1, "atol = rtol %g: apogee off by %g m", rtol, err);
+		prev = err;
+	}
 	ap_flight_opts_default(&o);
 	o.method = AP_METHOD_DOPRI5;
 	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);

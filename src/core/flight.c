@@ -223,6 +223,7 @@ struct holds {
 	struct hold a, c;
 	struct hold_us u;
 	int kind;
+	int pin_a, pin_c;  /* the atmosphere's or the drag table's segment is pinned (holds_pin) */
 };
 
 /* Hold the first segments of the tables of 'md' (whose cd_tab is set). */
@@ -234,6 +235,7 @@ static void holds_init(struct holds *hs, const struct model *md)
 	if (hs->kind == 2)
 		hold_us_at(&hs->u, md->atm, 0);
 	hold_at(&hs->c, md->cd_tab, 0, 0, 0);
+	hs->pin_a = hs->pin_c = 0;
 }
 
 /* One DOPRI5 attempt from (t, y) with y' = f, integrating the first 'ny' components (a
@@ -1098,11 +1100,11 @@ static inline double first_root(double c2, double c1, double c0)
  * last step) by the chord method. Knots whose kink would cost less than KINK_SHARE of
  * the tolerance (kink_error, 'x' the state's Mach number) are passed over for the next
  * ones (up to four in each direction). Returns INFINITY if no knot that matters is
- * predicted inside the step (away from its ends); else the time, the knot in '*knot' and
- * whether it is a Mach knot in '*mach'. Steps end on it, so they do not straddle a kink:
+ * predicted inside the step (away from its ends); else the time, the knot in '*knot',
+ * whether it is a Mach knot in '*mach' and its kink's jerk in '*kjerk'. Steps end on it, so they do not straddle a kink:
  * the check after the step (knot_cut) catches a poor prediction. */
 static double knot_ahead(struct drive *d, const struct phase *p, double t, const double *y, const double *f,
-                         const struct aux *x, double w, double *knot, int *mach)
+                         const struct aux *x, double w, double *knot, int *mach, double *kjerk)
 {
 	const struct seg *prev = &d->sg[d->cur ^ 1];
 	const struct ap_atmos *atm = d->md.atm;
@@ -1111,7 +1113,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 	const double rtol = d->o->method == AP_METHOD_DOPRI5 ? d->o->rtol : 1e-12;
 	const double atol = d->o->method == AP_METHOD_DOPRI5 ? d->o->atol : 1e-9;
 	const double h = y[Y_H], v = y[Y_V], a = f[Y_V], tol = KINK_SHARE * (atol + rtol * fabs(v));
-	double best = INFINITY, k, from, tau, temp, st, m0, jerk = 0;
+	double best = INFINITY, k, from, tau, temp, st, m0, jerk = 0, kj;
 	struct kink_at ka;
 	size_t ki;
 	int dir, j, it, n;
@@ -1141,9 +1143,9 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 			tau -= (h - k + tau * (v + tau * (0.5 * a + tau * jerk / 6))) * inv;
 		if (!(tau < w))
 			break;
-		if (kink_error(kink_jerk_atm(atm, ki, &ka), w, 0.5 * w) > tol) {
+		if (kink_error(kj = kink_jerk_atm(atm, ki, &ka), w, 0.5 * w) > tol) {
 			if (tau > 0)
-				best = tau, *knot = k, *mach = 0;
+				best = tau, *knot = k, *mach = 0, *kjerk = kj;
 			break;
 		}
 	}
@@ -1178,9 +1180,9 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 				}
 				if (!(tau < w) || !(tau < best))
 					break;
-				if (kink_error(kink_jerk_mach(cd, ki + 1, &ka), w, 0.5 * w) > tol) {
+				if (kink_error(kj = kink_jerk_mach(cd, ki + 1, &ka), w, 0.5 * w) > tol) {
 					if (tau > 0)
-						best = tau, *knot = k, *mach = 1;
+						best = tau, *knot = k, *mach = 1, *kjerk = kj;
 					break;
 				}
 			}
@@ -1723,6 +1725,216 @@ static inline void ledger_after(struct drive *d, double mach, int ended)
 		span_extend(l, AP_VALID_MACH_BELOW_CD, s->t1, h, mach, 0);
 }
 
+/* The segment [x_i, x_i+1) of the 'n' increasing knots 'x' that has 'knot' at its end on
+ * the side a trajectory at 'u' comes from: from below (u < knot) the one ending at it,
+ * from above the one starting at it; hunted from 'from'. 'n' if 'knot' is not a knot, or
+ * if 'u' is not in that segment (nor within 'slack' of its far end: a trajectory that
+ * starts on the segment's other knot, a hair outside it). */
+static size_t seg_to_knot(const double *x, size_t n, size_t from, double knot, double u, double slack)
+{
+	size_t i = from < n ? from : 0;
+
+	while (i > 0 && x[i] > knot)
+		i--;
+	while (i + 1 < n && x[i] < knot)
+		i++;
+	if (x[i] != knot)
+		return n;
+	if (u < knot)
+		return i > 0 && u >= x[i - 1] - slack ? i - 1 : n;
+	return i + 1 >= n || u < x[i + 1] + slack ? i : n;
+}
+
+/* Pin, for the next step (which lands on the altitude or Mach knot 'knot', 'mach'), the
+ * held segment of that table on the side the step comes from (the state 'y', 'x'), so
+ * that every stage of the step sees that segment's slopes, extended past the knot: the
+ * step then integrates one smooth piece of the right-hand side. Without the pin, the
+ * stages that overshoot the step's end (DOPRI5's sixth lands metres past it) see the
+ * other segment's slope, an error the step control does not see and a smaller tolerance
+ * does not shrink (about 3e-4 m/s at the paper's 25 km knot, 0.3 m of apogee, the same
+ * from rtol 1e-3 to 1e-7). Only a held table pins (not the hunting right-hand side of a
+ * piece with back-pressure; the drag table's segment pins there too); and only when the
+ * step starts in that segment, so no skipped knot lies between. 'w' is the step's
+ * length (s), for the slack of a start on the segment's other knot. */
+static void holds_pin(struct drive *d, const struct phase *p, int mach, double knot, const double *y,
+                      const double *f, const struct aux *x, double w)
+{
+	struct holds *hs = &d->hs;
+	size_t i;
+
+	if (mach) {
+		const struct ap_table *t = d->md.cd_tab;
+		const double slack = 1e-3 * fabs(x->mach) + 1e-9;
+
+		if ((i = seg_to_knot(t->x, t->n, hs->c.i, knot, x->mach, slack)) < t->n) {
+			hold_at(&hs->c, t, i, 0, 0);
+			hs->c.lo = -INFINITY, hs->c.hi = INFINITY;
+			hs->pin_c = 1;
+		}
+		return;
+	}
+	{
+		const double slack = 1e-3 * fabs(f[Y_H]) * w + 1e-9 * max2(1.0, fabs(knot));
+
+		if (p->exit_area > 0) {
+			/* the right-hand side hunts the atmosphere there: nothing held to pin */
+		} else if (hs->kind == 1) {
+			const struct ap_table *t = &d->md.atm->t;
+
+			if ((i = seg_to_knot(t->x, t->n, hs->a.i, knot, y[Y_H], slack)) < t->n) {
+				hold_at(&hs->a, t, i, AP_ATMOS_TEMP, AP_ATMOS_RHO);
+				hs->a.lo = -INFINITY, hs->a.hi = INFINITY;
+				hs->pin_a = 1;
+			}
+		} else if (hs->kind == 2) {
+			const struct ap_atmos *a = d->md.atm;
+
+			if ((i = seg_to_knot(a->kx, a->nknot, hs->u.i, knot, y[Y_H], slack)) < a->nknot) {
+				hold_us_at(&hs->u, a, i);
+				hs->u.lo = -INFINITY, hs->u.hi = INFINITY;
+				hs->pin_a = 1;
+			}
+		}
+	}
+}
+
+/* Undo holds_pin after the step, which ended at (y, x): the pinned segments get their
+ * bounds back and move (with the table hints) to where the step ended. Returns 1 if one
+ * moved: the step ended past the knot (a predicted landing a little long), where the
+ * right-hand side it ended with is the pinned segment's, not the table's. */
+static int holds_unpin(struct drive *d, const double *y, const struct aux *x)
+{
+	struct holds *hs = &d->hs;
+	int moved = 0;
+
+	if (hs->pin_c) {
+		hold_at(&hs->c, d->md.cd_tab, hs->c.i, 0, 0);
+		if (!(x->mach >= hs->c.lo && x->mach < hs->c.hi)) {
+			hold_find(&hs->c, d->md.cd_tab, x->mach, 0, 0);
+			d->md.ic = hs->c.i;
+			moved = 1;
+		}
+		hs->pin_c = 0;
+	}
+	if (hs->pin_a && hs->kind == 1) {
+		hold_at(&hs->a, &d->md.atm->t, hs->a.i, AP_ATMOS_TEMP, AP_ATMOS_RHO);
+		if (!(y[Y_H] >= hs->a.lo && y[Y_H] < hs->a.hi)) {
+			hold_find(&hs->a, &d->md.atm->t, y[Y_H], AP_ATMOS_TEMP, AP_ATMOS_RHO);
+			d->md.ia = hs->a.i;
+			moved = 1;
+		}
+	} else if (hs->pin_a && hs->kind == 2) {
+		hold_us_at(&hs->u, d->md.atm, hs->u.i);
+		if (!(y[Y_H] >= hs->u.lo && y[Y_H] < hs->u.hi)) {
+			hold_us_find(&hs->u, d->md.atm, y[Y_H]);
+			d->md.ia = hs->u.i;
+			moved = 1;
+		}
+	}
+	hs->pin_a = 0;
+	return moved;
+}
+
+/* Make the DOPRI5 dense output of 's' span [t0, t_new] instead of [t0, t1]: the same
+ * polynomial, in theta' = (t - t0) / (t_new - t0). contd5's form r0 + th (r1 + (1 - th)
+ * (r2 + th (r3 + (1 - th) r4))) is a0 + a1 th + ... + a4 th^4 with a0 = r0, a1 = r1 + r2,
+ * a2 = r3 + r4 - r2, a3 = -(r3 + 2 r4), a4 = r4; th = lambda th' scales a_k by lambda^k. */
+static void seg_rescale(struct seg *s, double t_new)
+{
+	const double lam = (t_new - s->t0) / (s->t1 - s->t0);
+	int c;
+
+	for (c = 0; c < 2; c++) {
+		const double r[5] = { s->rc[0][c], s->rc[1][c], s->rc[2][c], s->rc[3][c], s->rc[4][c] };
+		double a1, a2, a3, a4;
+
+		a1 = (r[1] + r[2]) * lam;
+		a2 = (r[3] + r[4] - r[2]) * lam * lam;
+		a3 = -(r[3] + 2 * r[4]) * lam * lam * lam;
+		a4 = r[4] * (lam * lam) * (lam * lam);
+		s->rc[4][c] = a4;
+		s->rc[3][c] = -a3 - 2 * a4;
+		s->rc[2][c] = s->rc[3][c] + a4 - a2;
+		s->rc[1][c] = a1 - s->rc[2][c];
+	}
+	s->t1 = t_new;
+}
+
+/* After a DOPRI5 step predicted (knot_ahead) to end on the altitude or Mach knot 'knot'
+ * ('mach', whose kink's jerk is 'jerk'), which ended a little off it (the prediction is a
+ * Taylor polynomial's), at (y, f, x): end the step on the knot's crossing on its dense
+ * output instead (the pinned segment's smooth piece, which holds a little past the
+ * step's end too), with the state there from the dense output (the loss integrals to
+ * first order, over the tiny difference). The caller then takes the right-hand side
+ * afresh there (end_rhs). A step that ends a hair before a knot leaves the kink inside
+ * the next step, a hair from its start, where the Mach knots' cost up to 1e-6 m/s each
+ * (2 mm of apogee, at any tolerance); one evaluation puts it on the boundary. Returns 1
+ * if the step's end moved: not when the miss would cost the next step less than
+ * KINK_SHARE of the velocity's tolerance (kink_error), nor when the crossing is not
+ * within 1 % of the step from its end. Newton's first step from the end (the rate of
+ * the altitude or the Mach number there), then the secant method on the polynomial. */
+static int land_on_knot(struct drive *d, double *t, double *y, const double *f, const struct aux *x, double knot,
+                        int mach, double jerk)
+{
+	struct seg *s = &d->sg[d->cur];
+	const seg_fn fn = mach ? fn_mach : fn_h;
+	const double w = s->t1 - s->t0, tol = KINK_SHARE * (d->o->atol + d->o->rtol * fabs(y[Y_V]));
+	double ta = s->t1, ga = (mach ? x->mach : y[Y_H]) - knot, tb, gb, rate, hv[2], dt;
+	int i, c;
+
+	if (!(w > 0) || ga == 0 || isnan(ga))
+		return 0;
+	if (mach) { /* dM/dt = M (v' / v - c' / c), c' / c = T' v / 2 T */
+		double temp, st;
+
+		temp_slope_held(d, y[Y_H], &temp, &st);
+		rate = y[Y_V] != 0 ? x->mach * (f[Y_V] / y[Y_V] - 0.5 * st * y[Y_V] / temp) : 0;
+	} else {
+		rate = y[Y_V];
+	}
+	dt = -ga / rate;
+	if (!(fabs(dt) < 0.01 * w) || !(kink_error(jerk, w, fabs(dt)) > tol))
+		return 0;
+	tb = s->t1 + dt;
+	gb = fn(d, s, tb) - knot;
+	for (i = 0; i < 4 && gb != 0 && gb != ga && fabs(tb - ta) > 4e-16 * fabs(tb); i++) {
+		double tn = tb - gb * (tb - ta) / (gb - ga);
+
+		ta = tb, ga = gb;
+		tb = tn, gb = fn(d, s, tb) - knot;
+	}
+	if (!(fabs(tb - s->t1) < 0.01 * w) || tb == s->t1)
+		return 0;
+	dt = tb - s->t1;
+	seg_rescale(s, tb);
+	seg_eval(s, tb, hv);
+	y[Y_H] = hv[0], y[Y_V] = hv[1];
+	if (d->full)
+		for (c = Y_LG; c < NY; c++)
+			y[c] += f[c] * dt;
+	for (c = 0; c < 2; c++)
+		s->y1[c] = hv[c];
+	*t = tb;
+	return 1;
+}
+
+/* The right-hand side at the end (t, y) of the step just taken, d->sg[d->cur], from the
+ * tables (after holds_unpin moved a segment: the step's own was the pinned one's), into
+ * 'f', 'x' and the step's dense output. */
+static void end_rhs(struct drive *d, const struct phase *p, double t, const double *y, double *f, struct aux *x)
+{
+	struct seg *s = &d->sg[d->cur];
+	double lp = f[Y_LP];
+	int c;
+
+	rhs(&d->md, p, t, y, f, x, NULL);
+	if (!d->full)
+		f[Y_LP] = lp; /* h and v alone: the rest as the step left it */
+	s->q1[X_MACH] = x->mach, s->q1[X_Q] = x->q, s->q1[X_ACCEL] = fabs(x->a) * (1.0 / AP_G0);
+	for (c = 0; c < 2; c++)
+		s->f1[c] = f[c];
+}
+
 /* Integrate phase 'i' from (t, y, f) to its end, t_stop, or the end of the flight.
  * '*h' is DOPRI5's step to try, kept from one piece of a stage to the next; 'fresh' (a
  * stage's first piece, or the coast) starts it afresh. Returns 1 when the flight has
@@ -1750,32 +1962,45 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 		struct aux x0;
 		int mach;
 
-		double t_to = t_lim, kp = NAN;
-		int mp = 0;
+		double t_to = t_lim, kp = NAN, kj = 0;
+		int mp = 0, on_knot;
 
 		if (d->knots) {
 			double w = d->o->method == AP_METHOD_DOPRI5 ? *h : t_base + (double)(k + 1) * d->o->dt - t0;
 
 			memcpy(y0, y, sizeof y0), memcpy(f0, f, sizeof f0), x0 = *x;
-			t_to = min2(t_lim, knot_ahead(d, p, t0, y, f, x, min2(w, t_lim - t0), &kp, &mp));
+			t_to = min2(t_lim, knot_ahead(d, p, t0, y, f, x, min2(w, t_lim - t0), &kp, &mp, &kj));
 		}
+		if (t_to < t_lim && d->o->method == AP_METHOD_DOPRI5)
+			holds_pin(d, p, mp, kp, y, f, x, t_to - t0);
 		if (take_step(d, p, t, y, f, x, h, t_to, t_base, &k) != 0)
 			return RC_NONFINITE;
-		if (t_to < t_lim && *t == t_to)
+		on_knot = t_to < t_lim && *t == t_to;
+		if (on_knot && d->o->method == AP_METHOD_DOPRI5 && land_on_knot(d, t, y, f, x, kp, mp, kj)) {
+			holds_unpin(d, y, x);
+			end_rhs(d, p, *t, y, f, x);
+		} else if ((d->hs.pin_a || d->hs.pin_c) && holds_unpin(d, y, x)) {
+			end_rhs(d, p, *t, y, f, x);
+		}
+		if (on_knot)
 			k = k0; /* on the predicted knot; rk4: the fixed step's grid point is still ahead */
 		/* knot_cut only when the step left a table segment (else it has nothing to cut at) */
 		if (d->knots && (d->md.ia != d->ia_end || d->md.ic != d->ic_end) &&
-		    !isnan(tk = knot_cut(d, f0, f, &x0, x, *t == t_to && !mp ? kp : NAN, *t == t_to && mp ? kp : NAN,
+		    !isnan(tk = knot_cut(d, f0, f, &x0, x, on_knot && !mp ? kp : NAN, on_knot && mp ? kp : NAN,
 		                         &knot, &mach))) {
 			/* take the step again, to the knot: its state there is the integrator's own */
 			memcpy(y, y0, sizeof y0), memcpy(f, f0, sizeof f0), *x = x0;
 			*t = t0, *h = h0, k = k0;
+			if (d->o->method == AP_METHOD_DOPRI5)
+				holds_pin(d, p, mach, knot, y, f, x, tk - t0);
 			if (take_step(d, p, t, y, f, x, h, tk, t_base, &k) != 0)
 				return RC_NONFINITE;
+			if ((d->hs.pin_a || d->hs.pin_c) && holds_unpin(d, y, x))
+				end_rhs(d, p, *t, y, f, x);
 			k = k0; /* rk4: the fixed step's grid point is still ahead */
 			d->skip_h = mach ? NAN : knot;
 			d->skip_m = mach ? knot : NAN;
-		} else if (t_to < t_lim && *t == t_to) {
+		} else if (on_knot) {
 			d->skip_h = mp ? NAN : kp;
 			d->skip_m = mp ? kp : NAN;
 		} else {
