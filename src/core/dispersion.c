@@ -780,7 +780,7 @@ static int spill_column(const struct ap_disp_acc *a, size_t k, size_t count, str
 static int column_moments(const struct ap_column *c, double *buf, size_t *m, size_t *nlo, size_t *nhi, double *mean,
                           double *ss)
 {
-	double sum = 0;
+	double sum = 0, x0 = NAN; /* summed from the first finite value, as stats.c's moments */
 	size_t pos, got, i;
 	int pass;
 
@@ -799,13 +799,15 @@ static int column_moments(const struct ap_column *c, double *buf, size_t *m, siz
 					*ss += (x - *mean) * (x - *mean);
 					continue;
 				}
-				sum += x;
+				if (isnan(x0) && isfinite(x))
+					x0 = x;
+				sum += x - (isnan(x0) ? 0 : x0);
 				(*m)++;
 				*nlo += x == -INFINITY;
 				*nhi += x == INFINITY;
 			}
 		}
-		*mean = sum / (double)*m;
+		*mean = (isnan(x0) ? 0 : x0) + sum / (double)*m;
 	}
 	return 0;
 }

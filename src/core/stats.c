@@ -282,14 +282,22 @@ out:
 	return rc;
 }
 
+/* The mean is summed from the first finite value, x0 + sum (x - x0) / n, so that equal
+ * values (a dispersion without spread) have exactly their value as mean and 0 as sd, and
+ * large equal-ish values lose no digits; column_moments (dispersion.c) does the same. */
 static void moments(const double *x, size_t n, struct ap_summary *s)
 {
-	double sum = 0, ss = 0;
+	double sum = 0, ss = 0, x0 = 0;
+	size_t i;
 
-	for (size_t i = 0; i < n; i++)
-		sum += x[i];
-	s->mean = sum / (double)n;
-	for (size_t i = 0; i < n; i++)
+	for (i = 0; i < n && !isfinite(x[i]); i++)
+		;
+	if (i < n)
+		x0 = x[i];
+	for (i = 0; i < n; i++)
+		sum += x[i] - x0;
+	s->mean = x0 + sum / (double)n;
+	for (i = 0; i < n; i++)
 		ss += (x[i] - s->mean) * (x[i] - s->mean);
 	s->sd = n > 1 ? sqrt(ss / (double)(n - 1)) : NAN;
 }
