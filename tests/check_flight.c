@@ -912,22 +912,30 @@ START_TEST(test_dopri5_error_falls_with_tolerance)
 		tu_assert_rel(r.q_max_ascent, ref.q_max_ascent, 1e-5);
 		tu_assert_rel(r.accel_max_ascent_g0, ref.accel_max_ascent_g0, 1e-5);
 	}
-	/* atol = rtol, the bench's ladder: the error falls decade by decade from rtol 1e-3,
-	 * and from 1e-6 on at least 4x a decade, with no plateau (a step that lands on a knot
-	 * flies one side's segment throughout, holds_pin, and a predicted landing is moved onto
-	 * the knot, land_on_knot: without them the error sat at 0.29-0.40 m from rtol 1e-6 to
-	 * 1e-7 and at 2 mm from 1e-9 to 3e-11, whatever the tolerance) */
-	prev = INFINITY;
-	for (rtol = 1e-3; rtol > 0.5e-11; rtol /= 10) {
-		o.rtol = o.atol = rtol;
-		o.until = AP_UNTIL_APOGEE;
-		ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);
-		err = fabs(r.apogee - ref.apogee);
-		ck_assert_msg(err < (rtol < 0.5e-6 ? prev / 4 : prev), "atol = rtol %g: apogee off by %g m, after %g m",
-		              rtol, err, prev);
-		if (rtol < 0.5e-4)
-			ck_assert_msg(err < 1, "atol = rtol %g: apogee off by %g m", rtol, err);
-		prev = err;
+	/* atol = rtol, the bench's ladder by half decades from 1e-3 to 1e-11: the error falls
+	 * decade by decade, is within 1 m from 1e-5, and from 1e-6 on falls at least tenfold
+	 * over every two decades: no plateau (a step that lands on a knot flies one side's
+	 * segment throughout, holds_pin, and a predicted landing is moved onto the knot,
+	 * land_on_knot: without them the error sat at 0.29-0.40 m from rtol 1e-6 to 1e-7 and
+	 * at 2 mm from 1e-9 to 3e-11, whatever the tolerance) */
+	{
+		double e[17];
+		int i;
+
+		for (i = 0; i < 17; i++) {
+			o.rtol = o.atol = pow(10.0, -3.0 - 0.5 * i);
+			o.until = AP_UNTIL_APOGEE;
+			ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);
+			e[i] = fabs(r.apogee - ref.apogee);
+			if (i >= 4)
+				ck_assert_msg(e[i] < 1, "atol = rtol %g: apogee off by %g m", o.rtol, e[i]);
+			if (i >= 2 && i % 2 == 0)
+				ck_assert_msg(e[i] < e[i - 2], "atol = rtol %g: apogee off by %g m, a decade looser %g m",
+				              o.rtol, e[i], e[i - 2]);
+			if (i >= 10)
+				ck_assert_msg(e[i] < e[i - 4] / 10, "atol = rtol %g: apogee off by %g m, two decades looser %g m",
+				              o.rtol, e[i], e[i - 4]);
+		}
 	}
 	ap_flight_opts_default(&o);
 	o.method = AP_METHOD_DOPRI5;

@@ -990,7 +990,8 @@ static inline __attribute__((always_inline)) double first_cut(struct drive *d, c
                                                               const double *x, size_t n, size_t off, size_t from,
                                                               const int mach, double fa, double fb, const double *y,
                                                               const double *f, const struct aux *xs, double tol,
-                                                              double skip0, double skip1, double *knot)
+                                                              double skip0, double skip1, double *knot,
+                                                              double *kjerk)
 {
 	const double w = s->t1 - s->t0;
 	double k = fa, t, jerk;
@@ -1016,7 +1017,7 @@ static inline __attribute__((always_inline)) double first_cut(struct drive *d, c
 			             linear estimate, with a margin) too near that end to matter */
 		t = root_in(d, s, fn, k, s->t0, fa, s->t1, fb);
 		if (kink_error(jerk, w, min2(t - s->t0, s->t1 - t)) > tol) {
-			*knot = k;
+			*knot = k, *kjerk = jerk;
 			return t;
 		}
 	}
@@ -1034,11 +1035,11 @@ static inline __attribute__((always_inline)) double first_cut(struct drive *d, c
  * from the step's nearer end (kink_error): so knots where drag is negligible are
  * skipped without a search, and a crossing a hair from an end (a landing on the knot,
  * 'end_h' or 'end_m', or the knot the step started on) is not cut again. Returns NAN when there is nothing to
- * cut at; else the crossing's time, the knot in '*knot' and whether it is a Mach knot in
- * '*mach'. The table hints are left at the step's end. */
+ * cut at; else the crossing's time, the knot in '*knot', whether it is a Mach knot in
+ * '*mach' and its kink's jerk in '*kjerk'. The table hints are left at the step's end. */
 static __attribute__((noinline)) double knot_cut(struct drive *d, const double *f0, const double *f1,
                                                  const struct aux *x0, const struct aux *x1, double end_h,
-                                                 double end_m, double *knot, int *mach)
+                                                 double end_m, double *knot, int *mach, double *kjerk)
 {
 	const struct seg *s = &d->sg[d->cur];
 	const struct ap_atmos *atm = d->md.atm;
@@ -1051,16 +1052,16 @@ static __attribute__((noinline)) double knot_cut(struct drive *d, const double *
 	const int late = fabs(f1[Y_LD]) + fabs(f1[Y_LP]) > fabs(f0[Y_LD]) + fabs(f0[Y_LP]);
 	const double ys[2] = { late ? s->y1[0] : s->y0[0], late ? s->y1[1] : s->y0[1] }, *fs = late ? f1 : f0;
 	const struct aux *xs = late ? x1 : x0;
-	double tk = NAN, kh = NAN, km = NAN;
+	double tk = NAN, kh = NAN, km = NAN, jh = 0, jm = 0;
 
 	*mach = 0;
 	if (fs[Y_LD] == 0 && fs[Y_LP] == 0)
 		return NAN; /* no drag, no back-pressure: no kinks */
 	if (ia != d->ia_end && ap_atmos_kinked(atm, ia, d->ia_end))
-		tk = first_cut(d, s, fn_h, at->x, at->n, 0, atm->kind == AP_ATMOS_US1976 ? 0 : d->ia_end, 0, s->y0[0], s->y1[0], ys, fs, xs, tol, d->skip_h, end_h, &kh);
+		tk = first_cut(d, s, fn_h, at->x, at->n, 0, atm->kind == AP_ATMOS_US1976 ? 0 : d->ia_end, 0, s->y0[0], s->y1[0], ys, fs, xs, tol, d->skip_h, end_h, &kh, &jh);
 	if (ic != d->ic_end && d->md.half_area > 0) {
 		double tm = first_cut(d, s, fn_mach, d->md.cd.x + 1, d->md.cd.n - 1, 1, d->ic_end ? d->ic_end - 1 : 0, 1,
-		                      x0->mach, x1->mach, ys, fs, xs, tol, d->skip_m, end_m, &km);
+		                      x0->mach, x1->mach, ys, fs, xs, tol, d->skip_m, end_m, &km, &jm);
 
 		if (!isnan(tm) && (isnan(tk) || tm < tk))
 			tk = tm, *mach = 1;
@@ -1069,6 +1070,7 @@ static __attribute__((noinline)) double knot_cut(struct drive *d, const double *
 	if (isnan(tk))
 		return NAN;
 	*knot = *mach ? km : kh;
+	*kjerk = *mach ? jm : jh;
 	return tk;
 }
 
@@ -1224,8 +1226,9 @@ static int take_step(struct drive *d, const struct phase *p, double *t, double *
 			err = dopri5_try(&d->md, &d->hs, p, *t, y, f, hh, d->o, y1, f1, x, s, d->full);
 			if (!isfinite(err))
 				return -1;
-			/* 0.9 err^-0.2 within [0.2, 5]: 5 below err 1.9e-4, 0.2 above 1845 */
-			fac = err < 1.9e-4 ? 5 : err > 1845 ? 0.2 : min2(5.0, max2(0.2, 0.9 * ap_pow_m02(err)));
+			/* 0.9 err^-0.2 within [0.2, 10] (Hairer's DOPRI5 defaults): 10 below err 5.9e-6,
+			 * 0.2 above 1845 */
+			fac = err < 5.9e-6 ? 10 : err > 1845 ? 0.2 : min2(10.0, max2(0.2, 0.9 * ap_pow_m02(err)));
 			if (err <= 1) {
 				*h = hh * (rej ? min2(fac, 1.0) : fac); /* no growth right after a rejection (Hairer) */
 				if (hh < h_try && fac >= 1 && *h < h_try)
@@ -1861,28 +1864,32 @@ static void seg_rescale(struct seg *s, double t_new)
 }
 
 /* After a DOPRI5 step predicted (knot_ahead) to end on the altitude or Mach knot 'knot'
- * ('mach', whose kink's jerk is 'jerk'), which ended a little off it (the prediction is a
- * Taylor polynomial's), at (y, f, x): end the step on the knot's crossing on its dense
- * output instead (the pinned segment's smooth piece, which holds a little past the
- * step's end too), with the state there from the dense output (the loss integrals to
- * first order, over the tiny difference). The caller then takes the right-hand side
- * afresh there (end_rhs). A step that ends a hair before a knot leaves the kink inside
- * the next step, a hair from its start, where the Mach knots' cost up to 1e-6 m/s each
- * (2 mm of apogee, at any tolerance); one evaluation puts it on the boundary. Returns 1
- * if the step's end moved: not when the miss would cost the next step less than
- * KINK_SHARE of the velocity's tolerance (kink_error), nor when the crossing is not
- * within 1 % of the step from its end. Newton's first step from the end (the rate of
- * the altitude or the Mach number there), then the secant method on the polynomial. */
-static int land_on_knot(struct drive *d, double *t, double *y, const double *f, const struct aux *x, double knot,
-                        int mach, double jerk)
+ * ('mach', whose kink's jerk is 'jerk'), which ended at (y, f, x) a little off it (the
+ * prediction is a Taylor polynomial's): end the step on the knot's crossing instead, one
+ * Newton step from the end (the rate of the altitude or the Mach number there) on its
+ * dense output, the pinned segment's smooth piece (which holds a little past the step's
+ * end too). A step that ends a hair before a knot leaves the kink inside the next step,
+ * a hair from its start, where the Mach knots' cost up to 1e-6 m/s each (a 2 mm apogee
+ * plateau at any tolerance). The state there is the dense output's (the loss integrals
+ * to first order, over the tiny difference); the derivatives of h and v are v there and
+ * the acceleration carried over the difference by its rate at the step's end (the dense
+ * output's second derivative of v: an error of the Newton step's size squared), the
+ * losses' rates, Mach, q and the mass linearly from the step's start ('f0', 'x0'), so the
+ * landing costs no evaluation, and the same in the whole flight as to the apogee. Returns 1 when it moved the step's end; 0, and does nothing, when the miss would
+ * cost the next step less than KINK_SHARE of the velocity's tolerance (kink_error); -1,
+ * and does nothing, when the crossing is not found within 1 % of the step. */
+static int land_on_knot(struct drive *d, double *t, double *y, double *f, struct aux *x,
+                        const double *f0, const struct aux *x0, double knot, int mach, double jerk)
 {
 	struct seg *s = &d->sg[d->cur];
-	const seg_fn fn = mach ? fn_mach : fn_h;
 	const double w = s->t1 - s->t0, tol = KINK_SHARE * (d->o->atol + d->o->rtol * fabs(y[Y_V]));
-	double ta = s->t1, ga = (mach ? x->mach : y[Y_H]) - knot, tb, gb, rate, hv[2], dt;
-	int i, c;
+	const double g = (mach ? x->mach : y[Y_H]) - knot;
+	double rate, hv[2], dt, jv, a, r;
+	int c;
 
-	if (!(w > 0) || ga == 0 || isnan(ga))
+	if (!(w > 0) || isnan(g))
+		return -1;
+	if (g == 0)
 		return 0;
 	if (mach) { /* dM/dt = M (v' / v - c' / c), c' / c = T' v / 2 T */
 		double temp, st;
@@ -1892,29 +1899,32 @@ static int land_on_knot(struct drive *d, double *t, double *y, const double *f, 
 	} else {
 		rate = y[Y_V];
 	}
-	dt = -ga / rate;
-	if (!(fabs(dt) < 0.01 * w) || !(kink_error(jerk, w, fabs(dt)) > tol))
+	dt = -g / rate;
+	if (!(fabs(dt) < 0.01 * w))
+		return -1;
+	if (!(kink_error(jerk, w, fabs(dt)) > tol))
 		return 0;
-	tb = s->t1 + dt;
-	gb = fn(d, s, tb) - knot;
-	for (i = 0; i < 4 && gb != 0 && gb != ga && fabs(tb - ta) > 4e-16 * fabs(tb); i++) {
-		double tn = tb - gb * (tb - ta) / (gb - ga);
-
-		ta = tb, ga = gb;
-		tb = tn, gb = fn(d, s, tb) - knot;
-	}
-	if (!(fabs(tb - s->t1) < 0.01 * w) || tb == s->t1)
-		return 0;
-	dt = tb - s->t1;
-	seg_rescale(s, tb);
-	seg_eval(s, tb, hv);
+	/* v'' at the end: the quartic's second derivative at theta = 1, -2 r2 - 4 r3 + 2 r4 */
+	jv = (-2 * s->rc[2][1] - 4 * s->rc[3][1] + 2 * s->rc[4][1]) / (w * w);
+	r = dt / w;
+	a = f[Y_V] + jv * dt;
+	seg_rescale(s, s->t1 + dt);
+	seg_eval(s, s->t1, hv);
 	y[Y_H] = hv[0], y[Y_V] = hv[1];
 	if (d->full)
 		for (c = Y_LG; c < NY; c++)
 			y[c] += f[c] * dt;
+	x->mach = mach ? knot : x->mach + r * (x->mach - x0->mach);
+	x->q += r * (x->q - x0->q);
+	x->m += r * (x->m - x0->m);
+	for (c = Y_LG; c < NY; c++) /* the losses' rates: carried linearly over the difference */
+		f[c] += r * (f[c] - f0[c]);
+	*t = s->t1;
+	f[Y_H] = y[Y_V];
+	f[Y_V] = x->a = a;
 	for (c = 0; c < 2; c++)
-		s->y1[c] = hv[c];
-	*t = tb;
+		s->y1[c] = hv[c], s->f1[c] = f[c];
+	s->q1[X_MACH] = x->mach, s->q1[X_Q] = x->q, s->q1[X_ACCEL] = fabs(x->a) * (1.0 / AP_G0);
 	return 1;
 }
 
@@ -1933,6 +1943,38 @@ static void end_rhs(struct drive *d, const struct phase *p, double t, const doub
 	s->q1[X_MACH] = x->mach, s->q1[X_Q] = x->q, s->q1[X_ACCEL] = fabs(x->a) * (1.0 / AP_G0);
 	for (c = 0; c < 2; c++)
 		s->f1[c] = f[c];
+}
+
+/* Did the table hints move, in the step just taken, across the knot 'knot' ('mach') alone:
+ * one segment of that table, up or down to that knot, and none of the other (a linear
+ * table atmosphere's or the drag table's; not the 1976 standard's knots)? */
+static int only_across(const struct drive *d, double knot, int mach)
+{
+	const struct ap_table *t = mach ? &d->md.cd : &d->md.atm->t;
+	const size_t i0 = mach ? d->ic_end : d->ia_end, i1 = mach ? d->md.ic : d->md.ia;
+
+	if ((mach ? d->md.ia != d->ia_end : d->md.ic != d->ic_end) || (!mach && d->md.atm->kind != AP_ATMOS_TABLE))
+		return 0;
+	return (i1 == i0 + 1 && t->x[i1] == knot) || (i1 + 1 == i0 && t->x[i0] == knot);
+}
+
+/* After a step that pinned a segment to land on 'knot' ('mach', jerk 'jerk'): if it did
+ * ('on_knot': it was not cut short before it), put its end on the knot (land_on_knot);
+ * then unpin. A step that ended past the knot by more than land_on_knot lets pass, or
+ * that could not be put on it, takes the right-hand side there afresh from the tables
+ * (its own was the pinned segment's); one that ended past it by a negligible miss keeps
+ * it (the difference is the kink's, over the miss). Returns 1 if the step ends on the
+ * knot (to within a negligible miss). */
+static int land_unpin(struct drive *d, const struct phase *p, double *t, double *y, double *f, struct aux *x,
+                      const double *f0, const struct aux *x0, int on_knot, double knot, int mach, double jerk)
+{
+	const int landed = on_knot && d->o->method == AP_METHOD_DOPRI5 ? land_on_knot(d, t, y, f, x, f0, x0, knot,
+	                                                                             mach, jerk)
+	                                                               : -1;
+
+	if (holds_unpin(d, y, x) && landed < 0)
+		end_rhs(d, p, *t, y, f, x);
+	return landed >= 0;
 }
 
 /* Integrate phase 'i' from (t, y, f) to its end, t_stop, or the end of the flight.
@@ -1963,7 +2005,7 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 		int mach;
 
 		double t_to = t_lim, kp = NAN, kj = 0;
-		int mp = 0, on_knot;
+		int mp = 0, on_knot, landed = 0;
 
 		if (d->knots) {
 			double w = d->o->method == AP_METHOD_DOPRI5 ? *h : t_base + (double)(k + 1) * d->o->dt - t0;
@@ -1976,18 +2018,16 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 		if (take_step(d, p, t, y, f, x, h, t_to, t_base, &k) != 0)
 			return RC_NONFINITE;
 		on_knot = t_to < t_lim && *t == t_to;
-		if (on_knot && d->o->method == AP_METHOD_DOPRI5 && land_on_knot(d, t, y, f, x, kp, mp, kj)) {
-			holds_unpin(d, y, x);
-			end_rhs(d, p, *t, y, f, x);
-		} else if ((d->hs.pin_a || d->hs.pin_c) && holds_unpin(d, y, x)) {
-			end_rhs(d, p, *t, y, f, x);
-		}
+		if (d->hs.pin_a || d->hs.pin_c)
+			landed = land_unpin(d, p, t, y, f, x, f0, &x0, on_knot, kp, mp, kj);
 		if (on_knot)
 			k = k0; /* on the predicted knot; rk4: the fixed step's grid point is still ahead */
-		/* knot_cut only when the step left a table segment (else it has nothing to cut at) */
+		/* knot_cut only when the step left a table segment (else it has nothing to cut at),
+		 * other than across the knot it landed on */
 		if (d->knots && (d->md.ia != d->ia_end || d->md.ic != d->ic_end) &&
+		    !(landed && only_across(d, kp, mp)) &&
 		    !isnan(tk = knot_cut(d, f0, f, &x0, x, on_knot && !mp ? kp : NAN, on_knot && mp ? kp : NAN,
-		                         &knot, &mach))) {
+		                         &knot, &mach, &kj))) {
 			/* take the step again, to the knot: its state there is the integrator's own */
 			memcpy(y, y0, sizeof y0), memcpy(f, f0, sizeof f0), *x = x0;
 			*t = t0, *h = h0, k = k0;
@@ -1995,8 +2035,8 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 				holds_pin(d, p, mach, knot, y, f, x, tk - t0);
 			if (take_step(d, p, t, y, f, x, h, tk, t_base, &k) != 0)
 				return RC_NONFINITE;
-			if ((d->hs.pin_a || d->hs.pin_c) && holds_unpin(d, y, x))
-				end_rhs(d, p, *t, y, f, x);
+			if (d->hs.pin_a || d->hs.pin_c)
+				land_unpin(d, p, t, y, f, x, f0, &x0, 1, knot, mach, kj);
 			k = k0; /* rk4: the fixed step's grid point is still ahead */
 			d->skip_h = mach ? NAN : knot;
 			d->skip_m = mach ? knot : NAN;
