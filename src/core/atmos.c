@@ -251,6 +251,28 @@ void ap_atmos_eval_p(const struct ap_atmos *a, double h, size_t *hint, double *r
 	*p = a->log_density ? exp(ap_table_at(&a->lnp, 0, i, dx)) : ap_table_at(&a->t, AP_ATMOS_P, i, dx);
 }
 
+void ap_atmos_eval_p_at(const struct ap_atmos *a, double h, size_t i, double *rho, double *temp, double *p)
+{
+	double dx;
+
+	if (a->kind == AP_ATMOS_US1976) {
+		const struct ap_us1976_knot *k = &a->knot[i < a->nknot ? i : a->nknot - 1];
+
+		dx = h > k->x && i + 1 < a->nknot ? h - k->x : 0.0;
+		ap_us1976_at_knot(k, dx, rho, temp, p);
+		return;
+	}
+	if (i >= a->t.n)
+		i = a->t.n - 1;
+	dx = h > a->t.x[i] && i + 1 < a->t.n ? h - a->t.x[i] : 0.0;
+	*temp = ap_table_at(&a->t, AP_ATMOS_TEMP, i, dx);
+	*rho = a->log_density ? exp(ap_table_at(&a->t, AP_ATMOS_LNRHO, i, dx)) : ap_table_at(&a->t, AP_ATMOS_RHO, i, dx);
+	if (!a->has_p)
+		*p = *rho * AP_R_AIR * *temp;
+	else
+		*p = a->log_density ? exp(ap_table_at(&a->lnp, 0, i, dx)) : ap_table_at(&a->t, AP_ATMOS_P, i, dx);
+}
+
 void ap_atmos_point(const struct ap_atmos *a, double h, size_t *hint, struct ap_atmos_point *pt)
 {
 	int s;

@@ -167,6 +167,12 @@ static inline void ap_atmos_eval(const struct ap_atmos *a, double h, size_t *hin
  * pressure is its pressure column when it has one, else rho R T (AP_R_AIR). */
 void ap_atmos_eval_p(const struct ap_atmos *a, double h, size_t *hint, double *rho, double *temp, double *p);
 
+/* ap_atmos_eval_p from row (a table's) or knot (the 1976 standard's) 'i' at 'h', without
+ * locating 'h': below the row's start its values there, past its end the row's
+ * polynomials extended (the last row constant). A flight's step that ends on a knot
+ * flies the segment it comes from this way throughout (flight.c, holds_pin). */
+void ap_atmos_eval_p_at(const struct ap_atmos *a, double h, size_t i, double *rho, double *temp, double *p);
+
 /* Load 'path' (CSV: Mach number, Cd); the first Mach must be 0 and Cd non-negative. */
 enum ap_status ap_aero_load(struct ap_aero *a, const char *path, struct ap_diag *diag);
 

@@ -1780,7 +1780,15 @@ static void holds_pin(struct drive *d, const struct phase *p, int mach, double k
 		const double slack = 1e-3 * fabs(f[Y_H]) * w + 1e-9 * max2(1.0, fabs(knot));
 
 		if (p->exit_area > 0) {
-			/* the right-hand side hunts the atmosphere there: nothing held to pin */
+			/* the right-hand side hunts the atmosphere there: it evaluates the row instead */
+			const struct ap_atmos *a = d->md.atm;
+			const double *kx = a->kind == AP_ATMOS_US1976 ? a->kx : a->t.x;
+			const size_t n = a->kind == AP_ATMOS_US1976 ? a->nknot : a->t.n;
+
+			if (hs->kind != 0 && (i = seg_to_knot(kx, n, d->md.ia, knot, y[Y_H], slack)) < n) {
+				d->md.ia = i;
+				d->md.pin_atm = 1;
+			}
 		} else if (hs->kind == 1) {
 			const struct ap_table *t = &d->md.atm->t;
 
@@ -1835,6 +1843,14 @@ static int holds_unpin(struct drive *d, const double *y, const struct aux *x)
 		}
 	}
 	hs->pin_a = 0;
+	if (d->md.pin_atm) {
+		const size_t i = d->md.ia;
+		double rho, temp;
+
+		d->md.pin_atm = 0;
+		ap_atmos_eval(d->md.atm, y[Y_H], &d->md.ia, &rho, &temp); /* the row the end is in */
+		moved |= d->md.ia != i;
+	}
 	return moved;
 }
 
@@ -1958,6 +1974,39 @@ static int only_across(const struct drive *d, double knot, int mach)
 	return (i1 == i0 + 1 && t->x[i1] == knot) || (i1 + 1 == i0 && t->x[i0] == knot);
 }
 
+/* Where the net thrust of a piece with back-pressure, T_vac - p_a A_e, crosses 0 inside
+ * the step just taken (from 't0', 'y0', 'f0', 'x0', step size 'h0' and grid count 'k0'
+ * before it, to *t, y), the clamp at 0 (a nozzle does not pull) puts a kink in the
+ * right-hand side, as a table knot does: the step is taken again to the crossing (found
+ * on its dense output), on its start's side of the clamp throughout (the model's
+ * clamp_pin), so no stage that overshoots sees the other side. Returns 1 if it took the
+ * step again (and then 0 evaluations counted means it failed), else 0. */
+static int clamp_cut(struct drive *d, const struct phase *p, double *t, double *y, double *f, struct aux *x,
+                     double *h, double t0, const double *y0, const double *f0, const struct aux *x0, double h0,
+                     double t_base, unsigned long long *k, unsigned long long k0)
+{
+	const double n0 = raw_net_thrust(d, p, t0, y0[Y_H]), n1 = raw_net_thrust(d, p, *t, y[Y_H]);
+	const double tiny = 1e-12 * (p->stage < d->n ? d->peak[p->stage] : 1.0);
+	double tc;
+
+	if ((n0 > 0) == (n1 > 0) || !(fabs(n0) > tiny) || !(fabs(n1) > tiny))
+		return 0;
+	tc = root_in(d, &d->sg[d->cur], fn_net, 0, t0, n0, *t, n1);
+	if (!(tc > t0 + 1e-9 * (*t - t0)) || !(tc < *t - 1e-9 * (*t - t0)))
+		return 0;
+	memcpy(y, y0, NY * sizeof *y), memcpy(f, f0, NY * sizeof *f), *x = *x0;
+	*t = t0, *h = h0, *k = k0;
+	d->md.clamp_pin = n0 > 0 ? 1 : 2;
+	if (take_step(d, p, t, y, f, x, h, tc, t_base, k) != 0) {
+		d->md.clamp_pin = 0;
+		d->md.evals = 0;
+		return 1;
+	}
+	d->md.clamp_pin = 0;
+	*k = k0; /* rk4: the fixed step's grid point is still ahead */
+	return 1;
+}
+
 /* After a step that pinned a segment to land on 'knot' ('mach', jerk 'jerk'): if it did
  * ('on_knot': it was not cut short before it), put its end on the knot (land_on_knot);
  * then unpin. A step that ended past the knot by more than land_on_knot lets pass, or
@@ -2018,10 +2067,15 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 		if (take_step(d, p, t, y, f, x, h, t_to, t_base, &k) != 0)
 			return RC_NONFINITE;
 		on_knot = t_to < t_lim && *t == t_to;
-		if (d->hs.pin_a || d->hs.pin_c)
+		if (d->hs.pin_a || d->hs.pin_c || d->md.pin_atm)
 			landed = land_unpin(d, p, t, y, f, x, f0, &x0, on_knot, kp, mp, kj);
 		if (on_knot)
 			k = k0; /* on the predicted knot; rk4: the fixed step's grid point is still ahead */
+		if (p->exit_area > 0 && d->knots && clamp_cut(d, p, t, y, f, x, h, t0, y0, f0, &x0, h0, t_base, &k, k0)) {
+			if (d->md.evals == 0) /* never: take_step failed */
+				return RC_NONFINITE;
+			on_knot = landed = 0;
+		}
 		/* knot_cut only when the step left a table segment (else it has nothing to cut at),
 		 * other than across the knot it landed on */
 		if (d->knots && (d->md.ia != d->ia_end || d->md.ic != d->ic_end) &&
@@ -2035,7 +2089,7 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 				holds_pin(d, p, mach, knot, y, f, x, tk - t0);
 			if (take_step(d, p, t, y, f, x, h, tk, t_base, &k) != 0)
 				return RC_NONFINITE;
-			if (d->hs.pin_a || d->hs.pin_c)
+			if (d->hs.pin_a || d->hs.pin_c || d->md.pin_atm)
 				land_unpin(d, p, t, y, f, x, f0, &x0, 1, knot, mach, kj);
 			k = k0; /* rk4: the fixed step's grid point is still ahead */
 			d->skip_h = mach ? NAN : knot;
@@ -2279,7 +2333,7 @@ enum ap_status ap_flight_run_ledger(const struct ap_vehicle *v, const struct ap_
 	memset(&d, 0, sizeof d);
 	np = build_phases(v, ph, d.m_ign, d.peak);
 	d.md = (struct model){ atm, aero->cd, opts->drag ? 0.5 * v->ref_area * opts->drag_scale : 0.0, opts->gravity != AP_GRAVITY_INVERSE_SQUARE,
-	                       opts->gravity == AP_GRAVITY_NONE ? 0.0 : AP_G0, 1, 0, 0, 0, NULL };
+	                       opts->gravity == AP_GRAVITY_NONE ? 0.0 : AP_G0, 1, 0, 0, 0, NULL, 0, 0 };
 	d.md.cd_tab = &d.md.cd; /* hold_find's: the Euler loop's copy of the model keeps it, so the copy's own
 	                           address is never taken and it stays in registers */
 	holds_init(&d.hs, &d.md);

@@ -501,7 +501,7 @@ enum ap_status ap_batch_fly(const struct ap_vehicle *v, const double (*mr)[AP_MA
 		return AP_OK;
 	}
 	b.md = (struct model){ atm, aero->cd, o->drag ? 0.5 * v->ref_area : 0.0, o->gravity != AP_GRAVITY_INVERSE_SQUARE,
-	                       o->gravity == AP_GRAVITY_NONE ? 0.0 : AP_G0, 1, 0, 0, 0, &aero->cd };
+	                       o->gravity == AP_GRAVITY_NONE ? 0.0 : AP_G0, 1, 0, 0, 0, &aero->cd, 0, 0 };
 	b.k_max = b.md.half_area * table_max(&atm->t, AP_ATMOS_RHO) * table_max(&aero->cd, 0);
 	b.t_stop = fmin(o->t_max, AP_FLIGHT_T_CAP);
 	b.budget = o->max_steps ? o->max_steps : AP_FLIGHT_MAX_STEPS;

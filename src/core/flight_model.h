@@ -45,6 +45,13 @@ struct model {
 	const struct ap_table *cd_tab; /* the drag table a held segment comes from (rhs_core's
 	                                  'hc'): not 'cd', whose address would keep the model
 	                                  out of registers */
+	int clamp_pin;           /* 0: the net thrust is clamped at 0 where back-pressure exceeds
+	                            the vacuum thrust; 1: never (the unclamped side, extended);
+	                            2: always 0 (a step that ends where the clamp starts or stops
+	                            keeps its start's side throughout: flight.c, clamp_cut) */
+	int pin_atm;             /* the atmosphere is evaluated at row 'ia', not located (a piece
+	                            with back-pressure, which hunts, in a step landing on one of
+	                            its knots: flight.c's holds_pin) */
 };
 
 /* What the right-hand side also computes, for events and the trace. */
@@ -321,9 +328,12 @@ static inline __attribute__((always_inline)) void rhs_core(struct model *md, str
 	if (!simple && p->exit_area > 0) {
 		double pa;
 
-		ap_atmos_eval_p(md->atm, y[Y_H], &md->ia, &rho, &temp, &pa);
+		if (md->pin_atm)
+			ap_atmos_eval_p_at(md->atm, y[Y_H], md->ia, &rho, &temp, &pa);
+		else
+			ap_atmos_eval_p(md->atm, y[Y_H], &md->ia, &rho, &temp, &pa);
 		tnet = tvac - pa * p->exit_area;
-		if (!(tnet > 0))
+		if (md->clamp_pin == 2 || (!(tnet > 0) && md->clamp_pin != 1))
 			tnet = 0; /* a nozzle does not pull */
 	} else if (ha) {
 		dx = hold_dx(ha, &md->atm->t, y[Y_H], AP_ATMOS_TEMP, AP_ATMOS_RHO, &md->ia);
