@@ -1980,7 +1980,7 @@ static int only_across(const struct drive *d, double knot, int mach)
  * right-hand side, as a table knot does: the step is taken again to the crossing (found
  * on its dense output), on its start's side of the clamp throughout (the model's
  * clamp_pin), so no stage that overshoots sees the other side. Returns 1 if it took the
- * step again (and then 0 evaluations counted means it failed), else 0. */
+ * step again, 0 if not, -1 if the step taken again failed. */
 static int clamp_cut(struct drive *d, const struct phase *p, double *t, double *y, double *f, struct aux *x,
                      double *h, double t0, const double *y0, const double *f0, const struct aux *x0, double h0,
                      double t_base, unsigned long long *k, unsigned long long k0)
@@ -1999,12 +1999,66 @@ static int clamp_cut(struct drive *d, const struct phase *p, double *t, double *
 	d->md.clamp_pin = n0 > 0 ? 1 : 2;
 	if (take_step(d, p, t, y, f, x, h, tc, t_base, k) != 0) {
 		d->md.clamp_pin = 0;
-		d->md.evals = 0;
-		return 1;
+		return -1;
 	}
 	d->md.clamp_pin = 0;
 	*k = k0; /* rk4: the fixed step's grid point is still ahead */
 	return 1;
+}
+
+/* The net upward force (N) on the vehicle held on the pad at time 't' of piece 'p': the
+ * net thrust at the ground (clamped as the model clamps it) less the weight; drag is 0
+ * at rest. The right-hand side's acceleration there has its sign. */
+static double pad_force(const struct drive *d, const struct phase *p, double t)
+{
+	double tvac, m = model_mass(p, t - p->t_start, &tvac, 0), tnet = tvac;
+
+	if (p->exit_area > 0) {
+		double rho, temp, pa;
+		size_t hint = 0;
+
+		ap_atmos_eval_p(d->md.atm, 0.0, &hint, &rho, &temp, &pa);
+		tnet = tvac - pa * p->exit_area;
+		if (!(tnet > 0))
+			tnet = 0;
+	}
+	return tnet - m * model_gravity(&d->md, 0.0);
+}
+
+/* A step that left the pad (from rest at 't0', 'y0', 'f0', 'x0', 'h0', 'k0' to *t, y, up)
+ * crossed the liftoff: where the thrust first exceeds the weight the pad lets go, a kink
+ * in the right-hand side (the acceleration leaves 0 with the thrust's rate). The step is
+ * taken again to that time (bisected on pad_force, a closed form in the time) with the
+ * pad holding the vehicle throughout (on_pad 2), so the flight leaves the pad at a step
+ * boundary. Returns 1 if it took the step again, 0 if not (a liftoff at a piece's start,
+ * or not by thrust), -1 if the step taken again failed. */
+static int liftoff_cut(struct drive *d, const struct phase *p, double *t, double *y, double *f, struct aux *x,
+                       double *h, double t0, const double *y0, const double *f0, const struct aux *x0, double h0,
+                       double t_base, unsigned long long *k, unsigned long long k0)
+{
+	double a = t0, b = *t, tc;
+	int i, rc;
+
+	if (!(pad_force(d, p, a) < 0) || !(pad_force(d, p, b) > 0))
+		return 0;
+	for (i = 0; i < 200 && b - a > 4e-16 * max2(1.0, fabs(b)); i++) {
+		double m = 0.5 * (a + b);
+
+		if (pad_force(d, p, m) > 0)
+			b = m;
+		else
+			a = m;
+	}
+	tc = b;
+	if (!(tc > t0 + 1e-9 * (*t - t0)) || !(tc < *t - 1e-9 * (*t - t0)))
+		return 0;
+	memcpy(y, y0, NY * sizeof *y), memcpy(f, f0, NY * sizeof *f), *x = *x0;
+	*t = t0, *h = h0, *k = k0;
+	d->md.on_pad = 2;
+	rc = take_step(d, p, t, y, f, x, h, tc, t_base, k);
+	d->md.on_pad = 1;
+	*k = k0; /* rk4: the fixed step's grid point is still ahead */
+	return rc != 0 ? -1 : 1;
 }
 
 /* After a step that pinned a segment to land on 'knot' ('mach', jerk 'jerk'): if it did
@@ -2071,8 +2125,14 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 			landed = land_unpin(d, p, t, y, f, x, f0, &x0, on_knot, kp, mp, kj);
 		if (on_knot)
 			k = k0; /* on the predicted knot; rk4: the fixed step's grid point is still ahead */
-		if (p->exit_area > 0 && d->knots && clamp_cut(d, p, t, y, f, x, h, t0, y0, f0, &x0, h0, t_base, &k, k0)) {
-			if (d->md.evals == 0) /* never: take_step failed */
+		if (d->knots && p->exit_area > 0 && (rc = clamp_cut(d, p, t, y, f, x, h, t0, y0, f0, &x0, h0, t_base, &k, k0)) != 0) {
+			if (rc < 0)
+				return RC_NONFINITE;
+			on_knot = landed = 0;
+		}
+		if (d->knots && d->md.on_pad == 1 && !(y0[Y_H] > 0) && y[Y_H] > 0 &&
+		    (rc = liftoff_cut(d, p, t, y, f, x, h, t0, y0, f0, &x0, h0, t_base, &k, k0)) != 0) {
+			if (rc < 0)
 				return RC_NONFINITE;
 			on_knot = landed = 0;
 		}

@@ -39,7 +39,8 @@ struct model {
 	double half_area;        /* m^2, 0 without drag */
 	int uniform;             /* gravity g_uniform everywhere (uniform or none) */
 	double g_uniform;        /* m/s^2: AP_G0, or 0 for no gravity */
-	int on_pad;              /* not yet airborne: the pad holds the vehicle up */
+	int on_pad;              /* not yet airborne: the pad holds the vehicle up (2: whatever
+	                            the acceleration, model_pad_holds) */
 	unsigned long long evals;
 	size_t ia, ic;           /* table hints */
 	const struct ap_table *cd_tab; /* the drag table a held segment comes from (rhs_core's
@@ -292,10 +293,12 @@ static inline __attribute__((always_inline)) double model_accel(double tnet, dou
 	return (tnet - m * g - drag) * inv_m;
 }
 
-/* Does the pad hold the vehicle up ('on_pad', acceleration 'a', altitude 'h')? */
+/* Does the pad hold the vehicle up ('on_pad': 1 until airborne; 2 holds it whatever the
+ * acceleration, for a step that ends at the liftoff: flight.c's liftoff_cut; acceleration
+ * 'a', altitude 'h')? */
 static inline __attribute__((always_inline)) int model_pad_holds(int on_pad, double a, double h)
 {
-	return on_pad && a < 0 && h <= 0;
+	return on_pad && (a < 0 || on_pad == 2) && h <= 0;
 }
 
 /* Coasting up at 'v' (m/s) from altitude 'h' (m): at or above the escape speed? */
