@@ -252,6 +252,7 @@ static inline __attribute__((always_inline)) double dopri5_try_n(struct model *m
 	struct hold *ha = hs->kind == 1 && !(p->exit_area > 0) ? &hs->a : NULL;
 	struct hold_us *hu = hs->kind == 2 && !(p->exit_area > 0) ? &hs->u : NULL;
 	double k[7][NY], yt[NY], err = 0;
+	struct aux xs;
 	int s, j, c;
 
 	memcpy(k[0], f, sizeof k[0]);
@@ -270,7 +271,9 @@ static inline __attribute__((always_inline)) double dopri5_try_n(struct model *m
 				acc += DP_A[s][j] * k[j][c];
 			yt[c] = y[c] + h * acc;
 		}
-		rhs_core(md, ha, hu, &hs->c, p, t + DP_C[s] * h, yt, k[s], x1, NULL, simple);
+		/* only the last stage's aux is the step's (x1): the others' go to a local the
+		 * compiler drops */
+		rhs_core(md, ha, hu, &hs->c, p, t + DP_C[s] * h, yt, k[s], s == 6 ? x1 : &xs, NULL, simple);
 	}
 	memcpy(y1, yt, sizeof yt); /* stage 7 is at the 5th-order solution */
 	memcpy(f1, k[6], sizeof k[6]);
