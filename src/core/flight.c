@@ -1138,6 +1138,8 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 		if ((ki = first_knot_from(at->x, at->n, ki, from, dir * INFINITY, d->skip_h)) >= at->n)
 			break; /* none */
 		k = at->x[ki];
+		if (!(kink_error(kj = kink_jerk_atm(atm, ki, &ka), w, 0.5 * w) > tol))
+			continue; /* too small to matter anywhere in the step: not solved for */
 		if (!((tau = first_root(0.5 * a, v, h - k)) < 2 * w))
 			break; /* far beyond the step */
 		/* the cubic with the jerk, by the chord method from the quadratic's root (one
@@ -1146,13 +1148,9 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 #pragma GCC unroll 3
 		for (it = 0; it < 3; it++)
 			tau -= (h - k + tau * (v + tau * (0.5 * a + tau * jerk / 6))) * inv;
-		if (!(tau < w))
-			break;
-		if (kink_error(kj = kink_jerk_atm(atm, ki, &ka), w, 0.5 * w) > tol) {
-			if (tau > 0)
-				best = tau, *knot = k, *mach = 0, *kjerk = kj;
-			break;
-		}
+		if (tau < w && tau > 0)
+			best = tau, *knot = k, *mach = 0, *kjerk = kj;
+		break;
 	}
 	if (d->md.half_area > 0 && cd->n > 1) {
 		temp_slope_held(d, h, &temp, &st);
@@ -1167,6 +1165,8 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 				if ((ki = first_knot_from(cd->x + 1, cd->n - 1, ki, from, j * INFINITY, d->skip_m)) >= cd->n - 1)
 					break;
 				k = cd->x[ki + 1];
+				if (!(kink_error(kj = kink_jerk_mach(cd, ki + 1, &ka), w, 0.5 * w) > tol))
+					continue; /* as above */
 				kk *= k * k;
 				tau = first_root(a * a - 0.5 * kk * st * a, 2 * v * a - kk * st * v, v * v - kk * temp);
 				if (!(tau < 2 * w))
@@ -1183,13 +1183,9 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 						tau -= g * inv;
 					}
 				}
-				if (!(tau < w) || !(tau < best))
-					break;
-				if (kink_error(kj = kink_jerk_mach(cd, ki + 1, &ka), w, 0.5 * w) > tol) {
-					if (tau > 0)
-						best = tau, *knot = k, *mach = 1, *kjerk = kj;
-					break;
-				}
+				if (tau < w && tau < best && tau > 0)
+					best = tau, *knot = k, *mach = 1, *kjerk = kj;
+				break;
 			}
 		}
 	}
