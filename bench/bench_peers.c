@@ -429,14 +429,20 @@ static void print_matrix(const struct ladder *L, int from, int n, const char *ti
 	}
 }
 
+/* The reference's own uncertainty (m) for the ladders being judged: an error at most
+ * this cannot be told from 0, so it does not count as growing (set with the reference:
+ * the difference between two RK4 step sizes). */
+static double ref_floor;
+
 /* The loosest tolerance of ladder 'l' from which its error never grows as the tolerance
- * tightens (each setting's |error| at most the looser one's), to the end of the ladder;
- * comparing settings 'by' apart (1: every half decade, 2: every decade, from the last). */
+ * tightens (each setting's |error| at most the looser one's, or within the reference's
+ * floor), to the end of the ladder; comparing settings 'by' apart (1: every half decade,
+ * 2: every decade, from the last). */
 static double monotone_from_by(const struct ladder *l, int by)
 {
 	int i = l->n - 1;
 
-	while (i - by >= 0 && fabs(l->s[i].err) <= fabs(l->s[i - by].err))
+	while (i - by >= 0 && (fabs(l->s[i].err) <= fabs(l->s[i - by].err) || fabs(l->s[i].err) <= ref_floor))
 		i -= by;
 	return l->s[i].rtol;
 }
@@ -444,6 +450,20 @@ static double monotone_from_by(const struct ladder *l, int by)
 static double monotone_from(const struct ladder *l)
 {
 	return monotone_from_by(l, 1);
+}
+
+/* The target line for ladder 'l' (atol = rtol): does its error fall decade by decade over
+ * the whole ladder, to the reference's floor? */
+static void monotone_verdict(const char *indent, const struct ladder *l)
+{
+	const double from = monotone_from_by(l, 2);
+
+	printf("%starget: the error falls decade by decade from rtol %.0e to %.0e (errors within the reference's "
+	       "%.1e m count as 0): %s", indent, l->s[0].rtol, l->s[l->n - 1].rtol, ref_floor,
+	       verdict(from == l->s[0].rtol));
+	if (from != l->s[0].rtol)
+		printf(" (only from rtol %.1e)", from);
+	printf("\n");
 }
 
 static void summary(const struct ladder *L, int n, int have_gsl)
@@ -490,10 +510,15 @@ static void summary(const struct ladder *L, int n, int have_gsl)
 			printf("  ratio to GSL: n/a (%s)\n", have_gsl ? "one side reaches no setting" : "GSL peer skipped");
 	}
 	for (j = 0; j < n; j++)
-		if (L[j].kind == K_APOGEE && L[j].s[0].method == AP_METHOD_DOPRI5)
-			printf("%s, %s: the error falls monotonically from rtol %.1e to %.1e (by decades: from %.1e)\n",
+		if (L[j].kind == K_APOGEE && L[j].s[0].method == AP_METHOD_DOPRI5) {
+			printf("%s, %s: the error falls monotonically from rtol %.1e to %.1e (by decades: from %.1e)%s\n",
 			       L[j].name, L[j].s[0].atol == L[j].s[0].rtol ? "atol = rtol" : "atol 1e-6", monotone_from(&L[j]),
-			       L[j].s[L[j].n - 1].rtol, monotone_from_by(&L[j], 2));
+			       L[j].s[L[j].n - 1].rtol, monotone_from_by(&L[j], 2),
+			       L[j].s[0].atol == L[j].s[0].rtol ? "" : " (atol 1e-6 m/s holds the error near its level: "
+			                                               "the tolerance does not tighten there)");
+			if (L[j].s[0].atol == L[j].s[0].rtol)
+				monotone_verdict("  ", &L[j]);
+		}
 }
 
 /* The converged apogee: apogee's RK4 at dt = 0.001 s; cross-checked against apogee's
@@ -506,6 +531,8 @@ static double reference(const struct ap_vehicle *v, const struct ap_atmos *atm, 
 	struct setting rk4b = { .kind = K_APOGEE, .method = AP_METHOD_RK4, .dt = 0.002 };
 	struct setting dp = { .kind = K_APOGEE, .method = AP_METHOD_DOPRI5, .rtol = 1e-12, .atol = 1e-9 };
 	double ref = fly(&rk4, v, atm, aero, ctx), a2 = fly(&rk4b, v, atm, aero, ctx), ad = fly(&dp, v, atm, aero, ctx);
+
+	ref_floor = fabs(a2 - ref);
 
 	printf("reference apogee: apogee rk4 dt 0.001 s: %.6f m (rk4 dt 0.002 s: %+.2e m; dopri5 rtol 1e-12 atol "
 	       "1e-9: %+.2e m", ref, a2 - ref, ad - ref);
@@ -613,8 +640,9 @@ static void bench_vehicle(const char *what, const struct ap_vehicle *v, const st
 	struct setting rk4 = { .kind = K_APOGEE, .method = AP_METHOD_RK4, .dt = 0.001 };
 	struct setting dp = { .kind = K_APOGEE, .method = AP_METHOD_DOPRI5, .rtol = 1e-12, .atol = 1e-9 };
 	struct setting def = { .kind = K_APOGEE, .method = AP_METHOD_DOPRI5, .rtol = 1e-9, .atol = 1e-6 };
+	struct setting rk4q = { .kind = K_APOGEE, .method = AP_METHOD_RK4, .dt = 0.00025 };
 	static struct ladder l;
-	double ref, ad, a, t0;
+	double ref, ad, a, t0, rq;
 	int i, r, k;
 
 	l = (struct ladder){ "apogee dopri5 to apogee", K_APOGEE, { { 0 } }, 0 };
@@ -622,6 +650,8 @@ static void bench_vehicle(const char *what, const struct ap_vehicle *v, const st
 		ladder_add(&l, (struct setting){ .kind = K_APOGEE, .method = AP_METHOD_DOPRI5, .until = AP_UNTIL_APOGEE,
 		                                 .rtol = ladder_tol(i), .atol = ladder_tol(i) });
 	ref = fly(&rk4, v, atm, aero, NULL);
+	rq = fly(&rk4q, v, atm, aero, NULL);
+	ref_floor = fabs(rq - ref);
 	ad = fly(&dp, v, atm, aero, NULL);
 	a = fly(&def, v, atm, aero, NULL);
 	for (r = 0; r < VEHICLE_ROUNDS; r++)
@@ -632,7 +662,8 @@ static void bench_vehicle(const char *what, const struct ap_vehicle *v, const st
 		}
 	for (i = 0; i < l.n; i++)
 		l.s[i].med = median(l.s[i].t, VEHICLE_ROUNDS, &l.s[i].best);
-	printf("  %s: reference %.3f m (rk4 dt 0.001 s; dopri5 rtol 1e-12: %+.1e m)\n", what, ref, ad - ref);
+	printf("  %s: reference %.3f m (rk4 dt 0.001 s; rk4 dt 0.00025 s: %+.1e m; dopri5 rtol 1e-12: %+.1e m)\n", what,
+	       ref, rq - ref, ad - ref);
 	printf("    defaults (dopri5 rtol 1e-9, atol 1e-6, whole flight): error %+.2e m (within 1 m: %s)\n", a - ref,
 	       fabs(a - ref) <= 1 ? "yes" : "NO");
 	printf("    to the apogee, atol = rtol: the error falls monotonically from rtol %.1e to %.1e (by decades: from "
@@ -649,6 +680,7 @@ static void bench_vehicle(const char *what, const struct ap_vehicle *v, const st
 	for (i = 0; i < l.n; i++)
 		printf(" %.0e", fabs(l.s[i].err));
 	printf("\n");
+	monotone_verdict("    ", &l);
 }
 
 static void bench_vehicles(const char *src, const struct ap_vehicle *v, const struct ap_atmos *atm,
