@@ -22,7 +22,12 @@
  * of its velocity tolerance (kink_error; the embedded error estimate sees only a twelfth
  * of that cost, so the control alone lets it through). As an event: predicted before
  * the step (knot_ahead), and cut at on the dense output after it (knot_cut, taking the
- * step again to the knot).
+ * step again to the knot). A DOPRI5 step that lands on a knot flies the segment it comes
+ * from throughout, extended past the knot (holds_pin: its stages overshoot the step's
+ * end), and a predicted landing a little off the knot is moved onto it by a Newton step
+ * on its dense output (land_on_knot). The clamp of a nozzle's net thrust at 0 and the
+ * liftoff off the pad are step boundaries of RK4 and DOPRI5 the same way (clamp_cut,
+ * liftoff_cut: the step taken again to the crossing, on its start's side throughout).
  * DOPRI5's stages fly held table segments (flight_model.h: no hunt while the state stays
  * in a segment), as Euler's loop does; the event searches hunt.
  * AP_UNTIL_APOGEE (a sweep's point) integrates h and v alone, with the same arithmetic
