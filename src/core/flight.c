@@ -2029,7 +2029,8 @@ static double pad_force(const struct drive *d, const struct phase *p, double t)
 	return tnet - m * model_gravity(&d->md, 0.0);
 }
 
-/* A step that left the pad (from rest at 't0', 'y0', 'f0', 'x0', 'h0', 'k0' to *t, y, up)
+/* A step that left the pad (from rest at 't0', 'y0', 'f0', 'x0', 'h0', 'k0' to *t, y,
+ * moving up: an RK4 step whose liftoff falls in its last half ends at h = 0 with v > 0)
  * crossed the liftoff: where the thrust first exceeds the weight the pad lets go, a kink
  * in the right-hand side (the acceleration leaves 0 with the thrust's rate). The step is
  * taken again to that time (bisected on pad_force, a closed form in the time) with the
@@ -2134,7 +2135,7 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 				return RC_NONFINITE;
 			on_knot = landed = 0;
 		}
-		if (d->knots && d->md.on_pad == 1 && !(y0[Y_H] > 0) && y[Y_H] > 0 &&
+		if (d->knots && d->md.on_pad == 1 && !(y0[Y_H] > 0) && y0[Y_V] == 0 && (y[Y_H] > 0 || y[Y_V] > 0) &&
 		    (rc = liftoff_cut(d, p, t, y, f, x, h, t0, y0, f0, &x0, h0, t_base, &k, k0)) != 0) {
 			if (rc < 0)
 				return RC_NONFINITE;
