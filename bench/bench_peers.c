@@ -429,9 +429,10 @@ static void print_matrix(const struct ladder *L, int from, int n, const char *ti
 	}
 }
 
-/* The reference's own uncertainty (m) for the ladders being judged: an error at most
- * this cannot be told from 0, so it does not count as growing (set with the reference:
- * the difference between two RK4 step sizes). */
+/* The resolution (m) of the ladders being judged: an error at most this cannot be told
+ * from 0, so it does not count as growing. Set with the reference: the larger of its own
+ * uncertainty (the difference between two RK4 step sizes) and what the ladder's tightest
+ * tolerance asks of the apogee (rtol 1e-12 of it: a step's relative error there). */
 static double ref_floor;
 
 /* The loosest tolerance of ladder 'l' from which its error never grows as the tolerance
@@ -453,14 +454,14 @@ static double monotone_from(const struct ladder *l)
 }
 
 /* The target line for ladder 'l' (atol = rtol): does its error fall decade by decade over
- * the whole ladder, to the reference's floor? */
+ * the whole ladder, down to the resolution 'ref_floor'? */
 static void monotone_verdict(const char *indent, const struct ladder *l)
 {
 	const double from = monotone_from_by(l, 2);
 
-	printf("%starget: the error falls decade by decade from rtol %.0e to %.0e (errors within the reference's "
-	       "%.1e m count as 0): %s", indent, l->s[0].rtol, l->s[l->n - 1].rtol, ref_floor,
-	       verdict(from == l->s[0].rtol));
+	printf("%starget: the error falls decade by decade from rtol %.0e to %.0e (errors within %.1e m, the "
+	       "reference's uncertainty or rtol 1e-12 of the apogee, count as 0): %s",
+	       indent, l->s[0].rtol, l->s[l->n - 1].rtol, ref_floor, verdict(from == l->s[0].rtol));
 	if (from != l->s[0].rtol)
 		printf(" (only from rtol %.1e)", from);
 	printf("\n");
@@ -532,7 +533,7 @@ static double reference(const struct ap_vehicle *v, const struct ap_atmos *atm, 
 	struct setting dp = { .kind = K_APOGEE, .method = AP_METHOD_DOPRI5, .rtol = 1e-12, .atol = 1e-9 };
 	double ref = fly(&rk4, v, atm, aero, ctx), a2 = fly(&rk4b, v, atm, aero, ctx), ad = fly(&dp, v, atm, aero, ctx);
 
-	ref_floor = fabs(a2 - ref);
+	ref_floor = fmax(fabs(a2 - ref), 1e-12 * fabs(ref));
 
 	printf("reference apogee: apogee rk4 dt 0.001 s: %.6f m (rk4 dt 0.002 s: %+.2e m; dopri5 rtol 1e-12 atol "
 	       "1e-9: %+.2e m", ref, a2 - ref, ad - ref);
@@ -651,7 +652,7 @@ static void bench_vehicle(const char *what, const struct ap_vehicle *v, const st
 		                                 .rtol = ladder_tol(i), .atol = ladder_tol(i) });
 	ref = fly(&rk4, v, atm, aero, NULL);
 	rq = fly(&rk4q, v, atm, aero, NULL);
-	ref_floor = fabs(rq - ref);
+	ref_floor = fmax(fabs(rq - ref), 1e-12 * fabs(ref));
 	ad = fly(&dp, v, atm, aero, NULL);
 	a = fly(&def, v, atm, aero, NULL);
 	for (r = 0; r < VEHICLE_ROUNDS; r++)
