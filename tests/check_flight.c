@@ -951,6 +951,43 @@ START_TEST(test_dopri5_error_falls_with_tolerance)
 }
 END_TEST
 
+/* The kinks of a vehicle with nozzles and shaped curves are step boundaries: the clamp of
+ * the net thrust at 0 (back-pressure above a curve's tail) and the liftoff off the pad
+ * (its thrust starts below its weight). Then RK4 is fourth order there: its apogees at
+ * dt 0.001, 0.0008 and 0.0005 s agree to 1e-6 m (with a kink inside a step they differed
+ * by up to 2.4e-4 m, and converged to first order), and DOPRI5 at rtol 1e-10 agrees with
+ * them to 1e-4 m (it sat 0.5-0.8 m off from rtol 3.2e-6 to 1e-7). Two methods, one answer. */
+START_TEST(test_nozzle_kinks_are_boundaries)
+{
+	static const double dts[3] = { 0.001, 0.0008, 0.0005 };
+	struct tu_model m;
+	struct ap_flight_result r;
+	struct ap_flight_opts o;
+	struct ap_diag d;
+	double a[3];
+	int i;
+
+	tu_model_load(&m, "data/vehicles/pegasus-xl-nozzles.ini");
+	for (i = 0; i < 3; i++) {
+		ap_flight_opts_default(&o);
+		o.method = AP_METHOD_RK4;
+		o.dt = dts[i];
+		o.until = AP_UNTIL_APOGEE;
+		ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);
+		a[i] = r.apogee;
+	}
+	tu_assert_abs(a[1], a[0], 1e-6);
+	tu_assert_abs(a[2], a[0], 1e-6);
+	ap_flight_opts_default(&o);
+	o.method = AP_METHOD_DOPRI5;
+	o.rtol = o.atol = 1e-10;
+	o.until = AP_UNTIL_APOGEE;
+	ck_assert_int_eq(ap_flight_run(&m.v, &m.atm, &m.aero, &o, &r, NULL, &d), AP_OK);
+	tu_assert_abs(r.apogee, a[0], 1e-4);
+	tu_model_free(&m);
+}
+END_TEST
+
 /* Knot stepping never touches the paper's Euler: its fixed steps land only on the
  * burnouts (MODEL.md: 69.1, 69.7 and 67.7 s of burn), so the step count is the burns'
  * and the coast's step counts at dt 0.01 s and nothing more; the fast path (no trace)
@@ -1144,6 +1181,7 @@ static Suite *flight_suite(void)
 	tcase_add_test(core, test_backpressure_dip);
 	tcase_add_test(core, test_budget_closes_with_pressure);
 	tcase_add_test(core, test_dopri5_error_falls_with_tolerance);
+	tcase_add_test(core, test_nozzle_kinks_are_boundaries);
 	tcase_add_test(core, test_euler_steps_only_on_burnouts);
 	tcase_add_test(core, test_until_apogee_same_bits);
 	tcase_add_test(core, test_pow_m02);
