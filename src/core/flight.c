@@ -1111,7 +1111,8 @@ static inline double first_root(double c2, double c1, double c0)
  * the tolerance (kink_error, 'x' the state's Mach number) are passed over for the next
  * ones (up to four in each direction). Returns INFINITY if no knot that matters is
  * predicted inside the step (away from its ends); else the time, the knot in '*knot',
- * whether it is a Mach knot in '*mach' and its kink's jerk in '*kjerk'. Steps end on it, so they do not straddle a kink:
+ * whether it is a Mach knot in '*mach' and its kink's jerk in '*kjerk'. Steps end on
+ * it, so they do not straddle a kink:
  * the check after the step (knot_cut) catches a poor prediction. */
 static double knot_ahead(struct drive *d, const struct phase *p, double t, const double *y, const double *f,
                          const struct aux *x, double w, double *knot, int *mach, double *kjerk)
@@ -1822,22 +1823,18 @@ static int holds_unpin(struct drive *d, const double *y, const struct aux *x)
 	struct holds *hs = &d->hs;
 	int moved = 0;
 
-	if (hs->pin_c) {
-		hold_at(&hs->c, d->md.cd_tab, hs->c.i, 0, 0);
-		if (!(x->mach >= hs->c.lo && x->mach < hs->c.hi)) {
-			hold_find(&hs->c, d->md.cd_tab, x->mach, 0, 0);
-			d->md.ic = hs->c.i;
-			moved = 1;
-		}
+	size_t i;
+
+	if (hs->pin_c) { /* its bounds back, then the move hold_dx makes for any argument */
+		hold_at(&hs->c, d->md.cd_tab, i = hs->c.i, 0, 0);
+		(void)hold_dx(&hs->c, d->md.cd_tab, x->mach, 0, 0, &d->md.ic);
+		moved |= hs->c.i != i;
 		hs->pin_c = 0;
 	}
 	if (hs->pin_a && hs->kind == 1) {
-		hold_at(&hs->a, &d->md.atm->t, hs->a.i, AP_ATMOS_TEMP, AP_ATMOS_RHO);
-		if (!(y[Y_H] >= hs->a.lo && y[Y_H] < hs->a.hi)) {
-			hold_find(&hs->a, &d->md.atm->t, y[Y_H], AP_ATMOS_TEMP, AP_ATMOS_RHO);
-			d->md.ia = hs->a.i;
-			moved = 1;
-		}
+		hold_at(&hs->a, &d->md.atm->t, i = hs->a.i, AP_ATMOS_TEMP, AP_ATMOS_RHO);
+		(void)hold_dx(&hs->a, &d->md.atm->t, y[Y_H], AP_ATMOS_TEMP, AP_ATMOS_RHO, &d->md.ia);
+		moved |= hs->a.i != i;
 	} else if (hs->pin_a && hs->kind == 2) {
 		hold_us_at(&hs->u, d->md.atm, hs->u.i);
 		if (!(y[Y_H] >= hs->u.lo && y[Y_H] < hs->u.hi)) {
@@ -1848,9 +1845,9 @@ static int holds_unpin(struct drive *d, const double *y, const struct aux *x)
 	}
 	hs->pin_a = 0;
 	if (d->md.pin_atm) {
-		const size_t i = d->md.ia;
 		double rho, temp;
 
+		i = d->md.ia;
 		d->md.pin_atm = 0;
 		ap_atmos_eval(d->md.atm, y[Y_H], &d->md.ia, &rho, &temp); /* the row the end is in */
 		moved |= d->md.ia != i;
@@ -1895,9 +1892,10 @@ static void seg_rescale(struct seg *s, double t_new)
  * the acceleration carried over the difference by its rate at the step's end (the dense
  * output's second derivative of v: an error of the Newton step's size squared), the
  * losses' rates, Mach, q and the mass linearly from the step's start ('f0', 'x0'), so the
- * landing costs no evaluation, and the same in the whole flight as to the apogee. Returns 1 when it moved the step's end; 0, and does nothing, when the miss would
- * cost the next step less than KINK_SHARE of the velocity's tolerance (kink_error); -1,
- * and does nothing, when the crossing is not found within 1 % of the step. */
+ * landing costs no evaluation, and the same in the whole flight as to the apogee.
+ * Returns 1 when it moved the step's end; 0, and does nothing, when the miss would cost
+ * the next step less than KINK_SHARE of the velocity's tolerance (kink_error); -1, and
+ * does nothing, when the crossing is not found within 1 % of the step. */
 static int land_on_knot(struct drive *d, double *t, double *y, double *f, struct aux *x,
                         const double *f0, const struct aux *x0, double knot, int mach, double jerk)
 {
@@ -1978,6 +1976,22 @@ static int only_across(const struct drive *d, double knot, int mach)
 	return (i1 == i0 + 1 && t->x[i1] == knot) || (i1 + 1 == i0 && t->x[i0] == knot);
 }
 
+/* Take the step just taken again from its start ('t0', 'y0', 'f0', 'x0', the step size
+ * 'h0' and grid count 'k0' before it) to 'tc', a crossing found on its dense output; the
+ * caller pins the side of the crossing the step keeps. Returns 0, -1 if the step failed. */
+static int retake(struct drive *d, const struct phase *p, double *t, double *y, double *f, struct aux *x,
+                  double *h, double t0, const double *y0, const double *f0, const struct aux *x0, double h0,
+                  double tc, double t_base, unsigned long long *k, unsigned long long k0)
+{
+	int rc;
+
+	memcpy(y, y0, NY * sizeof *y), memcpy(f, f0, NY * sizeof *f), *x = *x0;
+	*t = t0, *h = h0, *k = k0;
+	rc = take_step(d, p, t, y, f, x, h, tc, t_base, k);
+	*k = k0; /* rk4: the fixed step's grid point is still ahead */
+	return rc != 0 ? -1 : 0;
+}
+
 /* Where the net thrust of a piece with back-pressure, T_vac - p_a A_e, crosses 0 inside
  * the step just taken (from 't0', 'y0', 'f0', 'x0', step size 'h0' and grid count 'k0'
  * before it, to *t, y), the clamp at 0 (a nozzle does not pull) puts a kink in the
@@ -1992,22 +2006,17 @@ static int clamp_cut(struct drive *d, const struct phase *p, double *t, double *
 	const double n0 = raw_net_thrust(d, p, t0, y0[Y_H]), n1 = raw_net_thrust(d, p, *t, y[Y_H]);
 	const double tiny = 1e-12 * (p->stage < d->n ? d->peak[p->stage] : 1.0);
 	double tc;
+	int rc;
 
 	if ((n0 > 0) == (n1 > 0) || !(fabs(n0) > tiny) || !(fabs(n1) > tiny))
 		return 0;
 	tc = root_in(d, &d->sg[d->cur], fn_net, 0, t0, n0, *t, n1);
 	if (!(tc > t0 + 1e-9 * (*t - t0)) || !(tc < *t - 1e-9 * (*t - t0)))
 		return 0;
-	memcpy(y, y0, NY * sizeof *y), memcpy(f, f0, NY * sizeof *f), *x = *x0;
-	*t = t0, *h = h0, *k = k0;
 	d->md.clamp_pin = n0 > 0 ? 1 : 2;
-	if (take_step(d, p, t, y, f, x, h, tc, t_base, k) != 0) {
-		d->md.clamp_pin = 0;
-		return -1;
-	}
+	rc = retake(d, p, t, y, f, x, h, t0, y0, f0, x0, h0, tc, t_base, k, k0);
 	d->md.clamp_pin = 0;
-	*k = k0; /* rk4: the fixed step's grid point is still ahead */
-	return 1;
+	return rc < 0 ? -1 : 1;
 }
 
 /* The net upward force (N) on the vehicle held on the pad at time 't' of piece 'p': the
@@ -2017,15 +2026,8 @@ static double pad_force(const struct drive *d, const struct phase *p, double t)
 {
 	double tvac, m = model_mass(p, t - p->t_start, &tvac, 0), tnet = tvac;
 
-	if (p->exit_area > 0) {
-		double rho, temp, pa;
-		size_t hint = 0;
-
-		ap_atmos_eval_p(d->md.atm, 0.0, &hint, &rho, &temp, &pa);
-		tnet = tvac - pa * p->exit_area;
-		if (!(tnet > 0))
-			tnet = 0;
-	}
+	if (p->exit_area > 0 && !((tnet = raw_net_thrust(d, p, t, 0.0)) > 0))
+		tnet = 0;
 	return tnet - m * model_gravity(&d->md, 0.0);
 }
 
@@ -2057,13 +2059,10 @@ static int liftoff_cut(struct drive *d, const struct phase *p, double *t, double
 	tc = b;
 	if (!(tc > t0 + 1e-9 * (*t - t0)) || !(tc < *t - 1e-9 * (*t - t0)))
 		return 0;
-	memcpy(y, y0, NY * sizeof *y), memcpy(f, f0, NY * sizeof *f), *x = *x0;
-	*t = t0, *h = h0, *k = k0;
 	d->md.on_pad = 2;
-	rc = take_step(d, p, t, y, f, x, h, tc, t_base, k);
+	rc = retake(d, p, t, y, f, x, h, t0, y0, f0, x0, h0, tc, t_base, k, k0);
 	d->md.on_pad = 1;
-	*k = k0; /* rk4: the fixed step's grid point is still ahead */
-	return rc != 0 ? -1 : 1;
+	return rc < 0 ? -1 : 1;
 }
 
 /* After a step that pinned a segment to land on 'knot' ('mach', jerk 'jerk'): if it did
@@ -2148,15 +2147,12 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 		    !isnan(tk = knot_cut(d, f0, f, &x0, x, on_knot && !mp ? kp : NAN, on_knot && mp ? kp : NAN,
 		                         &knot, &mach, &kj))) {
 			/* take the step again, to the knot: its state there is the integrator's own */
-			memcpy(y, y0, sizeof y0), memcpy(f, f0, sizeof f0), *x = x0;
-			*t = t0, *h = h0, k = k0;
 			if (d->o->method == AP_METHOD_DOPRI5)
-				holds_pin(d, p, mach, knot, y, f, x, tk - t0);
-			if (take_step(d, p, t, y, f, x, h, tk, t_base, &k) != 0)
+				holds_pin(d, p, mach, knot, y0, f0, &x0, tk - t0);
+			if (retake(d, p, t, y, f, x, h, t0, y0, f0, &x0, h0, tk, t_base, &k, k0) < 0)
 				return RC_NONFINITE;
 			if (d->hs.pin_a || d->hs.pin_c || d->md.pin_atm)
 				land_unpin(d, p, t, y, f, x, f0, &x0, 1, knot, mach, kj);
-			k = k0; /* rk4: the fixed step's grid point is still ahead */
 			d->skip_h = mach ? NAN : knot;
 			d->skip_m = mach ? knot : NAN;
 		} else if (on_knot) {
