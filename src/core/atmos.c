@@ -235,20 +235,14 @@ void ap_aero_free(struct ap_aero *a)
 
 void ap_atmos_eval_p(const struct ap_atmos *a, double h, size_t *hint, double *rho, double *temp, double *p)
 {
-	size_t i;
 	double dx;
 
 	if (a->kind == AP_ATMOS_US1976) {
 		ap_us1976_eval(a, h, hint, rho, temp, p);
 		return;
 	}
-	ap_atmos_eval(a, h, hint, rho, temp);
-	if (!a->has_p) {
-		*p = *rho * AP_R_AIR * *temp;
-		return;
-	}
-	i = ap_table_locate(&a->t, h, hint, &dx);
-	*p = a->log_density ? exp(ap_table_at(&a->lnp, 0, i, dx)) : ap_table_at(&a->t, AP_ATMOS_P, i, dx);
+	/* located once; the row's numbers are ap_atmos_eval_p_at's (its dx is the locate's) */
+	ap_atmos_eval_p_at(a, h, ap_table_locate(&a->t, h, hint, &dx), rho, temp, p);
 }
 
 void ap_atmos_eval_p_at(const struct ap_atmos *a, double h, size_t i, double *rho, double *temp, double *p)
