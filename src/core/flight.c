@@ -238,7 +238,7 @@ static void holds_init(struct holds *hs, const struct model *md)
 	if (hs->kind == 1)
 		hold_at(&hs->a, &md->atm->t, 0, AP_ATMOS_TEMP, AP_ATMOS_RHO);
 	if (hs->kind == 2)
-		hold_us_at(&hs->u, md->atm, 0);
+		hold_us_init(&hs->u, md->atm, 0);
 	hold_at(&hs->c, md->cd_tab, 0, 0, 0);
 	hs->pin_a = hs->pin_c = 0;
 }
@@ -579,8 +579,8 @@ static inline int held_temp(const struct holds *hs, double h, double *temp, doub
 		return 1;
 	}
 	if (hs->kind == 2 && h >= hs->u.lo && h < hs->u.hi) {
-		*temp = hs->u.k->t + hs->u.k->st * (h > hs->u.x0 ? h - hs->u.x0 : 0.0);
-		*st = h > hs->u.x0 ? hs->u.k->st : 0;
+		*temp = hs->u.k->t + hs->u.k->st * (h > hs->u.xc ? h - hs->u.x0 : 0.0);
+		*st = h > hs->u.xc ? hs->u.k->st : 0;
 		return 1;
 	}
 	return 0;
@@ -1383,7 +1383,7 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 	if (held == 1)
 		hold_at(&ha, &md.atm->t, md.ia < md.atm->t.n ? md.ia : 0, AP_ATMOS_TEMP, AP_ATMOS_RHO);
 	if (held == 2)
-		hold_us_at(&hu, md.atm, md.ia < md.atm->nknot ? md.ia : 0);
+		hold_us_init(&hu, md.atm, md.ia < md.atm->nknot ? md.ia : 0);
 	hold_at(&hc, md.cd_tab, md.ic < md.cd.n ? md.ic : 0, 0, 0);
 	memcpy(yy, y, sizeof yy);
 	memcpy(ff, f, sizeof ff);
@@ -1762,7 +1762,11 @@ static size_t seg_to_knot(const double *x, size_t n, size_t from, double knot, d
  * does not shrink (about 3e-4 m/s at the paper's 25 km knot, 0.3 m of apogee, the same
  * from rtol 1e-3 to 1e-7). Only a held table pins (not the hunting right-hand side of a
  * piece with back-pressure; the drag table's segment pins there too); and only when the
- * step starts in that segment, so no skipped knot lies between. 'w' is the step's
+ * step starts in that segment, so no skipped knot lies between. The 1976 standard's
+ * knots inside a band join smoothly, so there the step may start anywhere in the band:
+ * its hunt is capped at the knot (hold_us), and it keeps hunting the knots before it
+ * (unpinned, a step landing on the 11 km edge from two knots back saw the next band in
+ * its last stages: 2e-5 m/s, the same from rtol 3e-5 to 3e-8). 'w' is the step's
  * length (s), for the slack of a start on the segment's other knot. */
 static void holds_pin(struct drive *d, const struct phase *p, int mach, double knot, const double *y,
                       const double *f, const struct aux *x, double w)
@@ -1803,13 +1807,24 @@ static void holds_pin(struct drive *d, const struct phase *p, int mach, double k
 				hs->pin_a = 1;
 			}
 		} else if (hs->kind == 2) {
+			/* the 1976 standard's knots inside a band join smoothly: the step may start
+			 * several of them back; the hunt is capped at the band's side of the knot */
 			const struct ap_atmos *a = d->md.atm;
+			const size_t n = a->nknot;
 
-			if ((i = seg_to_knot(a->kx, a->nknot, hs->u.i, knot, y[Y_H], slack)) < a->nknot) {
-				hold_us_at(&hs->u, a, i);
-				hs->u.lo = -INFINITY, hs->u.hi = INFINITY;
-				hs->pin_a = 1;
-			}
+			for (i = hs->u.i < n ? hs->u.i : 0; i > 0 && a->kx[i] > knot; i--)
+				;
+			while (i + 1 < n && a->kx[i] < knot)
+				i++;
+			if (a->kx[i] == knot && i > 0 && y[Y_H] < knot && hs->u.i < i &&
+			    a->knot[hs->u.i].band == a->knot[i - 1].band)
+				hs->u.cap_hi = i - 1;
+			else if (a->kx[i] == knot && y[Y_H] > knot && hs->u.i >= i && a->knot[hs->u.i].band == a->knot[i].band)
+				hs->u.cap_lo = i;
+			else
+				return;
+			hold_us_at(&hs->u, a, hs->u.i);
+			hs->pin_a = 1;
 		}
 	}
 }
@@ -1836,7 +1851,7 @@ static int holds_unpin(struct drive *d, const double *y, const struct aux *x)
 		(void)hold_dx(&hs->a, &d->md.atm->t, y[Y_H], AP_ATMOS_TEMP, AP_ATMOS_RHO, &d->md.ia);
 		moved |= hs->a.i != i;
 	} else if (hs->pin_a && hs->kind == 2) {
-		hold_us_at(&hs->u, d->md.atm, hs->u.i);
+		hold_us_init(&hs->u, d->md.atm, hs->u.i);
 		if (!(y[Y_H] >= hs->u.lo && y[Y_H] < hs->u.hi)) {
 			hold_us_find(&hs->u, d->md.atm, y[Y_H]);
 			d->md.ia = hs->u.i;

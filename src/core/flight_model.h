@@ -188,26 +188,42 @@ static inline __attribute__((always_inline)) double hold_dx(struct hold *hd, con
 	return x > hd->x0 ? x - hd->x0 : 0.0;
 }
 
-/* A held knot of the 1976 standard: its run [lo, hi), so a flight in it does not hunt. */
+/* A held knot of the 1976 standard: its run [lo, hi), so a flight in it does not hunt.
+ * The hunt stays within knots [cap_lo, cap_hi] (all of them but while a landing step is
+ * pinned to one side of a band edge: holds_pin in flight.c), and the knot at a cap
+ * extends its cubics past it. */
 struct hold_us {
-	double lo, hi, x0;
+	double lo, hi;
+	double x0, xc; /* the cubics' origin (the knot), and below xc their dx is 0 */
 	const struct ap_us1976_knot *k;
-	size_t i;
+	size_t i, cap_lo, cap_hi;
 };
 
-/* Hold knot 'i' of the 1976 standard 'a'. */
+/* Hold knot 'i' of the 1976 standard 'a' (within the caps). */
 static inline void hold_us_at(struct hold_us *hu, const struct ap_atmos *a, size_t i)
 {
 	const int last = i + 1 >= a->nknot;
 
-	hu->lo = i == 0 ? -INFINITY : a->kx[i];
-	hu->hi = last ? INFINITY : a->kx[i + 1];
+	i = i < hu->cap_lo ? hu->cap_lo : i > hu->cap_hi ? hu->cap_hi : i;
+	hu->lo = i == 0 || i == hu->cap_lo ? -INFINITY : a->kx[i];
+	hu->hi = last || i == hu->cap_hi ? INFINITY : a->kx[i + 1];
 	hu->k = &a->knot[i];
-	hu->x0 = last ? INFINITY : hu->k->x; /* ap_us1976_eval's dx: h - x above it, 0 below and at the top */
+	hu->x0 = hu->k->x;
+	/* ap_us1976_eval's dx: h - x above it, 0 below and at the top; a capped knot's cubics
+	 * run on below it */
+	hu->xc = last ? INFINITY : i > 0 && i == hu->cap_lo ? -INFINITY : hu->k->x;
 	hu->i = i;
 }
 
-/* Hold the knot holding 'h' (ap_us1976_eval's search from the one held). Out of line. */
+/* Hold knot 'i' of 'a' with no caps. */
+static inline void hold_us_init(struct hold_us *hu, const struct ap_atmos *a, size_t i)
+{
+	hu->cap_lo = 0, hu->cap_hi = a->nknot - 1;
+	hold_us_at(hu, a, i);
+}
+
+/* Hold the knot holding 'h' (ap_us1976_eval's search from the one held), within the
+ * caps. Out of line. */
 static __attribute__((noinline)) void hold_us_find(struct hold_us *hu, const struct ap_atmos *a, double h)
 {
 	size_t i = hu->i;
@@ -226,7 +242,7 @@ static inline __attribute__((always_inline)) void hold_us_eval(struct hold_us *h
 		hold_us_find(hu, a, h);
 		*hint = hu->i;
 	}
-	ap_us1976_at_knot(hu->k, h > hu->x0 ? h - hu->x0 : 0.0, rho, temp, NULL);
+	ap_us1976_at_knot(hu->k, h > hu->xc ? h - hu->x0 : 0.0, rho, temp, NULL);
 }
 
 /* Can the atmosphere be held (a linearly interpolated table)? */
