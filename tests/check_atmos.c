@@ -148,6 +148,31 @@ START_TEST(test_n2_closed_form)
 }
 END_TEST
 
+/* Below 86 km the standard's pressure is one solution of the hydrostatic equation, so it
+ * is continuous where one layer's lapse rate gives way to the next's (each layer's base
+ * pressure is the one below's at its top). Just below and just above each layer's base
+ * (1e-7 m apart, where the slope moves them by 3e-11 of themselves) pressure and density
+ * agree to 1e-9; the standard's Table 4 base pressures, to 7 digits, step by 1.8e-7 (at
+ * 11 km), 6e-8, 1.8e-8, 5e-8, 4.7e-8 and 1.1e-7. */
+START_TEST(test_layer_edges_continuous)
+{
+	static const double base_km[] = { 11, 20, 32, 47, 51, 71 }; /* geopotential (the standard's Table 4) */
+	const double r0 = 6356.766e3;
+	size_t i;
+
+	for (i = 0; i < sizeof base_km / sizeof base_km[0]; i++) {
+		const double hgp = base_km[i] * 1e3, z = r0 * hgp / (r0 - hgp);
+		struct ap_atmos_point lo, hi;
+
+		ap_us1976_solve(&us, z - 5e-8, &lo);
+		ap_us1976_solve(&us, z + 5e-8, &hi);
+		ck_assert_msg(fabs(hi.p / lo.p - 1) < 1e-9 && fabs(hi.rho / lo.rho - 1) < 1e-9,
+		              "at %g km' the pressure steps by %.2e and the density by %.2e of themselves", base_km[i],
+		              hi.p / lo.p - 1, hi.rho / lo.rho - 1);
+	}
+}
+END_TEST
+
 START_TEST(test_continuity_86km)
 {
 	double rl, tl, pl, ru, tu, pu;
@@ -247,6 +272,7 @@ static Suite *atmos_suite(void)
 	tcase_add_test(core, test_n2_closed_form);
 	tcase_add_test(core, test_point);
 	tcase_add_test(core, test_pressure_column);
+	tcase_add_test(limits, test_layer_edges_continuous);
 	tcase_add_test(limits, test_continuity_86km);
 	tcase_add_test(limits, test_sea_level_and_top);
 	suite_add_tcase(s, core);

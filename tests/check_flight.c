@@ -988,6 +988,49 @@ START_TEST(test_nozzle_kinks_are_boundaries)
 }
 END_TEST
 
+/* On the 1976 standard a landing on a band edge integrates one smooth piece although the
+ * step starts several of its (smoothly joined) knots back: DOPRI5's apogee error against
+ * RK4 at dt 0.001 s (its own uncertainty 1e-7 m: dt 0.0005 s) falls every decade of the
+ * tolerance from rtol 1e-6 to 1e-12 (atol = rtol). Before, a step landing on a band edge
+ * from two knots back held no segment and its last stages saw the next band's slopes
+ * (2e-5 m/s at 11 km from rtol 3e-5 to 3e-8), and the table's 7-digit base pressures
+ * stepped the density at the edges: 5.3e-4 m at rtol 1e-11 against 1.6e-4 at 1e-10, 5e-4
+ * at 1e-12. */
+START_TEST(test_us1976_error_falls)
+{
+	struct tu_model m;
+	struct ap_atmos us;
+	struct ap_flight_result r;
+	struct ap_flight_opts o;
+	struct ap_diag d;
+	double ref, last = INFINITY, tol;
+
+	tu_model_load(&m, "data/vehicles/pegasus-xl.ini");
+	ck_assert_msg(ap_atmos_load_us1976(&us, tu_path("data"), &d) == AP_OK, "%s", d.msg);
+	ap_flight_opts_default(&o);
+	o.method = AP_METHOD_RK4;
+	o.dt = 0.001;
+	o.until = AP_UNTIL_APOGEE;
+	ck_assert_int_eq(ap_flight_run(&m.v, &us, &m.aero, &o, &r, NULL, &d), AP_OK);
+	ref = r.apogee;
+	for (tol = 1e-6; tol > 5e-13; tol *= 0.1) {
+		double e;
+
+		ap_flight_opts_default(&o);
+		o.method = AP_METHOD_DOPRI5;
+		o.rtol = o.atol = tol;
+		o.until = AP_UNTIL_APOGEE;
+		ck_assert_int_eq(ap_flight_run(&m.v, &us, &m.aero, &o, &r, NULL, &d), AP_OK);
+		e = fabs(r.apogee - ref);
+		ck_assert_msg(e < last, "rtol %.0e: apogee error %.3g m, not below %.3g m at ten times the tolerance", tol,
+		              e, last);
+		last = e;
+	}
+	ap_atmos_free(&us);
+	tu_model_free(&m);
+}
+END_TEST
+
 /* Knot stepping never touches the paper's Euler: its fixed steps land only on the
  * burnouts (MODEL.md: 69.1, 69.7 and 67.7 s of burn), so the step count is the burns'
  * and the coast's step counts at dt 0.01 s and nothing more; the fast path (no trace)
@@ -1186,6 +1229,7 @@ static Suite *flight_suite(void)
 	tcase_add_test(core, test_until_apogee_same_bits);
 	tcase_add_test(core, test_pow_m02);
 	tcase_add_test(core, test_tolerances_for_accuracy);
+	tcase_add_test(core, test_us1976_error_falls);
 	tcase_add_test(limits, test_not_reached);
 	tcase_add_test(limits, test_end_conditions);
 	tcase_add_test(limits, test_step_budget);

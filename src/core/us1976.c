@@ -36,15 +36,22 @@
 #define ZTOP 1000.0e3       /* m, the top of the standard */
 
 /* The seven layers: base geopotential altitude (m'), base temperature (K), lapse rate
- * (K/m'), base pressure (Pa). These numbers are the standard's definition (its Table 4). */
+ * (K/m'), base pressure (Pa). These numbers are the standard's definition (its Table 4),
+ * but for the base pressures above the first: the standard defines each as the layer
+ * below's pressure at its top, and its table prints them to 7 digits (22632.06 Pa ...);
+ * here they are that pressure to double precision, from 101325 Pa up through the layers'
+ * formulas (the table's digits are within 1.8e-7 of them). With the table's digits the
+ * pressure and density step at every edge by up to 1.8e-7 of themselves: a step a
+ * flight's fit turns into a wiggle (its one-sided slopes at the edge straddle it) that
+ * adaptive steps straddle unseen. tests/check_atmos.c checks the continuity. */
 static const double layer[7][4] = {
 	{ 0.0, 288.15, -6.5e-3, 101325.0 },
-	{ 11.0e3, 216.65, 0.0, 22632.06 },
-	{ 20.0e3, 216.65, 1.0e-3, 5474.889 },
-	{ 32.0e3, 228.65, 2.8e-3, 868.0187 },
-	{ 47.0e3, 270.65, 0.0, 110.9063 },
-	{ 51.0e3, 270.65, -2.8e-3, 66.93887 },
-	{ 71.0e3, 214.65, -2.0e-3, 3.956420 },
+	{ 11.0e3, 216.65, 0.0, 22632.06397346292 },  /* Table 4: 22632.06 */
+	{ 20.0e3, 216.65, 1.0e-3, 5474.888669677777 }, /* 5474.889 */
+	{ 32.0e3, 228.65, 2.8e-3, 868.0186847552284 }, /* 868.0187 */
+	{ 47.0e3, 270.65, 0.0, 110.9063055549662 },  /* 110.9063 */
+	{ 51.0e3, 270.65, -2.8e-3, 66.93887311868745 }, /* 66.93887 */
+	{ 71.0e3, 214.65, -2.0e-3, 3.956420428040738 }, /* 3.956420 */
 };
 
 /* Molecular-scale temperature and pressure at geometric altitude z < 86 km. */
