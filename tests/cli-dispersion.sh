@@ -298,6 +298,17 @@ expect 2 "dispersion-no-seed.ini: no 'seed = S'" "$APOGEE" dispersion "$FIX/disp
 expect 2 "bad-key.ini:3: unknown section [vehicle]" "$APOGEE" dispersion "$FIX/bad-key.ini" -o "$D/x"
 [ -e "$D/x" ] && fail "a refused definition made its output folder"
 
+# --- a factor written where a _scale's deviation belongs: flown as written, with a warning
+# naming the line and the factors (1 + 0.9 and 1 + 1.1 by hand); none for deviations or
+# with --quiet
+sed 's/^cd_scale = .*/cd_scale = uniform 0.9 1.1/' "$SMALL" >"$D/factor.ini"
+expect 0 "factor.ini:11: warning: cd_scale = uniform 0.9 1.1 draws factors 1.9 to 2.1" \
+	"$APOGEE" dispersion "$D/factor.ini" -o "$D/factor" --threads 1
+expect 0 "" "$APOGEE" dispersion "$SMALL" -o "$D/nowarn" --threads 1
+grep -q "warning" "$SCRATCH/err" && fail "a deviation warned: $(cat "$SCRATCH/err")"
+expect 0 "" "$APOGEE" dispersion "$D/factor.ini" -o "$D/factor-q" --threads 1 --quiet
+[ -s "$SCRATCH/err" ] && fail "--quiet printed: $(cat "$SCRATCH/err")"
+
 # --- an output folder that cannot be made: exit 1
 expect 1 "cannot make the output folder" "$APOGEE" dispersion "$SMALL" -o "$D/none/summary.json/x" --quiet
 

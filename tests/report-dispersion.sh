@@ -72,6 +72,13 @@ print(len(x), o["percentiles"]["p50"]["value"], p50, o["mean"], mean)
 sys.exit(0 if ok else 1)
 PY
 
+# a factor where a _scale's deviation belongs: the report is made, with a warning naming
+# the line and the factors (1 + 0.9, 1 + 1.1)
+sed 's/^cd_scale = .*/cd_scale = uniform 0.9 1.1/' "$FIX/report-disp-small.ini" >"$SCRATCH/factor.ini"
+expect 0 "factor.ini:15: warning: cd_scale = uniform 0.9 1.1 draws factors 1.9 to 2.1" \
+	"$APOGEE" report "$SCRATCH/factor.ini" -o "$SCRATCH/factor" --threads 2
+[ -s "$SCRATCH/factor/index.html" ] || fail "the warned report was not made"
+
 # bad [dispersion] input: the file and line
 expect 2 "apogee: $FIX/report-disp-bad.ini:8: cd_scale: distribution 'normal -0.1'" "$APOGEE" report "$FIX/report-disp-bad.ini" -o "$SCRATCH/bad" --quiet
 expect 2 "apogee: $FIX/report-disp-bad-input.ini:7: input 'stage4.thrust_scale'" "$APOGEE" report "$FIX/report-disp-bad-input.ini" -o "$SCRATCH/bad" --quiet

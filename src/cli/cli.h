@@ -223,6 +223,11 @@ const char *cli_share_dir(void);
  * and where the net thrust turned positive. Nothing for a flight without. */
 void cli_warn_backpressure(const struct ap_vehicle *v, const struct ap_flight_result *r);
 
+struct ap_disp_def;
+/* For each input of dispersion 'd' that looks like a factor where a deviation belongs
+ * (ap_disp_input_suspect), one "apogee: FILE:LINE: warning: ..." line on stderr. */
+void cli_warn_dispersion(const struct ap_disp_def *d);
+
 void cli_print_flight(FILE *f, const char *title, const struct ap_vehicle *v,
                       const struct ap_flight_opts *o, const struct ap_flight_result *r);
 

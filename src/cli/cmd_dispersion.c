@@ -44,7 +44,10 @@ static int usage(void)
 	       "samples the outputs spill to temporary files in DIR (memory stays bounded) and\n"
 	       "the intervals come from the exact bootstrap distribution, not resampling. A\n"
 	       "definition's 'stop = P5 apogee_m 500' ends the run at the first of 100, 200, 500,\n"
-	       "1000, ... samples at which P5's 95 %% interval is narrower than 500 m.\n\n"
+	       "1000, ... samples at which P5's 95 %% interval is narrower than 500 m. A NAME\n"
+	       "ending in _scale takes deviations from 1 ('cd_scale = uniform -0.1 0.1' is Cd x\n"
+	       "0.9 to 1.1); one whose every draw is a factor of 1.5 or more ('uniform 0.9 1.1':\n"
+	       "x 1.9 to 2.1) is flown as written, with a warning on stderr.\n\n"
 	       "  -o, --output DIR  the output folder (created if missing)\n"
 	       "  --threads N       samples flown at once (default: the number of processors);\n"
 	       "                    the files are the same whatever N\n"
@@ -53,7 +56,7 @@ static int usage(void)
 	       "  --resume          continue an interrupted run in DIR: keep the samples already\n"
 	       "                    completely written (a partial last line is dropped)\n"
 	       "  --plan            print the samples the bounds need and fly nothing\n"
-	       "  --quiet           no samples per second on stderr\n"
+	       "  --quiet           no samples per second or warnings on stderr\n"
 	       "The model options override the definition's [report] keys (default method: dopri5\n"
 	       "at rtol 1e-9, atol 1e-6).\n\n%s",
 	       cli_common_help);
@@ -417,6 +420,8 @@ static int setup(struct run *r, struct cli_model *m, struct cli_common *c, const
 		cli_error("%s", d.msg);
 		return EXIT_USAGE;
 	}
+	if (!a->quiet && r->shard_k <= 1) /* once, not once per MPI rank */
+		cli_warn_dispersion(&r->def);
 	vehicle_path(vehicle, sizeof vehicle, c, &r->def);
 	c->vehicle = vehicle;
 	if (isnan(c->payload))

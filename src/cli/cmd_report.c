@@ -460,6 +460,8 @@ static int run(const struct run_args *a)
 		return EXIT_USAGE;
 	}
 	apply_overrides(a, &def);
+	if (def.have_dispersion && !a->quiet)
+		cli_warn_dispersion(&def.disp);
 	def.opts.cancel = &cli_cancel;
 	snprintf(out, sizeof out, "%s", a->out ? a->out : "");
 	if (!a->out)

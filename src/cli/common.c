@@ -4,6 +4,7 @@
 
 #include "cli.h"
 #include "accuracy.h"
+#include "dispersion.h"
 #include "atomic.h"
 #include "text.h"
 
@@ -527,6 +528,16 @@ static void print_mach(FILE *f, double m)
 static const char *gravity_note(enum ap_gravity g)
 {
 	return g == AP_GRAVITY_UNIFORM ? ", uniform gravity" : g == AP_GRAVITY_NONE ? ", no gravity" : "";
+}
+
+void cli_warn_dispersion(const struct ap_disp_def *d)
+{
+	char msg[512];
+	size_t i;
+
+	for (i = 0; i < d->ninputs; i++)
+		if (ap_disp_input_suspect(&d->input[i], msg, sizeof msg))
+			fprintf(stderr, "apogee: %s:%d: warning: %s\n", d->path, d->input[i].line, msg);
 }
 
 void cli_warn_backpressure(const struct ap_vehicle *v, const struct ap_flight_result *r)

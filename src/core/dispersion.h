@@ -107,6 +107,14 @@ enum ap_status ap_disp_def_key(struct ap_disp_def *d, const char *key, const cha
                                struct ap_diag *diag);
 enum ap_status ap_disp_def_finish(struct ap_disp_def *d, struct ap_diag *diag);
 
+/* Does input 'in' look like a factor written where its deviation belongs? A NAME ending
+ * in _scale takes deviations from 1, so every draw of a distribution whose lower end is at
+ * or above +0.5 makes a factor of 1.5 or more: "cd_scale = uniform 0.9 1.1" is Cd x 1.9
+ * to 2.1 (x 0.9 to 1.1 is "uniform -0.1 0.1"). Writes a warning's text (no "path:line: ")
+ * into 'buf' and returns 1 if so; 0 else. A deliberate bias of that size stays possible:
+ * this is a warning, not an error. */
+int ap_disp_input_suspect(const struct ap_disp_input *in, char *buf, size_t size);
+
 /* Resolve the inputs' names on the nominal vehicle 'v' with options 'o' (their nominal
  * values, which outputs the flight has). AP_EDATA naming the file and line of an unknown
  * input, or of a threshold on a 3-DOF output of a vertical flight. */
