@@ -1124,7 +1124,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 	const double rtol = d->o->method == AP_METHOD_DOPRI5 ? d->o->rtol : 1e-12;
 	const double atol = d->o->method == AP_METHOD_DOPRI5 ? d->o->atol : 1e-9;
 	const double h = y[Y_H], v = y[Y_V], a = f[Y_V], tol = KINK_SHARE * (atol + rtol * fabs(v));
-	double best = INFINITY, k, from, tau, temp, st, m0, jerk = 0, kj;
+	double best = INFINITY, k, from, tau, temp, st, m0, jerk = 0, j6, kj;
 	struct kink_at ka;
 	size_t ki;
 	int dir, j, it, n;
@@ -1135,6 +1135,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 	dir = v != 0 ? (v > 0 ? 1 : -1) : (a > 0 ? 1 : -1);
 	if (prev->p == p && prev->t1 == t && prev->t1 > prev->t0)
 		jerk = (prev->f1[1] - prev->f0[1]) / (prev->t1 - prev->t0); /* a' from the last step */
+	j6 = jerk * (1.0 / 6); /* the chord steps multiply by it: a division there sat on the step's critical path */
 	/* the altitude knots ahead, nearest first, until one whose kink matters (or the end
 	 * of the step): a knot whose kink costs less than its share of the tolerance is
 	 * stepped over */
@@ -1153,7 +1154,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 		inv = 1 / (v + tau * (a + 0.5 * tau * jerk));
 #pragma GCC unroll 3
 		for (it = 0; it < 3; it++)
-			tau -= (h - k + tau * (v + tau * (0.5 * a + tau * jerk / 6))) * inv;
+			tau -= (h - k + tau * (v + tau * (0.5 * a + tau * j6))) * inv;
 		if (tau < w && tau > 0)
 			best = tau, *knot = k, *mach = 0, *kjerk = kj;
 		break;
@@ -1185,7 +1186,7 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 						double g;
 
 						vt = v + tau * (a + 0.5 * tau * jerk);
-						g = vt * vt - kk * (temp + st * tau * (v + tau * (0.5 * a + tau * jerk / 6)));
+						g = vt * vt - kk * (temp + st * tau * (v + tau * (0.5 * a + tau * j6)));
 						tau -= g * inv;
 					}
 				}
