@@ -4,8 +4,8 @@
 
 #include "cli.h"
 #include "accuracy.h"
-#include "dispersion.h"
 #include "atomic.h"
+#include "dispersion.h"
 #include "text.h"
 
 #include <errno.h>

@@ -202,9 +202,10 @@ struct hold_us {
 /* Hold knot 'i' of the 1976 standard 'a' (within the caps). */
 static inline void hold_us_at(struct hold_us *hu, const struct ap_atmos *a, size_t i)
 {
-	const int last = i + 1 >= a->nknot;
+	int last;
 
 	i = i < hu->cap_lo ? hu->cap_lo : i > hu->cap_hi ? hu->cap_hi : i;
+	last = i + 1 >= a->nknot;
 	hu->lo = i == 0 || i == hu->cap_lo ? -INFINITY : a->kx[i];
 	hu->hi = last || i == hu->cap_hi ? INFINITY : a->kx[i + 1];
 	hu->k = &a->knot[i];
