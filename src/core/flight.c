@@ -1734,12 +1734,9 @@ static inline void ledger_after(struct drive *d, double mach, int ended)
 		span_extend(l, AP_VALID_MACH_BELOW_CD, s->t1, h, mach, 0);
 }
 
-/* The segment [x_i, x_i+1) of the 'n' increasing knots 'x' that has 'knot' at its end on
- * the side a trajectory at 'u' comes from: from below (u < knot) the one ending at it,
- * from above the one starting at it; hunted from 'from'. 'n' if 'knot' is not a knot, or
- * if 'u' is not in that segment (nor within 'slack' of its far end: a trajectory that
- * starts on the segment's other knot, a hair outside it). */
-static size_t seg_to_knot(const double *x, size_t n, size_t from, double knot, double u, double slack)
+/* The index of 'knot' among the 'n' increasing knots 'x', hunted from 'from'; 'n' if it
+ * is not one of them. */
+static size_t knot_index(const double *x, size_t n, size_t from, double knot)
 {
 	size_t i = from < n ? from : 0;
 
@@ -1747,7 +1744,19 @@ static size_t seg_to_knot(const double *x, size_t n, size_t from, double knot, d
 		i--;
 	while (i + 1 < n && x[i] < knot)
 		i++;
-	if (x[i] != knot)
+	return x[i] == knot ? i : n;
+}
+
+/* The segment [x_i, x_i+1) of the 'n' increasing knots 'x' that has 'knot' at its end on
+ * the side a trajectory at 'u' comes from: from below (u < knot) the one ending at it,
+ * from above the one starting at it; hunted from 'from'. 'n' if 'knot' is not a knot, or
+ * if 'u' is not in that segment (nor within 'slack' of its far end: a trajectory that
+ * starts on the segment's other knot, a hair outside it). */
+static size_t seg_to_knot(const double *x, size_t n, size_t from, double knot, double u, double slack)
+{
+	const size_t i = knot_index(x, n, from, knot);
+
+	if (i >= n)
 		return n;
 	if (u < knot)
 		return i > 0 && u >= x[i - 1] - slack ? i - 1 : n;
@@ -1811,16 +1820,13 @@ static void holds_pin(struct drive *d, const struct phase *p, int mach, double k
 			/* the 1976 standard's knots inside a band join smoothly: the step may start
 			 * several of them back; the hunt is capped at the band's side of the knot */
 			const struct ap_atmos *a = d->md.atm;
-			const size_t n = a->nknot;
+			const size_t band = a->knot[hs->u.i].band; /* the step's start's */
 
-			for (i = hs->u.i < n ? hs->u.i : 0; i > 0 && a->kx[i] > knot; i--)
-				;
-			while (i + 1 < n && a->kx[i] < knot)
-				i++;
-			if (a->kx[i] == knot && i > 0 && y[Y_H] < knot && hs->u.i < i &&
-			    a->knot[hs->u.i].band == a->knot[i - 1].band)
+			if ((i = knot_index(a->kx, a->nknot, hs->u.i, knot)) >= a->nknot)
+				return;
+			if (y[Y_H] < knot && i > 0 && hs->u.i < i && a->knot[i - 1].band == band)
 				hs->u.cap_hi = i - 1;
-			else if (a->kx[i] == knot && y[Y_H] > knot && hs->u.i >= i && a->knot[hs->u.i].band == a->knot[i].band)
+			else if (y[Y_H] > knot && hs->u.i >= i && a->knot[i].band == band)
 				hs->u.cap_lo = i;
 			else
 				return;
