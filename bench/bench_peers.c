@@ -168,6 +168,7 @@ struct ladder {
 	enum kind kind;
 	struct setting s[NTOL];
 	int n;
+	double floor;             /* m, its errors' resolution (resolution()): within it an error counts as 0 */
 };
 
 #ifdef AP_HAVE_GSL
@@ -328,7 +329,7 @@ static int make_ladders(struct ladder *L, int have_gsl)
 
 		snprintf(an, sizeof an, a ? "atol 1e-6" : "atol=rtol");
 		for (u = 0; u < 2; u++) { /* to the apogee (the peer's work), then the whole flight */
-			L[n] = (struct ladder){ "", K_APOGEE, { { 0 } }, 0 };
+			L[n] = (struct ladder){ "", K_APOGEE, { { 0 } }, 0, 0 };
 			snprintf(L[n].name, sizeof L[n].name, u ? "apogee dopri5 whole flight" : "apogee dopri5 to apogee");
 			for (i = 0; i < NTOL; i++)
 				ladder_add(&L[n], (struct setting){ .kind = K_APOGEE, .method = AP_METHOD_DOPRI5,
@@ -337,7 +338,7 @@ static int make_ladders(struct ladder *L, int have_gsl)
 			n++;
 		}
 		for (g = 1; have_gsl && g < 5; g++) {
-			L[n] = (struct ladder){ "", K_GSL, { { 0 } }, 0 };
+			L[n] = (struct ladder){ "", K_GSL, { { 0 } }, 0, 0 };
 #ifdef AP_HAVE_GSL
 			snprintf(L[n].name, sizeof L[n].name, "gsl %s %s", gsl_types[g].name, an);
 #endif
@@ -347,12 +348,12 @@ static int make_ladders(struct ladder *L, int have_gsl)
 			n++;
 		}
 	}
-	L[n] = (struct ladder){ "apogee rk4 fixed dt", K_APOGEE, { { 0 } }, 0 };
+	L[n] = (struct ladder){ "apogee rk4 fixed dt", K_APOGEE, { { 0 } }, 0, 0 };
 	for (i = 0; i < NDT; i++)
 		ladder_add(&L[n], (struct setting){ .kind = K_APOGEE, .method = AP_METHOD_RK4, .dt = fixed_dt[i] });
 	n++;
 	if (have_gsl) {
-		L[n] = (struct ladder){ "gsl rk4 fixed dt", K_GSL, { { 0 } }, 0 };
+		L[n] = (struct ladder){ "gsl rk4 fixed dt", K_GSL, { { 0 } }, 0, 0 };
 		for (i = 0; i < NDT; i++)
 			ladder_add(&L[n], (struct setting){ .kind = K_GSL, .gsl = 0, .dt = fixed_dt[i] });
 		n++;
@@ -429,21 +430,24 @@ static void print_matrix(const struct ladder *L, int from, int n, const char *ti
 	}
 }
 
-/* The resolution (m) of the ladders being judged: an error at most this cannot be told
- * from 0, so it does not count as growing. Set with the reference: the larger of its own
- * uncertainty (the difference between two RK4 step sizes) and what the ladder's tightest
- * tolerance asks of the apogee (rtol 1e-12 of it: a step's relative error there). */
-static double ref_floor;
+/* The resolution (m) of errors against the reference apogee 'ref', which 'other' (RK4 at
+ * another step size) checks: an error at most this cannot be told from 0, so it does not
+ * count as growing. The larger of the reference's own uncertainty and what a ladder's
+ * tightest tolerance asks of the apogee (rtol 1e-12 of it: a step's relative error there). */
+static double resolution(double ref, double other)
+{
+	return fmax(fabs(other - ref), 1e-12 * fabs(ref));
+}
 
 /* The loosest tolerance of ladder 'l' from which its error never grows as the tolerance
- * tightens (each setting's |error| at most the looser one's, or within the reference's
- * floor), to the end of the ladder; comparing settings 'by' apart (1: every half decade,
+ * tightens (each setting's |error| at most the looser one's, or within its floor), to the
+ * end of the ladder; comparing settings 'by' apart (1: every half decade,
  * 2: every decade, from the last). */
 static double monotone_from_by(const struct ladder *l, int by)
 {
 	int i = l->n - 1;
 
-	while (i - by >= 0 && (fabs(l->s[i].err) <= fabs(l->s[i - by].err) || fabs(l->s[i].err) <= ref_floor))
+	while (i - by >= 0 && (fabs(l->s[i].err) <= fabs(l->s[i - by].err) || fabs(l->s[i].err) <= l->floor))
 		i -= by;
 	return l->s[i].rtol;
 }
@@ -454,14 +458,14 @@ static double monotone_from(const struct ladder *l)
 }
 
 /* The target line for ladder 'l' (atol = rtol): does its error fall decade by decade over
- * the whole ladder, down to the resolution 'ref_floor'? */
+ * the whole ladder, down to its resolution? */
 static void monotone_verdict(const char *indent, const struct ladder *l)
 {
 	const double from = monotone_from_by(l, 2);
 
 	printf("%starget: the error falls decade by decade from rtol %.0e to %.0e (errors within %.1e m, the "
 	       "reference's uncertainty or rtol 1e-12 of the apogee, count as 0): %s",
-	       indent, l->s[0].rtol, l->s[l->n - 1].rtol, ref_floor, verdict(from == l->s[0].rtol));
+	       indent, l->s[0].rtol, l->s[l->n - 1].rtol, l->floor, verdict(from == l->s[0].rtol));
 	if (from != l->s[0].rtol)
 		printf(" (only from rtol %.1e)", from);
 	printf("\n");
@@ -524,17 +528,16 @@ static void summary(const struct ladder *L, int n, int have_gsl)
 
 /* The converged apogee: apogee's RK4 at dt = 0.001 s; cross-checked against apogee's
  * DOPRI5 at rtol 1e-12 (atol 1e-9) and, with GSL, rk8pd at 1e-13, which share none of
- * its stepping. */
+ * its stepping. Its resolution (RK4 at dt 0.002 s the other) into '*floor'. */
 static double reference(const struct ap_vehicle *v, const struct ap_atmos *atm, const struct ap_aero *aero,
-                        void *ctx, int have_gsl, struct setting *gchk)
+                        void *ctx, int have_gsl, struct setting *gchk, double *floor)
 {
 	struct setting rk4 = { .kind = K_APOGEE, .method = AP_METHOD_RK4, .dt = 0.001 };
 	struct setting rk4b = { .kind = K_APOGEE, .method = AP_METHOD_RK4, .dt = 0.002 };
 	struct setting dp = { .kind = K_APOGEE, .method = AP_METHOD_DOPRI5, .rtol = 1e-12, .atol = 1e-9 };
 	double ref = fly(&rk4, v, atm, aero, ctx), a2 = fly(&rk4b, v, atm, aero, ctx), ad = fly(&dp, v, atm, aero, ctx);
 
-	ref_floor = fmax(fabs(a2 - ref), 1e-12 * fabs(ref));
-
+	*floor = resolution(ref, a2);
 	printf("reference apogee: apogee rk4 dt 0.001 s: %.6f m (rk4 dt 0.002 s: %+.2e m; dopri5 rtol 1e-12 atol "
 	       "1e-9: %+.2e m", ref, a2 - ref, ad - ref);
 	if (have_gsl)
@@ -582,7 +585,9 @@ static void bench_methods(const struct ap_vehicle *v, const struct ap_atmos *atm
 			s->loc = loc[s->gsl];
 		}
 #endif
-	ref = reference(v, atm, aero, ctx, have_gsl, &gchk);
+	ref = reference(v, atm, aero, ctx, have_gsl, &gchk, &L[0].floor);
+	for (j = 1; j < n; j++)
+		L[j].floor = L[0].floor;
 	/* every setting once a round, so a slow spell of the machine hits all alike; within a
 	 * round a setting flies once untimed (its code and tables back in the caches, as in a
 	 * sweep: the first flight after another method's pays for their eviction), then
@@ -646,13 +651,13 @@ static void bench_vehicle(const char *what, const struct ap_vehicle *v, const st
 	double ref, ad, a, t0, rq;
 	int i, r, k;
 
-	l = (struct ladder){ "apogee dopri5 to apogee", K_APOGEE, { { 0 } }, 0 };
+	l = (struct ladder){ "apogee dopri5 to apogee", K_APOGEE, { { 0 } }, 0, 0 };
 	for (i = 0; i < NTOL; i++)
 		ladder_add(&l, (struct setting){ .kind = K_APOGEE, .method = AP_METHOD_DOPRI5, .until = AP_UNTIL_APOGEE,
 		                                 .rtol = ladder_tol(i), .atol = ladder_tol(i) });
 	ref = fly(&rk4, v, atm, aero, NULL);
 	rq = fly(&rk4q, v, atm, aero, NULL);
-	ref_floor = fmax(fabs(rq - ref), 1e-12 * fabs(ref));
+	l.floor = resolution(ref, rq);
 	ad = fly(&dp, v, atm, aero, NULL);
 	a = fly(&def, v, atm, aero, NULL);
 	for (r = 0; r < VEHICLE_ROUNDS; r++)
