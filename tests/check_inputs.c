@@ -126,6 +126,24 @@ START_TEST(test_drag_scale_scales_drag)
 }
 END_TEST
 
+/* Named alone, before a vehicle: the _scale inputs are the six the documentation lists
+ * (cd_scale, density_scale, stageN.thrust_, burn_time_, propellant_, inert_scale); not
+ * the payload, the stage's absolute values, the launch keys or an unknown name. */
+START_TEST(test_scale_by_name)
+{
+	static const char *const yes[] = { "cd_scale", "density_scale", "stage1.thrust_scale",
+		                           "stage2.burn_time_scale", "stage3.propellant_scale", "stage9.inert_scale" };
+	static const char *const no[] = { "payload_kg", "stage1.thrust_n", "stage2.inert_kg", "latitude_deg",
+		                          "stage1.foo_scale", "foo_scale", "stage.thrust_scale", "" };
+	size_t i;
+
+	for (i = 0; i < sizeof yes / sizeof yes[0]; i++)
+		ck_assert_msg(ap_input_name_is_scale(yes[i]), "%s is a _scale", yes[i]);
+	for (i = 0; i < sizeof no / sizeof no[0]; i++)
+		ck_assert_msg(!ap_input_name_is_scale(no[i]), "'%s' is not a _scale", no[i]);
+}
+END_TEST
+
 START_TEST(test_refusals)
 {
 	struct tu_model m;
@@ -160,6 +178,7 @@ static Suite *inputs_suite(void)
 	tcase_add_test(c, test_each_input_sets_its_quantity);
 	tcase_add_test(c, test_drag_scale_scales_drag);
 	tcase_add_test(c, test_refusals);
+	tcase_add_test(c, test_scale_by_name);
 	suite_add_tcase(s, c);
 	return s;
 }

@@ -266,15 +266,14 @@ enum ap_status ap_disp_def_load(struct ap_disp_def *d, const char *path, struct 
 
 int ap_disp_input_suspect(const struct ap_disp_input *in, char *buf, size_t size)
 {
-	const size_t n = strlen(in->name), k = sizeof "_scale" - 1;
-	const double lo = ap_dist_quantile(&in->dist, 0), hi = ap_dist_quantile(&in->dist, 1);
+	const double lo = ap_dist_quantile(&in->dist, 0);
 
-	if (n < k || strcmp(in->name + n - k, "_scale") != 0 || !(lo >= 0.5))
+	if (!(lo >= 0.5) || !ap_input_name_is_scale(in->name))
 		return 0;
 	snprintf(buf, size,
 	         "%s = %s draws factors %.4g to %.4g: a _scale's arguments are deviations from 1 (x 0.9 to 1.1 is "
 	         "'uniform -0.1 0.1')",
-	         in->name, in->dist_text, 1 + lo, 1 + hi);
+	         in->name, in->dist_text, 1 + lo, 1 + ap_dist_quantile(&in->dist, 1));
 	return 1;
 }
 

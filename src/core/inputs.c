@@ -25,44 +25,59 @@ static const struct {
 	"cd_scale, density_scale, or a [launch] key (latitude_deg, longitude_deg, altitude_m, speed_mps, mach, " \
 	"flight_path_angle_deg, heading_deg, ignition_delay_s)"
 
+/* What input 'name' names: 0 nothing; 1 an input of the whole vehicle (its kind in
+ * '*kind'); 2 a stage's input (its kind, and the stage number as written, 1-based and not
+ * checked against a vehicle, in '*stage'); 3 "stageN." with no such input after it (the
+ * stage number in '*stage'). */
+static int name_kind(const char *name, enum ap_input_kind *kind, unsigned long *stage)
+{
+	size_t k;
+
+	if (strcmp(name, "payload_kg") == 0)
+		return *kind = AP_IN_PAYLOAD, 1;
+	if (strcmp(name, "cd_scale") == 0)
+		return *kind = AP_IN_CD_SCALE, 1;
+	if (strcmp(name, "density_scale") == 0)
+		return *kind = AP_IN_DENSITY_SCALE, 1;
+	for (k = 0; k < AP_LAUNCH_NKEYS; k++)
+		if (strcmp(name, ap_launch_keys[k]) == 0)
+			return *kind = AP_IN_LAUNCH, 1;
+	if (strncmp(name, "stage", 5) == 0 && isdigit((unsigned char)name[5])) {
+		char *end;
+
+		*stage = strtoul(name + 5, &end, 10);
+		if (*end == '.') {
+			for (k = 0; k < NSTAGE_INPUTS; k++)
+				if (strcmp(end + 1, stage_inputs[k].name) == 0)
+					return *kind = stage_inputs[k].kind, 2;
+			return 3;
+		}
+	}
+	return 0;
+}
+
 enum ap_status ap_input_parse(struct ap_input *in, const char *name, const struct ap_vehicle *v,
                               struct ap_diag *diag)
 {
-	size_t k;
+	unsigned long n = 0;
+	int what;
 
 	memset(in, 0, sizeof *in);
 	if (strlen(name) >= sizeof in->name)
 		return ap_diag_set(diag, AP_EINVAL, "input name '%.40s...' is too long (expected %s)", name, VALID);
 	strcpy(in->name, name);
-	if (strcmp(name, "payload_kg") == 0)
-		return in->kind = AP_IN_PAYLOAD, AP_OK;
-	if (strcmp(name, "cd_scale") == 0)
-		return in->kind = AP_IN_CD_SCALE, AP_OK;
-	if (strcmp(name, "density_scale") == 0)
-		return in->kind = AP_IN_DENSITY_SCALE, AP_OK;
-	for (k = 0; k < AP_LAUNCH_NKEYS; k++)
-		if (strcmp(name, ap_launch_keys[k]) == 0)
-			return in->kind = AP_IN_LAUNCH, AP_OK;
-	if (strncmp(name, "stage", 5) == 0 && isdigit((unsigned char)name[5])) {
-		char *end;
-		unsigned long n = strtoul(name + 5, &end, 10);
-
-		if (*end == '.') {
-			if (n < 1 || n > v->nstages)
-				return ap_diag_set(diag, AP_EINVAL, "input '%s': the vehicle '%s' has stages 1 to %zu", name,
-				                   v->name, v->nstages);
-			for (k = 0; k < NSTAGE_INPUTS; k++)
-				if (strcmp(end + 1, stage_inputs[k].name) == 0) {
-					in->kind = stage_inputs[k].kind;
-					in->stage = n - 1;
-					if (v->stage[n - 1].motor.curve && in->kind != AP_IN_INERT_SCALE && in->kind != AP_IN_INERT)
-						return ap_diag_set(diag, AP_EINVAL, "input '%s': stage %lu flies a thrust curve, which "
-						                   "takes only inert_scale and inert_kg", name, n);
-					return AP_OK;
-				}
-		}
-	}
-	return ap_diag_set(diag, AP_EINVAL, "unknown input '%s' (expected %s)", name, VALID);
+	if ((what = name_kind(name, &in->kind, &n)) == 1)
+		return AP_OK;
+	if (what >= 2 && (n < 1 || n > v->nstages))
+		return ap_diag_set(diag, AP_EINVAL, "input '%s': the vehicle '%s' has stages 1 to %zu", name, v->name,
+		                   v->nstages);
+	if (what != 2)
+		return ap_diag_set(diag, AP_EINVAL, "unknown input '%s' (expected %s)", name, VALID);
+	in->stage = n - 1;
+	if (v->stage[n - 1].motor.curve && in->kind != AP_IN_INERT_SCALE && in->kind != AP_IN_INERT)
+		return ap_diag_set(diag, AP_EINVAL, "input '%s': stage %lu flies a thrust curve, which "
+		                   "takes only inert_scale and inert_kg", name, n);
+	return AP_OK;
 }
 
 int ap_input_is_scale(const struct ap_input *in)
@@ -74,6 +89,15 @@ int ap_input_is_scale(const struct ap_input *in)
 	default:
 		return 0;
 	}
+}
+
+int ap_input_name_is_scale(const char *name)
+{
+	struct ap_input in = { 0 };
+	unsigned long n;
+	const int what = name_kind(name, &in.kind, &n);
+
+	return (what == 1 || what == 2) && ap_input_is_scale(&in);
 }
 
 static double launch_value(const struct ap_launch *l, const char *key)

@@ -42,6 +42,10 @@ enum ap_status ap_input_parse(struct ap_input *in, const char *name, const struc
 /* 1 for a _scale input (nominal 1, a dispersion's ARGS are deviations from 1). */
 int ap_input_is_scale(const struct ap_input *in);
 
+/* The same from the name alone, before it is bound to a vehicle ("cd_scale",
+ * "stage2.thrust_scale": 1; "payload_kg", "stage2.thrust_n", an unknown name: 0). */
+int ap_input_name_is_scale(const char *name);
+
 /* The input's nominal value on 'v' with 'o' (1 for a scale). */
 double ap_input_nominal(const struct ap_input *in, const struct ap_vehicle *v, const struct ap_flight_opts *o);
 
