@@ -1063,8 +1063,10 @@ static __attribute__((noinline)) double knot_cut(struct drive *d, const double *
 	double tk = NAN, kh = NAN, km = NAN, jh = 0, jm = 0;
 
 	*mach = 0;
-	if (fs[Y_LD] == 0 && fs[Y_LP] == 0)
-		return NAN; /* no drag, no back-pressure: no kinks */
+	if ((fabs(fs[Y_LD]) + fabs(fs[Y_LP])) * (s->t1 - s->t0) < atol + rtol * max2(fabs(s->y0[1]), fabs(s->y1[1])))
+		return NAN; /* drag and back-pressure (the larger end's) change the step's speed by
+		               less than its tolerance: no kink of theirs can cost more (knot_ahead's
+		               test, so a knot it passed over for that is not cut here) */
 	if (ia != d->ia_end && ap_atmos_kinked(atm, ia, d->ia_end))
 		tk = first_cut(d, s, fn_h, at->x, at->n, 0, atm->kind == AP_ATMOS_US1976 ? 0 : d->ia_end, 0, s->y0[0], s->y1[0], ys, fs, xs, tol, d->skip_h, end_h, &kh, &jh);
 	if (ic != d->ic_end && d->md.half_area > 0) {
