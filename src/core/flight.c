@@ -402,6 +402,8 @@ struct drive {
 	int full;                 /* the whole flight: the maxima of Mach, q and acceleration,
 	                             the loss integrals, the descent; 0 with AP_UNTIL_APOGEE,
 	                             which integrates h and v alone and stops at the apogee */
+	int first_step;           /* dopri5: the step size is dopri5_initial_step's estimate, not
+	                             yet tried: its first accepted step may grow it beyond 10x */
 	double skip_h, skip_m;    /* the altitude (m) and Mach knot the last step landed on, which
 	                             the next step starts at and does not cut at again; NAN: none */
 	unsigned long long budget;  /* the step budget (opts->max_steps or the default) */
@@ -1237,11 +1239,17 @@ static int take_step(struct drive *d, const struct phase *p, double *t, double *
 			/* 0.9 err^-0.2 within [0.2, 10] (Hairer's DOPRI5 defaults): 10 below err 5.9e-6,
 			 * 0.2 above 1845 */
 			fac = err < 5.9e-6 ? 10 : err > 1845 ? 0.2 : min2(10.0, max2(0.2, 0.9 * ap_pow_m02(err)));
+			/* the starting estimate is a guess (from rest, 0.02 s where a 3 s step keeps to
+			 * the tolerance): the first step grows by up to 1e4 (SUNDIALS CVODE's and
+			 * ARKODE's first-step bound, etamx1) */
+			if (d->first_step && err < 5.9e-6)
+				fac = err > 5.9e-21 ? 0.9 * ap_pow_m02(err) : 1e4;
 			if (err <= 1) {
 				*h = hh * (rej ? min2(fac, 1.0) : fac); /* no growth right after a rejection (Hairer) */
 				if (hh < h_try && fac >= 1 && *h < h_try)
 					*h = h_try; /* cut short by a boundary: keep the step it had earned */
 				t1 = hh == t_lim - *t ? t_lim : *t + hh;
+				d->first_step = 0;
 				break;
 			}
 			d->r->rejected++;
@@ -2124,9 +2132,9 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 	if (d->o->method != AP_METHOD_DOPRI5)
 		*h = d->o->dt;
 	else if (!(*h > 0))
-		*h = dopri5_initial_step(&d->md, p, *t, y, f, d->o);
+		*h = dopri5_initial_step(&d->md, p, *t, y, f, d->o), d->first_step = 1;
 	else if (fresh) /* an ignition or burnout: the acceleration jumps, its smoothness does not */
-		*h = max2(dopri5_initial_step(&d->md, p, *t, y, f, d->o), 0.5 * *h);
+		*h = max2(dopri5_initial_step(&d->md, p, *t, y, f, d->o), 0.5 * *h), d->first_step = 1;
 	if (d->full)
 		sample_all(d, *t, y, x, 1);
 	while (*t < t_lim) {
