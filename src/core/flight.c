@@ -1154,10 +1154,13 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 		if (!((tau = first_root(0.5 * a, v, h - k)) < 2 * w))
 			break; /* far beyond the step */
 		/* the cubic with the jerk, by the chord method from the quadratic's root (one
-		 * division: the jerk's term is small, so the slope hardly moves) */
+		 * division: the jerk's term is small, so the slope hardly moves); two steps: a
+		 * third moved the four bench vehicles' apogees by under 1 % of their errors at
+		 * rtol 1e-4 and tighter (by under 2e-8 m where the error is below 1e-5 m), and
+		 * cost 6 % of a flight's time */
 		inv = 1 / (v + tau * (a + 0.5 * tau * jerk));
-#pragma GCC unroll 3
-		for (it = 0; it < 3; it++)
+#pragma GCC unroll 2
+		for (it = 0; it < 2; it++)
 			tau -= (h - k + tau * (v + tau * (0.5 * a + tau * j6))) * inv;
 		if (tau < w && tau > 0)
 			best = tau, *knot = k, *mach = 0, *kjerk = kj;
@@ -1185,8 +1188,8 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 				{ /* with the jerk: the chord method again */
 					double vt = v + tau * (a + 0.5 * tau * jerk), inv = 1 / (2 * vt * (a + tau * jerk) - kk * st * vt);
 
-#pragma GCC unroll 3
-					for (it = 0; it < 3; it++) {
+#pragma GCC unroll 2
+					for (it = 0; it < 2; it++) {
 						double g;
 
 						vt = v + tau * (a + 0.5 * tau * jerk);
