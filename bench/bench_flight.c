@@ -344,8 +344,8 @@ int main(int argc, char **argv)
 	printf("default flight (Euler, dt = 0.01 s): %llu steps, apogee %.3f km\n", r.steps, r.apogee / 1e3);
 	printf("  time per flight: median %.3f ms, best %.3f ms (%d runs, CPU time)\n", t[n / 2] * 1e3, t[0] * 1e3, n);
 	printf("  ns per Euler step: median %.2f, best %.2f; plain-C floor (peer_model.h) median %.2f in the same "
-	       "run: %.3fx (target <= 1.00x: %s)\n", med_ns, best_ns, floor_ns, med_ns / floor_ns,
-	       med_ns <= floor_ns ? "met" : "NOT met");
+	       "run: %.3fx (unpinned; the target's verdict is bench_peers', on each CPU)\n", med_ns, best_ns, floor_ns,
+	       med_ns / floor_ns);
 	printf("  flights per second, one core: %.0f\n", 1.0 / t[n / 2]);
 	for (k = 0; k < 5; k++) { /* the Fig. 5 grid's batched flights, one thread, CPU time */
 		tb[k] = time_batched(&v, &atm, &aero, &o, &g5, &sb, &top);

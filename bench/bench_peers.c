@@ -7,6 +7,9 @@
 #include <config.h>
 
 #include <math.h>
+#ifdef __linux__
+#include <sched.h>
+#endif
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -54,14 +57,16 @@ static const char *verdict(int met)
 
 /* --- the floor: the paper's Euler, plain C against ap_flight_run -------------------- */
 
-static void bench_euler(const struct ap_vehicle *v, const struct ap_atmos *atm, const struct ap_aero *aero,
-                        struct peer_model *pm)
+/* One CPU's Euler rounds: the floor and ap_flight_run in turns (which goes first
+ * alternating), CPU time; ns per step, median and best, of each into 'ns' (floor median,
+ * floor best, apogee median, apogee best), their flights into 'e' and 'r'. */
+static void euler_rounds(const struct ap_vehicle *v, const struct ap_atmos *atm, const struct ap_aero *aero,
+                         struct peer_model *pm, double ns[4], struct peer_euler_result *e,
+                         struct ap_flight_result *r)
 {
 	static volatile double sink;
-	double tf[EULER_ROUNDS], ta[EULER_ROUNDS], t0, mf, bf, ma, ba;
+	double tf[EULER_ROUNDS], ta[EULER_ROUNDS], t0;
 	struct ap_flight_opts o;
-	struct ap_flight_result r = { 0 };
-	struct peer_euler_result e = { 0 };
 	struct ap_diag d;
 	int i, k;
 
@@ -70,31 +75,80 @@ static void bench_euler(const struct ap_vehicle *v, const struct ap_atmos *atm, 
 		for (k = 0; k < 2; k++) { /* alternate which goes first */
 			if ((i + k) % 2 == 0) {
 				t0 = bench_cpu();
-				peer_euler(pm, o.dt, T_CAP, &e);
+				peer_euler(pm, o.dt, T_CAP, e);
 				tf[i] = bench_cpu() - t0;
-				sink = e.apogee;
+				sink = e->apogee;
 			} else {
 				t0 = bench_cpu();
-				if (ap_flight_run(v, atm, aero, &o, &r, NULL, &d) != AP_OK)
+				if (ap_flight_run(v, atm, aero, &o, r, NULL, &d) != AP_OK)
 					bench_die("bench_peers", &d);
 				ta[i] = bench_cpu() - t0;
-				sink = r.apogee;
+				sink = r->apogee;
 			}
 		}
 	}
 	(void)sink;
-	mf = median(tf, EULER_ROUNDS, &bf) / (double)e.steps * 1e9;
-	bf = bf / (double)e.steps * 1e9;
-	ma = median(ta, EULER_ROUNDS, &ba) / (double)r.steps * 1e9;
-	ba = ba / (double)r.steps * 1e9;
-	printf("Euler, dt = %g s, default vehicle, %d interleaved rounds (CPU time):\n", o.dt, EULER_ROUNDS);
-	printf("  plain-C floor (peer_model.h):  %llu steps, ns/step median %6.2f, best %6.2f\n", e.steps, mf, bf);
-	printf("  apogee ap_flight_run (euler): %llu steps, ns/step median %6.2f, best %6.2f\n", r.steps, ma, ba);
-	printf("  apogee / floor: median %.3fx, best %.3fx (target <= 1.00x: by the median %s, by the best %s)\n",
-	       ma / mf, ba / bf, ma <= mf ? "met" : "NOT met", ba <= bf ? "met" : "NOT met");
-	printf("  same flight? the floor's highest step end %.4f m at %.2f s; apogee's apogee (located inside its "
+	ns[0] = median(tf, EULER_ROUNDS, &ns[1]) / (double)e->steps * 1e9;
+	ns[1] = ns[1] / (double)e->steps * 1e9;
+	ns[2] = median(ta, EULER_ROUNDS, &ns[3]) / (double)r->steps * 1e9;
+	ns[3] = ns[3] / (double)r->steps * 1e9;
+}
+
+/* The floor against ap_flight_run's Euler on each CPU this process may run on, pinned to
+ * it in turn: this machine's CPUs are virtual, and when the host's other load shares a
+ * physical core with one of them, apogee's loop (more instructions per step, run in
+ * parallel) slows there by up to a fifth and the floor's (a chain of dependent
+ * operations) hardly at all. Without CPU affinity (not Linux), once unpinned. */
+static void bench_euler(const struct ap_vehicle *v, const struct ap_atmos *atm, const struct ap_aero *aero,
+                        struct peer_model *pm)
+{
+	struct ap_flight_opts o;
+	struct ap_flight_result r = { 0 };
+	struct peer_euler_result e = { 0 };
+	double ns[4], worst = 0;
+	int cpu, ncpu = 0, nmet = 0, worst_cpu = -1;
+#ifdef __linux__
+	cpu_set_t all, one;
+	const int pin = sched_getaffinity(0, sizeof all, &all) == 0;
+#else
+	const int pin = 0;
+#endif
+
+	ap_flight_opts_default(&o);
+	printf("Euler, dt = %g s, default vehicle, %d interleaved rounds %s(CPU time; ns per step, median and best):\n",
+	       o.dt, EULER_ROUNDS, pin ? "on each CPU in turn, pinned to it " : "");
+	for (cpu = 0; cpu < (pin ? CPU_SETSIZE : 1); cpu++) {
+#ifdef __linux__
+		if (pin) {
+			if (!CPU_ISSET(cpu, &all))
+				continue;
+			CPU_ZERO(&one);
+			CPU_SET(cpu, &one);
+			if (sched_setaffinity(0, sizeof one, &one) != 0)
+				continue;
+		}
+#endif
+		euler_rounds(v, atm, aero, pm, ns, &e, &r);
+		ncpu++;
+		nmet += ns[2] <= ns[0];
+		if (ns[2] / ns[0] > worst)
+			worst = ns[2] / ns[0], worst_cpu = pin ? cpu : -1;
+		printf("  %s%d: plain-C floor (peer_model.h) %6.2f (best %6.2f), apogee ap_flight_run %6.2f (best %6.2f): "
+		       "%.3fx by the median, %.3fx by the best\n", pin ? "cpu " : "run ", pin ? cpu : 1, ns[0], ns[1], ns[2],
+		       ns[3], ns[2] / ns[0], ns[3] / ns[1]);
+	}
+#ifdef __linux__
+	if (pin)
+		sched_setaffinity(0, sizeof all, &all);
+#endif
+	if (worst_cpu >= 0)
+		printf("  apogee / floor, by the median: at most %.3fx (cpu %d); at or below 1x on %d of %d CPUs (target <= 1.00x on "
+		       "each: %s)\n", worst, worst_cpu, nmet, ncpu, verdict(nmet == ncpu));
+	else
+		printf("  apogee / floor, by the median: %.3fx (target <= 1.00x: %s)\n", worst, verdict(nmet == ncpu));
+	printf("  %llu steps each; same flight? the floor's highest step end %.4f m at %.2f s; apogee's apogee (located inside its "
 	       "step) %.4f m at %.3f s: %+.3e m (%s: within 5 m); impact %.2f s (first step end at h <= 0) / %.3f s\n",
-	       e.apogee, e.t_apogee, r.apogee, r.t_apogee, r.apogee - e.apogee,
+	       e.steps, e.apogee, e.t_apogee, r.apogee, r.t_apogee, r.apogee - e.apogee,
 	       fabs(r.apogee - e.apogee) <= 5 ? "agree" : "DISAGREE", e.t_impact, r.t_impact);
 }
 
