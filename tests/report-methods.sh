@@ -213,7 +213,8 @@ grep -qi 'nan' "$TM/index.html" "$TM/data/summary.json" && fail "a report cut sh
 pdftotext "$TM/report.pdf" - | grep -qi 'nan' && fail "the PDF of a report cut short at 300 s prints nan"
 grep -qF "not reached" "$TM/index.html" || fail "a report cut short at 300 s does not say 'not reached'"
 grep -qF "Highest altitude reached" "$TM/index.html" || fail "a report cut short does not give the highest altitude"
-grep -qF ", with command-line overrides" "$TM/index.html" || fail "an overridden run keeps the definition's title as is"
+grep -qF ", with command-line overrides (--t-max 300)</h1>" "$TM/index.html" ||
+	fail "an overridden run keeps the definition's title as is, or does not name the override"
 grep -qF "the paper's &ldquo;Best Flight Data" "$TM/index.html" && fail "a run that is not the paper's calls itself the paper's"
 
 # --- self-contained: index.html alone works, and nothing else is written

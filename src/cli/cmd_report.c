@@ -218,11 +218,19 @@ static void apply_overrides(const struct run_args *a, struct ap_campaign_def *de
 		def->log_density = o->log_density;
 	if (GIVEN(a, OPT_MAX_STEPS))
 		def->opts.max_steps = o->opts.max_steps;
-	/* the definition's title describes the definition's run: say that this one differs */
+	/* the definition's title describes the definition's run: say that this one differs,
+	 * and how (a title that names the definition's vehicle is wrong for another one) */
 	if (a->given) {
-		size_t len = strlen(def->title);
+		size_t len = strlen(def->title), i;
 
-		snprintf(def->title + len, sizeof def->title - len, "%s", ", with command-line overrides");
+		snprintf(def->title + len, sizeof def->title - len, "%s", ", with command-line overrides (");
+		for (i = 0; i < a->nargs; i++) {
+			len = strlen(def->title);
+			snprintf(def->title + len, sizeof def->title - len, "%s--%s%s%s", i ? ", " : "", a->arg_name[i],
+			         a->arg_value[i] ? " " : "", a->arg_value[i] ? a->arg_value[i] : "");
+		}
+		len = strlen(def->title);
+		snprintf(def->title + len, sizeof def->title - len, ")");
 	}
 }
 
