@@ -26,6 +26,15 @@ $1" "$BASE/data/summary.json" "$NEW/data/summary.json"
 }
 py "sys.exit(0 if old['payload_kg'] == 3000 and new['payload_kg'] == 2900 else 1)" || fail "the payloads"
 py "sys.exit(0 if new['apogee_m'] > old['apogee_m'] else 1)" || fail "a lighter payload flies no higher"
+# the new report read the baseline's two files: its manifest lists them, hashed (hashlib's SHA-256 here)
+python3 - "$NEW/data/summary.json" "$BASE" <<'PY' || fail "the manifest does not list the baseline's files with their SHA-256"
+import hashlib, json, os, sys
+j = json.load(open(sys.argv[1]))
+got = {os.path.basename(x["path"]): x["sha256"] for x in j["manifest"]["inputs"] if x["role"] == "baseline"}
+want = {f: hashlib.sha256(open(os.path.join(sys.argv[2], "data", f), "rb").read()).hexdigest()
+        for f in ("summary.json", "trajectory.csv")}
+assert got == want, (got, want)
+PY
 
 # --- apogee diff ------------------------------------------------------------------------
 expect 3 "" "$APOGEE" diff "$BASE" "$NEW" --json

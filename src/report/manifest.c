@@ -169,6 +169,9 @@ enum ap_status ap_manifest_build(struct ap_manifest *m, const struct ap_campaign
 	if (src && (add(m, "wind_table", src->wind_path, o, diag) != AP_OK ||
 	            add(m, "reference", src->reference_path, o, diag) != AP_OK))
 		return AP_EIO;
+	if (o->baseline && (add(m, "baseline", o->baseline->summary, o, diag) != AP_OK ||
+	                    add(m, "baseline", o->baseline->trajectory, o, diag) != AP_OK))
+		return AP_EIO;
 	snprintf(path, sizeof path, "%s/report.html", o->template_dir);
 	if (add(m, "template", path, o, diag) != AP_OK)
 		return AP_EIO;

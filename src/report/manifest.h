@@ -1,6 +1,6 @@
 /* manifest.h: a report's provenance: the SHA-256 of every file it read (definition,
  * vehicle, motors, thrust curves, pitch, atmosphere, Cd and wind tables, the reference,
- * the templates), the program (version, git commit, compiler and flags), the solver
+ * the --baseline report's summary.json and trajectory.csv, the templates), the program (version, git commit, compiler and flags), the solver
  * settings the reference flight used, the seed, SOURCE_DATE_EPOCH and the command that
  * reproduces it. summary.json carries it as "manifest", index.html and report.pdf show it,
  * and `apogee report --check` compares a rerun's with it (ap_manifest_compare).
@@ -20,7 +20,8 @@
 
 struct ap_manifest_input {
 	char role[16];          /* "definition", "vehicle", "motor", "thrust_curve", "pitch_table",
-	                           "atmosphere", "cd_table", "wind_table", "reference", "template" */
+	                           "atmosphere", "cd_table", "wind_table", "reference", "baseline",
+	                           "template" */
 	char path[4200];        /* as recorded (see above) */
 	char sha256[AP_SHA256_HEX];
 };
