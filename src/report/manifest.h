@@ -1,9 +1,10 @@
 /* manifest.h: a report's provenance: the SHA-256 of every file it read (definition,
  * vehicle, motors, thrust curves, pitch, atmosphere, Cd and wind tables, the reference,
- * the --baseline report's summary.json and trajectory.csv, the templates), the program (version, git commit, compiler and flags), the solver
- * settings the reference flight used, the seed, SOURCE_DATE_EPOCH and the command that
- * reproduces it. summary.json carries it as "manifest", index.html and report.pdf show it,
- * and `apogee report --check` compares a rerun's with it (ap_manifest_compare).
+ * the --baseline report's summary.json and trajectory.csv, the templates), the program
+ * (version, git commit, compiler and flags), the solver settings the reference flight
+ * used, the seed, SOURCE_DATE_EPOCH and the command that reproduces it. summary.json
+ * carries it as "manifest", index.html and report.pdf show it, and `apogee report
+ * --check` compares a rerun's with it (ap_manifest_compare).
  *
  * Paths are recorded relative to the share folder (the source tree, or the installed
  * $(pkgdatadir)) when below it, else relative to the definition's folder when below that,
