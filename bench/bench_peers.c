@@ -106,42 +106,46 @@ static void bench_euler(const struct ap_vehicle *v, const struct ap_atmos *atm, 
 	struct ap_flight_result r = { 0 };
 	struct peer_euler_result e = { 0 };
 	double ns[4], worst = 0;
-	int cpu, ncpu = 0, nmet = 0, worst_cpu = -1;
+	int cpu, ncpu = 0, nmet = 0, worst_cpu = -1, pinned_any = 0;
 #ifdef __linux__
 	cpu_set_t all, one;
-	const int pin = sched_getaffinity(0, sizeof all, &all) == 0;
+	const int pin = sched_getaffinity(0, sizeof all, &all) == 0, ncand = pin ? CPU_SETSIZE : 0;
 #else
-	const int pin = 0;
+	const int pin = 0, ncand = 0;
 #endif
 
 	ap_flight_opts_default(&o);
 	printf("Euler, dt = %g s, default vehicle, %d interleaved rounds %s(CPU time; ns per step, median and best):\n",
 	       o.dt, EULER_ROUNDS, pin ? "on each CPU in turn, pinned to it " : "");
-	for (cpu = 0; cpu < (pin ? CPU_SETSIZE : 1); cpu++) {
+	/* the CPUs this process may use, each pinned; then, if none could be, one run unpinned */
+	for (cpu = 0; cpu < ncand || (cpu == ncand && ncpu == 0); cpu++) {
+		int pinned = 0;
+
 #ifdef __linux__
-		if (pin) {
+		if (cpu < ncand) {
 			if (!CPU_ISSET(cpu, &all))
 				continue;
 			CPU_ZERO(&one);
 			CPU_SET(cpu, &one);
 			if (sched_setaffinity(0, sizeof one, &one) != 0)
 				continue;
+			pinned = pinned_any = 1;
 		}
 #endif
 		euler_rounds(v, atm, aero, pm, ns, &e, &r);
 		ncpu++;
 		nmet += ns[2] <= ns[0];
 		if (ns[2] / ns[0] > worst)
-			worst = ns[2] / ns[0], worst_cpu = pin ? cpu : -1;
+			worst = ns[2] / ns[0], worst_cpu = pinned ? cpu : -1;
 		printf("  %s%d: plain-C floor (peer_model.h) %6.2f (best %6.2f), apogee ap_flight_run %6.2f (best %6.2f): "
-		       "%.3fx by the median, %.3fx by the best\n", pin ? "cpu " : "run ", pin ? cpu : 1, ns[0], ns[1], ns[2],
-		       ns[3], ns[2] / ns[0], ns[3] / ns[1]);
+		       "%.3fx by the median, %.3fx by the best\n", pinned ? "cpu " : "unpinned run ", pinned ? cpu : 1,
+		       ns[0], ns[1], ns[2], ns[3], ns[2] / ns[0], ns[3] / ns[1]);
 	}
 #ifdef __linux__
-	if (pin)
+	if (pinned_any)
 		sched_setaffinity(0, sizeof all, &all);
 #endif
-	if (worst_cpu >= 0)
+	if (pinned_any)
 		printf("  apogee / floor, by the median: at most %.3fx (cpu %d); at or below 1x on %d of %d CPUs (target <= 1.00x on "
 		       "each: %s)\n", worst, worst_cpu, nmet, ncpu, verdict(nmet == ncpu));
 	else
