@@ -610,7 +610,8 @@ static void bench_methods(const struct ap_vehicle *v, const struct ap_atmos *atm
 	static struct ladder L[16];
 	struct setting gchk = { .kind = K_GSL, .gsl = 3, .rtol = 1e-13, .atol = 1e-13 };
 	void *ctx = NULL;
-	int have_gsl = 0, n, i, j, r, varied = 0;
+	int have_gsl = 0, n, i, j, r, k, first, varied = 0;
+	unsigned cpus = 0; /* bit k: a round ran on CPU k */
 	double ref, t0, a;
 #ifdef AP_HAVE_GSL
 	static struct gsl_ctx c;
@@ -657,6 +658,12 @@ static void bench_methods(const struct ap_vehicle *v, const struct ap_atmos *atm
 				struct setting *s = &L[j].s[i];
 				int w;
 
+#ifdef __linux__
+				int on = sched_getcpu();
+
+				if (on >= 0 && on < 32)
+					cpus |= 1u << on; /* which CPUs the rounds ran on: see bench_euler */
+#endif
 				a = fly(s, v, atm, aero, ctx);
 				varied += r > 0 && a - ref != s->err;
 				s->err = a - ref;
@@ -671,8 +678,11 @@ static void bench_methods(const struct ap_vehicle *v, const struct ap_atmos *atm
 		for (i = 0; i < L[j].n; i++)
 			L[j].s[i].med = median(L[j].s[i].t, METHOD_ROUNDS, &L[j].s[i].best);
 	printf("methods on the default vehicle, %d rounds (every setting once a round: one flight untimed, then %d in a "
-	       "row timed together, CPU time)%s:\n", METHOD_ROUNDS, TIMED_FLIGHTS,
-	       varied ? ", WARNING: some apogees differed between rounds" : "");
+	       "row timed together, CPU time", METHOD_ROUNDS, TIMED_FLIGHTS);
+	for (k = 0, first = 1; k < 32; k++)
+		if (cpus >> k & 1u)
+			printf("%s%d", first ? "; on cpu " : ", ", k), first = 0;
+	printf(")%s:\n", varied ? ", WARNING: some apogees differed between rounds" : "");
 	i = have_gsl ? 6 : 2;
 	print_matrix(L, 0, i, "atol = rtol");
 	print_matrix(L, i, i, "atol = 1e-6");
