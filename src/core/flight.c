@@ -402,8 +402,10 @@ struct drive {
 	int full;                 /* the whole flight: the maxima of Mach, q and acceleration,
 	                             the loss integrals, the descent; 0 with AP_UNTIL_APOGEE,
 	                             which integrates h and v alone and stops at the apogee */
-	int first_step;           /* dopri5: the step size is dopri5_initial_step's estimate, not
-	                             yet tried: its first accepted step may grow it beyond 10x */
+	int first_step;           /* dopri5: the step size comes from dopri5_initial_step (at an
+	                             ignition or burnout at least half the last step) and no step
+	                             of the piece is done yet: it may grow beyond 10x (also when a
+	                             cut takes that step again; run_phase clears it) */
 	double skip_h, skip_m;    /* the altitude (m) and Mach knot the last step landed on, which
 	                             the next step starts at and does not cut at again; NAN: none */
 	unsigned long long budget;  /* the step budget (opts->max_steps or the default) */
@@ -1068,7 +1070,8 @@ static __attribute__((noinline)) double knot_cut(struct drive *d, const double *
 	if ((fabs(fs[Y_LD]) + fabs(fs[Y_LP])) * (s->t1 - s->t0) < atol + rtol * max2(fabs(s->y0[1]), fabs(s->y1[1])))
 		return NAN; /* drag and back-pressure (the larger end's) change the step's speed by
 		               less than its tolerance: no kink of theirs can cost more (knot_ahead's
-		               test, so a knot it passed over for that is not cut here) */
+		               test, at the step's start: a knot it passed over for that is cut here
+		               only if the drag grew past it) */
 	if (ia != d->ia_end && ap_atmos_kinked(atm, ia, d->ia_end))
 		tk = first_cut(d, s, fn_h, at->x, at->n, 0, atm->kind == AP_ATMOS_US1976 ? 0 : d->ia_end, 0, s->y0[0], s->y1[0], ys, fs, xs, tol, d->skip_h, end_h, &kh, &jh);
 	if (ic != d->ic_end && d->md.half_area > 0) {
@@ -1252,7 +1255,6 @@ static int take_step(struct drive *d, const struct phase *p, double *t, double *
 				if (hh < h_try && fac >= 1 && *h < h_try)
 					*h = h_try; /* cut short by a boundary: keep the step it had earned */
 				t1 = hh == t_lim - *t ? t_lim : *t + hh;
-				d->first_step = 0;
 				break;
 			}
 			d->r->rejected++;
@@ -2196,6 +2198,7 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 		} else {
 			d->skip_h = d->skip_m = NAN;
 		}
+		d->first_step = 0; /* the piece's first step is done, cuts and all */
 		d->r->steps++;
 		if (p->exit_area > 0)
 			net_thrust_watch(d, p, t0, *t, y);
