@@ -217,6 +217,20 @@ grep -qF ", with command-line overrides (--t-max 300)</h1>" "$TM/index.html" ||
 	fail "an overridden run keeps the definition's title as is, or does not name the override"
 grep -qF "the paper's &ldquo;Best Flight Data" "$TM/index.html" && fail "a run that is not the paper's calls itself the paper's"
 
+# --- a title too long for its 255 bytes: cut at a whole UTF-8 character, ending "...)"
+# (a vehicle in a folder named with 100 two-byte characters, so a cut can fall inside one)
+LONG="$SCRATCH/$(python3 -c 'print("\u00e9" * 100)')"
+mkdir -p "$LONG"
+cp "$top_srcdir/data/vehicles/pegasus-xl.ini" "$LONG/v.ini"
+expect 0 "" "$APOGEE" report -o "$SCRATCH/longtitle" --vehicle "$LONG/v.ini" --payload 2000 --t-max 1 --quiet --yes
+python3 - "$SCRATCH/longtitle/index.html" <<'PY' || fail "a long title is not cut to 255 bytes of whole characters ending '...)'"
+import html, re, sys
+page = open(sys.argv[1], "rb").read().decode("utf-8")  # a split character fails here
+t = html.unescape(re.search(r"<h1>(.*?)</h1>", page, re.S).group(1))
+assert t.endswith("...)") and len(t.encode()) <= 255, (len(t.encode()), t[-20:])
+assert ", with command-line overrides (--vehicle " in t, t
+PY
+
 # --- self-contained: index.html alone works, and nothing else is written
 ONE="$SCRATCH/one"
 expect 0 "" "$APOGEE" report "$FIX/small-report.ini" -o "$ONE" --self-contained --quiet

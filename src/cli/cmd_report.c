@@ -221,16 +221,23 @@ static void apply_overrides(const struct run_args *a, struct ap_campaign_def *de
 	/* the definition's title describes the definition's run: say that this one differs,
 	 * and how (a title that names the definition's vehicle is wrong for another one) */
 	if (a->given) {
-		size_t len = strlen(def->title), i;
+		char list[sizeof def->title + 64] = "";
+		size_t len = strlen(def->title), room, i, n = 0;
 
-		snprintf(def->title + len, sizeof def->title - len, "%s", ", with command-line overrides (");
-		for (i = 0; i < a->nargs; i++) {
-			len = strlen(def->title);
-			snprintf(def->title + len, sizeof def->title - len, "%s--%s%s%s", i ? ", " : "", a->arg_name[i],
+		for (i = 0; i < a->nargs && n < sizeof list - 1; i++) {
+			snprintf(list + n, sizeof list - n, "%s--%s%s%s", i ? ", " : "", a->arg_name[i],
 			         a->arg_value[i] ? " " : "", a->arg_value[i] ? a->arg_value[i] : "");
+			n += strlen(list + n);
 		}
-		len = strlen(def->title);
-		snprintf(def->title + len, sizeof def->title - len, ")");
+		/* what does not fit is cut at a whole UTF-8 character, and says so */
+		room = sizeof def->title - 1 - len - strlen(", with command-line overrides ()");
+		if (len + strlen(", with command-line overrides ()") < sizeof def->title && n > room) {
+			n = room > 3 ? room - 3 : 0;
+			while (n > 0 && ((unsigned char)list[n] & 0xC0) == 0x80)
+				n--;
+			snprintf(list + n, sizeof list - n, "...");
+		}
+		snprintf(def->title + len, sizeof def->title - len, ", with command-line overrides (%s)", list);
 	}
 }
 
