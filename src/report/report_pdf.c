@@ -69,6 +69,32 @@ static double wrap(cairo_t *cr, double x, double y, double w, double lead, const
 		p += n;
 		while (*p == ' ')
 			p++;
+		/* a word wider than a line (a long path) is broken, at whole UTF-8 characters,
+		 * where it fills one */
+		cairo_text_extents(cr, word, &e);
+		while (e.x_advance > w && word[1]) {
+			size_t k = strlen(word);
+			char head[256];
+
+			do {
+				do
+					k--;
+				while (k > 0 && ((unsigned char)word[k] & 0xC0) == 0x80);
+				snprintf(head, sizeof head, "%.*s", (int)k, word);
+				cairo_text_extents(cr, head, &e);
+			} while (k > 1 && e.x_advance > w);
+			if (line[0]) {
+				if (draw)
+					pdf_text(cr, x, y, line, 0);
+				y += lead;
+				line[0] = '\0';
+			}
+			if (draw)
+				pdf_text(cr, x, y, head, 0);
+			y += lead;
+			memmove(word, word + k, strlen(word + k) + 1);
+			cairo_text_extents(cr, word, &e);
+		}
 		snprintf(trial, sizeof trial, "%s%s%s", line, line[0] ? " " : "", word);
 		cairo_text_extents(cr, trial, &e);
 		if (e.x_advance > w && line[0]) {
@@ -95,17 +121,40 @@ static double pdf_wrap(cairo_t *cr, double x, double y, double w, double lead, c
 
 
 
+/* 's' cut to whole UTF-8 characters and "..." so that it is at most 'w' wide, into 'out'
+ * ('s' itself when it fits). */
+static void fit_text(cairo_t *cr, const char *s, double w, char *out, size_t size)
+{
+	cairo_text_extents_t e;
+	size_t n = strlen(s);
+
+	snprintf(out, size, "%s", s);
+	cairo_text_extents(cr, out, &e);
+	while (e.x_advance > w && n > 0) {
+		do
+			n--;
+		while (n > 0 && ((unsigned char)s[n] & 0xC0) == 0x80);
+		snprintf(out, size, "%.*s...", (int)n, s);
+		cairo_text_extents(cr, out, &e);
+	}
+}
+
 static void pdf_footer(struct pdf *p)
 {
-	char b[64];
+	char b[64], title[sizeof p->o->def->title + 4];
+	cairo_text_extents_t e;
 
 	pdf_font(p->cr, 8.5, 0);
 	cairo_set_source_rgb(p->cr, 0.35, 0.35, 0.35);
-	pdf_text(p->cr, MARGIN, PAGE_H - 22, p->o->def->title, 0);
 	if (p->npages)
 		snprintf(b, sizeof b, "page %zu of %zu", p->page, p->npages);
 	else
 		snprintf(b, sizeof b, "page %zu", p->page);
+	cairo_text_extents(p->cr, b, &e);
+	/* one line beside the page number: a long title (command-line overrides add to it)
+	 * is cut short here; the first page's heading has it whole */
+	fit_text(p->cr, p->o->def->title, PAGE_W - 2 * MARGIN - e.x_advance - 24, title, sizeof title);
+	pdf_text(p->cr, MARGIN, PAGE_H - 22, title, 0);
 	pdf_text(p->cr, PAGE_W - MARGIN, PAGE_H - 22, b, 1);
 	cairo_set_source_rgb(p->cr, 0.1, 0.1, 0.1);
 }
