@@ -116,7 +116,7 @@ static void bench_euler(const struct ap_vehicle *v, const struct ap_atmos *atm, 
 
 	ap_flight_opts_default(&o);
 	printf("Euler, dt = %g s, default vehicle, %d interleaved rounds %s(CPU time; ns per step, median and best):\n",
-	       o.dt, EULER_ROUNDS, pin ? "on each CPU in turn, pinned to it " : "");
+	       o.dt, EULER_ROUNDS, pin ? "on each CPU in turn, pinned to it where it can be " : "");
 	/* the CPUs this process may use, each pinned; then, if none could be, one run unpinned */
 	for (cpu = 0; cpu < ncand || (cpu == ncand && ncpu == 0); cpu++) {
 		int pinned = 0;
@@ -611,7 +611,7 @@ static void bench_methods(const struct ap_vehicle *v, const struct ap_atmos *atm
 	struct setting gchk = { .kind = K_GSL, .gsl = 3, .rtol = 1e-13, .atol = 1e-13 };
 	void *ctx = NULL;
 	int have_gsl = 0, n, i, j, r, k, first, varied = 0;
-	unsigned cpus = 0; /* bit k: a round ran on CPU k */
+	unsigned long long cpus = 0; /* bit k: a round ran on CPU k (below 64) */
 	double ref, t0, a;
 #ifdef AP_HAVE_GSL
 	static struct gsl_ctx c;
@@ -661,8 +661,8 @@ static void bench_methods(const struct ap_vehicle *v, const struct ap_atmos *atm
 #ifdef __linux__
 				int on = sched_getcpu();
 
-				if (on >= 0 && on < 32)
-					cpus |= 1u << on; /* which CPUs the rounds ran on: see bench_euler */
+				if (on >= 0 && on < 64)
+					cpus |= 1ull << on; /* which CPUs the rounds ran on: see bench_euler */
 #endif
 				a = fly(s, v, atm, aero, ctx);
 				varied += r > 0 && a - ref != s->err;
@@ -679,7 +679,7 @@ static void bench_methods(const struct ap_vehicle *v, const struct ap_atmos *atm
 			L[j].s[i].med = median(L[j].s[i].t, METHOD_ROUNDS, &L[j].s[i].best);
 	printf("methods on the default vehicle, %d rounds (every setting once a round: one flight untimed, then %d in a "
 	       "row timed together, CPU time", METHOD_ROUNDS, TIMED_FLIGHTS);
-	for (k = 0, first = 1; k < 32; k++)
+	for (k = 0, first = 1; k < 64; k++)
 		if (cpus >> k & 1u)
 			printf("%s%d", first ? "; on cpu " : ", ", k), first = 0;
 	printf(")%s:\n", varied ? ", WARNING: some apogees differed between rounds" : "");
