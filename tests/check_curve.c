@@ -788,6 +788,30 @@ START_TEST(test_round_trip_random)
 }
 END_TEST
 
+/* U+FFFE and U+FFFF pass the readers' UTF-8 check but XML 1.0 has no place for them: the
+ * .rse writer puts U+FFFD (EF BF BD) there, so the file reads back (found by fuzz_curve_csv) */
+START_TEST(test_write_rse_xml_chars)
+{
+	struct ap_curve c, back;
+	struct ap_curve_problems ps;
+	struct ap_diag d = { "" };
+	char *out;
+	size_t len;
+
+	ck_assert_int_eq(parse(AP_CURVE_CSV, "# motor: M\xEF\xBF\xBF\n# manufacturer: a\xEF\xBF\xBE" "b\n"
+	                       "time (s),thrust (N)\n1,5\n2,0\n", NULL, &c, &ps, &d), AP_OK);
+	ck_assert_msg(ap_curve_write(&c, AP_CURVE_RSE, &out, &len, &d) == AP_OK, "%s", d.msg);
+	ck_assert_msg(strstr(out, "code=\"M\xEF\xBF\xBD\"") && strstr(out, "mfg=\"a\xEF\xBF\xBD" "b\""), "%s", out);
+	ck_assert_msg(!strstr(out, "\xEF\xBF\xBF") && !strstr(out, "\xEF\xBF\xBE"), "%s", out);
+	ck_assert_msg(ap_curve_parse(&back, AP_CURVE_RSE, out, len, "w.rse", NULL, NULL, &d) == AP_OK, "%s", d.msg);
+	ck_assert_str_eq(back.name, "M\xEF\xBF\xBD");
+	ck_assert_str_eq(back.manufacturer, "a\xEF\xBF\xBD" "b");
+	free(out);
+	ap_curve_free(&back);
+	ap_curve_free(&c);
+}
+END_TEST
+
 START_TEST(test_write_eng)
 {
 	struct ap_curve c;
@@ -854,6 +878,7 @@ static Suite *curve_suite(void)
 	tcase_add_test(other, test_round_trip_formats);
 	tcase_add_test(other, test_round_trip_random);
 	tcase_add_test(other, test_write_eng);
+	tcase_add_test(other, test_write_rse_xml_chars);
 	suite_add_tcase(s, core);
 	suite_add_tcase(s, eng);
 	suite_add_tcase(s, other);

@@ -230,11 +230,20 @@ static void write_csv(struct wbuf *w, const struct ap_curve *c)
 }
 
 /* An XML attribute value, escaped (tabs and line ends too, which XML would turn into
- * blanks). */
+ * blanks). U+FFFE and U+FFFF, which the readers' UTF-8 lets through but XML 1.0 has no
+ * place for (its Char ends at U+FFFD below U+10000), become U+FFFD, the replacement
+ * character: the file is well-formed, and reads back (the other readers refuse control
+ * characters and surrogates, the rest of what XML excludes). */
 static void xml_att(struct wbuf *w, const char *name, const char *v)
 {
 	wb_printf(w, " %s=\"", name);
 	for (; *v; v++) {
+		if ((unsigned char)v[0] == 0xEF && (unsigned char)v[1] == 0xBF &&
+		    ((unsigned char)v[2] == 0xBE || (unsigned char)v[2] == 0xBF)) {
+			wb_printf(w, "\xEF\xBF\xBD");
+			v += 2;
+			continue;
+		}
 		switch (*v) {
 		case '&': wb_printf(w, "&amp;"); break;
 		case '<': wb_printf(w, "&lt;"); break;
