@@ -993,6 +993,15 @@ static double kink_error(double jerk, double w, double delta)
 	return jerk * min2(0.0225 * w * w, 0.13 * w * delta);
 }
 
+/* Can no kink of drag or back-pressure matter in a step of 'w' at speed 'v', their
+ * rates 'f' (f[Y_LD], f[Y_LP])? When together they change the speed by less than its
+ * tolerance: a kink in them cannot cost more. knot_ahead's test at the step's start,
+ * knot_cut's at its end with more drag. */
+static inline int kinks_negligible(const double *f, double w, double v, double rtol, double atol)
+{
+	return (fabs(f[Y_LD]) + fabs(f[Y_LP])) * w < atol + rtol * fabs(v);
+}
+
 /* The first crossing of a knot of 'x' ('n' increasing knots) by 'fn' on step 's', from
  * 'fa' at its start to 'fb' at its end, that matters: whose kink left inside the step
  * would cost more than 'tol' of velocity, 'rate' times its distance from the nearer end
@@ -1067,11 +1076,9 @@ static __attribute__((noinline)) double knot_cut(struct drive *d, const double *
 	double tk = NAN, kh = NAN, km = NAN, jh = 0, jm = 0;
 
 	*mach = 0;
-	if ((fabs(fs[Y_LD]) + fabs(fs[Y_LP])) * (s->t1 - s->t0) < atol + rtol * max2(fabs(s->y0[1]), fabs(s->y1[1])))
-		return NAN; /* drag and back-pressure (the larger end's) change the step's speed by
-		               less than its tolerance: no kink of theirs can cost more (knot_ahead's
-		               test, at the step's start: a knot it passed over for that is cut here
-		               only if the drag grew past it) */
+	if (kinks_negligible(fs, s->t1 - s->t0, max2(fabs(s->y0[1]), fabs(s->y1[1])), rtol, atol))
+		return NAN; /* a knot knot_ahead passed over for this is cut here only if the drag
+		               grew past the tolerance */
 	if (ia != d->ia_end && ap_atmos_kinked(atm, ia, d->ia_end))
 		tk = first_cut(d, s, fn_h, at->x, at->n, 0, atm->kind == AP_ATMOS_US1976 ? 0 : d->ia_end, 0, s->y0[0], s->y1[0], ys, fs, xs, tol, d->skip_h, end_h, &kh, &jh);
 	if (ic != d->ic_end && d->md.half_area > 0) {
@@ -1136,8 +1143,8 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 	size_t ki;
 	int dir, j, it, n;
 
-	if (!(w > 0) || (fabs(f[Y_LD]) + fabs(f[Y_LP])) * w < atol + rtol * fabs(v))
-		return INFINITY; /* drag and back-pressure are below the tolerance: their kinks too */
+	if (!(w > 0) || kinks_negligible(f, w, v, rtol, atol))
+		return INFINITY;
 	kink_at_init(&ka, d, y, f, x);
 	dir = v != 0 ? (v > 0 ? 1 : -1) : (a > 0 ? 1 : -1);
 	if (prev->p == p && prev->t1 == t && prev->t1 > prev->t0)
