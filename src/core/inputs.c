@@ -25,23 +25,30 @@ static const struct {
 	"cd_scale, density_scale, or a [launch] key (latitude_deg, longitude_deg, altitude_m, speed_mps, mach, " \
 	"flight_path_angle_deg, heading_deg, ignition_delay_s)"
 
-/* What input 'name' names: 0 nothing; 1 an input of the whole vehicle (its kind in
- * '*kind'); 2 a stage's input (its kind, and the stage number as written, 1-based and not
- * checked against a vehicle, in '*stage'); 3 "stageN." with no such input after it (the
- * stage number in '*stage'). */
-static int name_kind(const char *name, enum ap_input_kind *kind, unsigned long *stage)
+/* What an input's name names (name_kind). */
+enum name_what {
+	NAME_UNKNOWN,      /* nothing */
+	NAME_VEHICLE,      /* an input of the whole vehicle */
+	NAME_STAGE,        /* a stage's input */
+	NAME_STAGE_UNKNOWN /* "stageN." with no such input after it */
+};
+
+/* What input 'name' names; its kind in '*kind' (NAME_VEHICLE, NAME_STAGE) and the stage
+ * number as written, 1-based and not checked against a vehicle, in '*stage' (NAME_STAGE,
+ * NAME_STAGE_UNKNOWN). */
+static enum name_what name_kind(const char *name, enum ap_input_kind *kind, unsigned long *stage)
 {
 	size_t k;
 
 	if (strcmp(name, "payload_kg") == 0)
-		return *kind = AP_IN_PAYLOAD, 1;
+		return *kind = AP_IN_PAYLOAD, NAME_VEHICLE;
 	if (strcmp(name, "cd_scale") == 0)
-		return *kind = AP_IN_CD_SCALE, 1;
+		return *kind = AP_IN_CD_SCALE, NAME_VEHICLE;
 	if (strcmp(name, "density_scale") == 0)
-		return *kind = AP_IN_DENSITY_SCALE, 1;
+		return *kind = AP_IN_DENSITY_SCALE, NAME_VEHICLE;
 	for (k = 0; k < AP_LAUNCH_NKEYS; k++)
 		if (strcmp(name, ap_launch_keys[k]) == 0)
-			return *kind = AP_IN_LAUNCH, 1;
+			return *kind = AP_IN_LAUNCH, NAME_VEHICLE;
 	if (strncmp(name, "stage", 5) == 0 && isdigit((unsigned char)name[5])) {
 		char *end;
 
@@ -49,29 +56,29 @@ static int name_kind(const char *name, enum ap_input_kind *kind, unsigned long *
 		if (*end == '.') {
 			for (k = 0; k < NSTAGE_INPUTS; k++)
 				if (strcmp(end + 1, stage_inputs[k].name) == 0)
-					return *kind = stage_inputs[k].kind, 2;
-			return 3;
+					return *kind = stage_inputs[k].kind, NAME_STAGE;
+			return NAME_STAGE_UNKNOWN;
 		}
 	}
-	return 0;
+	return NAME_UNKNOWN;
 }
 
 enum ap_status ap_input_parse(struct ap_input *in, const char *name, const struct ap_vehicle *v,
                               struct ap_diag *diag)
 {
 	unsigned long n = 0;
-	int what;
+	enum name_what what;
 
 	memset(in, 0, sizeof *in);
 	if (strlen(name) >= sizeof in->name)
 		return ap_diag_set(diag, AP_EINVAL, "input name '%.40s...' is too long (expected %s)", name, VALID);
 	strcpy(in->name, name);
-	if ((what = name_kind(name, &in->kind, &n)) == 1)
+	if ((what = name_kind(name, &in->kind, &n)) == NAME_VEHICLE)
 		return AP_OK;
-	if (what >= 2 && (n < 1 || n > v->nstages))
+	if ((what == NAME_STAGE || what == NAME_STAGE_UNKNOWN) && (n < 1 || n > v->nstages))
 		return ap_diag_set(diag, AP_EINVAL, "input '%s': the vehicle '%s' has stages 1 to %zu", name, v->name,
 		                   v->nstages);
-	if (what != 2)
+	if (what != NAME_STAGE)
 		return ap_diag_set(diag, AP_EINVAL, "unknown input '%s' (expected %s)", name, VALID);
 	in->stage = n - 1;
 	if (v->stage[n - 1].motor.curve && in->kind != AP_IN_INERT_SCALE && in->kind != AP_IN_INERT)
@@ -95,9 +102,9 @@ int ap_input_name_is_scale(const char *name)
 {
 	struct ap_input in = { 0 };
 	unsigned long n;
-	const int what = name_kind(name, &in.kind, &n);
+	const enum name_what what = name_kind(name, &in.kind, &n);
 
-	return (what == 1 || what == 2) && ap_input_is_scale(&in);
+	return (what == NAME_VEHICLE || what == NAME_STAGE) && ap_input_is_scale(&in);
 }
 
 static double launch_value(const struct ap_launch *l, const char *key)
