@@ -9,6 +9,7 @@
 #include "report.h"
 #include "report_io.h"
 #include "report_req.h"
+#include "text.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -232,10 +233,10 @@ static void apply_overrides(const struct run_args *a, struct ap_campaign_def *de
 		/* what does not fit is cut at a whole UTF-8 character, and says so */
 		room = sizeof def->title - 1 - len - strlen(", with command-line overrides ()");
 		if (len + strlen(", with command-line overrides ()") < sizeof def->title && n > room) {
-			n = room > 3 ? room - 3 : 0;
-			while (n > 0 && ((unsigned char)list[n] & 0xC0) == 0x80)
-				n--;
-			snprintf(list + n, sizeof list - n, "...");
+			char cut[sizeof list];
+
+			ap_text_copy(cut, room > 3 ? room - 2 : 1, list); /* at most room - 3 bytes */
+			snprintf(list, sizeof list, "%s...", cut);
 		}
 		snprintf(def->title + len, sizeof def->title - len, ", with command-line overrides (%s)", list);
 	}
