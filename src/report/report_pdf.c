@@ -52,6 +52,16 @@ static void pdf_text(cairo_t *cr, double x, double y, const char *s, int right)
 	cairo_show_text(cr, s);
 }
 
+/* The start of the UTF-8 character before byte 'n' of 's' (0 at the start). */
+static size_t prev_char(const char *s, size_t n)
+{
+	if (n > 0)
+		n--;
+	while (n > 0 && ((unsigned char)s[n] & 0xC0) == 0x80)
+		n--;
+	return n;
+}
+
 /* Word-wrap 's' into lines no wider than 'w', drawn when 'draw'; returns the y after the
  * last line. */
 static double wrap(cairo_t *cr, double x, double y, double w, double lead, const char *s, int draw)
@@ -77,9 +87,7 @@ static double wrap(cairo_t *cr, double x, double y, double w, double lead, const
 			char head[256];
 
 			do {
-				do
-					k--;
-				while (k > 0 && ((unsigned char)word[k] & 0xC0) == 0x80);
+				k = prev_char(word, k);
 				snprintf(head, sizeof head, "%.*s", (int)k, word);
 				cairo_text_extents(cr, head, &e);
 			} while (k > 1 && e.x_advance > w);
@@ -131,9 +139,7 @@ static void fit_text(cairo_t *cr, const char *s, double w, char *out, size_t siz
 	snprintf(out, size, "%s", s);
 	cairo_text_extents(cr, out, &e);
 	while (e.x_advance > w && n > 0) {
-		do
-			n--;
-		while (n > 0 && ((unsigned char)s[n] & 0xC0) == 0x80);
+		n = prev_char(s, n);
 		snprintf(out, size, "%.*s...", (int)n, s);
 		cairo_text_extents(cr, out, &e);
 	}
