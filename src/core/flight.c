@@ -1335,13 +1335,13 @@ static int trace_step(struct drive *d, size_t stage, double t_until, int last)
 /* After a step to (h, v) in a phase that is the final coast or not ('coast'): the flight
  * ends aloft if every stage has burnt without lifting the vehicle off, or if it coasts
  * away faster than the escape speed. Sets the end reason and returns 1 if so. */
-static inline int ended_aloft(struct drive *d, int coast, int airborne, double h, double v)
+static inline int ended_aloft(struct drive *d, int coast, int airborne, int uniform, double h, double v)
 {
 	if (!coast)
 		return 0;
 	if (!airborne)
 		d->r->end = AP_END_NO_LIFTOFF;
-	else if (!d->md.uniform && model_escaping(h, v))
+	else if (!uniform && model_escaping(h, v))
 		d->r->end = AP_END_ESCAPE;
 	else
 		return 0;
@@ -1379,6 +1379,15 @@ static void euler_seg(struct drive *d, int slot, const struct phase *p, double t
 		last[j] = s[j]; \
 	} while (0)
 
+/* The altitudes (band_lo, band_hi), open, in which an Euler step's end needs no event
+ * code for the 100 km line (crossing it: 'karman' 0 below, 1 above, 2 back below) or the
+ * ground; none for a vehicle not yet 'airborne'. A non-finite altitude is outside. */
+static inline void euler_band(int karman, int airborne, double *lo, double *hi)
+{
+	*lo = !airborne ? INFINITY : karman == 1 ? nextafter(AP_KARMAN, -INFINITY) : 0.0;
+	*hi = karman == 0 ? AP_KARMAN : INFINITY;
+}
+
 /* The paper's method without a trace, the hot path of sweeps: the same steps, events and
  * samples as run_phase, with the state in local variables so it stays in registers. The
  * rare work (root finding, refining a maximum) goes through the shared functions after
@@ -1395,7 +1404,7 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 	double yy[NY], ff[NY];
 	double tp = *t, hp = y[Y_H], vp = y[Y_V];          /* the previous step's start */
 	double t0 = *t, h0 = y[Y_H];                         /* the current step's start */
-	double last[NX], best[NX], tbest[NX], hbest[NX], v0, h_max, t_h_max;
+	double last[NX], best[NX], tbest[NX], hbest[NX], v0, h_max, t_h_max, band_lo, band_hi;
 	unsigned long long k = 0, k_poll = d->poll_at > d->r->steps ? d->poll_at - d->r->steps : 0;
 	int n, rc = 0, karman = d->karman, airborne = d->airborne, down = d->side == SIDE_DOWN;
 	size_t ia_end = d->ia_end, ic_end = d->ic_end;
@@ -1403,6 +1412,8 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 	struct hold ha, hc; /* the segments of the atmosphere (when 'held' 1) and of the drag table */
 	struct hold_us hu;  /* the 1976 standard's knot (when 'held' 2) */
 
+	md.uniform = 0; /* run_phase_euler's flights have inverse-square gravity: a constant the
+	                 * compiler folds into the model's gravity (and the escape test) */
 	if (held == 1)
 		hold_at(&ha, &md.atm->t, md.ia < md.atm->t.n ? md.ia : 0, AP_ATMOS_TEMP, AP_ATMOS_RHO);
 	if (held == 2)
@@ -1414,8 +1425,9 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 	EACH_X(LOAD_X);
 	n = d->tr[0].n;
 	h_max = d->h_max, t_h_max = d->t_h_max;
+	euler_band(karman, airborne, &band_lo, &band_hi);
 	while (t0 < t_lim) {
-		double t1 = t_base + (double)(k + 1) * dt, hh, s[NX], ys[NY];
+		double t1 = t_base + (double)(long long)(k + 1) * dt, hh, s[NX], ys[NY]; /* k < 2^63 */
 		struct aux xs;
 
 		if (t1 > t_last)
@@ -1430,11 +1442,11 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 			yy[Y_LP] += ff[Y_LP] * hh;
 		rhs_core(&md, held == 1 ? &ha : NULL, held == 2 ? &hu : NULL, &hc, p, t1, yy, ff, &xx, NULL, simple);
 		k++;
-		if (!isfinite(yy[Y_H])) { /* h takes in v, so a non-finite v shows here too */
-			rc = RC_NONFINITE;
-			break;
-		}
 		if (k >= k_poll) {
+			if (!isfinite(yy[Y_H])) { /* before the poll, as below */
+				rc = RC_NONFINITE;
+				break;
+			}
 			if ((rc = poll(d, d->r->steps + k)) != 0)
 				break;
 			k_poll = d->poll_at - d->r->steps;
@@ -1444,13 +1456,16 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 		s[X_ACCEL] = fabs(xx.a) * (1.0 / AP_G0);
 		/* anything to do beyond keeping the maxima? (the vertical velocity turning, a
 		 * table knot crossed, the phase's last step, a bracketed maximum) */
-		if ((karman == 0 && yy[Y_H] >= AP_KARMAN) || (karman == 1 && yy[Y_H] < AP_KARMAN) ||
-		    (yy[Y_V] > 0) == down || yy[Y_H] <= 0 || !airborne ||
+		if (!(yy[Y_H] > band_lo && yy[Y_H] < band_hi) || (yy[Y_V] > 0) == down ||
 		    (md.ia != ia_end && ap_atmos_kinked(md.atm, md.ia, ia_end)) || md.ic != ic_end ||
 		    t1 >= t_lim ||
 		    (n >= 2 && ((last[0] > s[0] && last[0] > 0.999 * best[0]) || (last[1] > s[1] && last[1] > 0.999 * best[1]) ||
 		                (last[2] > s[2] && last[2] > 0.999 * best[2])))) {
 			/* the rare work, through the shared code: write the locals back first */
+			if (!isfinite(yy[Y_H])) { /* h takes in v, so a non-finite v shows here too */
+				rc = RC_NONFINITE;
+				break;
+			}
 			d->md = md;
 			d->cur = 0;
 			d->karman = karman, d->airborne = airborne, d->h_max = h_max, d->t_h_max = t_h_max;
@@ -1461,9 +1476,11 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 			memcpy(ys, yy, sizeof ys), xs = xx; /* copies: the loop's own never leave registers */
 			rc = step_events(d, ys, &xs);
 			md = d->md;
+			md.uniform = 0; /* as it was, and still a constant */
 			EACH_X(LOAD_X);
 			karman = d->karman, airborne = d->airborne, h_max = d->h_max, t_h_max = d->t_h_max;
 			down = d->side == SIDE_DOWN, ia_end = d->ia_end, ic_end = d->ic_end;
+			euler_band(karman, airborne, &band_lo, &band_hi);
 			n = d->tr[0].n;
 			if (held == 1 && md.ia != ha.i) /* the hints moved: the holds follow */
 				hold_at(&ha, &md.atm->t, md.ia, AP_ATMOS_TEMP, AP_ATMOS_RHO);
@@ -1482,7 +1499,7 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 		}
 		tp = t0, hp = h0, vp = v0;
 		t0 = t1, h0 = yy[Y_H];
-		if (ended_aloft(d, coast, airborne, yy[Y_H], yy[Y_V])) {
+		if (ended_aloft(d, coast, airborne, md.uniform, yy[Y_H], yy[Y_V])) {
 			rc = 1;
 			break;
 		}
@@ -1504,8 +1521,9 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 	return rc;
 }
 
-/* euler_loop, specialised for a constant piece without back-pressure (the paper's every
- * burn and the coast: no thrust slope, no mass curvature) or any other piece, and for a
+/* euler_loop, for inverse-square gravity (a uniform field flies run_phase), specialised
+ * for a constant piece without back-pressure (the paper's every burn and the coast: no
+ * thrust slope, no mass curvature) or any other piece, and for a
  * held atmosphere (a linear table, 1; the 1976 standard's knots, 2) or a hunted one (a
  * log-density table, 0). Built without GCC's SLP vectoriser: it packs h and v
  * with the losses into vectors through the stack, on the step's critical path (measured:
@@ -2219,7 +2237,7 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 		if ((rc = trace_step(d, stage, *t, 0)) != 0)
 			return rc;
 		d->cur ^= 1;
-		if (ended_aloft(d, p->stage == d->n, d->airborne, y[Y_H], y[Y_V]))
+		if (ended_aloft(d, p->stage == d->n, d->airborne, d->md.uniform, y[Y_H], y[Y_V]))
 			return (rc = trace_step(d, stage, *t, 1)) != 0 ? rc : 1;
 		if (d->r->steps + d->r->rejected >= d->poll_at && (rc = poll(d, d->r->steps + d->r->rejected)) != 0)
 			return rc;
@@ -2372,7 +2390,7 @@ static int run_pieces(struct drive *d, const struct phase *ph, size_t np, double
 			if (ignition_check(d, p, *t, y[Y_H], diag) != AP_OK)
 				return RC_IGNITION;
 		}
-		if (o->method == AP_METHOD_EULER && !d->trace && !d->ledger && !(p->exit_area > 0))
+		if (o->method == AP_METHOD_EULER && !d->trace && !d->ledger && !(p->exit_area > 0) && !d->md.uniform)
 			rc = run_phase_euler(d, k, t, y, f, x, d->t_stop);
 		else
 			rc = run_phase(d, k, t, y, f, x, d->t_stop, &h, fresh);
