@@ -181,6 +181,11 @@ static __attribute__((noinline)) void hold_find(struct hold *hd, const struct ap
 static inline __attribute__((always_inline)) double hold_dx(struct hold *hd, const struct ap_table *t, double x,
                                                             size_t c0, size_t c1, size_t *hint)
 {
+	/* the usual case first: [x0, hi) lies in [lo, hi), and there x > x0 ? x - x0 : 0 is
+	 * x - x0. Past the last row (x0 infinite) it fails, and the branch below predicts dx 0
+	 * without waiting for x (made x - x0 there, the Euler loop took 16 % longer). */
+	if (__builtin_expect(x >= hd->x0 && x < hd->hi, 1))
+		return x - hd->x0;
 	if (__builtin_expect(!(x >= hd->lo && x < hd->hi), 0)) {
 		hold_find(hd, t, x, c0, c1);
 		*hint = hd->i;
