@@ -305,18 +305,18 @@ static inline __attribute__((always_inline)) double dopri5_try_n(struct model *m
 
 /* dopri5_try_n over every component with an exit area, else without the pressure loss
  * (0 throughout): the stage sums keep the paper's four lanes, which the compiler unrolls;
- * a constant piece also with the simple right-hand side. */
+ * a constant piece in the inverse-square field also with the simple right-hand side. */
 static double dopri5_try(struct model *md, struct holds *hs, const struct phase *p, double t, const double *y,
                          const double *f, double h, const struct ap_flight_opts *o, double *y1, double *f1,
                          struct aux *x1, struct seg *sg, int losses)
 {
 	if (!losses) /* h and v alone: the same arithmetic for them, to the bit */
-		return p->exit_area > 0 || p->slope != 0 || p->mcurve != 0
+		return p->exit_area > 0 || p->slope != 0 || p->mcurve != 0 || md->uniform
 		           ? dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LG, 0)
 		           : dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LG, 1);
 	if (p->exit_area > 0)
 		return dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, NY, 0);
-	if (p->slope == 0 && p->mcurve == 0)
+	if (p->slope == 0 && p->mcurve == 0 && !md->uniform)
 		return dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LP, 1);
 	return dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LP, 0);
 }

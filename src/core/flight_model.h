@@ -334,7 +334,8 @@ static inline __attribute__((always_inline)) int model_escaping(double h, double
 /* f = y' at (t, y) in phase 'p'; 'x' receives Mach, q, a and m, and 'fo' (NULL in the
  * integrators, so the work folds away) the forces. Always inlined: the Euler loop keeps
  * 'md' in registers only if nothing takes its address. 'simple': see model_mass; it also
- * leaves out the exit area's test. 'ha', 'hu' and 'hc' (constants NULL, or the Euler
+ * leaves out the exit area's test and uniform gravity's (a simple piece flies in the
+ * inverse-square field). 'ha', 'hu' and 'hc' (constants NULL, or the Euler
  * loop's held segments of a held table atmosphere, hold_atmos_ok, or of the 1976
  * standard, and of the drag table) replace the hunts of the atmosphere and the drag
  * table for the same numbers; never 'ha' or 'hu' for a piece with an exit area. */
@@ -382,7 +383,7 @@ static inline __attribute__((always_inline)) void rhs_core(struct model *md, str
 		cd = ap_table_at(&md->cd, 0, i, dx);
 	}
 	drag = model_drag(md->half_area, rho, y[Y_V], speed, cd);
-	g = model_gravity(md, y[Y_H]);
+	g = simple ? model_gravity_r2(y[Y_H]) : model_gravity(md, y[Y_H]);
 	a = model_accel(tnet, m, inv_m, g, drag);
 	f[Y_LG] = g;
 	if (model_pad_holds(md->on_pad, a, y[Y_H])) {
