@@ -1368,9 +1368,13 @@ static void euler_seg(struct drive *d, int slot, const struct phase *p, double t
 }
 
 /* run_phase_euler's trackers, written out per quantity with constant indices so the
- * compiler keeps them in registers: load from and store to d->tr, and keep a maximum. */
+ * compiler keeps them in registers: load from and store to d->tr, and keep a maximum.
+ * Below two samples a tracker's last is -inf in the loop, so no bracket is seen there
+ * without a test of the count (sample() reads 'last' only from two samples on, and the
+ * sample that makes the second writes it). */
 #define EACH_X(M) do { M(0); M(1); M(2); } while (0)
-#define LOAD_X(j) (last[j] = d->tr[j].last, best[j] = d->tr[j].best, tbest[j] = d->tr[j].t_best, \
+#define LOAD_X(j) (last[j] = d->tr[j].n >= 2 ? d->tr[j].last : -INFINITY, best[j] = d->tr[j].best, \
+                   tbest[j] = d->tr[j].t_best, \
                    hbest[j] = d->tr[j].h_best)
 #define STORE_X(j) (d->tr[j] = (struct tracker){ best[j], tbest[j], hbest[j], last[j], n })
 #define KEEP_X(j) do { \
@@ -1405,8 +1409,10 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 	double tp = *t, hp = y[Y_H], vp = y[Y_V];          /* the previous step's start */
 	double t0 = *t, h0 = y[Y_H];                         /* the current step's start */
 	double last[NX], best[NX], tbest[NX], hbest[NX], v0, h_max, t_h_max, band_lo, band_hi;
+	double climb = d->side == SIDE_DOWN ? -1.0 : 1.0; /* v climb > 0: the side goes on (v = 0
+	                                                   * falling too does the rare work: the same) */
 	unsigned long long k = 0, k_poll = d->poll_at > d->r->steps ? d->poll_at - d->r->steps : 0;
-	int n, rc = 0, karman = d->karman, airborne = d->airborne, down = d->side == SIDE_DOWN;
+	int n, rc = 0, karman = d->karman, airborne = d->airborne;
 	size_t ia_end = d->ia_end, ic_end = d->ic_end;
 	struct aux xx = *x;
 	struct hold ha, hc; /* the segments of the atmosphere (when 'held' 1) and of the drag table */
@@ -1456,11 +1462,11 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 		s[X_ACCEL] = fabs(xx.a) * (1.0 / AP_G0);
 		/* anything to do beyond keeping the maxima? (the vertical velocity turning, a
 		 * table knot crossed, the phase's last step, a bracketed maximum) */
-		if (!(yy[Y_H] > band_lo && yy[Y_H] < band_hi) || (yy[Y_V] > 0) == down ||
+		if (!(yy[Y_H] > band_lo && yy[Y_H] < band_hi) || !(yy[Y_V] * climb > 0) ||
 		    (md.ia != ia_end && ap_atmos_kinked(md.atm, md.ia, ia_end)) || md.ic != ic_end ||
 		    t1 >= t_lim ||
-		    (n >= 2 && ((last[0] > s[0] && last[0] > 0.999 * best[0]) || (last[1] > s[1] && last[1] > 0.999 * best[1]) ||
-		                (last[2] > s[2] && last[2] > 0.999 * best[2])))) {
+		    (last[0] > s[0] && last[0] > 0.999 * best[0]) || (last[1] > s[1] && last[1] > 0.999 * best[1]) ||
+		    (last[2] > s[2] && last[2] > 0.999 * best[2])) {
 			/* the rare work, through the shared code: write the locals back first */
 			if (!isfinite(yy[Y_H])) { /* h takes in v, so a non-finite v shows here too */
 				rc = RC_NONFINITE;
@@ -1479,7 +1485,7 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 			md.uniform = 0; /* as it was, and still a constant */
 			EACH_X(LOAD_X);
 			karman = d->karman, airborne = d->airborne, h_max = d->h_max, t_h_max = d->t_h_max;
-			down = d->side == SIDE_DOWN, ia_end = d->ia_end, ic_end = d->ic_end;
+			climb = d->side == SIDE_DOWN ? -1.0 : 1.0, ia_end = d->ia_end, ic_end = d->ic_end;
 			euler_band(karman, airborne, &band_lo, &band_hi);
 			n = d->tr[0].n;
 			if (held == 1 && md.ia != ha.i) /* the hints moved: the holds follow */
