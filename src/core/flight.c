@@ -1392,6 +1392,25 @@ static inline void euler_band(int karman, int airborne, double *lo, double *hi)
 	*hi = karman == 0 ? AP_KARMAN : INFINITY;
 }
 
+/* The count k of the first step of an Euler piece from 't_base' whose end t_base + k dt
+ * (euler_loop's clock, the same arithmetic) lies after 't_last': the piece's last step
+ * (0 if none: k counts from 1). The clock is monotone in k, so the search from an
+ * estimate is short. */
+static unsigned long long euler_last_step(double t_base, double dt, double t_last)
+{
+	double e = (t_last - t_base) / dt;
+	unsigned long long k;
+
+	if (!(e < 9e15)) /* an unbounded piece (or one that ends beyond any count) */
+		return 0;
+	k = e > 2 ? (unsigned long long)e - 1 : 1;
+	while (k > 1 && t_base + (double)(long long)(k - 1) * dt > t_last)
+		k--;
+	while (!(t_base + (double)(long long)k * dt > t_last))
+		k++;
+	return k;
+}
+
 /* The paper's method without a trace, the hot path of sweeps: the same steps, events and
  * samples as run_phase, with the state in local variables so it stays in registers. The
  * rare work (root finding, refining a maximum) goes through the shared functions after
@@ -1403,6 +1422,7 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 	const struct phase *p = &d->ph[i];
 	const double t_lim = fmin(p->t_end, t_stop), dt = d->o->dt, t_base = *t;
 	const double t_last = t_lim - 1e-9 * dt; /* a step ending after this ends the phase */
+	const unsigned long long k_last = euler_last_step(t_base, dt, t_last); /* that step */
 	const int coast = p->stage == d->n;
 	struct model md = d->md;
 	double yy[NY], ff[NY];
@@ -1436,8 +1456,8 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 		double t1 = t_base + (double)(long long)(k + 1) * dt, hh, s[NX], ys[NY]; /* k < 2^63 */
 		struct aux xs;
 
-		if (t1 > t_last)
-			t1 = t_lim;
+		if (__builtin_expect(k + 1 == k_last, 0)) /* t1 > t_last: the phase's last step */
+			t1 = t_lim, band_lo = INFINITY; /* its end does the rare work */
 		hh = t1 - t0;
 		v0 = yy[Y_V];
 		yy[Y_V] += ff[Y_V] * hh; /* the paper's order: v first, then h with the new v */
@@ -1461,10 +1481,9 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 		s[X_Q] = xx.q;
 		s[X_ACCEL] = fabs(xx.a) * (1.0 / AP_G0);
 		/* anything to do beyond keeping the maxima? (the vertical velocity turning, a
-		 * table knot crossed, the phase's last step, a bracketed maximum) */
+		 * table knot crossed, a bracketed maximum; the phase's last step empties the band) */
 		if (!(yy[Y_H] > band_lo && yy[Y_H] < band_hi) || !(yy[Y_V] * climb > 0) ||
 		    (md.ia != ia_end && ap_atmos_kinked(md.atm, md.ia, ia_end)) || md.ic != ic_end ||
-		    t1 >= t_lim ||
 		    (last[0] > s[0] && last[0] > 0.999 * best[0]) || (last[1] > s[1] && last[1] > 0.999 * best[1]) ||
 		    (last[2] > s[2] && last[2] > 0.999 * best[2])) {
 			/* the rare work, through the shared code: write the locals back first */
