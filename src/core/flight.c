@@ -1417,13 +1417,14 @@ static unsigned long long euler_last_step(double t_base, double dt, double t_las
  * the locals are written back. Returns as run_phase. */
 static inline __attribute__((always_inline)) int euler_loop(struct drive *d, size_t i, double *t, double *y,
                                                             double *f, struct aux *x, double t_stop,
-                                                            const int simple, const int held)
+                                                            const int simple, const int held,
+                                                            const int coast_k)
 {
 	const struct phase *p = &d->ph[i];
 	const double t_lim = fmin(p->t_end, t_stop), dt = d->o->dt, t_base = *t;
 	const double t_last = t_lim - 1e-9 * dt; /* a step ending after this ends the phase */
 	const unsigned long long k_last = euler_last_step(t_base, dt, t_last); /* that step */
-	const int coast = p->stage == d->n;
+	const int coast = coast_k < 2 ? coast_k : p->stage == d->n; /* the final coast? (a constant, or asked) */
 	struct model md = d->md;
 	double yy[NY], ff[NY];
 	double tp = *t, hp = y[Y_H], vp = y[Y_V];          /* the previous step's start */
@@ -1548,7 +1549,8 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 
 /* euler_loop, for inverse-square gravity (a uniform field flies run_phase), specialised
  * for a constant piece without back-pressure (the paper's every burn and the coast: no
- * thrust slope, no mass curvature) or any other piece, and for a
+ * thrust slope, no mass curvature; the final coast apart, whose escape test the burns
+ * leave out) or any other piece, and for a
  * held atmosphere (a linear table, 1; the 1976 standard's knots, 2) or a hunted one (a
  * log-density table, 0). Built without GCC's SLP vectoriser: it packs h and v
  * with the losses into vectors through the stack, on the step's critical path (measured:
@@ -1560,11 +1562,18 @@ static __attribute__((optimize("no-tree-slp-vectorize"))) int run_phase_euler(st
 	const struct phase *p = &d->ph[i];
 	const int held = hold_atmos_ok(d->md.atm) ? 1 : d->md.atm->kind == AP_ATMOS_US1976 ? 2 : 0;
 
+	const int coast = p->stage == d->n;
+
+	if (p->slope == 0 && p->mcurve == 0 && !(p->exit_area > 0) && coast)
+		return held == 1 ? euler_loop(d, i, t, y, f, x, t_stop, 1, 1, 1)
+		       : held == 2 ? euler_loop(d, i, t, y, f, x, t_stop, 1, 2, 1)
+		                   : euler_loop(d, i, t, y, f, x, t_stop, 1, 0, 1);
 	if (p->slope == 0 && p->mcurve == 0 && !(p->exit_area > 0))
-		return held == 1 ? euler_loop(d, i, t, y, f, x, t_stop, 1, 1)
-		       : held == 2 ? euler_loop(d, i, t, y, f, x, t_stop, 1, 2) : euler_loop(d, i, t, y, f, x, t_stop, 1, 0);
-	return held == 1 ? euler_loop(d, i, t, y, f, x, t_stop, 0, 1)
-	       : held == 2 ? euler_loop(d, i, t, y, f, x, t_stop, 0, 2) : euler_loop(d, i, t, y, f, x, t_stop, 0, 0);
+		return held == 1 ? euler_loop(d, i, t, y, f, x, t_stop, 1, 1, 0)
+		       : held == 2 ? euler_loop(d, i, t, y, f, x, t_stop, 1, 2, 0)
+		                   : euler_loop(d, i, t, y, f, x, t_stop, 1, 0, 0);
+	return held == 1 ? euler_loop(d, i, t, y, f, x, t_stop, 0, 1, 2)
+	       : held == 2 ? euler_loop(d, i, t, y, f, x, t_stop, 0, 2, 2) : euler_loop(d, i, t, y, f, x, t_stop, 0, 0, 2);
 }
 
 /* The unclamped net thrust T_vac - p_a A_e (N) of piece 'p' at time 't' and altitude
