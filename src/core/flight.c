@@ -252,10 +252,13 @@ static inline __attribute__((always_inline)) double dopri5_try_n(struct model *m
                                                                  const double *y, const double *f, double h,
                                                                  const struct ap_flight_opts *o, double *y1,
                                                                  double *f1, struct aux *x1, struct seg *sg,
-                                                                 const int ny, const int simple)
+                                                                 const int ny, const int simple, const int held)
 {
-	struct hold *ha = hs->kind == 1 && !(p->exit_area > 0) ? &hs->a : NULL;
-	struct hold_us *hu = hs->kind == 2 && !(p->exit_area > 0) ? &hs->u : NULL;
+	/* 'held': the kind of hs (0 none, 1 a table, 2 the 1976 standard) as a constant, for
+	 * a piece without an exit area; -1: asked here */
+	const int kind = held >= 0 ? held : p->exit_area > 0 ? 0 : hs->kind;
+	struct hold *ha = kind == 1 ? &hs->a : NULL;
+	struct hold_us *hu = kind == 2 ? &hs->u : NULL;
 	double k[7][NY], yt[NY], err = 0;
 	struct aux xs;
 	int s, j, c;
@@ -310,15 +313,21 @@ static double dopri5_try(struct model *md, struct holds *hs, const struct phase 
                          const double *f, double h, const struct ap_flight_opts *o, double *y1, double *f1,
                          struct aux *x1, struct seg *sg, int losses)
 {
-	if (!losses) /* h and v alone: the same arithmetic for them, to the bit */
-		return p->exit_area > 0 || p->slope != 0 || p->mcurve != 0 || md->uniform
-		           ? dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LG, 0)
-		           : dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LG, 1);
+	const int simple = !(p->exit_area > 0) && p->slope == 0 && p->mcurve == 0 && !md->uniform;
+
+	if (!losses && simple) /* h and v alone: the same arithmetic for them, to the bit */
+		return hs->kind == 1 ? dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LG, 1, 1)
+		       : hs->kind == 2 ? dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LG, 1, 2)
+		                       : dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LG, 1, 0);
+	if (!losses)
+		return dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LG, 0, -1);
 	if (p->exit_area > 0)
-		return dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, NY, 0);
-	if (p->slope == 0 && p->mcurve == 0 && !md->uniform)
-		return dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LP, 1);
-	return dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LP, 0);
+		return dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, NY, 0, -1);
+	if (simple)
+		return hs->kind == 1 ? dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LP, 1, 1)
+		       : hs->kind == 2 ? dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LP, 1, 2)
+		                       : dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LP, 1, 0);
+	return dopri5_try_n(md, hs, p, t, y, f, h, o, y1, f1, x1, sg, Y_LP, 0, -1);
 }
 
 /* Hairer's starting step for DOPRI5 from (t, y, f) in phase 'p'. */
