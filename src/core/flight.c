@@ -1403,21 +1403,29 @@ static inline void euler_band(int karman, int airborne, double *lo, double *hi)
 
 /* The count k of the first step of an Euler piece from 't_base' whose end t_base + k dt
  * (euler_loop's clock, the same arithmetic) lies after 't_last': the piece's last step
- * (0 if none: k counts from 1). The clock is monotone in k, so the search from an
- * estimate is short. */
+ * (0 if none, as for an infinite 't_last': k counts from 1). The clock never falls as k
+ * grows, so a doubling and a bisection find it (some 2 log2 k clock readings). */
 static unsigned long long euler_last_step(double t_base, double dt, double t_last)
 {
-	double e = (t_last - t_base) / dt;
-	unsigned long long k;
+	const unsigned long long top = 1ULL << 62;
+	unsigned long long lo, hi = 1;
 
-	if (!(e < 9e15)) /* an unbounded piece (or one that ends beyond any count) */
+#define CLOCK_PAST(k) (t_base + (double)(long long)(k) * dt > t_last)
+	while (hi < top && !CLOCK_PAST(hi))
+		hi *= 2;
+	if (!CLOCK_PAST(hi))
 		return 0;
-	k = e > 2 ? (unsigned long long)e - 1 : 1;
-	while (k > 1 && t_base + (double)(long long)(k - 1) * dt > t_last)
-		k--;
-	while (!(t_base + (double)(long long)k * dt > t_last))
-		k++;
-	return k;
+	lo = hi / 2; /* not past (or 0: the piece's start) */
+	while (hi - lo > 1) {
+		const unsigned long long mid = lo + (hi - lo) / 2;
+
+		if (CLOCK_PAST(mid))
+			hi = mid;
+		else
+			lo = mid;
+	}
+#undef CLOCK_PAST
+	return hi;
 }
 
 /* The paper's method without a trace, the hot path of sweeps: the same steps, events and
