@@ -1061,6 +1061,68 @@ START_TEST(test_euler_steps_only_on_burnouts)
 }
 END_TEST
 
+/* Every specialisation of the Euler fast path (no trace: run_phase_euler) against the
+ * generic step loop (a trace: run_phase), to the bit in every event and maximum: a held
+ * linear table, the 1976 standard's knots and a hunted log-density table; steps that
+ * divide the burns and steps that do not (the last one of each piece cut short); the
+ * nozzle vehicle's shaped curves; until impact and until the apogee. (Not the evaluation
+ * count: the trace evaluates the right-hand side at its samples too.) */
+START_TEST(test_euler_fast_generic_same_bits)
+{
+	static const struct {
+		const char *vehicle;
+		int atm; /* 0 the paper's table, 1 the 1976 standard, 2 the table with log density */
+		double dt;
+		int until_apogee;
+	} cases[] = {
+		{ "data/vehicles/pegasus-xl.ini", 0, 0.01, 0 },   { "data/vehicles/pegasus-xl.ini", 0, 0.037, 0 },
+		{ "data/vehicles/pegasus-xl.ini", 1, 0.02, 0 },   { "data/vehicles/pegasus-xl.ini", 2, 0.05, 0 },
+		{ "data/vehicles/pegasus-xl.ini", 0, 0.01, 1 },   { "data/vehicles/pegasus-xl-nozzles.ini", 0, 0.1, 0 },
+	};
+	struct ap_atmos us;
+	struct ap_diag d;
+	size_t ci, i;
+
+	ck_assert_msg(ap_atmos_load_us1976(&us, tu_path("data"), &d) == AP_OK, "%s", d.msg);
+	for (ci = 0; ci < sizeof cases / sizeof cases[0]; ci++) {
+		struct tu_model m;
+		struct ap_flight_result r, rt;
+		struct ap_flight_opts o;
+		struct ap_trace tr;
+		const struct ap_atmos *atm;
+
+		tu_model_load(&m, cases[ci].vehicle);
+		if (cases[ci].atm == 2)
+			ck_assert_int_eq(ap_atmos_set_log_density(&m.atm, 1, &d), AP_OK);
+		atm = cases[ci].atm == 1 ? &us : &m.atm;
+		ap_flight_opts_default(&o);
+		o.dt = cases[ci].dt;
+		o.until = cases[ci].until_apogee ? AP_UNTIL_APOGEE : AP_UNTIL_IMPACT;
+		ck_assert_int_eq(ap_flight_run(&m.v, atm, &m.aero, &o, &r, NULL, &d), AP_OK);
+		ap_trace_init(&tr);
+		o.trace_interval = 1.0;
+		ck_assert_int_eq(ap_flight_run(&m.v, atm, &m.aero, &o, &rt, &tr, &d), AP_OK);
+#define SAME(f) ck_assert_msg(memcmp(&r.f, &rt.f, sizeof r.f) == 0, "case %zu: %s differs", ci, #f)
+		SAME(steps), SAME(end), SAME(apogee), SAME(t_apogee), SAME(h_max), SAME(t_h_max);
+		SAME(t_karman_up), SAME(t_karman_down), SAME(t_impact), SAME(v_impact);
+		SAME(mach_max_up), SAME(t_mach_max_up), SAME(h_mach_max_up);
+		SAME(mach_max_down), SAME(t_mach_max_down), SAME(h_mach_max_down);
+		SAME(q_max_ascent), SAME(t_q_max_ascent), SAME(h_q_max_ascent);
+		SAME(q_max_descent), SAME(t_q_max_descent), SAME(h_q_max_descent);
+		SAME(accel_max_ascent_g0), SAME(t_accel_max_ascent), SAME(h_accel_max_ascent);
+		SAME(accel_max_descent_g0), SAME(t_accel_max_descent), SAME(h_accel_max_descent);
+		for (i = 0; i < m.v.nstages; i++)
+			SAME(burnout[i]), SAME(budget[i]), SAME(stage_dv[i]);
+#undef SAME
+		if (cases[ci].until_apogee) /* flight.h: no maxima tracked, on either path */
+			ck_assert(isnan(r.mach_max_up) && isnan(r.q_max_ascent) && isnan(r.accel_max_ascent_g0));
+		ap_trace_free(&tr);
+		tu_model_free(&m);
+	}
+	ap_atmos_free(&us);
+}
+END_TEST
+
 /* The sweeps' fast path, AP_UNTIL_APOGEE (h and v alone, no maxima, no losses, stopping
  * at the apogee), is the whole flight's arithmetic for h and v: its apogee, its time and
  * every burnout agree with the whole flight's to the bit, for DOPRI5 at several
@@ -1226,6 +1288,7 @@ static Suite *flight_suite(void)
 	tcase_add_test(core, test_dopri5_error_falls_with_tolerance);
 	tcase_add_test(core, test_nozzle_kinks_are_boundaries);
 	tcase_add_test(core, test_euler_steps_only_on_burnouts);
+	tcase_add_test(core, test_euler_fast_generic_same_bits);
 	tcase_add_test(core, test_until_apogee_same_bits);
 	tcase_add_test(core, test_pow_m02);
 	tcase_add_test(core, test_tolerances_for_accuracy);

@@ -2339,11 +2339,14 @@ static void result_finish(struct drive *d)
 	r->t_h_max = d->t_h_max;
 	r->apogee = d->apogee;
 	r->t_apogee = d->t_apogee;
-	put_extreme(&up[X_MACH], d->airborne, &r->mach_max_up, &r->t_mach_max_up, &r->h_mach_max_up);
+	/* AP_UNTIL_APOGEE tracks no maxima (flight.h): NAN, though Euler's fast path keeps
+	 * some on the way (unrefined) */
+	put_extreme(&up[X_MACH], d->airborne && d->full, &r->mach_max_up, &r->t_mach_max_up, &r->h_mach_max_up);
 	put_extreme(&dn[X_MACH], d->descended, &r->mach_max_down, &r->t_mach_max_down, &r->h_mach_max_down);
-	put_extreme(&up[X_Q], d->airborne, &r->q_max_ascent, &r->t_q_max_ascent, &r->h_q_max_ascent);
+	put_extreme(&up[X_Q], d->airborne && d->full, &r->q_max_ascent, &r->t_q_max_ascent, &r->h_q_max_ascent);
 	put_extreme(&dn[X_Q], d->descended, &r->q_max_descent, &r->t_q_max_descent, &r->h_q_max_descent);
-	put_extreme(&up[X_ACCEL], d->airborne, &r->accel_max_ascent_g0, &r->t_accel_max_ascent, &r->h_accel_max_ascent);
+	put_extreme(&up[X_ACCEL], d->airborne && d->full, &r->accel_max_ascent_g0, &r->t_accel_max_ascent,
+	            &r->h_accel_max_ascent);
 	put_extreme(&dn[X_ACCEL], d->descended, &r->accel_max_descent_g0, &r->t_accel_max_descent,
 	            &r->h_accel_max_descent);
 	r->rhs_evals = d->md.evals;
