@@ -1002,6 +1002,14 @@ static double kink_error(double jerk, double w, double delta)
 	return jerk * min2(0.0225 * w * w, 0.13 * w * delta);
 }
 
+/* The tolerances a kink is sized against: DOPRI5's own; RK4's fixed steps, which have
+ * none, land on every kink that is not far below rounding (rtol 1e-12, atol 1e-9). */
+static inline void kink_tolerances(const struct ap_flight_opts *o, double *rtol, double *atol)
+{
+	*rtol = o->method == AP_METHOD_DOPRI5 ? o->rtol : 1e-12;
+	*atol = o->method == AP_METHOD_DOPRI5 ? o->atol : 1e-9;
+}
+
 /* Can no kink of drag or back-pressure matter in a step of 'w' at speed 'v', their
  * rates 'f' (f[Y_LD], f[Y_LP])? When together they change the speed by less than its
  * tolerance: a kink in them cannot cost more. knot_ahead's test at the step's start,
@@ -1075,15 +1083,15 @@ static __attribute__((noinline)) double knot_cut(struct drive *d, const double *
 	const struct ap_atmos *atm = d->md.atm;
 	const struct ap_table *at = atm->kind == AP_ATMOS_US1976 ? &atm->upper : &atm->t;
 	const size_t ia = d->md.ia, ic = d->md.ic;
-	const double rtol = d->o->method == AP_METHOD_DOPRI5 ? d->o->rtol : 1e-12;
-	const double atol = d->o->method == AP_METHOD_DOPRI5 ? d->o->atol : 1e-9;
-	const double tol = KINK_SHARE * (atol + rtol * max2(fabs(s->y0[1]), fabs(s->y1[1])));
+	double rtol, atol, tol;
 	/* the kinks are sized from the end of the step with more drag and back-pressure */
 	const int late = fabs(f1[Y_LD]) + fabs(f1[Y_LP]) > fabs(f0[Y_LD]) + fabs(f0[Y_LP]);
 	const double ys[2] = { late ? s->y1[0] : s->y0[0], late ? s->y1[1] : s->y0[1] }, *fs = late ? f1 : f0;
 	const struct aux *xs = late ? x1 : x0;
 	double tk = NAN, kh = NAN, km = NAN, jh = 0, jm = 0;
 
+	kink_tolerances(d->o, &rtol, &atol);
+	tol = KINK_SHARE * (atol + rtol * max2(fabs(s->y0[1]), fabs(s->y1[1])));
 	*mach = 0;
 	if (kinks_negligible(fs, s->t1 - s->t0, max2(fabs(s->y0[1]), fabs(s->y1[1])), rtol, atol))
 		return NAN; /* a knot knot_ahead passed over for this is cut here only if the drag
@@ -1144,14 +1152,15 @@ static double knot_ahead(struct drive *d, const struct phase *p, double t, const
 	const struct ap_atmos *atm = d->md.atm;
 	const struct ap_table *at = atm->kind == AP_ATMOS_US1976 ? &atm->upper : &atm->t;
 	const struct ap_table *cd = &d->md.cd;
-	const double rtol = d->o->method == AP_METHOD_DOPRI5 ? d->o->rtol : 1e-12;
-	const double atol = d->o->method == AP_METHOD_DOPRI5 ? d->o->atol : 1e-9;
-	const double h = y[Y_H], v = y[Y_V], a = f[Y_V], tol = KINK_SHARE * (atol + rtol * fabs(v));
+	const double h = y[Y_H], v = y[Y_V], a = f[Y_V];
+	double rtol, atol, tol;
 	double best = INFINITY, k, from, tau, temp, st, m0, jerk = 0, j6, kj;
 	struct kink_at ka;
 	size_t ki;
 	int dir, j, it, n;
 
+	kink_tolerances(d->o, &rtol, &atol);
+	tol = KINK_SHARE * (atol + rtol * fabs(v));
 	if (!(w > 0) || kinks_negligible(f, w, v, rtol, atol))
 		return INFINITY;
 	kink_at_init(&ka, d, y, f, x);
