@@ -67,7 +67,8 @@ enum ap_until {
 	                      loss integrals and the maxima of Mach, q and acceleration are NAN
 	                      (end AP_END_APOGEE). The apogee, its time and the burnouts are the
 	                      whole flight's to the bit. Euler's fast path (no trace, no exit
-	                      area) flies the whole flight all the same: it costs no more */
+	                      area) integrates the losses and keeps its trackers on the way all
+	                      the same (it costs no more), and reports them as NAN too */
 };
 
 enum ap_method {
