@@ -105,8 +105,8 @@ static void bench_euler(const struct ap_vehicle *v, const struct ap_atmos *atm, 
 	struct ap_flight_opts o;
 	struct ap_flight_result r = { 0 };
 	struct peer_euler_result e = { 0 };
-	double ns[4], worst = 0;
-	int cpu, ncpu = 0, nmet = 0, worst_cpu = -1, pinned_any = 0;
+	double ns[4], worst = 0, fast[2] = { INFINITY, 0 }, slow[2] = { 0, 0 }; /* apogee's, the floor's there */
+	int cpu, ncpu = 0, nmet = 0, worst_cpu = -1, pinned_any = 0, fast_cpu = -1, slow_cpu = -1;
 #ifdef __linux__
 	cpu_set_t all, one;
 	const int pin = sched_getaffinity(0, sizeof all, &all) == 0, ncand = pin ? CPU_SETSIZE : 0;
@@ -134,6 +134,10 @@ static void bench_euler(const struct ap_vehicle *v, const struct ap_atmos *atm, 
 #endif
 		euler_rounds(v, atm, aero, pm, ns, &e, &r);
 		ncpu++;
+		if (pinned && ns[2] < fast[0])
+			fast[0] = ns[2], fast[1] = ns[0], fast_cpu = cpu;
+		if (pinned && ns[2] > slow[0])
+			slow[0] = ns[2], slow[1] = ns[0], slow_cpu = cpu;
 		nmet += ns[2] <= ns[0];
 		if (ns[2] / ns[0] > worst)
 			worst = ns[2] / ns[0], worst_cpu = pinned ? cpu : -1;
@@ -148,6 +152,15 @@ static void bench_euler(const struct ap_vehicle *v, const struct ap_atmos *atm, 
 	if (pinned_any)
 		printf("  apogee / floor, by the median: at most %.3fx (cpu %d); at or below 1x on %d of %d CPUs (target <= 1.00x on "
 		       "each: %s)\n", worst, worst_cpu, nmet, ncpu, verdict(nmet == ncpu));
+	if (fast_cpu >= 0 && slow_cpu != fast_cpu) {
+		/* what the two CPUs' difference says: apogee's loop loses issue slots to a busy
+		 * sibling of its virtual CPU on the host, the floor's chain of dependent operations
+		 * hardly any (README, Performance) */
+		const double ra = slow[0] / fast[0], rf = slow[1] / fast[1];
+
+		printf("  apogee's loop on cpu %d took %.3fx its time on cpu %d, the floor %.3fx%s\n", slow_cpu, ra, fast_cpu, rf,
+		       ra > 1.05 && ra - 1 > 2 * (rf - 1) ? ": the host's other load shares that CPU's physical core" : "");
+	}
 	else
 		printf("  apogee / floor, by the median: %.3fx (target <= 1.00x: %s)\n", worst, verdict(nmet == ncpu));
 	printf("  %llu steps each; same flight? the floor's highest step end %.4f m at %.2f s; apogee's apogee (located inside its "
