@@ -926,7 +926,8 @@ static void temp_slope(const struct ap_atmos *atm, double h, size_t ia, double *
 
 /* temp_slope at 'h' from the integrators' held atmosphere segment when it holds 'h'
  * (held_temp: the same numbers, without ap_atmos_eval's search), else by it. */
-static inline void temp_slope_held(const struct drive *d, double h, double *temp, double *st)
+static inline __attribute__((always_inline)) void temp_slope_held(const struct drive *d, double h, double *temp,
+                                                                  double *st)
 {
 	if (!held_temp(&d->hs, h, temp, st))
 		temp_slope(d->md.atm, h, d->md.ia, temp, st);
