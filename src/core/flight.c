@@ -830,7 +830,8 @@ static void land(struct drive *d, const struct seg *s, double a)
  * maxima inside them where they may hide: every DOPRI5 step (long), and a fixed step that
  * crosses a table knot, turns, lands or ends the phase or the flight (short steps between
  * are covered by the samples' brackets). Returns 1 when the flight ends. */
-static int step_events(struct drive *d, const double *y1, const struct aux *x1)
+static inline __attribute__((always_inline)) int step_events_at(struct drive *d, const double *y1,
+                                                                 const struct aux *x1)
 {
 	const struct seg *s = &d->sg[d->cur];
 	const size_t ia = d->md.ia, ic = d->md.ic; /* the hints at the step's end */
@@ -881,6 +882,13 @@ static int step_events(struct drive *d, const double *y1, const struct aux *x1)
 	d->md.ia = d->ia_end = ia; /* the searches moved the hints: back to the step's end */
 	d->md.ic = d->ic_end = ic;
 	return ended;
+}
+
+/* step_events out of line, for the Euler loop's rare work (inlined there, it cost the
+ * loop's registers); run_phase's every step takes it inlined. */
+static __attribute__((noinline)) int step_events(struct drive *d, const double *y1, const struct aux *x1)
+{
+	return step_events_at(d, y1, x1);
 }
 
 /* --- table knots as step boundaries ---------------------------------------------------- */
@@ -1837,7 +1845,7 @@ static inline void ledger_after(struct drive *d, double mach, int ended)
 
 /* The index of 'knot' among the 'n' increasing knots 'x', hunted from 'from'; 'n' if it
  * is not one of them. */
-static size_t knot_index(const double *x, size_t n, size_t from, double knot)
+static inline __attribute__((always_inline)) size_t knot_index(const double *x, size_t n, size_t from, double knot)
 {
 	size_t i = from < n ? from : 0;
 
@@ -1853,7 +1861,7 @@ static size_t knot_index(const double *x, size_t n, size_t from, double knot)
  * from above the one starting at it; hunted from 'from'. 'n' if 'knot' is not a knot, or
  * if 'u' is not in that segment (nor within 'slack' of its far end: a trajectory that
  * starts on the segment's other knot, a hair outside it). */
-static size_t seg_to_knot(const double *x, size_t n, size_t from, double knot, double u, double slack)
+static inline __attribute__((always_inline)) size_t seg_to_knot(const double *x, size_t n, size_t from, double knot, double u, double slack)
 {
 	const size_t i = knot_index(x, n, from, knot);
 
@@ -2288,7 +2296,7 @@ static int run_phase(struct drive *d, size_t i, double *t, double *y, double *f,
 		d->r->steps++;
 		if (p->exit_area > 0)
 			net_thrust_watch(d, p, t0, *t, y);
-		if (step_events(d, y, x)) {
+		if (step_events_at(d, y, x)) {
 			if (d->ledger)
 				ledger_after(d, x->mach, 1);
 			return (rc = trace_step(d, stage, d->r->t_end, 1)) != 0 ? rc : 1;
