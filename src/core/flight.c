@@ -1585,7 +1585,8 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 /* euler_loop, for inverse-square gravity (a uniform field flies run_phase), specialised
  * for a constant piece without back-pressure (the paper's every burn and the coast: no
  * thrust slope, no mass curvature; the final coast apart, whose escape test the burns
- * leave out) or any other piece, and for a
+ * leave out, but not in the 1976 standard: its coast variant took 2.70 against 2.45 ms
+ * a default flight) or any other piece, and for a
  * held atmosphere (a linear table, 1; the 1976 standard's knots, 2) or a hunted one (a
  * log-density table, 0). Built without GCC's SLP vectoriser: it packs h and v
  * with the losses into vectors through the stack, on the step's critical path (measured:
@@ -1599,14 +1600,12 @@ static __attribute__((optimize("no-tree-slp-vectorize"))) int run_phase_euler(st
 
 	const int coast = p->stage == d->n;
 
+	if (p->slope == 0 && p->mcurve == 0 && !(p->exit_area > 0) && held == 2) /* one variant: coast asked */
+		return euler_loop(d, i, t, y, f, x, t_stop, 1, 2, 2);
 	if (p->slope == 0 && p->mcurve == 0 && !(p->exit_area > 0) && coast)
-		return held == 1 ? euler_loop(d, i, t, y, f, x, t_stop, 1, 1, 1)
-		       : held == 2 ? euler_loop(d, i, t, y, f, x, t_stop, 1, 2, 1)
-		                   : euler_loop(d, i, t, y, f, x, t_stop, 1, 0, 1);
+		return held == 1 ? euler_loop(d, i, t, y, f, x, t_stop, 1, 1, 1) : euler_loop(d, i, t, y, f, x, t_stop, 1, 0, 1);
 	if (p->slope == 0 && p->mcurve == 0 && !(p->exit_area > 0))
-		return held == 1 ? euler_loop(d, i, t, y, f, x, t_stop, 1, 1, 0)
-		       : held == 2 ? euler_loop(d, i, t, y, f, x, t_stop, 1, 2, 0)
-		                   : euler_loop(d, i, t, y, f, x, t_stop, 1, 0, 0);
+		return held == 1 ? euler_loop(d, i, t, y, f, x, t_stop, 1, 1, 0) : euler_loop(d, i, t, y, f, x, t_stop, 1, 0, 0);
 	return held == 1 ? euler_loop(d, i, t, y, f, x, t_stop, 0, 1, 2)
 	       : held == 2 ? euler_loop(d, i, t, y, f, x, t_stop, 0, 2, 2) : euler_loop(d, i, t, y, f, x, t_stop, 0, 0, 2);
 }
