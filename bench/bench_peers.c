@@ -152,6 +152,8 @@ static void bench_euler(const struct ap_vehicle *v, const struct ap_atmos *atm, 
 	if (pinned_any)
 		printf("  apogee / floor, by the median: at most %.3fx (cpu %d); at or below 1x on %d of %d CPUs (target <= 1.00x on "
 		       "each: %s)\n", worst, worst_cpu, nmet, ncpu, verdict(nmet == ncpu));
+	else
+		printf("  apogee / floor, by the median: %.3fx (target <= 1.00x: %s)\n", worst, verdict(nmet == ncpu));
 	if (fast_cpu >= 0 && slow_cpu != fast_cpu) {
 		/* what the two CPUs' difference says: apogee's loop loses issue slots to a busy
 		 * sibling of its virtual CPU on the host, the floor's chain of dependent operations
@@ -161,8 +163,6 @@ static void bench_euler(const struct ap_vehicle *v, const struct ap_atmos *atm, 
 		printf("  apogee's loop on cpu %d took %.3fx its time on cpu %d, the floor %.3fx%s\n", slow_cpu, ra, fast_cpu, rf,
 		       ra > 1.05 && ra - 1 > 2 * (rf - 1) ? ": the host's other load shares that CPU's physical core" : "");
 	}
-	else
-		printf("  apogee / floor, by the median: %.3fx (target <= 1.00x: %s)\n", worst, verdict(nmet == ncpu));
 	printf("  %llu steps each; same flight? the floor's highest step end %.4f m at %.2f s; apogee's apogee (located inside its "
 	       "step) %.4f m at %.3f s: %+.3e m (%s: within 5 m); impact %.2f s (first step end at h <= 0) / %.3f s\n",
 	       e.steps, e.apogee, e.t_apogee, r.apogee, r.t_apogee, r.apogee - e.apogee,
