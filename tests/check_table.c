@@ -223,6 +223,62 @@ START_TEST(test_text_copy_cuts_at_characters)
 }
 END_TEST
 
+/* ap_text_xml's sink for the test: the bytes, and how many runs they came in */
+struct xml_out {
+	char s[256];
+	size_t n;
+	int calls;
+};
+
+static void xml_put(void *u, const char *p, size_t n)
+{
+	struct xml_out *o = u;
+
+	ck_assert_uint_lt(o->n + n, sizeof o->s);
+	memcpy(o->s + o->n, p, n);
+	o->n += n;
+	o->s[o->n] = 0;
+	o->calls++;
+}
+
+static const char *xml_of(const char *s, enum ap_xml_mode mode, struct xml_out *o)
+{
+	memset(o, 0, sizeof *o);
+	ap_text_xml(s, mode, xml_put, o);
+	return o->s;
+}
+
+#define FFFD "\xef\xbf\xbd"
+
+START_TEST(test_text_xml)
+{
+	struct xml_out o;
+
+	/* the five references, by hand from XML 1.0 section 2.4 */
+	ck_assert_str_eq(xml_of("a&b<c>d\"e'f", AP_XML_TEXT, &o), "a&amp;b&lt;c&gt;d&quot;e&#39;f");
+	/* character data keeps tab and line feed; an attribute would normalise them to blanks */
+	ck_assert_str_eq(xml_of("x\ty\nz\rw", AP_XML_TEXT, &o), "x\ty\nz&#13;w");
+	ck_assert_str_eq(xml_of("x\ty\nz\rw", AP_XML_ATTR, &o), "x&#9;y&#10;z&#13;w");
+	/* a plain run is passed whole; NULL is the empty string */
+	ck_assert_str_eq(xml_of("plain \xc3\xa9\xe2\x82\xac \xf0\x9f\x9a\x80", AP_XML_TEXT, &o),
+	                 "plain \xc3\xa9\xe2\x82\xac \xf0\x9f\x9a\x80");
+	ck_assert_int_eq(o.calls, 1);
+	ck_assert_str_eq(xml_of(NULL, AP_XML_ATTR, &o), "");
+	ck_assert_int_eq(o.calls, 0);
+	/* what XML 1.0's Char excludes: C0 controls, and DEL (HTML's parse error) */
+	ck_assert_str_eq(xml_of("a\x01" "b\x1b\x7f", AP_XML_TEXT, &o), "a" FFFD "b" FFFD FFFD);
+	/* U+FFFD itself passes; U+FFFE and U+FFFF do not */
+	ck_assert_str_eq(xml_of("\xef\xbf\xbd\xef\xbf\xbe\xef\xbf\xbf.", AP_XML_TEXT, &o), FFFD FFFD FFFD ".");
+	/* malformed UTF-8: one U+FFFD for the bad lead byte and the continuation bytes after it */
+	ck_assert_str_eq(xml_of("\xc3(", AP_XML_TEXT, &o), FFFD "(");           /* cut short */
+	ck_assert_str_eq(xml_of("\xed\xa0\x80x", AP_XML_TEXT, &o), FFFD "x");   /* surrogate U+D800 */
+	ck_assert_str_eq(xml_of("\xe0\x80\xaf", AP_XML_TEXT, &o), FFFD);        /* overlong '/' */
+	ck_assert_str_eq(xml_of("\xf4\x90\x80\x80", AP_XML_TEXT, &o), FFFD);    /* U+110000 */
+	ck_assert_str_eq(xml_of("\x80\x80" "a\xff", AP_XML_TEXT, &o), FFFD "a" FFFD); /* stray bytes */
+	ck_assert_str_eq(xml_of("ab\xe2\x82", AP_XML_TEXT, &o), "ab" FFFD);      /* cut at the end */
+}
+END_TEST
+
 START_TEST(test_text_duration)
 {
 	char buf[64];
@@ -270,6 +326,7 @@ static Suite *table_suite(void)
 	tcase_add_test(limits, test_text_read_refuses_non_files);
 	tcase_add_test(limits, test_text_utf8);
 	tcase_add_test(limits, test_text_copy_cuts_at_characters);
+	tcase_add_test(limits, test_text_xml);
 	tcase_add_test(limits, test_text_duration);
 	suite_add_tcase(s, core);
 	suite_add_tcase(s, limits);

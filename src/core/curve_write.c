@@ -229,32 +229,20 @@ static void write_csv(struct wbuf *w, const struct ap_curve *c)
 	}
 }
 
-/* An XML attribute value, escaped (tabs and line ends too, which XML would turn into
- * blanks). U+FFFE and U+FFFF, which the readers' UTF-8 lets through but XML 1.0 has no
- * place for (its Char ends at U+FFFD below U+10000), become U+FFFD, the replacement
- * character: the file is well-formed, and reads back (the other readers refuse control
- * characters and surrogates, the rest of what XML excludes). */
+static void wb_put(void *w, const char *p, size_t n)
+{
+	wb_printf(w, "%.*s", (int)n, p);
+}
+
+/* An XML attribute value, escaped (ap_text_xml: tabs and line ends too, which XML would
+ * turn into blanks). U+FFFE and U+FFFF, which the readers' UTF-8 lets through but XML 1.0
+ * has no place for, become U+FFFD, the replacement character: the file is well-formed,
+ * and reads back (the other readers refuse control characters and surrogates, the rest of
+ * what XML excludes). */
 static void xml_att(struct wbuf *w, const char *name, const char *v)
 {
 	wb_printf(w, " %s=\"", name);
-	for (; *v; v++) {
-		if ((unsigned char)v[0] == 0xEF && (unsigned char)v[1] == 0xBF &&
-		    ((unsigned char)v[2] == 0xBE || (unsigned char)v[2] == 0xBF)) {
-			wb_printf(w, "\xEF\xBF\xBD");
-			v += 2;
-			continue;
-		}
-		switch (*v) {
-		case '&': wb_printf(w, "&amp;"); break;
-		case '<': wb_printf(w, "&lt;"); break;
-		case '>': wb_printf(w, "&gt;"); break;
-		case '"': wb_printf(w, "&quot;"); break;
-		case '\t': wb_printf(w, "&#9;"); break;
-		case '\n': wb_printf(w, "&#10;"); break;
-		case '\r': wb_printf(w, "&#13;"); break;
-		default: wb_printf(w, "%c", *v);
-		}
-	}
+	ap_text_xml(v, AP_XML_ATTR, wb_put, w);
 	wb_printf(w, "\"");
 }
 

@@ -134,6 +134,45 @@ static size_t utf8_char(const unsigned char *s, size_t len)
 	return n;
 }
 
+void ap_text_xml(const char *s, enum ap_xml_mode mode, ap_text_put_fn put, void *user)
+{
+	static const char fffd[] = "\xef\xbf\xbd";
+	const unsigned char *p = (const unsigned char *)(s ? s : ""), *run = p;
+
+	while (*p) {
+		const char *rep = NULL;
+		size_t n = 1;
+
+		if (*p < 0x80) {
+			switch (*p) {
+			case '&': rep = "&amp;"; break;
+			case '<': rep = "&lt;"; break;
+			case '>': rep = "&gt;"; break;
+			case '"': rep = "&quot;"; break;
+			case '\'': rep = "&#39;"; break;
+			case '\r': rep = "&#13;"; break;
+			case '\t': rep = mode == AP_XML_ATTR ? "&#9;" : NULL; break;
+			case '\n': rep = mode == AP_XML_ATTR ? "&#10;" : NULL; break;
+			default: rep = *p < 0x20 || *p == 0x7f ? fffd : NULL;
+			}
+		} else if ((n = utf8_char(p, 4)) == 0 || (n == 3 && p[0] == 0xef && p[1] == 0xbf && p[2] >= 0xbe)) {
+			rep = fffd; /* utf8_char stops at the NUL: it never reads past the string */
+			n = 1;
+			while ((p[n] & 0xc0) == 0x80)
+				n++;
+		}
+		if (rep) {
+			if (p > run)
+				put(user, (const char *)run, (size_t)(p - run));
+			put(user, rep, strlen(rep));
+			run = p + n;
+		}
+		p += n;
+	}
+	if (p > run)
+		put(user, (const char *)run, (size_t)(p - run));
+}
+
 size_t ap_text_utf8_prefix(const char *s, size_t len)
 {
 	size_t i = 0, n;

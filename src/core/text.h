@@ -34,6 +34,21 @@ size_t ap_text_utf8_prefix(const char *s, size_t len);
  * strlen(src): a value >= 'size' means the copy was cut. */
 size_t ap_text_copy(char *dst, size_t size, const char *src);
 
+/* Where ap_text_xml writes: 'n' bytes at 'p', to 'user'. */
+typedef void (*ap_text_put_fn)(void *user, const char *p, size_t n);
+
+/* How ap_text_xml escapes: for character data (AP_XML_TEXT: tab and line feed kept) or
+ * for an attribute value (AP_XML_ATTR: tab and line feed as references too, which an
+ * attribute's normalisation would turn into blanks). */
+enum ap_xml_mode { AP_XML_TEXT, AP_XML_ATTR };
+
+/* Write 's' (NULL reads as "") through 'put' as XML 1.0 (and HTML) text: & < > " ' as
+ * &amp; &lt; &gt; &quot; &#39;, carriage return as &#13;, and whatever XML 1.0 cannot
+ * hold (a control character other than tab, line feed and carriage return, DEL,
+ * malformed UTF-8 with the continuation bytes after it, a surrogate, U+FFFE, U+FFFF) as
+ * one U+FFFD, the replacement character. Plain runs are passed to 'put' whole. */
+void ap_text_xml(const char *s, enum ap_xml_mode mode, ap_text_put_fn put, void *user);
+
 /* A duration for people: "840 ms", "12.5 s", "2 min 5 s", "3 h 20 min"; "unknown" for
  * NaN, "more than 10 years" from 10 years up (and for +inf); a negative duration reads
  * as 0 ms. Never undefined, whatever 'seconds' is. */

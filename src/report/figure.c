@@ -3,6 +3,7 @@
 
 #include "figure.h"
 #include "atomic.h"
+#include "text.h"
 
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
@@ -493,18 +494,15 @@ static void buf_printf(struct buf *b, const char *fmt, ...)
 		buf_put(b, tmp, (size_t)n < sizeof tmp ? (size_t)n : sizeof tmp - 1);
 }
 
-/* 's' as XML character data or an attribute value. */
+static void buf_put_cb(void *b, const char *s, size_t n)
+{
+	buf_put(b, s, n);
+}
+
+/* 's' as XML character data or an attribute value (ap_text_xml). */
 static void buf_escaped(struct buf *b, const char *s)
 {
-	for (; *s; s++) {
-		switch (*s) {
-		case '&': buf_put(b, "&amp;", 5); break;
-		case '<': buf_put(b, "&lt;", 4); break;
-		case '>': buf_put(b, "&gt;", 4); break;
-		case '"': buf_put(b, "&quot;", 6); break;
-		default: buf_put(b, s, 1);
-		}
-	}
+	ap_text_xml(s, AP_XML_TEXT, buf_put_cb, b);
 }
 
 static cairo_status_t buf_write(void *closure, const unsigned char *data, unsigned int length)

@@ -2,64 +2,20 @@
 #include <config.h>
 
 #include "junit.h"
+#include "text.h"
 
-#include <stdint.h>
 #include <string.h>
 
-/* 's' as XML character data or an attribute value: &<>"' escaped, the characters XML 1.0
- * cannot hold (controls other than tab, newline and carriage return, malformed UTF-8)
- * replaced by U+FFFD. */
+static void file_put(void *f, const char *p, size_t n)
+{
+	fwrite(p, 1, n, f);
+}
+
+/* 's' as XML character data or an attribute value (ap_text_xml: line ends as references,
+ * what XML 1.0 cannot hold as U+FFFD). */
 static void xml_text(FILE *f, const char *s)
 {
-	const unsigned char *p = (const unsigned char *)(s ? s : "");
-
-	while (*p) {
-		unsigned char c = *p;
-		size_t len = 0, i;
-
-		if (c < 0x80) {
-			switch (c) {
-			case '&': fputs("&amp;", f); break;
-			case '<': fputs("&lt;", f); break;
-			case '>': fputs("&gt;", f); break;
-			case '"': fputs("&quot;", f); break;
-			case '\'': fputs("&apos;", f); break;
-			case '\t': fputs("&#9;", f); break;
-			case '\n': fputs("&#10;", f); break;
-			case '\r': fputs("&#13;", f); break;
-			default:
-				if (c < 0x20 || c == 0x7f)
-					fputs("\xef\xbf\xbd", f);
-				else
-					fputc(c, f);
-			}
-			p++;
-			continue;
-		}
-		if (c >= 0xc2 && c <= 0xdf)
-			len = 2;
-		else if (c >= 0xe0 && c <= 0xef)
-			len = 3;
-		else if (c >= 0xf0 && c <= 0xf4)
-			len = 4;
-		for (i = 1; i < len; i++)
-			if ((p[i] & 0xc0) != 0x80)
-				break;
-		if (len == 0 || i < len ||
-		    (len == 3 && c == 0xe0 && p[1] < 0xa0) ||        /* overlong */
-		    (len == 3 && c == 0xed && p[1] >= 0xa0) ||       /* a surrogate */
-		    (len == 3 && c == 0xef && p[1] == 0xbf && p[2] >= 0xbe) || /* U+FFFE, U+FFFF */
-		    (len == 4 && c == 0xf0 && p[1] < 0x90) ||        /* overlong */
-		    (len == 4 && c == 0xf4 && p[1] >= 0x90)) {       /* beyond U+10FFFF */
-			fputs("\xef\xbf\xbd", f);
-			p++;
-			while ((*p & 0xc0) == 0x80)
-				p++;
-			continue;
-		}
-		fwrite(p, 1, len, f);
-		p += len;
-	}
+	ap_text_xml(s, AP_XML_ATTR, file_put, f);
 }
 
 static void counts(const struct ap_junit_case *c, size_t n, size_t *failed, size_t *skipped, double *time)

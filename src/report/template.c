@@ -2,6 +2,7 @@
 #include <config.h>
 
 #include "template.h"
+#include "text.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -69,27 +70,14 @@ void ap_buf_addf(struct ap_buf *b, const char *fmt, ...)
 	free(big);
 }
 
+static void buf_add_cb(void *b, const char *s, size_t n)
+{
+	ap_buf_add(b, s, n);
+}
+
 void ap_buf_add_html(struct ap_buf *b, const char *s)
 {
-	const char *run = s;
-
-	for (; *s; s++) {
-		const char *rep = NULL;
-
-		switch (*s) {
-		case '&': rep = "&amp;"; break;
-		case '<': rep = "&lt;"; break;
-		case '>': rep = "&gt;"; break;
-		case '"': rep = "&quot;"; break;
-		case '\'': rep = "&#39;"; break;
-		}
-		if (rep) {
-			ap_buf_add(b, run, (size_t)(s - run));
-			ap_buf_add(b, rep, strlen(rep));
-			run = s + 1;
-		}
-	}
-	ap_buf_add(b, run, (size_t)(s - run));
+	ap_text_xml(s, AP_XML_TEXT, buf_add_cb, b);
 }
 
 /* --- the data model ---------------------------------------------------------------- */

@@ -25,7 +25,8 @@ void ap_buf_init(struct ap_buf *b);
 void ap_buf_free(struct ap_buf *b);
 void ap_buf_add(struct ap_buf *b, const char *s, size_t n);
 void ap_buf_addf(struct ap_buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-/* Append 's' with & < > " ' escaped for HTML text and attribute values. */
+/* Append 's' with & < > " ' escaped for HTML text and attribute values (ap_text_xml, as
+ * character data: what HTML and XML cannot hold as U+FFFD). */
 void ap_buf_add_html(struct ap_buf *b, const char *s);
 
 /* The data a template is rendered from: an object of named strings and lists of objects. */
