@@ -1065,8 +1065,9 @@ END_TEST
  * generic step loop (a trace: run_phase), to the bit in every event and maximum: a held
  * linear table, the 1976 standard's knots and a hunted log-density table; steps that
  * divide the burns and steps that do not (the last one of each piece cut short); the
- * nozzle vehicle's shaped curves; until impact and until the apogee. (Not the evaluation
- * count: the trace evaluates the right-hand side at its samples too.) */
+ * nozzle vehicle's shaped curves; until impact and until the apogee. The evaluation
+ * count too: the two paths do the same work (the trace's own evaluations are output and
+ * not counted), so a report that shows both (fly and converge) shows one number. */
 START_TEST(test_euler_fast_generic_same_bits)
 {
 	static const struct {
@@ -1103,7 +1104,7 @@ START_TEST(test_euler_fast_generic_same_bits)
 		o.trace_interval = 1.0;
 		ck_assert_int_eq(ap_flight_run(&m.v, atm, &m.aero, &o, &rt, &tr, &d), AP_OK);
 #define SAME(f) ck_assert_msg(memcmp(&r.f, &rt.f, sizeof r.f) == 0, "case %zu: %s differs", ci, #f)
-		SAME(steps), SAME(end), SAME(apogee), SAME(t_apogee), SAME(h_max), SAME(t_h_max);
+		SAME(steps), SAME(rhs_evals), SAME(end), SAME(apogee), SAME(t_apogee), SAME(h_max), SAME(t_h_max);
 		SAME(t_karman_up), SAME(t_karman_down), SAME(t_impact), SAME(v_impact);
 		SAME(mach_max_up), SAME(t_mach_max_up), SAME(h_mach_max_up);
 		SAME(mach_max_down), SAME(t_mach_max_down), SAME(h_mach_max_down);

@@ -1381,9 +1381,11 @@ static enum ap_end stop_reason(const struct ap_flight_opts *o)
 	return o->t_max <= AP_FLIGHT_T_CAP ? AP_END_T_MAX : AP_END_T_CAP;
 }
 
-/* Build the Euler step [t0, t1] from its end states into d->sg[slot]. */
+/* Build the Euler step [t0, t1] from its end states into d->sg[slot], with the Mach
+ * number, q and |a|/g0 at its ends when given ('q0', 'q1'; NULL: none), as take_step
+ * keeps them: scan_interval takes them instead of a right-hand side at each end. */
 static void euler_seg(struct drive *d, int slot, const struct phase *p, double t0, double h0, double v0,
-                      double t1, double h1, double v1)
+                      double t1, double h1, double v1, const double *q0, const double *q1)
 {
 	struct seg *s = &d->sg[slot];
 
@@ -1391,7 +1393,9 @@ static void euler_seg(struct drive *d, int slot, const struct phase *p, double t
 	s->y0[0] = h0, s->y0[1] = v0, s->y1[0] = h1, s->y1[1] = v1;
 	s->kind = AP_METHOD_EULER;
 	s->p = p;
-	s->has_q = 0;
+	s->has_q = q0 && q1;
+	if (s->has_q)
+		memcpy(s->q0, q0, sizeof s->q0), memcpy(s->q1, q1, sizeof s->q1);
 }
 
 /* run_phase_euler's trackers, written out per quantity with constant indices so the
@@ -1531,8 +1535,15 @@ static inline __attribute__((always_inline)) int euler_loop(struct drive *d, siz
 			d->cur = 0;
 			d->karman = karman, d->airborne = airborne, d->h_max = h_max, d->t_h_max = t_h_max;
 			d->ia_end = ia_end, d->ic_end = ic_end;
-			euler_seg(d, 1, p, tp, hp, vp, t0, h0, v0);
-			euler_seg(d, 0, p, t0, h0, v0, t1, yy[Y_H], yy[Y_V]);
+			{ /* the step's end values, the samples' (the first step's start: the aux given);
+			   * copies, as below */
+				const double q0[NX] = { k == 1 ? x->mach : last[0], k == 1 ? x->q : last[1],
+				                        k == 1 ? fabs(x->a) * (1.0 / AP_G0) : last[2] };
+				const double q1[NX] = { s[0], s[1], s[2] };
+
+				euler_seg(d, 1, p, tp, hp, vp, t0, h0, v0, NULL, NULL);
+				euler_seg(d, 0, p, t0, h0, v0, t1, yy[Y_H], yy[Y_V], q0, q1);
+			}
 			EACH_X(STORE_X);
 			memcpy(ys, yy, sizeof ys), xs = xx; /* copies: the loop's own never leave registers */
 			rc = step_events(d, ys, &xs);
