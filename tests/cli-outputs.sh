@@ -154,12 +154,32 @@ rm -f "$S"/*.tmp-*
 # --- report -o onto a symbolic link: the folder it leads to is replaced, the link stays
 SMALL="$FIX/small-report.ini"
 mkdir "$S/real-report"
-echo old >"$S/real-report/stale.txt"
 ln -s real-report "$S/report-link"
-expect 0 "" $APOGEE report "$SMALL" -o "$S/report-link" --quiet
+expect 0 "" $APOGEE report "$SMALL" -o "$S/report-link" --quiet # an empty folder
+echo old >"$S/real-report/summary.md"
+expect 0 "" $APOGEE report "$SMALL" -o "$S/report-link" --quiet # an earlier report
 [ -L "$S/report-link" ] || fail "report -o onto a link replaced the link"
-[ -s "$S/real-report/index.html" ] && [ ! -e "$S/real-report/stale.txt" ] ||
+[ -s "$S/real-report/index.html" ] && [ "$(cat "$S/real-report/summary.md")" != old ] ||
 	fail "report -o onto a link did not replace the folder it leads to"
+
+# --- report -o onto a folder that is not a report: refused before the studies, untouched
+# (the report replaces its folder whole: -o ~ would have emptied the home folder)
+mkdir "$S/precious"
+echo keep >"$S/precious/keep.txt"
+expect 2 "precious: a folder that is not an apogee report (it holds 'keep.txt', which a report does not write)" \
+	$APOGEE report "$SMALL" -o "$S/precious" --quiet
+[ "$(ls "$S/precious")" = keep.txt ] && [ "$(cat "$S/precious/keep.txt")" = keep ] ||
+	fail "report -o onto a folder that is not a report changed it"
+mkdir -p "$S/looks-like/data"
+expect 2 "looks-like: a folder that is not an apogee report (it has no index.html)" \
+	$APOGEE report "$SMALL" -o "$S/looks-like" --quiet
+echo '<html>mine</html>' >"$S/looks-like/index.html"
+expect 2 "looks-like: a folder that is not an apogee report (its index.html is not one apogee wrote)" \
+	$APOGEE report "$SMALL" -o "$S/looks-like" --quiet
+[ "$(cat "$S/looks-like/index.html")" = '<html>mine</html>' ] && [ -d "$S/looks-like/data" ] ||
+	fail "report -o onto a folder with another index.html changed it"
+echo file >"$S/a-file"
+expect 2 "a-file: exists and is not a folder" $APOGEE report "$SMALL" -o "$S/a-file" --quiet
 cp -R "$S/real-report" "$S/first-report"
 
 # a killed report's hidden folder (a killed run's, a dead PID's) is removed by the next

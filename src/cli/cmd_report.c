@@ -492,6 +492,15 @@ static int run(const struct run_args *a)
 		ap_baseline_free(&base);
 		return st;
 	}
+	{
+		enum ap_status ds = ap_report_dir_check(out, &d); /* before the studies, not after them */
+
+		if (ds != AP_OK) {
+			cli_error("%s", d.msg);
+			st = ds == AP_EINVAL ? EXIT_USAGE : EXIT_FAIL;
+			goto out;
+		}
+	}
 	if ((st = apply_mr(&m, a, &def)) != EXIT_OK)
 		goto out;
 	if (def.reference[0] && (st = load_reference(&ref, &def, m.data_dir, refpath, sizeof refpath)) != EXIT_OK)

@@ -16,6 +16,7 @@
 #include "report_req.h"
 #include "report_sections.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -409,6 +410,72 @@ static enum ap_status write_files(const struct ap_campaign *c, const struct ap_r
 
 /* Put 'tmp' where 'dir' is: an atomic exchange when 'dir' exists (the old report ends up
  * in 'tmp', to be removed), a rename otherwise. */
+/* The names a report writes at the top of its folder (the dispersion's files and
+ * figures sit in dispersion/). */
+static int report_entry(const char *name)
+{
+	static const char *const names[] = { "index.html", "report.css", "report.pdf", "summary.md",
+	                                     "data",       "figures",    "dispersion" };
+	size_t i;
+
+	for (i = 0; i < sizeof names / sizeof names[0]; i++)
+		if (strcmp(name, names[i]) == 0)
+			return 1;
+	return 0;
+}
+
+enum ap_status ap_report_dir_check(const char *out_dir, struct ap_diag *diag)
+{
+	static const char mark[] = "<meta name=\"generator\" content=\"apogee";
+	char dir[4096], path[4200], head[4096];
+	struct dirent *e;
+	struct stat st;
+	enum ap_status s;
+	int entries = 0, index = 0;
+	size_t n = 0;
+	FILE *f;
+	DIR *dp;
+
+	if ((s = ap_atomic_resolve(out_dir, dir, sizeof dir, diag)) != AP_OK)
+		return s;
+	if (stat(dir, &st) != 0)
+		return AP_OK; /* a new folder (or one the writing will name the trouble with) */
+	if (!S_ISDIR(st.st_mode))
+		return ap_diag_set(diag, AP_EINVAL, "%s: exists and is not a folder (the report is a folder: give -o one)",
+		                   out_dir);
+	if (!(dp = opendir(dir)))
+		return ap_diag_set(diag, AP_EIO, "%s: cannot read the folder: %s", out_dir, strerror(errno));
+	while ((e = readdir(dp)) != NULL) {
+		if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+			continue;
+		if (!report_entry(e->d_name)) {
+			s = ap_diag_set(diag, AP_EINVAL,
+			                "%s: a folder that is not an apogee report (it holds '%s', which a report does not "
+			                "write); the report replaces its folder whole, so give -o a new folder or an earlier "
+			                "report's", out_dir, e->d_name);
+			closedir(dp);
+			return s;
+		}
+		entries++;
+		index |= strcmp(e->d_name, "index.html") == 0;
+	}
+	closedir(dp);
+	if (entries == 0)
+		return AP_OK;
+	snprintf(path, sizeof path, "%s/index.html", dir);
+	if (index && (f = fopen(path, "rb")) != NULL) {
+		n = fread(head, 1, sizeof head - 1, f);
+		fclose(f);
+	}
+	head[n] = '\0';
+	if (!strstr(head, mark))
+		return ap_diag_set(diag, AP_EINVAL,
+		                   "%s: a folder that is not an apogee report (%s); the report replaces its folder "
+		                   "whole, so give -o a new folder or an earlier report's", out_dir,
+		                   index ? "its index.html is not one apogee wrote" : "it has no index.html");
+	return AP_OK;
+}
+
 static enum ap_status move_into_place(const char *tmp, const char *dir, struct ap_diag *diag)
 {
 	struct stat st;
@@ -588,7 +655,8 @@ enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_repo
 	if (o->times)
 		o->times->build += thread_cpu() - t0;
 	/* -o through a symbolic link replaces the folder it leads to; the link stays */
-	if ((st = ap_atomic_resolve(o->out_dir, target, sizeof target, diag)) != AP_OK ||
+	if ((st = ap_report_dir_check(o->out_dir, diag)) != AP_OK ||
+	    (st = ap_atomic_resolve(o->out_dir, target, sizeof target, diag)) != AP_OK ||
 	    (st = make_tmp(target, tmp, sizeof tmp, diag)) != AP_OK)
 		goto out;
 	st = write_all(c, o, tmp, fig, nfig, ndisp, diag);

@@ -63,12 +63,19 @@ struct ap_report_opts {
 	const struct ap_manifest *manifest;   /* set by ap_report_write for its writers: leave NULL */
 };
 
+/* May a report be written to 'out_dir' (a symbolic link followed)? Yes when it does not
+ * exist, is an empty folder, or is an earlier report: an index.html apogee wrote and
+ * nothing a report does not write beside it. Else AP_EINVAL saying why, since writing
+ * would replace the folder whole and delete what it holds (AP_EIO: it cannot be read). */
+enum ap_status ap_report_dir_check(const char *out_dir, struct ap_diag *diag);
+
 /* Write the report of 'c': the figures' files, report.pdf and the data files on
  * o->threads threads (every file is made by one thread alone, from the same inputs, so
  * the bytes never depend on the threads), then index.html. On success 'index' (size 'isize') holds the path of the new
  * index.html. On failure nothing replaces the previous report; AP_EIO names the file,
  * AP_ECANCEL says '*cancel' was set. An 'out_dir' that is a symbolic link is followed:
- * the folder it leads to is replaced and the link stays. The temporary folder beside it
+ * the folder it leads to is replaced and the link stays; a folder ap_report_dir_check
+ * refuses is not touched (AP_EINVAL). The temporary folder beside it
  * is .NAME.tmp-PID-XXXXXX; those of runs that were killed are removed first. */
 enum ap_status ap_report_write(const struct ap_campaign *c, const struct ap_report_opts *o, char *index,
                                size_t isize, struct ap_diag *diag);
