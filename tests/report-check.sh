@@ -104,6 +104,19 @@ grep -qF "definition" "$SCRATCH/out" && fail "an unchanged definition is named: 
 diff -r "$SCRATCH/before" "$OUT" >/dev/null || fail "--check modified the report after the edit"
 [ -z "$(ls -A "$SCRATCH/tmp")" ] || fail "--check left $(ls -A "$SCRATCH/tmp") in TMPDIR (exit 3)"
 
+# --- a manifest edited to name an output (--junit FILE): the rerun writes its temporary
+# folder alone, never a file the report's own text names
+cp -R "$OUT" "$SCRATCH/edited"
+python3 - "$SCRATCH/edited/data/summary.json" "$SCRATCH/victim.xml" <<'PY'
+import json, sys
+doc = json.load(open(sys.argv[1]))
+doc["manifest"]["command"] += ["--junit", sys.argv[2]]
+json.dump(doc, open(sys.argv[1], "w"))
+PY
+echo precious >"$SCRATCH/victim.xml"
+TMPDIR="$SCRATCH/tmp" expect 3 "" "$APOGEE" report --check "$SCRATCH/edited"
+[ "$(cat "$SCRATCH/victim.xml")" = precious ] || fail "--check wrote the --junit file its manifest named"
+
 # --- misuse and failures
 expect 2 "takes no definition, -o or model options" "$APOGEE" report --check "$OUT" -o "$SCRATCH/x"
 expect 2 "summary.json" "$APOGEE" report --check "$SCRATCH/no-such-report"

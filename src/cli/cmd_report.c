@@ -740,6 +740,10 @@ static int check_report(const char *dir, unsigned threads)
 		ap_jdoc_free(&doc);
 		return EXIT_USAGE;
 	}
+	/* the rerun writes its temporary folder and nothing else: a recorded --junit FILE (the
+	 * manifest is the report's own text, which anyone may have edited) is not written */
+	a.junit = NULL;
+	a.check_dir = NULL;
 	snprintf(tmp, sizeof tmp, "%s/apogee-check-XXXXXX", tdir && tdir[0] ? tdir : "/tmp");
 	if (!mkdtemp(tmp)) {
 		cli_error("--check: cannot create a temporary folder %s: %s", tmp, strerror(errno));
