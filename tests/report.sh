@@ -152,8 +152,8 @@ ls -a "$SCRATCH" | grep -q '\.tmp-' && fail "the next run left the killed runs' 
 # an unwritable destination: status 1, a message, the previous contents intact
 touch "$SCRATCH/a-file"
 expect 1 "cannot create" "$APOGEE" report -o "$SCRATCH/a-file/report" --quiet
-echo "keep me" >"$SCRATCH/not-a-folder"
-expect 1 "exists and is not a folder" "$APOGEE" report -o "$SCRATCH/not-a-folder" --quiet
+echo "keep me" >"$SCRATCH/not-a-folder" # misuse, refused before the studies: status 2
+expect 2 "exists and is not a folder" "$APOGEE" report -o "$SCRATCH/not-a-folder" --quiet
 [ "$(cat "$SCRATCH/not-a-folder")" = "keep me" ] || fail "a failed run replaced a file"
 ls -a "$SCRATCH" | grep -q '\.tmp-' && fail "a failed run left a temporary folder"
 
