@@ -151,6 +151,29 @@ expect 0 "" $FLY --csv "$S/big.csv"
 	fail "after the next run: $(leftovers)"
 rm -f "$S"/*.tmp-*
 
+# --- an output onto one of the run's inputs: refused (exit 2), the input kept; through a
+# hard link (the same inode) and a symbolic link too
+cp "$top_srcdir/data/vehicles/pegasus-xl.ini" "$S/own.ini"
+cp "$S/own.ini" "$S/own.orig"
+ln "$S/own.ini" "$S/own-hard.csv"
+ln -s own.ini "$S/own-sym.csv"
+for out in own.ini own-hard.csv own-sym.csv; do
+	expect 2 "$out: is the vehicle file this run reads" $FLY --vehicle "$S/own.ini" --csv "$S/$out"
+done
+expect 2 "own.ini: is the vehicle file this run reads" $APOGEE sweep --vehicle "$S/own.ini" --mr1 2:3:1 --csv "$S/own.ini"
+expect 2 "own.ini: is the vehicle file this run reads" $APOGEE converge --vehicle "$S/own.ini" --dt 0.5 --csv "$S/own.ini"
+expect 2 "orion-38.ini: is the motor file this run reads" $FLY --data-dir "$top_srcdir/data" \
+	--csv "$top_srcdir/data/motors/orion-38.ini"
+cmp -s "$S/own.ini" "$S/own.orig" || fail "an output replaced the vehicle file it was read from"
+mkdir "$S/fx"
+cp -R "$FIX/." "$S/fx/"
+cp "$S/fx/small-report.ini" "$S/fx/small-report.orig"
+expect 2 "small-report.ini: is the report definition this run reads" \
+	$APOGEE report "$S/fx/small-report.ini" -o "$S/fx-out" --junit "$S/fx/small-report.ini" --quiet
+cmp -s "$S/fx/small-report.ini" "$S/fx/small-report.orig" || fail "report --junit replaced its definition"
+[ ! -e "$S/fx-out" ] || fail "a refused report wrote its folder"
+rm -rf "$S/fx" "$S/own.ini" "$S/own.orig" "$S/own-hard.csv" "$S/own-sym.csv"
+
 # --- report -o onto a symbolic link: the folder it leads to is replaced, the link stays
 SMALL="$FIX/small-report.ini"
 mkdir "$S/real-report"

@@ -238,6 +238,14 @@ void cli_print_flight(FILE *f, const char *title, const struct ap_vehicle *v,
 typedef void (*cli_writer)(FILE *f, const void *arg);
 int cli_write_file(const char *path, cli_writer fn, const void *arg);
 
+/* Record that this run read 'path' (a regular file; a thrust curve's FILE:NAME is its
+ * FILE), as its 'role' ("vehicle file", "report definition", ...): cli_model_load records
+ * the model's files. cli_output_check(out) is EXIT_OK, or EXIT_USAGE after the usage
+ * error naming the input, when 'out' is one of them (the same file by device and inode:
+ * through a symbolic or hard link too); cli_write_file checks its path so. */
+void cli_input_add(const char *role, const char *path);
+int cli_output_check(const char *out);
+
 /* Flush stdout and report a write error (e.g. /dev/full): EXIT_FAIL, else 'status'. */
 int cli_finish_stdout(int status);
 

@@ -501,6 +501,9 @@ static int run(const struct run_args *a)
 			goto out;
 		}
 	}
+	cli_input_add("report definition", def.path);
+	if (a->junit && (st = cli_output_check(a->junit)) != EXIT_OK)
+		goto out;
 	if ((st = apply_mr(&m, a, &def)) != EXIT_OK)
 		goto out;
 	if (def.reference[0] && (st = load_reference(&ref, &def, m.data_dir, refpath, sizeof refpath)) != EXIT_OK)

@@ -184,6 +184,8 @@ int cli_run_sweep(struct cli_model *m, const struct cli_common *c, const struct 
 	if (!cli_confirm(estimate, a->assume_yes, "sweep"))
 		return EXIT_USAGE;
 	if (a->csv) {
+		if (cli_output_check(a->csv) != EXIT_OK)
+			return EXIT_USAGE;
 		if (ap_atomic_open(&csv, a->csv, &d) != AP_OK) {
 			cli_error("%s", d.msg);
 			return EXIT_FAIL;

@@ -374,9 +374,55 @@ static void apply_launch(struct ap_launch *l, const struct cli_common *c)
 	}
 }
 
+/* The files this run has read (cli_input_add), which no output may replace. */
+#define CLI_MAX_INPUTS 48
+static struct cli_input {
+	const char *role;
+	char path[4200];
+	dev_t dev;
+	ino_t ino;
+} inputs[CLI_MAX_INPUTS];
+static size_t ninputs;
+
+void cli_input_add(const char *role, const char *path)
+{
+	char file[4200];
+	const char *colon;
+	struct stat st;
+
+	if (!path || !path[0] || ninputs >= CLI_MAX_INPUTS)
+		return;
+	/* a thrust curve's "FILE:NAME": the file */
+	colon = strrchr(path, ':');
+	snprintf(file, sizeof file, "%.*s", colon && colon != path && access(path, F_OK) != 0 ? (int)(colon - path)
+	                                                                                      : (int)strlen(path), path);
+	if (stat(file, &st) != 0 || !S_ISREG(st.st_mode))
+		return;
+	inputs[ninputs].role = role;
+	snprintf(inputs[ninputs].path, sizeof inputs[ninputs].path, "%s", file);
+	inputs[ninputs].dev = st.st_dev, inputs[ninputs].ino = st.st_ino;
+	ninputs++;
+}
+
+int cli_output_check(const char *out)
+{
+	struct stat st;
+	size_t i;
+
+	if (!out || stat(out, &st) != 0 || !S_ISREG(st.st_mode))
+		return EXIT_OK; /* new, or a device, FIFO or descriptor: written directly, nothing read there */
+	for (i = 0; i < ninputs; i++)
+		if (inputs[i].dev == st.st_dev && inputs[i].ino == st.st_ino)
+			return cli_usage_error("%s: is the %s this run reads%s%s%s: writing there would replace it; give "
+			                       "another file", out, inputs[i].role, strcmp(inputs[i].path, out) ? " (" : "",
+			                       strcmp(inputs[i].path, out) ? inputs[i].path : "",
+			                       strcmp(inputs[i].path, out) ? ")" : "");
+	return EXIT_OK;
+}
+
 int cli_model_load(struct cli_model *m, struct cli_common *c)
 {
-	char motors[4200], path[4200], vehicles[4200];
+	char motors[4200], path[4200], vehicles[4200], aero_path[4200] = "";
 	struct ap_diag d;
 
 	memset(m, 0, sizeof *m);
@@ -408,6 +454,8 @@ int cli_model_load(struct cli_model *m, struct cli_common *c)
 	                                 &d) != AP_OK ||
 	           ap_aero_load(&m->aero, path, &d) != AP_OK) {
 		goto fail;
+	} else {
+		snprintf(aero_path, sizeof aero_path, "%s", path);
 	}
 	if (!isnan(c->payload) && ap_vehicle_set_payload(&m->vehicle, c->payload, &d) != AP_OK)
 		goto fail;
@@ -419,6 +467,20 @@ int cli_model_load(struct cli_model *m, struct cli_common *c)
 	if (load_wind(m, c, &d) != AP_OK)
 		goto fail;
 	apply_launch(&m->vehicle.launch, c);
+	{ /* what the model was read from: no output may replace it */
+		size_t i;
+
+		cli_input_add("vehicle file", m->vehicle_path);
+		for (i = 0; i < m->vehicle.nstages; i++) {
+			cli_input_add("motor file", m->vehicle.stage[i].motor.path);
+			if (m->vehicle.stage[i].motor.curve)
+				cli_input_add("thrust curve", m->vehicle.stage[i].motor.curve->path);
+			cli_input_add("pitch program", m->vehicle.stage[i].steer.pitch_path);
+		}
+		cli_input_add("atmosphere table", m->atm.path);
+		cli_input_add("drag table", aero_path);
+		cli_input_add("wind table", m->wind_path);
+	}
 	if (m->wind.n > 0) { /* a wind blows sideways: the flight is a 3-DOF one */
 		c->opts.wind = &m->wind;
 		m->vehicle.launch.set = 1;
@@ -806,6 +868,8 @@ int cli_write_file(const char *path, cli_writer fn, const void *arg)
 	sigset_t old;
 	int was_polling = polling, st = EXIT_OK;
 
+	if (cli_output_check(path) != EXIT_OK)
+		return EXIT_USAGE;
 	cli_signals_poll(0); /* a signal while writing removes the temporary file and stops */
 	block_signals(&old);
 	if (ap_atomic_open(&a, path, &d) != AP_OK) {
