@@ -604,6 +604,9 @@ START_TEST(test_rse_malformed)
 	expect_error(AP_CURVE_RSE, "<?xml version=\"1.0\"?>\n<!DOCTYPE e [<!ENTITY x \"y\">]>\n<engine-database/>\n", 2,
 	             "DOCTYPE");
 	expect_error(AP_CURVE_RSE, RSE_HEAD "<engine dia=\"1\">\n" RSE_DATA "</engine>\n" RSE_TAIL, 3, "needs a code");
+	/* a character reference XML allows (U+FDD0, a noncharacter) that text may not hold */
+	expect_error(AP_CURVE_RSE, RSE_HEAD "<engine code=\"M&#xFDD0;\">\n" RSE_DATA "</engine>\n" RSE_TAIL, 3,
+	             "code=\"...\" holds a noncharacter U+FDD0 in column 2");
 	expect_error(AP_CURVE_RSE, RSE_HEAD "<engine code=\"A\" len=\"long\">\n" RSE_DATA "</engine>\n" RSE_TAIL, 3,
 	             "len=\"long\"");
 	expect_error(AP_CURVE_RSE, RSE_HEAD "<engine code=\"A\" initWt=\"10\" propWt=\"10\">\n" RSE_DATA "</engine>\n"
@@ -788,8 +791,9 @@ START_TEST(test_round_trip_random)
 }
 END_TEST
 
-/* U+FFFE and U+FFFF pass the readers' UTF-8 check but XML 1.0 has no place for them: the
- * .rse writer puts U+FFFD (EF BF BD) there, so the file reads back (found by fuzz_curve_csv) */
+/* U+FFFE and U+FFFF (noncharacters) have no place in XML 1.0 (found by fuzz_curve_csv):
+ * the readers refuse them, naming the line; a curve that holds them all the same (built,
+ * not read) is written with U+FFFD (EF BF BD) there, so the file reads back */
 START_TEST(test_write_rse_xml_chars)
 {
 	struct ap_curve c, back;
@@ -799,7 +803,12 @@ START_TEST(test_write_rse_xml_chars)
 	size_t len;
 
 	ck_assert_int_eq(parse(AP_CURVE_CSV, "# motor: M\xEF\xBF\xBF\n# manufacturer: a\xEF\xBF\xBE" "b\n"
-	                       "time (s),thrust (N)\n1,5\n2,0\n", NULL, &c, &ps, &d), AP_OK);
+	                       "time (s),thrust (N)\n1,5\n2,0\n", NULL, &c, &ps, &d), AP_EDATA);
+	ck_assert_msg(strstr(d.msg, ":1: noncharacter U+FFFF in column 11"), "%s", d.msg);
+	ck_assert_int_eq(parse(AP_CURVE_CSV, "# motor: M\n# manufacturer: ab\ntime (s),thrust (N)\n1,5\n2,0\n", NULL,
+	                       &c, &ps, &d), AP_OK);
+	snprintf(c.name, sizeof c.name, "M\xEF\xBF\xBF");
+	snprintf(c.manufacturer, sizeof c.manufacturer, "a\xEF\xBF\xBE" "b");
 	ck_assert_msg(ap_curve_write(&c, AP_CURVE_RSE, &out, &len, &d) == AP_OK, "%s", d.msg);
 	ck_assert_msg(strstr(out, "code=\"M\xEF\xBF\xBD\"") && strstr(out, "mfg=\"a\xEF\xBF\xBD" "b\""), "%s", out);
 	ck_assert_msg(!strstr(out, "\xEF\xBF\xBF") && !strstr(out, "\xEF\xBF\xBE"), "%s", out);

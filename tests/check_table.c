@@ -186,9 +186,10 @@ END_TEST
 
 START_TEST(test_text_utf8)
 {
-	/* U+00E9, U+20AC, U+1F680 and U+10FFFF are fine; each broken form is named */
+	/* U+00E9, U+20AC, U+1F680 and U+10FFFD (the last character: U+10FFFF is a
+	 * noncharacter, below) are fine; each broken form is named */
 	struct ap_diag d;
-	static const char good[] = "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x9a\x80 \xf4\x8f\xbf\xbf\n\tx\r\n";
+	static const char good[] = "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x9a\x80 \xf4\x8f\xbf\xbd\n\tx\r\n";
 
 	ck_assert_int_eq(ap_text_check("f", good, sizeof good - 1, &d), AP_OK);
 	ck_assert_int_eq(ap_text_check("f", "ok\nab\xff", 6, &d), AP_EDATA);
@@ -203,6 +204,18 @@ START_TEST(test_text_utf8)
 	ck_assert_int_eq(ap_text_check("f", "\n\n\x1b[1m", 5, &d), AP_EDATA);
 	ck_assert_str_eq(d.msg, "f:3: control character 0x1b in column 1");
 	ck_assert_uint_eq(ap_text_utf8_prefix("ab\xc3\xa9\xc3", 5), 4);
+	/* the noncharacters (Unicode 15, section 23.7): U+FDD0..U+FDEF and the last two code
+	 * points of every plane; their neighbours are characters */
+	ck_assert_int_eq(ap_text_check("f", "A \xef\xbf\xbf", 5, &d), AP_EDATA); /* U+FFFF */
+	ck_assert_str_eq(d.msg, "f:1: noncharacter U+FFFF in column 3 (Unicode reserves it; PDF, SVG and XML "
+	                        "cannot hold it)");
+	ck_assert_int_eq(ap_text_check("f", "\xef\xbf\xbe", 3, &d), AP_EDATA);     /* U+FFFE */
+	ck_assert_int_eq(ap_text_check("f", "\xef\xb7\x90", 3, &d), AP_EDATA);     /* U+FDD0 */
+	ck_assert_int_eq(ap_text_check("f", "\xef\xb7\xaf", 3, &d), AP_EDATA);     /* U+FDEF */
+	ck_assert_int_eq(ap_text_check("f", "\xf0\x9f\xbf\xbe", 4, &d), AP_EDATA); /* U+1FFFE */
+	ck_assert_int_eq(ap_text_check("f", "\xf4\x8f\xbf\xbf", 4, &d), AP_EDATA); /* U+10FFFF */
+	ck_assert_int_eq(ap_text_check("f", "\xef\xb7\x8f\xef\xb7\xb0\xef\xbf\xbd", 9, &d), AP_OK); /* U+FDCF U+FDF0 U+FFFD */
+	ck_assert_int_eq(ap_text_check("f", "\xf0\x9f\xbf\xbd\xf4\x8f\xbf\xbd", 8, &d), AP_OK); /* U+1FFFD U+10FFFD */
 }
 END_TEST
 

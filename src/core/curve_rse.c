@@ -71,8 +71,16 @@ static int rse_text(struct rse_state *s, const XML_Char **atts, const char *name
 {
 	const char *v = rse_att(atts, name);
 
+	struct ap_diag d;
+
 	if (v && strpbrk(v, "\r\n")) {
 		curve_problem(s->x, rse_line(s), 0, "%s=\"...\" holds a line break", name);
+		return -1;
+	}
+	/* a character reference XML allows but text may not hold (&#xFDD0;, a noncharacter) */
+	if (v && ap_text_check("", v, strlen(v), &d) != AP_OK) {
+		curve_problem(s->x, rse_line(s), 0, "%s=\"...\" holds a %s", name,
+		              strstr(d.msg, ": ") ? strstr(d.msg, ": ") + 2 : d.msg);
 		return -1;
 	}
 	if (v && ap_text_copy(dst, 64, v) >= 64) {
@@ -115,7 +123,7 @@ static void rse_engine_start(struct rse_state *s, const XML_Char **atts)
 	s->data_seen = 0;
 	s->engine_line = rse_line(s);
 	bad |= rse_text(s, atts, "code", h->name);
-	if (!rse_att(atts, "code") || !h->name[0]) {
+	if (!rse_att(atts, "code") || (!h->name[0] && !bad)) { /* (a code refused is named above) */
 		curve_problem(s->x, s->engine_line, 0, "an <engine> needs a code=\"...\" (the motor's designation)");
 		bad = -1;
 	}

@@ -205,6 +205,16 @@ enum ap_status ap_text_check(const char *path, const char *data, size_t len, str
 		if ((n = utf8_char(s + i, len - i)) == 0)
 			return ap_diag_set_at(diag, AP_EDATA, path, line, "invalid UTF-8: byte 0x%02x in column %zu", c,
 			                      i - line_start + 1);
+		if (n >= 3) { /* the noncharacters: Unicode's "never interchanged" code points */
+			unsigned long cp = n == 3 ? (c & 0x0fUL) << 12 | (s[i + 1] & 0x3fUL) << 6 | (s[i + 2] & 0x3fUL)
+			                          : (c & 0x07UL) << 18 | (s[i + 1] & 0x3fUL) << 12 |
+			                                (s[i + 2] & 0x3fUL) << 6 | (s[i + 3] & 0x3fUL);
+
+			if ((cp >= 0xfdd0 && cp <= 0xfdef) || (cp & 0xfffe) == 0xfffe)
+				return ap_diag_set_at(diag, AP_EDATA, path, line,
+				                      "noncharacter U+%04lX in column %zu (Unicode reserves it; PDF, SVG and "
+				                      "XML cannot hold it)", cp, i - line_start + 1);
+		}
 		i += n;
 	}
 	return AP_OK;

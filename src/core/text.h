@@ -22,7 +22,8 @@ enum ap_status ap_text_read_file(const char *path, size_t max, char **data, size
 
 /* Check that 'data' ('len' bytes) is text: valid UTF-8 (no overlong forms, surrogates or
  * code points above U+10FFFF) with no NUL or other control character except tab, CR and
- * LF. Errors are AP_EDATA reading "path:line: ..." with the byte and its column. */
+ * LF, and no noncharacter (U+FDD0..U+FDEF, U+FFFE and U+FFFF in every plane: Cairo's
+ * PDF and SVG text and XML refuse them). Errors are AP_EDATA reading "path:line: ..." with the byte and its column. */
 enum ap_status ap_text_check(const char *path, const char *data, size_t len, struct ap_diag *diag);
 
 /* The length of the longest prefix of 's' ('len' bytes) that is valid UTF-8 (len when
