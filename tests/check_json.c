@@ -73,6 +73,9 @@ START_TEST(test_errors)
 	read_fails("{\"a\": 01}", "expected ',' or '}'");
 	read_fails("{\"a\": 1.}", "no digit after its '.'");
 	read_fails("{\"a\": 1e}", "no digit in its exponent");
+	/* beyond DBL_MAX (1.797e308): read as inf, it would make 1e400 and 1e401 equal */
+	read_fails("{\"a\": 1e400}", "line 1: the number 1e400 is out of range");
+	read_fails("{\"a\": -2e308}", "the number -2e308 is out of range");
 	read_fails("{\"a\": nul}", "expected a value");
 	read_fails("{\"a\": \"x\ny\"}", "control character");
 	read_fails("{\"a\": \"\\x\"}", "unknown escape");

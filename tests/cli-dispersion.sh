@@ -104,6 +104,19 @@ expect 2 "not sample 1 of this definition and shard" "$APOGEE" dispersion "$SMAL
 expect 2 "another definition" "$APOGEE" dispersion "$FIX/dispersion-other-seed.ini" -o "$D/one" --resume
 [ -s "$D/shard3/samples.jsonl" ] && [ ! -e "$D/shard3/samples.jsonl.part" ] || fail "a refused --resume moved the samples"
 same_run "$D/one" "$D/merged2"
+# a sample line whose output is not a finite JSON number (1e400, NaN): refused, naming
+# the line, by --resume and by merge (read as inf or NaN, it made the mean inf)
+for bad in 1e400 NaN; do
+	rm -rf "$D/badline" && cp -R "$D/one" "$D/badline" && rm "$D/badline/summary.json"
+	sed "2s/\"apogee_m\": [-0-9.e+]*/\"apogee_m\": $bad/" "$D/one/samples.jsonl" >"$D/badline/samples.jsonl"
+	grep -q "\"apogee_m\": $bad" "$D/badline/samples.jsonl" || fail "the test's edit did not put $bad in line 2"
+	expect 2 "samples.jsonl:2: not sample 1 of this definition" "$APOGEE" dispersion "$SMALL" -o "$D/badline" --resume
+	rm -rf "$D/badshards" && mkdir "$D/badshards"
+	for k in 1 2 3 4; do cp -R "$D/shard$k" "$D/badshards/s$k"; done
+	sed "2s/\"apogee_m\": [-0-9.e+]*/\"apogee_m\": $bad/" "$D/shard1/samples.jsonl" >"$D/badshards/s1/samples.jsonl"
+	expect 2 "s1/samples.jsonl:2: not sample 4" "$APOGEE" merge "$D/badshards/s1" "$D/badshards/s2" \
+		"$D/badshards/s3" "$D/badshards/s4" -o "$D/badmerged"
+done
 
 # ... and a run stopped by SIGTERM midway (exit 143, the complete lines kept in
 # samples.jsonl.part), then resumed: the same bytes as a whole run

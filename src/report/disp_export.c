@@ -345,7 +345,8 @@ int ap_disp_export_sample_parse(const char *line, size_t nout, uint64_t *index, 
 				p += 4;
 			} else {
 				out[k] = strtod(p, &end);
-				if (end == p)
+				/* a JSON number, and a double: not strtod's NaN, inf or hex, nor 1e400 */
+				if (end == p || !(*p == '-' || (*p >= '0' && *p <= '9')) || !isfinite(out[k]))
 					return -1;
 				p = end;
 			}

@@ -6,6 +6,7 @@
 #include "json_read.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -243,6 +244,8 @@ static int number(struct parser *p, double *x)
 	buf[q - p->s] = '\0';
 	errno = 0;
 	*x = strtod(buf, &e);
+	if (isinf(*x)) /* RFC 8259 allows it; a double cannot hold it, and inf would hide a change */
+		return fail(p, "the number %s is out of range (beyond +-1.8e308)", buf);
 	p->s = q;
 	return 0;
 }
