@@ -145,6 +145,29 @@ START_TEST(test_fig5_grid)
 }
 END_TEST
 
+/* A sweep's pilot flies a point as the sweep does, so its step count is the point's own:
+ * the steps of the flight to its apogee at the sweep's dt (the batch flies to it, then
+ * stops), from a pilot at dt 0.1 s scaled by 10 (within 0.5 %: the pilot's clock lands
+ * on each burnout at its own grid); a pilot of the whole flight (to the impact, 1,198 s)
+ * would count 1.9 times as many. The pilot's own steps are its batch's, 16 flights. */
+START_TEST(test_sweep_pilot_steps)
+{
+	struct ap_flight_opts o;
+	struct ap_flight_result r;
+	struct ap_diag d;
+	unsigned long long pilot;
+	double steps;
+
+	ap_flight_opts_default(&o);
+	ck_assert_int_eq(ap_sweep_pilot(&model.v, &model.atm, &model.aero, &o, &steps, &pilot, &d), AP_OK);
+	o.until = AP_UNTIL_APOGEE;
+	ck_assert_int_eq(ap_flight_run(&model.v, &model.atm, &model.aero, &o, &r, NULL, &d), AP_OK);
+	ck_assert_msg(fabs(steps / (double)r.steps - 1) < 5e-3, "pilot %.0f steps, the flight %llu", steps,
+	              (unsigned long long)r.steps);
+	ck_assert_msg(fabs((double)pilot / 16 * 10 - steps) < 1e-9 * steps, "pilot %llu steps for %.0f", pilot, steps);
+}
+END_TEST
+
 START_TEST(test_threads_agree)
 {
 	static const char *const grid[3] = { "half:max:2", "half:max:2", NULL };
@@ -401,6 +424,7 @@ static Suite *study_suite(void)
 	TCase *core = tcase_create("Core"), *limits = tcase_create("Limits"), *paper = tcase_create("Paper");
 
 	tcase_add_test(core, test_range_points);
+	tcase_add_test(paper, test_sweep_pilot_steps);
 	tcase_add_test(limits, test_range_errors);
 	tcase_add_unchecked_fixture(paper, setup, teardown);
 	tcase_set_timeout(paper, 300);

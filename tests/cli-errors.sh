@@ -76,7 +76,7 @@ bad "long sweep without --yes" "add --yes" \
 	"$APOGEE" sweep --csv "$K" --mr1 half:max:0.0001 --mr2 half:max:0.0001
 # an estimate past int range printed "-2147483648 h" (undefined behaviour); it is clamped
 bad "sweep estimate of centuries" "estimated to take more than 10 years; add --yes" \
-	"$APOGEE" sweep --csv "$K" --mr1 half:max:0.00001 --mr2 half:max:0.00001
+	"$APOGEE" sweep --csv "$K" --dt 0.0001 --mr1 half:max:0.00001 --mr2 half:max:0.00001
 
 # --- options and commands
 bad "unknown option" "unrecognized option '--bogus'" "$APOGEE" fly --csv "$K" --bogus

@@ -70,20 +70,31 @@ int cli_confirm(double estimate, int assume_yes, const char *what)
 	return 1;
 }
 
-int cli_flight_estimate(const struct cli_model *m, const struct ap_vehicle *v, const struct ap_flight_opts *o,
-                        double *seconds)
+/* cli_flight_estimate, for one flight (sweep 0) or one point of a sweep (1: ap_sweep_pilot,
+ * flown to its apogee and batched as the sweep flies it). */
+static int estimate_one(const struct cli_model *m, const struct ap_vehicle *v, const struct ap_flight_opts *o,
+                        int sweep, double *seconds)
 {
 	unsigned long long pilot, budget = o->max_steps ? o->max_steps : AP_FLIGHT_MAX_STEPS;
-	double steps, t0 = cli_now();
+	double steps, t0 = cli_now(), t1, per_step = INFINITY, spent = 0;
 	struct ap_diag d;
-
 	enum ap_status st;
+	int k;
 
-	if ((st = ap_flight_estimate(v, &m->atm, &m->aero, o, &steps, &pilot, &d)) != AP_OK) {
-		if (st == AP_ECANCEL) /* a signal: the caller says so, and main ends by it */
-			return EXIT_FAIL;
-		cli_error("%s", d.msg);
-		return st == AP_EINVAL ? EXIT_USAGE : EXIT_FAIL;
+	/* a sweep's point may take microseconds (dopri5): the first pilot's cold start would
+	 * be most of its time, so a short pilot is flown again (up to 5 in all, 2 ms) and the
+	 * fastest taken */
+	for (k = 0; k < (sweep ? 5 : 1) && spent < 2e-3; k++, t0 = t1) {
+		if ((st = sweep ? ap_sweep_pilot(v, &m->atm, &m->aero, o, &steps, &pilot, &d)
+		                : ap_flight_estimate(v, &m->atm, &m->aero, o, &steps, &pilot, &d)) != AP_OK) {
+			if (st == AP_ECANCEL) /* a signal: the caller says so, and main ends by it */
+				return EXIT_FAIL;
+			cli_error("%s", d.msg);
+			return st == AP_EINVAL ? EXIT_USAGE : EXIT_FAIL;
+		}
+		t1 = cli_now();
+		spent += t1 - t0;
+		per_step = fmin(per_step, (t1 - t0) / (double)(pilot ? pilot : 1));
 	}
 	if (steps >= (double)budget) {
 		cli_error("this flight would take about %.3g steps, more than its budget of %llu (--max-steps); take a "
@@ -91,11 +102,17 @@ int cli_flight_estimate(const struct cli_model *m, const struct ap_vehicle *v, c
 		          o->method == AP_METHOD_DOPRI5 ? " (a larger --rtol)" : " (--dt)");
 		return EXIT_USAGE;
 	}
-	*seconds = (cli_now() - t0) / (double)(pilot ? pilot : 1) * steps;
+	*seconds = per_step * steps;
 	return EXIT_OK;
 }
 
-/* Estimate the whole sweep from one flight of the grid's first point. */
+int cli_flight_estimate(const struct cli_model *m, const struct ap_vehicle *v, const struct ap_flight_opts *o,
+                        double *seconds)
+{
+	return estimate_one(m, v, o, 0, seconds);
+}
+
+/* Estimate the whole sweep from a pilot of the grid's first point, flown as the sweep flies it. */
 double cli_sweep_estimate(struct cli_model *m, const struct cli_common *c,
                           const struct ap_range *ranges, unsigned threads)
 {
@@ -108,7 +125,7 @@ double cli_sweep_estimate(struct cli_model *m, const struct cli_common *c,
 		mr[i] = ranges[i].min;
 	if (ap_vehicle_set_mr(&v, mr, v.nstages, NULL) != AP_OK)
 		return NAN;
-	if (cli_flight_estimate(m, &v, &c->opts, &one) != EXIT_OK)
+	if (estimate_one(m, &v, &c->opts, 1, &one) != EXIT_OK)
 		return NAN;
 	return one * (double)total / (double)(threads < total ? threads : total);
 }

@@ -356,6 +356,37 @@ static enum ap_status sweep_threads(struct sweep_job *j, unsigned threads)
 	return atomic_load(&j->failed) ? j->status : AP_OK;
 }
 
+enum ap_status ap_sweep_pilot(const struct ap_vehicle *v, const struct ap_atmos *atm, const struct ap_aero *aero,
+                              const struct ap_flight_opts *opts, double *steps, unsigned long long *pilot_steps,
+                              struct ap_diag *diag)
+{
+	struct ap_flight_opts o = *opts;
+	struct ap_batch_out out[AP_BATCH_WIDTH];
+	double mr[AP_BATCH_WIDTH][AP_MAX_STAGES];
+	unsigned long long sum = 0;
+	enum ap_status st;
+	size_t k, i;
+
+	o.until = AP_UNTIL_APOGEE; /* as sweep_work flies a point */
+	if (!ap_batch_supported(v, atm, &o) || ap_flight_opts_check(&o, diag) != AP_OK)
+		return ap_flight_estimate(v, atm, aero, &o, steps, pilot_steps, diag);
+	o.dt = fmax(o.dt, fmin(0.1, fmin(o.t_max, AP_FLIGHT_T_CAP) / 100)); /* as ap_flight_estimate's pilot */
+	for (k = 0; k < AP_BATCH_WIDTH; k++)
+		for (i = 0; i < v->nstages; i++)
+			mr[k][i] = v->stage[i].mr;
+	if ((st = ap_batch_fly(v, (const double (*)[AP_MAX_STAGES])mr, AP_BATCH_WIDTH, atm, aero, &o, out, NULL,
+	                       diag)) != AP_OK)
+		return st;
+	for (k = 0; k < AP_BATCH_WIDTH; k++)
+		sum += out[k].steps;
+	if (sum == 0) /* flown singly after all (the batch could not fly them exactly) */
+		return ap_flight_estimate(v, atm, aero, &o, steps, pilot_steps, diag);
+	*steps = (double)out[0].steps * (o.dt / opts->dt);
+	if (pilot_steps)
+		*pilot_steps = sum;
+	return AP_OK;
+}
+
 enum ap_status ap_sweep_stream(const struct ap_vehicle *v, const struct ap_atmos *atm,
                                const struct ap_aero *aero, const struct ap_flight_opts *opts,
                                const struct ap_range *ranges, unsigned threads, int keep,

@@ -70,6 +70,17 @@ typedef int (*ap_sweep_point_fn)(void *user, size_t index, const struct ap_sweep
 /* Like ap_sweep_run, but the points are handed to 'fn' (may be NULL) in grid order as
  * they finish, through a reorder window of a few thousand points, and kept in out->point
  * only if 'keep' is nonzero: memory stays bounded whatever the grid's size. */
+/* ap_flight_estimate for one point of a sweep of 'v' with 'opts' ('v' at the point's mass
+ * fractions), flown the way the sweep flies it: to its apogee only, and where the sweep
+ * batches its flights (Euler on a vehicle ap_batch_supported takes), as a batch of
+ * AP_BATCH_WIDTH flights at the pilot's coarse step (0.1 s, or 'opts' own when coarser).
+ * '*steps' is the point's expected steps at 'opts', '*pilot_steps' the steps the pilot
+ * flew in all (a batch: its flights' summed), so a caller that times this call knows the
+ * sweep's time per flight-step. */
+enum ap_status ap_sweep_pilot(const struct ap_vehicle *v, const struct ap_atmos *atm, const struct ap_aero *aero,
+                              const struct ap_flight_opts *opts, double *steps, unsigned long long *pilot_steps,
+                              struct ap_diag *diag);
+
 enum ap_status ap_sweep_stream(const struct ap_vehicle *v, const struct ap_atmos *atm,
                                const struct ap_aero *aero, const struct ap_flight_opts *opts,
                                const struct ap_range *ranges, unsigned threads, int keep,
