@@ -44,6 +44,26 @@ done
 ls -a "$SCRATCH" | grep -q '\.tmp-' && fail "a temporary folder was left behind"
 
 # --- the page: every <img src> exists, every figure has alt text and a caption
+# the comparison with the paper: a row's difference and its relative difference agree in
+# being zero or not (a difference printed 0.000 beside -0.02 % read as a contradiction),
+# and the difference is ours minus the paper's, as printed, to the difference's digits
+python3 - "$OUT/index.html" <<'PY' || fail "the comparison table's differences"
+import re, sys
+page = open(sys.argv[1], encoding="utf-8").read()
+table = page[page.index("<h2>Comparison with"):]
+table = table[:table.index("</table>")]
+rows = re.findall(r"<tr><td>([^<]*)</td><td class=\"num\">([^<]*)</td><td class=\"num\">([^<]*)</td>"
+                  r"<td class=\"num\">([^<]*)</td><td class=\"num\">([^<]*) %</td>", table)
+assert len(rows) >= 10, rows
+for name, paper, ours, diff, rel in rows:
+    d, r = float(diff), float(rel)
+    assert (d == 0) == (r == 0), (name, diff, rel)
+    digits = len(diff.split(".")[1]) if "." in diff else 0
+    # ours is printed to fewer digits than the difference: it agrees to the coarser of the two
+    tol = 0.5 * 10 ** -min(digits, len(ours.split(".")[1]) if "." in ours else 0) + 1e-12
+    assert abs(float(ours) - float(paper) - d) <= tol, (name, paper, ours, diff)
+PY
+
 python3 - "$OUT" <<'PY' || fail "index.html images, alt text or captions"
 import html.parser, os, sys
 out = sys.argv[1]

@@ -203,6 +203,18 @@ static int ref_decimals(const char *unit)
 	return strcmp(unit, "s") == 0 ? 2 : 3;
 }
 
+/* Decimals to print a difference 'x' with: 'dec', or as many as show two significant
+ * digits where 'dec' would print a nonzero difference as 0 (a row of 0.000 beside a
+ * relative -0.02 % read as a contradiction); at most 9. */
+static int shown_decimals(double x, int dec)
+{
+	const double a = fabs(x);
+
+	if (!(a > 0) || a >= 0.5 * pow(10, -dec))
+		return dec;
+	return (int)fmin(9, ceil(-log10(a)) + 1);
+}
+
 /* Add "Left out: 'why'." to 'note' unless it says so already. */
 static void note_once(char *note, size_t size, const char *why)
 {
@@ -241,8 +253,10 @@ static void build_comparison(const struct ap_campaign *c, const struct ap_refere
 		snprintf(x.c[3], AP_REPORT_CELL, "\u2014");
 		snprintf(x.c[4], AP_REPORT_CELL, "\u2014");
 		if (isfinite(ours)) {
-			ap_report_signed_num(x.c[3], AP_REPORT_CELL, ours - rr->value, dec);
-			ap_report_signed_num(x.c[4], AP_REPORT_CELL - 4, 100 * (ours - rr->value) / rr->value, 2);
+			const double diff = ours - rr->value, rel = 100 * diff / rr->value;
+
+			ap_report_signed_num(x.c[3], AP_REPORT_CELL, diff, shown_decimals(diff, dec));
+			ap_report_signed_num(x.c[4], AP_REPORT_CELL - 4, rel, shown_decimals(rel, 2));
 			strcat(x.c[4], " %");
 		}
 		table_row(t, rr->label, rr->text, x.c[2], x.c[3], x.c[4], rr->unit);
