@@ -209,4 +209,19 @@ expect 2 "bad-report.ini:4: unknown key 'titel'" "$APOGEE" report "$FIX/bad-repo
 expect 2 "--format: 'bmp' is not a format" "$APOGEE" report --format png,bmp
 expect 2 "unexpected argument" "$APOGEE" report a b
 
+# --- a vehicle that never lifts off, and flights cut before their apogee: the texts say
+# so, never "nan" (captions, alt text, summary.md; sweep's range line)
+for o in "--payload 1e9" "--t-max 5"; do
+	expect 0 "" "$APOGEE" report "$FIX/small-report.ini" -o "$SCRATCH/degenerate" $o --quiet
+	! grep -qwi nan "$SCRATCH/degenerate/index.html" "$SCRATCH/degenerate/summary.md" ||
+		fail "report $o writes nan: $(grep -owi '[^>.]*nan[^<.]*' "$SCRATCH/degenerate/index.html" | head -3)"
+	grep -qF "Sweep: none of the 9 flights reaches its apogee." "$SCRATCH/degenerate/index.html" ||
+		fail "report $o: the sweep's alt text does not say it has no apogee"
+	[ "$o" = "--t-max 5" ] ||
+		grep -qF "The vehicle does not climb (its thrust never exceeds its weight" "$SCRATCH/degenerate/index.html" ||
+		fail "report $o: the Mach-altitude caption does not say the vehicle stays on the pad"
+done
+"$APOGEE" sweep --t-max 5 --mr1 half:max:1 >"$SCRATCH/sweep-cut" 2>/dev/null
+grep -q "Trajectory Range:     not reached" "$SCRATCH/sweep-cut" || fail "sweep's range line: $(grep Range "$SCRATCH/sweep-cut")"
+
 finish

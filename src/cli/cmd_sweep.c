@@ -166,8 +166,11 @@ static void print_summary(const struct ap_sweep *s, const struct ap_range *range
 			printf("%s%.4f", i ? ", " : "", ranges[i].min);
 	}
 	printf("\n Flights:              %zu\n", s->n);
-	printf(" Trajectory Range:     %.3f-%.3f km (lowest at overall MR %.4f, highest at %.4f)\n\n",
-	       lo->apogee / 1000, hi->apogee / 1000, lo->mr_overall, hi->mr_overall);
+	if (isfinite(lo->apogee) && isfinite(hi->apogee))
+		printf(" Trajectory Range:     %.3f-%.3f km (lowest at overall MR %.4f, highest at %.4f)\n\n",
+		       lo->apogee / 1000, hi->apogee / 1000, lo->mr_overall, hi->mr_overall);
+	else /* as the flight data says "not reached" */
+		printf(" Trajectory Range:     not reached (no flight of the grid reaches its apogee)\n\n");
 	cli_warn_backpressure(&s->best_vehicle, &s->best_result);
 	cli_print_flight(stdout, "Best Flight Data", &s->best_vehicle, o, &s->best_result);
 }

@@ -431,7 +431,7 @@ static int fig_mach_altitude(struct ap_figure *f, const struct ap_campaign *c, c
 	double *col[NCOLS];
 	struct ap_chart *ch;
 	size_t i, k = 0, n = tr->n;
-	char down[160], down_alt[128];
+	char down[160], down_alt[128], up[160], up_alt[128];
 
 	ap_figure_init(f, "mach-altitude", 1, 1, FIG_W, FIG_H1);
 	if (trace_columns(f, tr, col) != 0)
@@ -467,12 +467,22 @@ static int fig_mach_altitude(struct ap_figure *f, const struct ap_campaign *c, c
 		snprintf(down_alt, sizeof down_alt, "; on the descent it peaks at %.3f near %.3f km; the apogee is %.3f km",
 		         r->mach_max_down, r->h_mach_max_down / 1000, r->apogee / 1000);
 	}
+	if (isfinite(r->mach_max_up)) {
+		snprintf(up, sizeof up, "Climbing, the vehicle reaches Mach %.3f at %.3f km", r->mach_max_up,
+		         r->h_mach_max_up / 1000);
+		snprintf(up_alt, sizeof up_alt, "on the ascent the Mach number peaks at %.3f near %.3f km", r->mach_max_up,
+		         r->h_mach_max_up / 1000);
+	} else { /* no ascent: it never left the pad (the flight's end says why) */
+		snprintf(up, sizeof up, "The vehicle does not climb (%s)",
+		         r->end == AP_END_NO_LIFTOFF ? "its thrust never exceeds its weight: it stays on the pad"
+		                                     : "the flight ends first");
+		snprintf(up_alt, sizeof up_alt, "the vehicle does not climb");
+	}
 	snprintf(f->caption, sizeof f->caption,
-	         "The ascent (blue)%s of the reference flight (%s). Climbing, the vehicle reaches Mach %.3f at %.3f km%s. "
+	         "The ascent (blue)%s of the reference flight (%s). %s%s. "
 	         "The kinks are the atmosphere table's rows: the speed of sound follows its temperature.",
-	         down[0] ? " and the descent (vermillion)" : "", method, r->mach_max_up, r->h_mach_max_up / 1000, down);
-	snprintf(f->alt, sizeof f->alt, "Mach-altitude profile: on the ascent the Mach number peaks at %.3f near %.3f km%s.",
-	         r->mach_max_up, r->h_mach_max_up / 1000, down_alt);
+	         down[0] ? " and the descent (vermillion)" : "", method, up, down);
+	snprintf(f->alt, sizeof f->alt, "Mach-altitude profile: %s%s.", up_alt, down_alt);
 	return 0;
 }
 
@@ -645,6 +655,13 @@ static int fig_sweep(struct ap_figure *f, const struct ap_campaign *c, const cha
 		snprintf(slope, sizeof slope, ", about %.1f km per unit of overall mass fraction on a least-squares line",
 		         -b);
 	snprintf(f->title, sizeof f->title, "Sweep: apogee against overall mass fraction (paper Fig. 5)");
+	if (!s->n || !isfinite(y[s->best])) { /* no apogee anywhere (a --t-max before it, no liftoff) */
+		snprintf(f->caption, sizeof f->caption,
+		         "The apogee of each of the %zu flights of the mass-fraction grid (%s) against the vehicle's overall "
+		         "mass fraction: no flight of the grid reaches its apogee, so there is none to plot.", s->n, method);
+		snprintf(f->alt, sizeof f->alt, "Sweep: none of the %zu flights reaches its apogee.", s->n);
+		return 0;
+	}
 	snprintf(f->caption, sizeof f->caption,
 	         "The apogee of each of the %zu flights of the mass-fraction grid (%s) against the vehicle's overall "
 	         "mass fraction. The heavier the vehicle for its payload, the lower it flies%s: from %.3f km at "
