@@ -52,6 +52,9 @@ expect 2 "--accuracy: '0' is not a distance in metres (a positive number without
 expect 2 "--accuracy: '1m' is not a distance in metres" "$APOGEE" fly --accuracy 1m
 expect 2 "no tolerance puts the apogee within 1e-09 m: the finest, rtol 1e-13 and 1e-14" "$APOGEE" fly --accuracy 1e-9
 expect 2 "the flight reaches no apogee before the 1000000 s cap (gravity: none)" "$APOGEE" fly --gravity none --accuracy 1
+# without --t-max the flight runs to the cap: the fix to name is --t-max, not --dt
+expect 2 "with --gravity none nothing brings the vehicle down" "$APOGEE" fly --gravity none
+grep -qF "give --t-max" "$SCRATCH/err" || fail "fly --gravity none does not name --t-max: $(cat "$SCRATCH/err")"
 expect 2 "the vehicle escapes" "$APOGEE" fly --accuracy 1 --payload 1
 
 # --- unit suffixes in any case; a bad one names the file, the line, the key and the valid keys

@@ -96,6 +96,11 @@ static int estimate_one(const struct cli_model *m, const struct ap_vehicle *v, c
 		spent += t1 - t0;
 		per_step = fmin(per_step, (t1 - t0) / (double)(pilot ? pilot : 1));
 	}
+	if (steps >= (double)budget && o->gravity == AP_GRAVITY_NONE && !(o->t_max <= AP_FLIGHT_T_CAP)) {
+		cli_error("with --gravity none nothing brings the vehicle down, so the flight would run to the %g s cap "
+		          "(about %.3g steps, more than its budget of %llu): give --t-max", AP_FLIGHT_T_CAP, steps, budget);
+		return EXIT_USAGE;
+	}
 	if (steps >= (double)budget) {
 		cli_error("this flight would take about %.3g steps, more than its budget of %llu (--max-steps); take a "
 		          "longer step%s or raise --max-steps", steps, budget,
