@@ -141,5 +141,11 @@ out_has "Number of simulations: 3"
 out_has "Best Flight Data:"
 printf 'n\n' | "$APOGEE" interactive >/dev/null 2>&1
 [ $? -eq 2 ] || fail "interactive with a bad answer on a pipe should exit 2"
+# an answer longer than the reader's line (254 characters) is refused, not split into two
+# answers ("max", 252 blanks and "7" had answered stage 1 with max and stage 2 with 7)
+{ printf 'max'; printf '%252s' ''; printf '7\nmax\n0.01\n\nn\nn\n'; } >"$SCRATCH/long-answer"
+"$APOGEE" interactive <"$SCRATCH/long-answer" >"$SCRATCH/out" 2>"$SCRATCH/err"
+[ $? -eq 2 ] || fail "interactive took an over-long answer"
+grep -qF "is longer than 254 characters" "$SCRATCH/err" || fail "interactive's long answer: $(cat "$SCRATCH/err")"
 
 finish

@@ -43,9 +43,20 @@ static int ask(struct prompter *p, const char *question)
 		cli_error("interactive: the input ended before an answer to '%s'", question);
 		return -1;
 	}
+	n = strlen(p->line);
+	if (n == sizeof p->line - 1 && p->line[n - 1] != '\n' && !feof(stdin)) {
+		/* an answer longer than the line: the rest would be read as the next answer */
+		int c;
+
+		while ((c = getchar()) != EOF && c != '\n')
+			;
+		if (!p->tty)
+			fputc('\n', stdout);
+		cli_error("interactive: the answer to '%s' is longer than %zu characters", question, sizeof p->line - 2);
+		return -1;
+	}
 	if (!p->tty) /* echo piped answers so the transcript reads like a session */
 		fputs(p->line, stdout);
-	n = strlen(p->line);
 	while (n > 0 && (p->line[n - 1] == '\n' || p->line[n - 1] == '\r' || p->line[n - 1] == ' '))
 		p->line[--n] = '\0';
 	return 0;
