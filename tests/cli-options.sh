@@ -52,6 +52,12 @@ expect 2 "--accuracy: '0' is not a distance in metres (a positive number without
 expect 2 "--accuracy: '1m' is not a distance in metres" "$APOGEE" fly --accuracy 1m
 expect 2 "no tolerance puts the apogee within 1e-09 m: the finest, rtol 1e-13 and 1e-14" "$APOGEE" fly --accuracy 1e-9
 expect 2 "the flight reaches no apogee before the 1000000 s cap (gravity: none)" "$APOGEE" fly --gravity none --accuracy 1
+# a launch into the ground impacts at once (0 s): reported as such by every method, not
+# refused for a time step longer than the (empty) flight, the pilot's 0.1 s
+for m in euler dopri5; do
+	expect 0 "" "$APOGEE" fly --method "$m" --flight_path_angle_deg -10 --speed_mps 1000
+	out_has "Crash time:           0.00 s at 1000.0 m/s"
+done
 # without --t-max the flight runs to the cap: the fix to name is --t-max, not --dt
 expect 2 "with --gravity none nothing brings the vehicle down" "$APOGEE" fly --gravity none
 grep -qF "give --t-max" "$SCRATCH/err" || fail "fly --gravity none does not name --t-max: $(cat "$SCRATCH/err")"

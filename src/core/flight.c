@@ -2585,7 +2585,7 @@ enum ap_status ap_flight_run_ledger(const struct ap_vehicle *v, const struct ap_
 	final_state(&d, r, y);
 	if (ledger)
 		ledger_finish(&d, 1, t, y);
-	if (opts->method != AP_METHOD_DOPRI5 && opts->dt > r->t_end)
+	if (opts->method != AP_METHOD_DOPRI5 && opts->dt > r->t_end && r->t_end > 0)
 		st = ap_diag_set(diag, AP_EINVAL, "time step %g s is longer than the whole flight (%g s): no step "
 		                 "of it is resolved", opts->dt, r->t_end);
 out:

@@ -1156,7 +1156,8 @@ enum ap_status ap_flight3_run_ledger(const struct ap_vehicle *v, const struct ap
 	r->steps = d->e.steps;
 	r->rejected = d->e.rejected;
 	r->rhs_evals = d->e.evals;
-	if (opts->method != AP_METHOD_DOPRI5 && opts->dt > r->t_end + delay)
+	/* (a flight that ends where it starts, launched into the ground, has nothing to resolve) */
+	if (opts->method != AP_METHOD_DOPRI5 && opts->dt > r->t_end + delay && r->t_end > 0)
 		st = ap_diag_set(diag, AP_EINVAL, "time step %g s is longer than the whole flight (%g s): no step "
 		                 "of it is resolved", opts->dt, r->t_end);
 out:
