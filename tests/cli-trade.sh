@@ -99,4 +99,9 @@ expect 2 "unknown output 'apogee'" "$APOGEE" optimize --maximize apogee_m --vary
 expect 2 "'x' is not a finite number" "$APOGEE" optimize --maximize apogee_m --vary mr1 --constraint 'apogee_m >= x'
 expect 2 "--max-evals 3" "$APOGEE" optimize --maximize apogee_m --vary mr1 --max-evals 3
 
+# a nominal flight with no apogee (it never lifts off, or stops first): no factor can be
+# taken, so none is printed as nan with exit 0
+expect 2 "the nominal flight reaches no apogee (it ends: no_liftoff)" "$APOGEE" trade --payload 1e9
+expect 2 "the nominal flight reaches no apogee (it ends: t_max)" "$APOGEE" trade --gravity none --t-max 100
+
 finish

@@ -227,6 +227,9 @@ enum ap_status ap_trade_run(const struct ap_vehicle *v, const struct ap_atmos *a
 	res->flights = 1;
 	for (k = 0; k < res->noutputs; k++)
 		res->nominal[k] = ap_output_value(res->output[k], v, &r);
+	if (!isfinite(res->nominal[0])) /* no apogee to take differences of (every factor would be nan) */
+		return ap_diag_set(diag, AP_EINVAL, "the nominal flight reaches no apogee (it ends: %s), so no trade factor "
+		                   "can be taken", ap_flight_end_name(r.end));
 	n = trade_inputs(v, in);
 	for (i = 0; i < n; i++) {
 		struct ap_trade_factor *f = &res->f[i];
