@@ -120,6 +120,43 @@ START_TEST(test_line_passes_through_points)
 }
 END_TEST
 
+/* A long line is thinned to each column's first, lowest, highest and last point before
+ * it is stroked (a measured curve of 99,990 zig-zag points had not been drawn in a
+ * minute): its envelope stays where the data put it. 40,000 points zig-zag between 1
+ * and 3 over x in [0, 10], with one spike to 5 at x = 7 and a gap (NAN) at x = 3: the
+ * band is filled at y = 1.2, 2 and 2.8, nothing is drawn at 3.6 away from the spike, the
+ * spike reaches 4.8, and the gap stays empty at the band's middle. */
+START_TEST(test_long_line_thinned)
+{
+	enum { N = 40000 };
+	static double x[N], y[N];
+	struct ap_chart c;
+	struct ap_chart_layout l;
+	cairo_surface_t *s;
+	const uint32_t blue = colour_hex(AP_BLUE);
+	size_t i;
+
+	for (i = 0; i < N; i++) {
+		x[i] = 10.0 * (double)i / (N - 1);
+		y[i] = i % 2 ? 3 : 1;
+	}
+	y[N * 7 / 10] = 5;
+	for (i = N * 3 / 10 - 200; i < N * 3 / 10 + 200; i++)
+		y[i] = NAN;
+	ap_chart_init(&c, NULL, NULL, NULL);
+	c.y.min = 0, c.y.max = 6;
+	ap_chart_add_series(&c, AP_SERIES_LINE, NULL, x, y, N, AP_BLUE);
+	s = render(&c, &l);
+	ck_assert(pixel(s, ap_chart_px(&l, 5), ap_chart_py(&l, 2)) == blue);
+	ck_assert(pixel(s, ap_chart_px(&l, 1.5), ap_chart_py(&l, 1.2)) == blue);
+	ck_assert(pixel(s, ap_chart_px(&l, 8.5), ap_chart_py(&l, 2.8)) == blue);
+	ck_assert(pixel(s, ap_chart_px(&l, 5), ap_chart_py(&l, 3.6)) != blue);
+	ck_assert(pixel(s, ap_chart_px(&l, 7), ap_chart_py(&l, 4.8)) == blue);
+	ck_assert(pixel(s, ap_chart_px(&l, 3), ap_chart_py(&l, 2)) != blue);
+	cairo_surface_destroy(s);
+}
+END_TEST
+
 START_TEST(test_no_data)
 {
 	static const double x[] = { 3, 3, 3 }, y[] = { 1, 2, 3 }, nx[] = { NAN, INFINITY }, ny[] = { 1, 2 };
@@ -997,6 +1034,7 @@ static Suite *chart_suite(void)
 
 	tcase_add_test(core, test_point_falls_where_it_must);
 	tcase_add_test(core, test_line_passes_through_points);
+	tcase_add_test(core, test_long_line_thinned);
 	tcase_add_test(core, test_png_round_trip);
 	tcase_add_test(core, test_vector_writers);
 	tcase_add_test(core, test_png_variants);

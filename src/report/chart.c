@@ -466,11 +466,69 @@ static void draw_frame(struct draw *d)
 
 /* --- the data, on the chart or (mask) into the occupancy grid -------------------------------- */
 
+/* A line of more points than this is thinned before it is stroked (line_thin): Cairo's
+ * stroke of a long line that crosses itself takes time that grows with the square of its
+ * points (a measured curve of 99,990 zig-zag points did not finish in a minute; 10,000
+ * took 1.3 s). Below it (the report's traces: some 12,000 points) every point is drawn. */
+#define LINE_THIN_MIN 16384
+#define LINE_THIN_COL 0.25 /* points (user units; 0.5 pixel at the figures' 2x) */
+
+/* The points of one column of width LINE_THIN_COL that line_thin keeps: the first, the
+ * lowest and the highest (in the order they came) and the last, so the line's envelope
+ * in the column is drawn as it was. */
+struct thin {
+	long col;
+	size_t n, lo_at, hi_at; /* points in the column; the count at its lowest and highest */
+	double fx, fy, lx, ly, lox, loy, hix, hiy;
+};
+
+static void thin_flush(cairo_t *cr, struct thin *t, int *pen)
+{
+	const int lo_first = t->lo_at < t->hi_at;
+
+	if (t->n == 0)
+		return;
+	if (*pen)
+		cairo_line_to(cr, t->fx, t->fy);
+	else
+		cairo_move_to(cr, t->fx, t->fy);
+	*pen = 1;
+	if (t->n > 1) {
+		cairo_line_to(cr, lo_first ? t->lox : t->hix, lo_first ? t->loy : t->hiy);
+		cairo_line_to(cr, lo_first ? t->hix : t->lox, lo_first ? t->hiy : t->loy);
+		cairo_line_to(cr, t->lx, t->ly);
+	}
+	t->n = 0;
+}
+
+/* Add (x, y) to the thinned line; a point in a new column flushes the last one. */
+static void line_thin(cairo_t *cr, struct thin *t, int *pen, double x, double y)
+{
+	const long col = lround(floor(x / LINE_THIN_COL));
+
+	if (t->n && col != t->col)
+		thin_flush(cr, t, pen);
+	if (t->n == 0) {
+		t->col = col;
+		t->fx = t->lox = t->hix = x;
+		t->fy = t->loy = t->hiy = y;
+		t->lo_at = t->hi_at = 0;
+	}
+	if (y < t->loy)
+		t->lox = x, t->loy = y, t->lo_at = t->n;
+	if (y > t->hiy)
+		t->hix = x, t->hiy = y, t->hi_at = t->n;
+	t->lx = x, t->ly = y;
+	t->n++;
+}
+
 static void draw_series(cairo_t *cr, const struct draw *d, const struct ap_series *s, int mask)
 {
 	static const double dash[] = { 6, 4 };
 	const struct ap_chart *c = d->c;
 	const struct ap_chart_layout *l = d->l;
+	const int thin = s->n > LINE_THIN_MIN;
+	struct thin t = { 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0 };
 	double rgb[3];
 	size_t k;
 	int pen = 0;
@@ -484,7 +542,12 @@ static void draw_series(cairo_t *cr, const struct draw *d, const struct ap_serie
 		cairo_set_dash(cr, dash, s->dashed && !mask ? 2 : 0, 0);
 		for (k = 0; k < s->n; k++) {
 			if (!usable(s->x[k], c->x.log) || !usable(s->y[k], c->y.log)) {
+				thin_flush(cr, &t, &pen);
 				pen = 0;
+				continue;
+			}
+			if (thin) {
+				line_thin(cr, &t, &pen, ap_chart_px(l, s->x[k]), ap_chart_py(l, s->y[k]));
 				continue;
 			}
 			if (pen)
@@ -493,6 +556,7 @@ static void draw_series(cairo_t *cr, const struct draw *d, const struct ap_serie
 				cairo_move_to(cr, ap_chart_px(l, s->x[k]), ap_chart_py(l, s->y[k]));
 			pen = 1;
 		}
+		thin_flush(cr, &t, &pen);
 		cairo_stroke(cr);
 		cairo_set_dash(cr, NULL, 0, 0);
 	}
