@@ -84,6 +84,12 @@ expect 0 "not the one the shards were flown with" "$APOGEE" merge "$D/shard1" "$
 	-o "$D/merged-other" --payload 2500
 cmp -s "$D/one/summary.json" "$D/merged-other/summary.json" || fail "a merge on another vehicle changed summary.json"
 [ -e "$D/merged-other/sensitivity.json" ] && fail "a merge without the shards' model wrote sensitivity.json"
+# ... nor leaves an earlier run's there (it would describe another run beside this summary)
+cp -R "$D/one" "$D/merged-over"
+[ -e "$D/merged-over/sensitivity.json" ] || fail "the whole run wrote no sensitivity.json to start from"
+expect 0 "not the one the shards were flown with" "$APOGEE" merge "$D/shard1" "$D/shard2" "$D/shard3" "$D/shard4" \
+	-o "$D/merged-over" --payload 2500
+[ -e "$D/merged-over/sensitivity.json" ] && fail "a merge without the shards' model left the earlier sensitivity.json"
 
 # --- a killed run (samples.jsonl cut mid-line, no summary) resumed: the same bytes
 mkdir -p "$D/resumed"

@@ -193,7 +193,7 @@ static int finish_summary(const char *dir, struct ap_disp_export *e, const struc
 	static struct ap_disp_src src;
 	struct ap_diag d;
 	char path[4200];
-	int rc;
+	int rc, sens = 0;
 
 	if (ap_disp_acc_summary(acc, e->def->seed, st, ts, &d) != AP_OK) {
 		cli_error("%s", d.msg);
@@ -217,7 +217,13 @@ static int finish_summary(const char *dir, struct ap_disp_export *e, const struc
 			snprintf(path, sizeof path, "%s/sensitivity.json", dir);
 			if ((rc = cli_write_file(path, sensitivity_writer, e)) != EXIT_OK)
 				return rc;
+			sens = 1;
 		}
+	}
+	snprintf(path, sizeof path, "%s/sensitivity.json", dir);
+	if (!sens && unlink(path) != 0 && errno != ENOENT) { /* an earlier run's: not this one's */
+		cli_error("%s: cannot remove an earlier run's file: %s", path, strerror(errno));
+		return EXIT_FAIL;
 	}
 	if (table)
 		ap_disp_export_table(stdout, e);
