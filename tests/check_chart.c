@@ -157,6 +157,31 @@ START_TEST(test_long_line_thinned)
 }
 END_TEST
 
+/* A point on the plot's edge is drawn whole, over the frame (it was cut in half by the
+ * plot's clip): a scatter point at the axes' lower-left corner shows its colour 2 points
+ * outside the plot, a point marker on the top edge its ring 5.5 points above it; a point
+ * outside the axes' range is not drawn. */
+START_TEST(test_edge_points_whole)
+{
+	static const double x[] = { 0, 5, 10 }, y[] = { 0, 5, 12 };
+	struct ap_chart c;
+	struct ap_chart_layout l;
+	cairo_surface_t *s;
+
+	ap_chart_init(&c, NULL, NULL, NULL);
+	c.x.min = 0, c.x.max = 10, c.y.min = 0, c.y.max = 10;
+	ap_chart_add_series(&c, AP_SERIES_SCATTER, NULL, x, y, 3, AP_GREEN);
+	ap_chart_add_marker(&c, AP_MARK_POINT, 5, 10, NULL, AP_VERMILLION);
+	s = render(&c, &l);
+	ck_assert_msg(pixel(s, l.left - 2, l.bottom) == colour_hex(AP_GREEN), "%06x", pixel(s, l.left - 2, l.bottom));
+	/* the marker's ring, radius 5.5 (its inside is the background) */
+	ck_assert_msg(pixel(s, ap_chart_px(&l, 5), l.top - 5.5) == colour_hex(AP_VERMILLION), "%06x",
+	              pixel(s, ap_chart_px(&l, 5), l.top - 5.5));
+	ck_assert(pixel(s, ap_chart_px(&l, 10), ap_chart_py(&l, 12)) != colour_hex(AP_GREEN));
+	cairo_surface_destroy(s);
+}
+END_TEST
+
 START_TEST(test_no_data)
 {
 	static const double x[] = { 3, 3, 3 }, y[] = { 1, 2, 3 }, nx[] = { NAN, INFINITY }, ny[] = { 1, 2 };
@@ -1035,6 +1060,7 @@ static Suite *chart_suite(void)
 	tcase_add_test(core, test_point_falls_where_it_must);
 	tcase_add_test(core, test_line_passes_through_points);
 	tcase_add_test(core, test_long_line_thinned);
+	tcase_add_test(core, test_edge_points_whole);
 	tcase_add_test(core, test_png_round_trip);
 	tcase_add_test(core, test_vector_writers);
 	tcase_add_test(core, test_png_variants);

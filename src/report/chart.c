@@ -1195,9 +1195,45 @@ static void draw_plot(struct draw *d)
 	for (i = 0; i < c->nseries; i++)
 		draw_series(d->cr, d, &c->series[i], 0);
 	for (i = 0; i < c->nmarkers; i++)
-		draw_marker_shape(d->cr, d, &c->marker[i], 0);
+		if (c->marker[i].kind != AP_MARK_POINT)
+			draw_marker_shape(d->cr, d, &c->marker[i], 0);
 	cairo_restore(d->cr);
 	draw_frame(d);
+	/* a point on the plot's edge (an apogee at Mach 0, a table's first and last rows) is
+	 * drawn whole, over the frame, not cut in half by the plot's clip; one outside it is
+	 * not drawn: the scatter series' points near the edge again, unclipped, then the point
+	 * markers */
+	for (i = 0; i < c->nseries; i++) {
+		const struct ap_series *sr = &c->series[i];
+		double rgb[3];
+		size_t k;
+
+		if (sr->kind == AP_SERIES_LINE)
+			continue;
+		line_rgb(d->th, sr->colour, rgb);
+		set_rgb(d->cr, rgb, 1);
+		cairo_new_path(d->cr);
+		for (k = 0; k < sr->n; k++) {
+			double px, py;
+
+			if (!usable(sr->x[k], c->x.log) || !usable(sr->y[k], c->y.log))
+				continue;
+			px = ap_chart_px(l, sr->x[k]), py = ap_chart_py(l, sr->y[k]);
+			if (px < l->left - 0.5 || px > l->right + 0.5 || py < l->top - 0.5 || py > l->bottom + 0.5 ||
+			    (px > l->left + 3.5 && px < l->right - 3.5 && py > l->top + 3.5 && py < l->bottom - 3.5))
+				continue; /* outside, or whole already */
+			cairo_new_sub_path(d->cr);
+			cairo_arc(d->cr, px, py, 3.2, 0, 2 * M_PI);
+		}
+		cairo_fill(d->cr);
+	}
+	for (i = 0; i < c->nmarkers; i++) {
+		double px, py;
+
+		if (c->marker[i].kind == AP_MARK_POINT && marker_at(d, &c->marker[i], &px, &py) &&
+		    px >= l->left - 0.5 && px <= l->right + 0.5 && py >= l->top - 0.5 && py <= l->bottom + 0.5)
+			draw_marker_shape(d->cr, d, &c->marker[i], 0);
+	}
 	if (have_legend)
 		draw_legend(d, &legend);
 	if (have_note) {

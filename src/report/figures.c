@@ -679,6 +679,8 @@ static int fig_sweep(struct ap_figure *f, const struct ap_campaign *c, const cha
 static int fig_stage_sweeps(struct ap_figure *f, const struct ap_campaign *c, const char *method)
 {
 	static const enum ap_colour colour[] = { AP_BLUE, AP_GREEN, AP_VERMILLION, AP_PURPLE };
+	/* named in the caption too: the narrow figure (phones) has no room for the legend */
+	static const char *const colour_name[] = { "blue", "green", "vermillion", "purple" };
 	size_t k, n = c->vehicle.nstages, used, steep;
 	double slope[AP_MAX_STAGES], *fx[AP_MAX_STAGES], *fy[AP_MAX_STAGES];
 	struct ap_chart *ch = &f->panel[0];
@@ -715,9 +717,9 @@ static int fig_stage_sweeps(struct ap_figure *f, const struct ap_campaign *c, co
 		                                    fabs(slope[k])),
 		                    x, y, s->n, colour[k]);
 		used = strlen(list);
-		snprintf(list + used, sizeof list - used, "%s %.1f km on stage %zu (%s)",
+		snprintf(list + used, sizeof list - used, "%s %.1f km on stage %zu (%s, %s)",
 		         used ? (k + 1 == c->vehicle.nstages || k + 1 == sizeof colour / sizeof colour[0] ? " and" : ",") : "",
-		         -slope[k], k + 1, c->vehicle.stage[k].motor.name);
+		         -slope[k], k + 1, c->vehicle.stage[k].motor.name, colour_name[k]);
 	}
 	n = k;
 	/* the lines after every point, so no stage's points cover another's line */
