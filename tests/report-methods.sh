@@ -196,7 +196,7 @@ grep -qi 'nan' "$CU/index.html" "$CU/data/summary.json" && fail "the custom repo
 grep -qF "No comparison with the paper" "$CU/index.html" || fail "the custom report compares with the paper"
 grep -qF "this one 800 kg" "$CU/index.html" || fail "the custom report does not say why it does not compare"
 grep -qF "Relative tolerance rtol" "$CU/index.html" || fail "the custom convergence table is not by tolerance"
-grep -qF "on stage 4 (Orion 38)" "$CU/index.html" || fail "the stage sweeps do not name the fourth stage's motor"
+grep -qF "on stage 4 (Orion 38, purple)" "$CU/index.html" || fail "the stage sweeps do not name the fourth stage's motor"
 for k in 1 2 3 4; do [ -s "$CU/data/stage-sweep-$k.csv" ] || fail "custom: no stage-sweep-$k.csv"; done
 cp "$CU/data/summary.json" "$SCRATCH/out"
 # the lighter payload on a bigger stack flies far above the paper's 1,145 km
