@@ -39,6 +39,7 @@ static uint32_t pixel(cairo_surface_t *s, double x, double y)
 	const unsigned char *d = cairo_image_surface_get_data(s);
 	int stride = cairo_image_surface_get_stride(s);
 
+	ck_assert_msg(x >= 0 && x < W && y >= 0 && y < H, "pixel (%g, %g) is outside the %dx%d image", x, y, W, H);
 	return ((const uint32_t *)(d + (int)y * stride))[(int)x] & 0xffffff;
 }
 
@@ -163,12 +164,12 @@ END_TEST
  * outside the axes' range is not drawn. */
 START_TEST(test_edge_points_whole)
 {
-	static const double x[] = { 0, 5, 10 }, y[] = { 0, 5, 12 };
+	static const double x[] = { 0, 5, 10 }, y[] = { 0, 5, 10.6 };
 	struct ap_chart c;
 	struct ap_chart_layout l;
 	cairo_surface_t *s;
 
-	ap_chart_init(&c, NULL, NULL, NULL);
+	ap_chart_init(&c, "Edges", "x (m)", "y (s)"); /* a title's margin above the top edge */
 	c.x.min = 0, c.x.max = 10, c.y.min = 0, c.y.max = 10;
 	ap_chart_add_series(&c, AP_SERIES_SCATTER, NULL, x, y, 3, AP_GREEN);
 	ap_chart_add_marker(&c, AP_MARK_POINT, 5, 10, NULL, AP_VERMILLION);
@@ -177,7 +178,7 @@ START_TEST(test_edge_points_whole)
 	/* the marker's ring, radius 5.5 (its inside is the background) */
 	ck_assert_msg(pixel(s, ap_chart_px(&l, 5), l.top - 5.5) == colour_hex(AP_VERMILLION), "%06x",
 	              pixel(s, ap_chart_px(&l, 5), l.top - 5.5));
-	ck_assert(pixel(s, ap_chart_px(&l, 10), ap_chart_py(&l, 12)) != colour_hex(AP_GREEN));
+	ck_assert(pixel(s, ap_chart_px(&l, 10), ap_chart_py(&l, 10.6)) != colour_hex(AP_GREEN));
 	cairo_surface_destroy(s);
 }
 END_TEST
