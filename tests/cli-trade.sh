@@ -71,6 +71,10 @@ json_check "all(k in j for k in ('inputs', 'outputs', 'evaluations', 'iterations
 json_check "abs(j['inputs']['mr1'] / 14.8073 - 1) < 1e-4 and abs(j['inputs']['mr2'] / 11.5534 - 1) < 1e-4"
 json_check "abs(j['inputs']['mr3'] / 8.0905 - 1) < 1e-4 and abs(j['outputs']['apogee_m'] - 1145320.5) < 1"
 json_check "j['active'] == [] and j['feasible'] and j['evaluations'] > j['iterations'] > 0"
+# the optimum is flown whole: its design loads are there unconstrained too (the paper's
+# best flight: Mach 8.155 on the ascent, within 1e-3 of reference/paper.ini's 8.155)
+json_check "all(j['outputs'][k] is not None for k in ('q_max_ascent_pa', 'accel_max_ascent_g0', 'mach_max_ascent'))"
+json_check "abs(j['outputs']['mach_max_ascent'] - 8.155) < 1e-3 and j['outputs']['apogee_m'] == j['objective']"
 expect 0 "" "$APOGEE" optimize --maximize apogee_m --vary mr1,mr2,mr3
 out_has "(at high)"
 out_has "Evaluations: "

@@ -459,6 +459,9 @@ enum ap_status ap_opt_run(const struct ap_opt_problem *p, const struct ap_vehicl
 		return st;
 	r->nm.evaluations++; /* the start's scale */
 	memcpy(r->x, r->nm.x, sizeof r->x);
+	/* the optimum flown whole, so every output is filled (the search's flights stop at
+	 * the apogee: the same h and v to the bit, test_until_apogee_same_bits) */
+	c.o.until = o->until;
 	if ((st = opt_fly(&c, r->x, r->out, diag)) != AP_OK)
 		return st;
 	r->objective = r->out[p->objective];
