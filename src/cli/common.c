@@ -411,12 +411,16 @@ int cli_output_check(const char *out)
 
 	if (!out || stat(out, &st) != 0 || !S_ISREG(st.st_mode))
 		return EXIT_OK; /* new, or a device, FIFO or descriptor: written directly, nothing read there */
-	for (i = 0; i < ninputs; i++)
-		if (inputs[i].dev == st.st_dev && inputs[i].ino == st.st_ino)
-			return cli_usage_error("%s: is the %s this run reads%s%s%s: writing there would replace it; give "
-			                       "another file", out, inputs[i].role, strcmp(inputs[i].path, out) ? " (" : "",
-			                       strcmp(inputs[i].path, out) ? inputs[i].path : "",
-			                       strcmp(inputs[i].path, out) ? ")" : "");
+	for (i = 0; i < ninputs; i++) {
+		char as[4300] = ""; /* the input's own name, when the output reaches it by another */
+
+		if (inputs[i].dev != st.st_dev || inputs[i].ino != st.st_ino)
+			continue;
+		if (strcmp(inputs[i].path, out) != 0)
+			snprintf(as, sizeof as, " (%s)", inputs[i].path);
+		return cli_usage_error("%s: is the %s this run reads%s: writing there would replace it; give another file",
+		                       out, inputs[i].role, as);
+	}
 	return EXIT_OK;
 }
 

@@ -2598,6 +2598,11 @@ out:
 	return st;
 }
 
+double ap_flight_pilot_dt(const struct ap_flight_opts *o)
+{
+	return fmax(o->dt, fmin(0.1, fmin(o->t_max, AP_FLIGHT_T_CAP) / 100));
+}
+
 /* A pilot flight's own budget: a few tens of milliseconds of flying. */
 #define PILOT_STEPS 2000000ULL
 
@@ -2624,7 +2629,7 @@ enum ap_status ap_flight_estimate(const struct ap_vehicle *v, const struct ap_at
 		/* 0.1 s (ten times the paper's step: the paper's flight lasts 1,197 s instead of
 		 * 1,198 s, so its steps come out 0.1 % low), or coarser by 100 each time the pilot
 		 * runs out of steps (a flight to AP_FLIGHT_T_CAP takes 10^7 steps of 0.1 s) */
-		o.dt = fmax(o.dt, fmin(0.1, fmin(o.t_max, AP_FLIGHT_T_CAP) / 100));
+		o.dt = ap_flight_pilot_dt(&o);
 		for (tries = 0; tries < 4; tries++, o.dt = fmin(o.dt * 100, fmin(o.t_max, AP_FLIGHT_T_CAP) / 100)) {
 			st = ap_flight_run(v, atm, aero, &o, &r, NULL, diag);
 			if (st != AP_ESIM || r.steps < PILOT_STEPS)

@@ -295,6 +295,10 @@ enum ap_status ap_flight_run_ledger(const struct ap_vehicle *v, const struct ap_
  * its steps scaled by the step ratio (fixed steps) or by the tolerance ratio to the
  * power 1/5 (dopri5). '*pilot_steps' (may be NULL) receives the pilot's steps, so a
  * caller that times this call can tell the time per step. */
+/* The fixed step of a pilot flight for 'o' (ap_flight_estimate's first, ap_sweep_pilot's):
+ * 0.1 s, or o->dt when coarser, or a hundredth of a flight capped shorter. */
+double ap_flight_pilot_dt(const struct ap_flight_opts *o);
+
 enum ap_status ap_flight_estimate(const struct ap_vehicle *v, const struct ap_atmos *atm,
                                   const struct ap_aero *aero, const struct ap_flight_opts *opts,
                                   double *steps, unsigned long long *pilot_steps, struct ap_diag *diag);

@@ -370,7 +370,7 @@ enum ap_status ap_sweep_pilot(const struct ap_vehicle *v, const struct ap_atmos 
 	o.until = AP_UNTIL_APOGEE; /* as sweep_work flies a point */
 	if (!ap_batch_supported(v, atm, &o) || ap_flight_opts_check(&o, diag) != AP_OK)
 		return ap_flight_estimate(v, atm, aero, &o, steps, pilot_steps, diag);
-	o.dt = fmax(o.dt, fmin(0.1, fmin(o.t_max, AP_FLIGHT_T_CAP) / 100)); /* as ap_flight_estimate's pilot */
+	o.dt = ap_flight_pilot_dt(&o);
 	for (k = 0; k < AP_BATCH_WIDTH; k++)
 		for (i = 0; i < v->nstages; i++)
 			mr[k][i] = v->stage[i].mr;

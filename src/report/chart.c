@@ -522,6 +522,32 @@ static void line_thin(cairo_t *cr, struct thin *t, int *pen, double x, double y)
 	t->n++;
 }
 
+#define DOT_R 3.2 /* a scatter point's radius (pt) */
+
+/* The points of scatter series 's' (the current colour), all of them, or ('edge') only
+ * those whose disc the plot's clip would cut: centred on the plot, within DOT_R of its
+ * edge (drawn again, unclipped, after the frame). */
+static void scatter_points(cairo_t *cr, const struct draw *d, const struct ap_series *s, int edge)
+{
+	const struct ap_chart_layout *l = d->l;
+	const double in = DOT_R + 0.3;
+	size_t k;
+
+	for (k = 0; k < s->n; k++) {
+		double px, py;
+
+		if (!usable(s->x[k], d->c->x.log) || !usable(s->y[k], d->c->y.log))
+			continue;
+		px = ap_chart_px(l, s->x[k]), py = ap_chart_py(l, s->y[k]);
+		if (edge && (px < l->left - 0.5 || px > l->right + 0.5 || py < l->top - 0.5 || py > l->bottom + 0.5 ||
+		             (px > l->left + in && px < l->right - in && py > l->top + in && py < l->bottom - in)))
+			continue; /* outside, or whole already */
+		cairo_new_sub_path(cr);
+		cairo_arc(cr, px, py, DOT_R, 0, 2 * M_PI);
+	}
+	cairo_fill(cr);
+}
+
 static void draw_series(cairo_t *cr, const struct draw *d, const struct ap_series *s, int mask)
 {
 	static const double dash[] = { 6, 4 };
@@ -560,15 +586,8 @@ static void draw_series(cairo_t *cr, const struct draw *d, const struct ap_serie
 		cairo_stroke(cr);
 		cairo_set_dash(cr, NULL, 0, 0);
 	}
-	if (s->kind != AP_SERIES_LINE) {
-		for (k = 0; k < s->n; k++) {
-			if (!usable(s->x[k], c->x.log) || !usable(s->y[k], c->y.log))
-				continue;
-			cairo_new_sub_path(cr);
-			cairo_arc(cr, ap_chart_px(l, s->x[k]), ap_chart_py(l, s->y[k]), 3.2, 0, 2 * M_PI);
-		}
-		cairo_fill(cr);
-	}
+	if (s->kind != AP_SERIES_LINE)
+		scatter_points(cr, d, s, 0);
 }
 
 /* Where a marker is drawn: 0 when it is off the plot (or its value unusable). */
@@ -1115,7 +1134,7 @@ static void draw_legend(struct draw *d, const struct cand *at)
 		line_rgb(d->th, s->colour, rgb);
 		set_rgb(cr, rgb, 1);
 		if (s->kind == AP_SERIES_SCATTER) {
-			cairo_arc(cr, x + 11, y + row / 2, 3.2, 0, 2 * M_PI);
+			cairo_arc(cr, x + 11, y + row / 2, DOT_R, 0, 2 * M_PI);
 			cairo_fill(cr);
 		} else {
 			cairo_set_line_width(cr, 2);
@@ -1204,28 +1223,14 @@ static void draw_plot(struct draw *d)
 	 * not drawn: the scatter series' points near the edge again, unclipped, then the point
 	 * markers */
 	for (i = 0; i < c->nseries; i++) {
-		const struct ap_series *sr = &c->series[i];
 		double rgb[3];
-		size_t k;
 
-		if (sr->kind == AP_SERIES_LINE)
+		if (c->series[i].kind == AP_SERIES_LINE)
 			continue;
-		line_rgb(d->th, sr->colour, rgb);
+		line_rgb(d->th, c->series[i].colour, rgb);
 		set_rgb(d->cr, rgb, 1);
 		cairo_new_path(d->cr);
-		for (k = 0; k < sr->n; k++) {
-			double px, py;
-
-			if (!usable(sr->x[k], c->x.log) || !usable(sr->y[k], c->y.log))
-				continue;
-			px = ap_chart_px(l, sr->x[k]), py = ap_chart_py(l, sr->y[k]);
-			if (px < l->left - 0.5 || px > l->right + 0.5 || py < l->top - 0.5 || py > l->bottom + 0.5 ||
-			    (px > l->left + 3.5 && px < l->right - 3.5 && py > l->top + 3.5 && py < l->bottom - 3.5))
-				continue; /* outside, or whole already */
-			cairo_new_sub_path(d->cr);
-			cairo_arc(d->cr, px, py, 3.2, 0, 2 * M_PI);
-		}
-		cairo_fill(d->cr);
+		scatter_points(d->cr, d, &c->series[i], 1);
 	}
 	for (i = 0; i < c->nmarkers; i++) {
 		double px, py;
